@@ -1,0 +1,56 @@
+"""IMU platform alignment of the Apollo and Shuttle era.
+
+- :func:`docked_torquing_angles`: the 1969 RTCC eigen vector method (LM IMU
+  torquing angles while docked to the CSM), modes 1 and 2 and the REFSMMAT option.
+- :func:`star_torquing_angles`: the 1972 Shuttle two-star fine alignment.
+- :func:`transfer_lm_gimbals`, :func:`transfer_torquing_angles`: the conventional
+  docked transfer that assumes nominal docking.
+- :mod:`solver.simulate`: an independent ground-truth simulator.
+
+Radians throughout; gimbal triples are (IGA, MGA, OGA); torquing angles are
+(x, y, z), applied Y, then Z, then X.
+"""
+
+from .eigen import DockedSolution, docked_torquing_angles
+from .errors import DegenerateGeometryError
+from .flags import Reason, Warn
+from .gimbals import arctrig, gimbals_from_smnb, q1, q2, q3, smnb
+from .platform import platform_error, torque_platform, torquing_matrix
+from .stars import StarSolution, star_torquing_angles
+from .transfer import (
+    TransferSolution,
+    nominal_docking_matrix,
+    transfer_lm_gimbals,
+    transfer_torquing_angles,
+)
+from .units import ARCSEC, CDU_COUNT, CDU_SIGMA, DEG
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ARCSEC",
+    "CDU_COUNT",
+    "CDU_SIGMA",
+    "DEG",
+    "DegenerateGeometryError",
+    "DockedSolution",
+    "Reason",
+    "StarSolution",
+    "TransferSolution",
+    "Warn",
+    "__version__",
+    "arctrig",
+    "docked_torquing_angles",
+    "gimbals_from_smnb",
+    "nominal_docking_matrix",
+    "platform_error",
+    "q1",
+    "q2",
+    "q3",
+    "smnb",
+    "star_torquing_angles",
+    "torque_platform",
+    "torquing_matrix",
+    "transfer_lm_gimbals",
+    "transfer_torquing_angles",
+]

@@ -1,0 +1,213 @@
+"""``imu-solve``: the solvers from the command line, on JSON files in degrees.
+
+Exit status: 0 solved; 1 the input was refused (unreadable file, bad JSON,
+unknown key, bad value); 2 bad command line; 3 the geometry is degenerate (the
+formulas are 0/0 there); 70 an internal error (a bug: please report it).
+On any error one line goes to stderr and nothing to stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from typing import Any, NoReturn
+
+from . import __version__
+from .eigen import docked_torquing_angles
+from .errors import DegenerateGeometryError
+from .jsonio import (
+    docked_output,
+    loads,
+    read_docked,
+    read_stars,
+    read_transfer,
+    stars_output,
+    transfer_output,
+)
+from .stars import star_torquing_angles
+from .transfer import transfer_lm_gimbals
+
+EXIT_INPUT = 1
+EXIT_USAGE = 2
+EXIT_DEGENERATE = 3
+EXIT_INTERNAL = 70
+PROG = "imu-solve"
+
+
+class CliError(Exception):
+    """An error to print as one line, with its exit status."""
+
+    def __init__(self, message: str, status: int) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error as one line instead of the usage text."""
+
+    def error(self, message: str) -> NoReturn:
+        raise CliError(f"{message} (see `{PROG} --help`)", EXIT_USAGE)
+
+
+def _read(path: str) -> Any:
+    try:
+        if path == "-":
+            text = sys.stdin.read()
+        else:
+            with open(path, encoding="utf-8") as f:
+                text = f.read()
+    except OSError as exc:
+        raise CliError(f"cannot read {path}: {exc.strerror or exc}", EXIT_INPUT) from None
+    except UnicodeDecodeError:
+        raise CliError(f"cannot read {path}: it is not UTF-8 text", EXIT_INPUT) from None
+    try:
+        return loads(text)
+    except json.JSONDecodeError as exc:
+        name = "stdin" if path == "-" else path
+        raise CliError(f"{name} is not valid JSON: {exc}", EXIT_INPUT) from None
+    except ValueError as exc:
+        raise CliError(f"{path}: {exc}", EXIT_INPUT) from None
+
+
+def _signed(x: float) -> str:
+    return f"{round(x, 5) + 0.0:+11.5f}"  # + 0.0 turns -0.0 into 0.0
+
+
+def _warning_lines(warnings: Sequence[str]) -> list[str]:
+    if not warnings:
+        return ["  WARNINGS   NONE"]
+    return ["  WARNINGS"] + [f"   - {w}" for w in warnings]
+
+
+def _torquing_lines(t: dict[str, float]) -> list[str]:
+    return [
+        "  GYRO          TORQUING ANGLE (DEG)",
+        f"  X   OT       {_signed(t['x'])}",
+        f"  Y   IN       {_signed(t['y'])}",
+        f"  Z   MI       {_signed(t['z'])}",
+        "  TORQUE ORDER Y (IN), Z (MI), X (OT)",
+    ]
+
+
+def show_docked(out: dict[str, Any], mode: int) -> str:
+    """The RTCC-style display of a docked solution."""
+    phi2 = "  ----  " if out["phi2_deg"] is None else f"{out['phi2_deg']:9.4f}"
+    lines = [
+        f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  MODE {mode}",
+        *_torquing_lines(out["torquing_deg"]),
+        f"  PHI1 {out['phi1_deg']:9.4f}   PHI2 {phi2}   THETA {out['theta_deg']:9.4f}   (DEG)",
+        *_warning_lines(out["warnings"]),
+    ]
+    return "\n".join(lines)
+
+
+def show_stars(out: dict[str, Any]) -> str:
+    """The display of a two-star solution."""
+    diff = round(out["star_angle_present_deg"] - out["star_angle_reference_deg"], 4) + 0.0
+    lines = [
+        "IMU FINE ALIGNMENT GYRO TORQUING ANGLES  TWO STARS",
+        *_torquing_lines(out["torquing_deg"]),
+        f"  STAR ANGLE  SIGHTED {out['star_angle_present_deg']:9.4f}   CATALOG "
+        f"{out['star_angle_reference_deg']:9.4f}   DIFFERENCE {diff:+8.4f}   (DEG)",
+        *_warning_lines(out["warnings"]),
+    ]
+    return "\n".join(lines)
+
+
+def show_transfer(out: dict[str, Any]) -> str:
+    """The display of a predicted set of LM gimbal angles."""
+    i, m, o = out["lm_gimbals_deg"]
+    return "\n".join(
+        [
+            "LM GIMBAL ANGLES  CONVENTIONAL DOCKED TRANSFER (NOMINAL DOCKING)",
+            "  GIMBAL        ANGLE (DEG)",
+            f"  IGA          {i:11.5f}",
+            f"  MGA          {m:+11.5f}",
+            f"  OGA          {o:11.5f}",
+        ]
+    )
+
+
+def _docked(doc: Any) -> tuple[dict[str, Any], str]:
+    kwargs = read_docked(doc)
+    out = docked_output(docked_torquing_angles(**kwargs))
+    return out, show_docked(out, kwargs["mode"])
+
+
+def _stars(doc: Any) -> tuple[dict[str, Any], str]:
+    out = stars_output(star_torquing_angles(**read_stars(doc)))
+    return out, show_stars(out)
+
+
+def _transfer(doc: Any) -> tuple[dict[str, Any], str]:
+    out = transfer_output(transfer_lm_gimbals(**read_transfer(doc)))
+    return out, show_transfer(out)
+
+
+COMMANDS: dict[str, tuple[Callable[[Any], tuple[dict[str, Any], str]], str]] = {
+    "docked": (
+        _docked,
+        "LM torquing angles from docked CSM and LM readings (1969 eigen vector method)",
+    ),
+    "stars": (_stars, "torquing angles from two star sightings (1972 Shuttle fine alignment)"),
+    "transfer": (_transfer, "LM gimbal angles predicted from CSM gimbal angles (nominal docking)"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog=PROG,
+        description="IMU platform alignment of the Apollo and Shuttle era. Input and output "
+        "JSON are in degrees; see the README for the forms and assets/examples/ for samples.",
+        epilog="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate geometry",
+    )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+    for name, (_, help_text) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        p.add_argument("file", metavar="FILE", help="JSON input file, or - for stdin")
+        p.add_argument("--json", action="store_true", help="print the result as JSON")
+    return parser
+
+
+def run(argv: Sequence[str] | None = None) -> str:
+    """Parse ``argv``, solve, and return the text to print; raises CliError."""
+    args = build_parser().parse_args(argv)
+    doc = _read(args.file)
+    solve = COMMANDS[args.command][0]
+    try:
+        out, text = solve(doc)
+    except DegenerateGeometryError as exc:
+        raise CliError(f"degenerate geometry: {exc}", EXIT_DEGENERATE) from None
+    except ValueError as exc:
+        raise CliError(str(exc), EXIT_INPUT) from None
+    return json.dumps(out, indent=2) if args.json else text
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Console entry point; returns the exit status."""
+    try:
+        text = run(argv)
+    except CliError as exc:
+        print(f"{PROG}: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        return exc.status
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a bug of ours: still one line, never a traceback
+        print(f"{PROG}: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return EXIT_INTERNAL
+    try:
+        print(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        sys.stderr.close()  # the reader went away; say nothing more
+        return 0
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

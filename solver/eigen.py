@@ -1,0 +1,451 @@
+"""The eigen vector method: LM IMU torquing angles while docked (MSC IN 69-FM-239, 1969).
+
+Gimbal angles read at the same moment from the CSM and LM IMUs at several
+attitudes of the docked stack give the stack's rotation axes ("eigen vectors")
+in both stable members.  A two-vector frame built from them in each platform
+locates the LM platform relative to the CSM platform without any knowledge of
+how the two navigation bases are mounted relative to each other.
+
+Equation numbers are the note's:
+
+- eq 1: SMNB for each reading (:mod:`solver.gimbals`);
+- eqs 2-7: ``R = SMNB_a^T SMNB_b``, ``S = R^T - R``, ``RV = Unit[S32, S13, S21]``;
+- eqs 19-22 (mode 2): the docked X axis, ``-row 1`` of the CSM SMNB and
+  ``+row 1`` of the LM SMNB at one attitude, replaces RV2;
+- eqs 8-11: the frames N (CSM) and M (LM); eq 12: ``A = N^T M``;
+- section 4: ``A1 = REFSMMAT_LM,desired REFSMMAT_CSM,actual^T A`` (option);
+- eqs 13-16 with ARCTRIG: the torquing angles (inner Y, middle Z, outer X);
+- eq 17: phi from the trace; eq 18: ``theta = ARCOS[RV1_CSM . RV2_CSM]``.
+
+Corrections to the OCR text (eq 5b's lost transpose, eq 18's dot product, the
+section-4 A1 line, the mode-2 footnote) are listed in the README and pinned by
+``tests/test_errata.py``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _components as c
+from ._batch import run_chunked
+from ._cases import Cases, finish, prepare_refsmmat_option
+from .checks import as_float_array, check_on_invalid
+from .flags import Reason, Warn
+from .gimbals import extract_yzx, smnb_components
+from .units import CDU_COUNT, DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+DEGENERATE_SIN = 1e-3
+"""sin(phi), sin(theta) or cos(theta_Z) below which the formulas are 0/0 and a case is refused."""
+POOR_PHI = 30.0 * DEG
+"""phi below this gets a warning."""
+POOR_THETA = 30.0 * DEG
+"""theta below this, or above 180 deg minus this, gets a warning."""
+GIMBAL_LOCK_WARN = 70.0 * DEG
+"""|MGA| above this gets a warning (the Apollo computer's GIMBAL LOCK light)."""
+SIN_GIMBAL_LOCK_WARN = float(np.sin(GIMBAL_LOCK_WARN + 1e-9))
+"""The same test on |sin MGA| = |SMNB(1,2)|, which every MGA representation shares."""
+ROUNDING_FLOOR = 1e-7
+"""Added to the consistency tolerances: the float64 rounding of ARCOS near 0 (radians)."""
+EDGE = 1e-9
+"""Radians of slack at the warning thresholds, so that a geometry set exactly at 30 deg
+is not flagged for the rounding of its own computation."""
+
+
+@dataclass(frozen=True)
+class DockedSolution:
+    """Result of :func:`docked_torquing_angles`.  Angles in radians; batch shape ``(...)``.
+
+    Attributes
+    ----------
+    torquing : (..., 3)
+        Gyro torquing angles (theta_X, theta_Y, theta_Z) = (OT, IN, MI).  Torque
+        Y first, then Z, then X: ``REFSMMAT_new = Q3(x) Q2(z) Q1(y) REFSMMAT_old``.
+    phi1, phi2 : (...)
+        Rotation angles of the stack from attitude 1 to 2 and 2 to 3, from the
+        CSM readings (eq 17); ``phi2`` is None in mode 2.
+    theta : (...)
+        Angle between the two eigen axes from the CSM readings (eq 18).
+    warnings : tuple of str
+        Poor-geometry messages (for a batch: counts and the first index).
+    warning_flags : (...) int
+        :class:`solver.flags.Warn` bits per case.
+    valid, reason : (...) bool and int
+        False and the :class:`solver.flags.Reason` bits where a case was refused
+        (only with ``on_invalid="nan"``; its outputs are then NaN).
+    phi1_lm, phi2_lm, theta_lm : (...)
+        The same angles from the LM readings; they agree with the CSM's up to
+        reading errors when the readings are consistent.
+    rv1_csm, rv2_csm, rv1_lm, rv2_lm : (..., 3)
+        The eigen axes in CSM and LM stable-member coordinates (in mode 2, RV2
+        is the docked X axis).
+    a1 : (..., 3, 3)
+        ``A1``: rows are the desired SM axes in present LM SM coordinates.
+    mode : int
+        1 or 2.
+    """
+
+    torquing: FloatArray
+    phi1: FloatArray
+    phi2: FloatArray | None
+    theta: FloatArray
+    warnings: tuple[str, ...]
+    warning_flags: npt.NDArray[np.int64]
+    valid: npt.NDArray[np.bool_]
+    reason: npt.NDArray[np.int64]
+    phi1_lm: FloatArray
+    phi2_lm: FloatArray | None
+    theta_lm: FloatArray
+    rv1_csm: FloatArray
+    rv2_csm: FloatArray
+    rv1_lm: FloatArray
+    rv2_lm: FloatArray
+    a1: FloatArray
+    mode: int
+
+
+def eigen_axis(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Eqs 2-4 and 17 for component-major SMNBs ``a``, ``b`` of shape ``(3, 3, n)``.
+
+    ``R = a^T b``.  The skew vector ``[S32, S13, S21]`` of ``S = R^T - R`` equals
+    ``sum_k a_k x b_k`` over the rows ``a_k``, ``b_k`` (the axial vector of
+    ``x y^T - y x^T`` is ``y x x``), and ``trace R = sum_k a_k . b_k``; this
+    skips the six elements of R that the method never uses.
+
+    Returns ``(RV, sin_phi, phi)``: the unit eigen axis ``(3, n)``,
+    ``|S vector| / 2 = sin(phi)`` and ``phi = ARCOS[(trace R - 1) / 2]``.
+    """
+    v = c.cross(a[0], b[0]) + c.cross(a[1], b[1]) + c.cross(a[2], b[2])
+    trace = c.dot(a[0], b[0]) + c.dot(a[1], b[1]) + c.dot(a[2], b[2])
+    rv, norm = c.unit(v)
+    return rv, 0.5 * norm, c.arccos_clipped(0.5 * (trace - 1.0))
+
+
+def two_vector_frame(v1: FloatArray, v2: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Eqs 8-11 (1972 eqs 6-7): rows ``UX, UY, UZ`` as a ``(3, 3, n)`` matrix, and ``|UX x U2|``.
+
+    ``UX = Unit[v1]``, ``UY = Unit[Unit[v1] x Unit[v2]]``, ``UZ = UX x UY``.
+    The second output is sin of the angle between the vectors; where it is 0
+    the frame is undefined (UY is then 0) and the caller refuses the case.
+    """
+    ux, _ = c.unit(v1)
+    u2, _ = c.unit(v2)
+    uy, sin_between = c.unit(c.cross(ux, u2))
+    return np.stack([ux, uy, c.cross(ux, uy)]), sin_between
+
+
+def torquing_from_a1(a1: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Eqs 13-16 on a component-major ``A1`` (3, 3, n): ``((x, y, z) as (3, n), cos theta_Z)``."""
+    y, z, x, cos_z = extract_yzx(
+        a1[0, 0], a1[0, 1], a1[0, 2], a1[1, 0], a1[1, 2], a1[2, 0], a1[2, 2]
+    )
+    return np.stack([x, y, z]), cos_z
+
+
+def _kernel(
+    csm: FloatArray,
+    lm: FloatArray,
+    g: FloatArray | None,
+    *,
+    mode: int,
+    x_axis_attitude: int,
+) -> dict[str, FloatArray]:
+    """The whole method on component-major readings ``(k, 3, n)``; ``g`` is the option's
+    ``REFSMMAT_LM,desired REFSMMAT_CSM^T`` as ``(3, 3, n or 1)`` or None."""
+    s_csm = [smnb_components(*csm[j]) for j in range(csm.shape[0])]  # eq 1, CSM sets
+    s_lm = [smnb_components(*lm[j]) for j in range(lm.shape[0])]  # eq 1, LM sets
+    rv1_c, sin1_c, phi1_c = eigen_axis(s_csm[0], s_csm[1])  # eqs 2a, 2c, 3
+    rv1_l, sin1_l, phi1_l = eigen_axis(s_lm[0], s_lm[1])  # eqs 5a, 5c, 6
+    out: dict[str, FloatArray] = {}
+    if mode == 1:
+        rv2_c, sin2_c, phi2_c = eigen_axis(s_csm[1], s_csm[2])  # eqs 2b, 2d, 4
+        rv2_l, sin2_l, phi2_l = eigen_axis(s_lm[1], s_lm[2])  # eqs 5b (with ^T), 5d, 7
+        out.update(phi2=phi2_c, phi2_lm=phi2_l, sin_phi2=np.minimum(sin2_c, sin2_l))
+    else:
+        j = x_axis_attitude - 1
+        rv2_c, _ = c.unit(-s_csm[j][0])  # eq 20a/20b: LM +X is CSM -X
+        rv2_l, _ = c.unit(s_lm[j][0])  # eq 22a/22b
+    n_frame, sin_t_c = two_vector_frame(rv1_c, rv2_c)  # eqs 8-9
+    m_frame, sin_t_l = two_vector_frame(rv1_l, rv2_l)  # eqs 10-11
+    a = c.transpose_times(n_frame, m_frame)  # eq 12
+    a1 = a if g is None else c.times(g, a)  # section 4 option
+    torquing, cos_z = torquing_from_a1(a1)  # eqs 13-16
+    mga = np.max(np.abs(np.stack([s[0, 1] for s in s_csm + s_lm])), axis=0)  # |sin MGA|
+    out.update(
+        torquing=torquing,
+        phi1=phi1_c,
+        phi1_lm=phi1_l,
+        theta=c.arccos_clipped(c.dot(rv1_c, rv2_c)),  # eq 18 (a dot product)
+        theta_lm=c.arccos_clipped(c.dot(rv1_l, rv2_l)),
+        rv1_csm=rv1_c,
+        rv2_csm=rv2_c,
+        rv1_lm=rv1_l,
+        rv2_lm=rv2_l,
+        a1=a1,
+        sin_phi1=np.minimum(sin1_c, sin1_l),
+        sin_theta=np.minimum(sin_t_c, sin_t_l),
+        cos_z=cos_z,
+        sin_mga_max=mga,
+    )
+    return out
+
+
+def _check_int(name: str, value: object, allowed: tuple[int, ...]) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value not in allowed:
+        raise ValueError(
+            f"Expected `{name}` to be one of {', '.join(map(str, allowed))}, got {value!r}"
+        )
+    return int(value)
+
+
+def _check_reading_error(value: object) -> float:
+    try:
+        e = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        e = float("nan")
+    if not (np.isfinite(e) and e >= 0.0):
+        raise ValueError(
+            f"Expected `reading_error` to be a finite angle >= 0 in radians, got {value!r}"
+        )
+    return e
+
+
+def docked_torquing_angles(
+    csm_gimbals: npt.ArrayLike,
+    lm_gimbals: npt.ArrayLike,
+    *,
+    mode: int = 1,
+    x_axis_attitude: int = 1,
+    refsmmat_csm: npt.ArrayLike | None = None,
+    refsmmat_lm_desired: npt.ArrayLike | None = None,
+    reading_error: float = CDU_COUNT / 2,
+    on_invalid: str = "raise",
+) -> DockedSolution:
+    """LM gyro torquing angles from simultaneous CSM and LM gimbal readings (eigen vector method).
+
+    Parameters
+    ----------
+    csm_gimbals, lm_gimbals : array_like, shape (..., k, 3)
+        Gimbal angles (IGA, MGA, OGA) in radians at k docked attitudes, read at
+        the same moment from both IMUs, attitude 1 first.  k = 3 in mode 1 and
+        k = 2 in mode 2.  Leading dimensions are a batch and broadcast.
+    mode : {1, 2}
+        1: three attitudes, two eigen axes.  2: two attitudes and the docked X
+        axis (assumes the LM and CSM X axes are antiparallel).
+    x_axis_attitude : {1, 2}
+        Mode 2 only: the attitude whose readings give the X axis (eqs 20a/22a
+        or 20b/22b).
+    refsmmat_csm, refsmmat_lm_desired : array_like, shape (..., 3, 3), optional
+        Both or neither.  Given, the LM is torqued to ``refsmmat_lm_desired``
+        instead of to the CSM platform (the note's REFSMMAT option).
+    reading_error : float
+        Largest error of one gimbal reading, radians (default half a CDU
+        count, the quantization bound).  It sets the CSM/LM consistency test.
+    on_invalid : {"raise", "nan"}
+        "raise" (default): the first refused case raises.  "nan": refused cases
+        come back as NaN with ``valid`` False and their ``reason`` bits.
+
+    Returns
+    -------
+    DockedSolution
+
+    Raises
+    ------
+    ValueError
+        Malformed input: shape, NaN or inf, a REFSMMAT that is not a rotation,
+        an attitude count that does not fit the mode.
+    solver.DegenerateGeometryError
+        phi within sin(phi) < 1e-3 of 0 or 180 deg, eigen axes parallel to
+        sin(theta) < 1e-3, or a required theta_Z within cos < 1e-3 of +-90 deg.
+    """
+    on_inv = check_on_invalid(on_invalid)
+    mode = _check_int("mode", mode, (1, 2))
+    xatt = _check_int("x_axis_attitude", x_axis_attitude, (1, 2))
+    if mode == 1 and xatt != 1:
+        raise ValueError(
+            f"Expected `x_axis_attitude` only with mode 2, got x_axis_attitude={xatt} with mode 1"
+        )
+    err = _check_reading_error(reading_error)
+    k = 3 if mode == 1 else 2
+    form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
+    csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
+    lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
+
+    cases = Cases(on_inv)
+    cases.add("csm_gimbals", csm)
+    cases.add("lm_gimbals", lm)
+    g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
+    cases.freeze()
+    res = run_chunked(
+        _kernel,
+        [cases.flat(csm), cases.flat(lm), cases.flat(g)],
+        cases.n,
+        mode=mode,
+        x_axis_attitude=xatt,
+    )
+
+    cases.refuse(Reason.PHI1_DEGENERATE, res["sin_phi1"] < DEGENERATE_SIN)
+    if mode == 1:
+        cases.refuse(Reason.PHI2_DEGENERATE, res["sin_phi2"] < DEGENERATE_SIN)
+    cases.refuse(Reason.AXES_PARALLEL, res["sin_theta"] < DEGENERATE_SIN)
+    cases.refuse(Reason.THETA_Z_NEAR_90, res["cos_z"] < DEGENERATE_SIN)
+    cases.raise_first(lambda reason, i: _degenerate_message(reason, i, res, mode))
+
+    flags = _warnings(res, mode, err)
+    msgs = cases.describe_warnings(flags, lambda w, i: _warning_message(w, i, res, mode, err))
+    f = finish(cases, res)
+    return DockedSolution(
+        torquing=f("torquing", 1),
+        phi1=f("phi1"),
+        phi2=f("phi2") if mode == 1 else None,
+        theta=f("theta"),
+        warnings=msgs,
+        warning_flags=cases.shaped(flags),
+        valid=cases.valid(),
+        reason=cases.reasons(),
+        phi1_lm=f("phi1_lm"),
+        phi2_lm=f("phi2_lm") if mode == 1 else None,
+        theta_lm=f("theta_lm"),
+        rv1_csm=f("rv1_csm", 1),
+        rv2_csm=f("rv2_csm", 1),
+        rv1_lm=f("rv1_lm", 1),
+        rv2_lm=f("rv2_lm", 1),
+        a1=f("a1", 2),
+        mode=mode,
+    )
+
+
+def consistency_tolerances(
+    phi1: FloatArray, phi2: FloatArray | None, reading_error: float
+) -> tuple[float, FloatArray]:
+    """Largest CSM-minus-LM differences of phi and theta that reading errors explain.
+
+    Each SMNB is off by a rotation of at most ``3 e`` (three gimbal angles, each
+    off by at most ``e``), so each phi is off by at most ``6 e`` (the angle of a
+    rotation is a metric) and each eigen axis, to first order, by at most
+    ``6 e / (2 sin(phi / 2))``; the mode-2 X axis by at most ``3 e``.  A
+    CSM-minus-LM difference doubles each bound.  Returns (phi_tol, theta_tol)
+    in radians.
+    """
+    e = reading_error
+    phi_tol = 12.0 * e + ROUNDING_FLOOR
+    axis1 = 3.0 * e / np.maximum(np.sin(0.5 * phi1), 1e-12)
+    axis2 = 3.0 * e / np.maximum(np.sin(0.5 * phi2), 1e-12) if phi2 is not None else 3.0 * e
+    return phi_tol, 2.0 * (axis1 + axis2) + ROUNDING_FLOOR
+
+
+def _warnings(res: dict[str, FloatArray], mode: int, err: float) -> npt.NDArray[np.int64]:
+    phi2 = res.get("phi2")
+    flags = np.zeros(res["phi1"].shape, dtype=np.int64)
+    flags |= np.where(res["phi1"] < POOR_PHI - EDGE, int(Warn.PHI1_SMALL), 0)
+    theta = res["theta"]
+    poor = (theta < POOR_THETA - EDGE) | (theta > np.pi - POOR_THETA + EDGE)
+    flags |= np.where(poor, int(Warn.THETA_POOR), 0)
+    flags |= np.where(res["sin_mga_max"] > SIN_GIMBAL_LOCK_WARN, int(Warn.MGA_HIGH), 0)
+    phi_tol, theta_tol = consistency_tolerances(res["phi1"], phi2, err)
+    dphi = np.abs(res["phi1"] - res["phi1_lm"])
+    if phi2 is not None:
+        flags |= np.where(phi2 < POOR_PHI - EDGE, int(Warn.PHI2_SMALL), 0)
+        dphi = np.maximum(dphi, np.abs(phi2 - res["phi2_lm"]))
+    flags |= np.where(dphi > phi_tol, int(Warn.PHI_DISAGREE), 0)
+    dtheta = np.abs(theta - res["theta_lm"])
+    flags |= np.where(dtheta > theta_tol, int(Warn.THETA_DISAGREE), 0)
+    return flags
+
+
+def _deg(x: FloatArray, i: int) -> str:
+    return f"{float(x[i]) / DEG:.4f} deg"
+
+
+def _warning_message(w: Warn, i: int, res: dict[str, FloatArray], mode: int, err: float) -> str:
+    if w is Warn.PHI1_SMALL:
+        return (
+            f"phi1 = {_deg(res['phi1'], i)} is below 30 deg: eigen axis 1 is sensitive to "
+            "reading noise; rotate the stack further between attitudes 1 and 2"
+        )
+    if w is Warn.PHI2_SMALL:
+        return (
+            f"phi2 = {_deg(res['phi2'], i)} is below 30 deg: eigen axis 2 is sensitive to "
+            "reading noise; rotate the stack further between attitudes 2 and 3"
+        )
+    if w is Warn.THETA_POOR:
+        return (
+            f"theta = {_deg(res['theta'], i)} is outside 30-150 deg: the axes are nearly "
+            "parallel, so the frame's second axis is poorly defined"
+        )
+    if w is Warn.MGA_HIGH:
+        return mga_message(res["sin_mga_max"], i)
+    phi2 = res.get("phi2")
+    phi_tol, theta_tol = consistency_tolerances(
+        res["phi1"][i : i + 1], None if phi2 is None else phi2[i : i + 1], err
+    )
+    if w is Warn.PHI_DISAGREE:
+        pairs = [("phi1", "phi1_lm")] + ([("phi2", "phi2_lm")] if mode == 1 else [])
+        name, lm = max(pairs, key=lambda p: abs(float(res[p[0]][i] - res[p[1]][i])))
+        return (
+            f"CSM and LM disagree on {name}: {_deg(res[name], i)} vs {_deg(res[lm], i)}, more "
+            f"than reading errors explain ({phi_tol / DEG:.4f} deg); the readings were not "
+            "simultaneous or the tunnel flexed"
+        )
+    return (
+        f"CSM and LM disagree on theta: {_deg(res['theta'], i)} vs {_deg(res['theta_lm'], i)}, "
+        f"more than reading errors explain ({float(theta_tol[0]) / DEG:.4f} deg); the readings "
+        "were not simultaneous, the tunnel flexed"
+        + (", or the X axes are not antiparallel" if mode == 2 else "")
+    )
+
+
+def _degenerate_message(
+    reason: Reason, i: int, res: dict[str, FloatArray], mode: int
+) -> tuple[str, str, float]:
+    """(message, quantity, value in degrees) for a refused case at flat index ``i``."""
+    if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
+        j = 1 if reason is Reason.PHI1_DEGENERATE else 2
+        phi = float(res[f"phi{j}"][i]) / DEG
+        s = float(res[f"sin_phi{j}"][i])
+        return (
+            f"phi{j} = {phi:.4f} deg (sin phi{j} = {s:.2e} < {DEGENERATE_SIN:g}): the stack "
+            f"{'barely turned' if phi < 90 else 'turned nearly 180 deg'} between attitudes "
+            f"{j} and {j + 1}, so R^T - R vanishes and eigen axis {j} is 0/0; maneuver "
+            "between 30 and 150 deg",
+            f"phi{j}",
+            phi,
+        )
+    if reason is Reason.AXES_PARALLEL:
+        theta = float(res["theta"][i]) / DEG
+        what = "the rotation axis and the docked X axis" if mode == 2 else "the two eigen axes"
+        return (
+            f"theta = {theta:.4f} deg (sin theta = {float(res['sin_theta'][i]):.2e} < "
+            f"{DEGENERATE_SIN:g}): {what} are parallel, so UY = Unit[RV1 x RV2] is 0/0; "
+            "rotate about axes at least 30 deg apart",
+            "theta",
+            theta,
+        )
+    return theta_z_message(res, i)
+
+
+def theta_z_message(res: dict[str, FloatArray], i: int) -> tuple[str, str, float]:
+    """The refusal of a required theta_Z at +-90 deg, from kernel outputs torquing and cos_z."""
+    tz = float(res["torquing"][2, i]) / DEG
+    cos_z = float(res["cos_z"][i])
+    return (
+        f"theta_Z = {tz:.4f} deg (cos theta_Z = {cos_z:.2e} < {DEGENERATE_SIN:g}): the required "
+        "middle torquing angle is at +-90 deg, where Z'_D (1969 eq 13; i_Z in 1972 eq 12) is "
+        "0/0 and only theta_Y +- theta_X is determined; torque in two steps through an "
+        "intermediate REFSMMAT",
+        "theta_z",
+        tz,
+    )
+
+
+def mga_message(sin_mga_max: FloatArray, i: int) -> str:
+    """The gimbal-lock warning for case ``i`` from the largest |sin MGA| of its readings."""
+    mga = float(np.arcsin(min(float(sin_mga_max[i]), 1.0))) / DEG
+    return (
+        f"a reading has |MGA| = {mga:.2f} deg, above 70 deg: the Apollo computer lit "
+        "GIMBAL LOCK there, so the reading is not trustworthy"
+    )

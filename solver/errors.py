@@ -1,0 +1,28 @@
+"""Typed errors raised by the solver."""
+
+from __future__ import annotations
+
+
+class DegenerateGeometryError(ValueError):
+    """The geometry leaves the document's formulas undefined (a 0/0 in a unit vector).
+
+    Attributes
+    ----------
+    quantity:
+        Name of the offending quantity, for example ``"phi1"`` or ``"theta_z"``.
+    value:
+        Its value in degrees (or the raw magnitude for a unit-vector norm).
+    index:
+        Batch index of the first offending case; ``()`` for a single case.
+    reason:
+        The :class:`solver.flags.Reason` flag for this failure.
+    """
+
+    def __init__(
+        self, message: str, *, quantity: str, value: float, index: tuple[int, ...], reason: int
+    ) -> None:
+        super().__init__(message)
+        self.quantity = quantity
+        self.value = value
+        self.index = index
+        self.reason = reason

@@ -1,0 +1,57 @@
+"""Reason codes for refused cases and warning codes for poor geometry.
+
+Both are bit flags so one integer per case can carry several of them; a batch
+result holds an integer array of them, and ``0`` means none.
+"""
+
+from __future__ import annotations
+
+import enum
+
+
+class Reason(enum.IntFlag):
+    """Why a case has no solution (``valid`` is False and its outputs are NaN)."""
+
+    NONFINITE_INPUT = enum.auto()
+    """A gimbal angle, star component or matrix element is NaN or infinite."""
+    NOT_ORTHONORMAL = enum.auto()
+    """A REFSMMAT or M_R-DS is not a proper rotation matrix to 1e-6."""
+    ZERO_VECTOR = enum.auto()
+    """A star vector has zero length."""
+    PHI1_DEGENERATE = enum.auto()
+    """Rotation 1 (attitude 1 to 2) is within sin(phi) < 1e-3 of 0 or 180 deg."""
+    PHI2_DEGENERATE = enum.auto()
+    """Rotation 2 (attitude 2 to 3) is within sin(phi) < 1e-3 of 0 or 180 deg."""
+    AXES_PARALLEL = enum.auto()
+    """The two eigen axes (or the two stars) are parallel to sin(theta) < 1e-3."""
+    THETA_Z_NEAR_90 = enum.auto()
+    """The required middle torquing angle is within cos(theta_Z) < 1e-3 of +-90 deg."""
+
+
+class Warn(enum.IntFlag):
+    """Usable but poor geometry; the solution is returned with these set."""
+
+    PHI1_SMALL = enum.auto()
+    """phi1 below 30 deg: eigen axis 1 is sensitive to reading noise."""
+    PHI2_SMALL = enum.auto()
+    """phi2 below 30 deg: eigen axis 2 is sensitive to reading noise."""
+    THETA_POOR = enum.auto()
+    """theta below 30 or above 150 deg: the second axis of the frame is poorly defined."""
+    MGA_HIGH = enum.auto()
+    """A reading has |MGA| above 70 deg (the Apollo computer lit GIMBAL LOCK there)."""
+    PHI_DISAGREE = enum.auto()
+    """CSM and LM disagree on a rotation angle by more than reading errors explain."""
+    THETA_DISAGREE = enum.auto()
+    """CSM and LM disagree on theta by more than reading errors explain."""
+    STAR_ANGLE_DIFFERENCE = enum.auto()
+    """The sighted star separation differs from the catalogued one beyond the tolerance."""
+
+
+def reason_names(code: int) -> list[str]:
+    """Names of the :class:`Reason` flags set in ``code``, lower case, in bit order."""
+    return [r.name.lower() for r in Reason if r.name and code & r]
+
+
+def warn_names(code: int) -> list[str]:
+    """Names of the :class:`Warn` flags set in ``code``, lower case, in bit order."""
+    return [w.name.lower() for w in Warn if w.name and code & w]

@@ -1,0 +1,211 @@
+"""The JSON forms of the three problems, in degrees, read strictly and written exactly.
+
+Readers turn a decoded JSON object into keyword arguments (radians) for the
+solver, refusing unknown keys, wrong types, wrong shapes and non-finite
+numbers with a message that names the key.  Writers turn a solution into the
+documented output object.  The CLI and the explorer's "Export readings" both
+go through here.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from .eigen import DockedSolution
+from .stars import StarSolution
+from .units import DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+DOCKED_KEYS = (
+    "mode",
+    "csm_gimbals_deg",
+    "lm_gimbals_deg",
+    "x_axis_attitude",
+    "refsmmat_csm",
+    "refsmmat_lm_desired",
+)
+STARS_KEYS = ("stars_present", "stars_reference", "m_r_ds")
+TRANSFER_KEYS = ("csm_gimbals_deg", "ring_angle_deg", "refsmmat_csm", "refsmmat_lm")
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"JSON number {name} is not allowed: every value must be finite")
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"JSON number {text} is out of range: every value must be finite")
+    return value
+
+
+def loads(text: str) -> Any:
+    """``json.loads`` that refuses NaN, Infinity and numbers that overflow to inf."""
+    return json.loads(text, parse_constant=_reject_constant, parse_float=_finite_float)
+
+
+def _is_number(v: object) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+def _shape_of(value: object) -> str:
+    if isinstance(value, list):
+        return f"a list of {len(value)}" + (
+            f" ({', '.join(sorted({_shape_of(v) for v in value}))})" if value else ""
+        )
+    return type(value).__name__ if value is not None else "null"
+
+
+def numbers(key: str, value: object, shape: tuple[int, ...], form: str) -> FloatArray:
+    """``value`` as a float array of exactly ``shape``: nested lists of numbers."""
+
+    def ok(v: object, dims: tuple[int, ...]) -> bool:
+        if not dims:
+            return _is_number(v)
+        return isinstance(v, list) and len(v) == dims[0] and all(ok(x, dims[1:]) for x in v)
+
+    if not ok(value, shape):
+        raise ValueError(f"Expected `{key}` to be {form}, got {_shape_of(value)}")
+    return np.asarray(value, dtype=np.float64)
+
+
+def _object(
+    doc: object, keys: tuple[str, ...], required: tuple[str, ...], what: str
+) -> dict[str, Any]:
+    if not isinstance(doc, dict):
+        raise ValueError(f"Expected the {what} input to be a JSON object, got {_shape_of(doc)}")
+    for key in doc:
+        if key not in keys:
+            raise ValueError(
+                f"Unknown key `{key}` in the {what} input; the keys are {', '.join(keys)}"
+            )
+    for key in required:
+        if key not in doc:
+            raise ValueError(f"Expected key `{key}` in the {what} input, got none")
+    return doc
+
+
+MATRIX_FORM = "a 3x3 rotation matrix as a list of 3 rows of 3 numbers"
+
+
+def _refsmmat_pair(doc: dict[str, Any], a: str, b: str) -> dict[str, FloatArray]:
+    if (a in doc) != (b in doc):
+        raise ValueError(
+            f"Expected `{a}` and `{b}` both or neither, got only `{a if a in doc else b}`"
+        )
+    if a not in doc:
+        return {}
+    return {a: numbers(a, doc[a], (3, 3), MATRIX_FORM), b: numbers(b, doc[b], (3, 3), MATRIX_FORM)}
+
+
+def read_docked(doc: object) -> dict[str, Any]:
+    """Keyword arguments for :func:`solver.docked_torquing_angles` from the docked JSON form."""
+    d = _object(doc, DOCKED_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked")
+    mode = d.get("mode", 1)
+    if mode not in (1, 2) or isinstance(mode, bool) or not isinstance(mode, int):
+        raise ValueError(f"Expected `mode` to be 1 or 2, got {json.dumps(mode)}")
+    k = 3 if mode == 1 else 2
+    out: dict[str, Any] = {"mode": mode}
+    for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
+        form = f"a list of {k} attitudes [IGA, MGA, OGA] in degrees for mode {mode}"
+        out[key.removesuffix("_deg")] = numbers(key, d[key], (k, 3), form) * DEG
+    if "x_axis_attitude" in d:
+        xa = d["x_axis_attitude"]
+        if mode != 2:
+            raise ValueError("Expected `x_axis_attitude` only with mode 2, got it with mode 1")
+        if xa not in (1, 2) or isinstance(xa, bool) or not isinstance(xa, int):
+            raise ValueError(f"Expected `x_axis_attitude` to be 1 or 2, got {json.dumps(xa)}")
+        out["x_axis_attitude"] = xa
+    out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm_desired"))
+    return out
+
+
+def read_stars(doc: object) -> dict[str, Any]:
+    """Positional arguments for :func:`solver.star_torquing_angles`, as a dict."""
+    d = _object(doc, STARS_KEYS, STARS_KEYS, "stars")
+    form = "two star vectors as a list of 2 lists of 3 numbers"
+    return {
+        "stars_present": numbers("stars_present", d["stars_present"], (2, 3), form),
+        "stars_reference": numbers("stars_reference", d["stars_reference"], (2, 3), form),
+        "m_r_ds": numbers("m_r_ds", d["m_r_ds"], (3, 3), MATRIX_FORM),
+    }
+
+
+def read_transfer(doc: object) -> dict[str, Any]:
+    """Keyword arguments for :func:`solver.transfer_lm_gimbals` from the transfer JSON form."""
+    d = _object(doc, TRANSFER_KEYS, ("csm_gimbals_deg",), "transfer")
+    out: dict[str, Any] = {
+        "csm_gimbals": numbers(
+            "csm_gimbals_deg", d["csm_gimbals_deg"], (3,), "[IGA, MGA, OGA] in degrees"
+        )
+        * DEG,
+        "ring_angle": float(
+            numbers("ring_angle_deg", d.get("ring_angle_deg", 0.0), (), "a number of degrees")
+        )
+        * DEG,
+    }
+    out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm"))
+    return out
+
+
+def _deg(x: object) -> float:
+    return float(np.asarray(x, dtype=np.float64)) / DEG
+
+
+def _xyz_deg(t: FloatArray) -> dict[str, float]:
+    return {"x": _deg(t[..., 0]), "y": _deg(t[..., 1]), "z": _deg(t[..., 2])}
+
+
+def docked_output(sol: DockedSolution) -> dict[str, Any]:
+    """The docked output object of a single-case solution."""
+    return {
+        "torquing_deg": _xyz_deg(sol.torquing),
+        "phi1_deg": _deg(sol.phi1),
+        "phi2_deg": None if sol.phi2 is None else _deg(sol.phi2),
+        "theta_deg": _deg(sol.theta),
+        "warnings": list(sol.warnings),
+    }
+
+
+def stars_output(sol: StarSolution) -> dict[str, Any]:
+    """The stars output object of a single-case solution."""
+    return {
+        "torquing_deg": _xyz_deg(sol.torquing),
+        "star_angle_present_deg": _deg(sol.star_angle_present),
+        "star_angle_reference_deg": _deg(sol.star_angle_reference),
+        "warnings": list(sol.warnings),
+    }
+
+
+def transfer_output(lm_gimbals: FloatArray) -> dict[str, Any]:
+    """The transfer output object."""
+    return {"lm_gimbals_deg": [_deg(v) for v in lm_gimbals]}
+
+
+def docked_input(
+    csm_gimbals: npt.ArrayLike,
+    lm_gimbals: npt.ArrayLike,
+    *,
+    mode: int = 1,
+    x_axis_attitude: int = 1,
+    refsmmat_csm: npt.ArrayLike | None = None,
+    refsmmat_lm_desired: npt.ArrayLike | None = None,
+) -> dict[str, Any]:
+    """The docked input object for readings in radians (what ``imu-solve docked`` reads)."""
+    doc: dict[str, Any] = {
+        "mode": mode,
+        "csm_gimbals_deg": (np.asarray(csm_gimbals) / DEG).tolist(),
+        "lm_gimbals_deg": (np.asarray(lm_gimbals) / DEG).tolist(),
+    }
+    if mode == 2:
+        doc["x_axis_attitude"] = x_axis_attitude
+    if refsmmat_csm is not None and refsmmat_lm_desired is not None:
+        doc["refsmmat_csm"] = np.asarray(refsmmat_csm, dtype=np.float64).tolist()
+        doc["refsmmat_lm_desired"] = np.asarray(refsmmat_lm_desired, dtype=np.float64).tolist()
+    return doc

@@ -1,0 +1,219 @@
+"""Shuttle fine-alignment gyro torquing angles from two star sightings (GN&C Eq. Doc. 20, 1972).
+
+Equation numbers are the document's:
+
+- eqs 5a/5b: the stars in desired stable-member (SM) coordinates,
+  ``i_jDS = M_R-DS i_jR``;
+- eqs 6-7: the triads ``i_XU = i_1S``, ``i_YU = unit(i_1S x i_2S)``,
+  ``i_ZU = i_XU x i_YU`` and the same from ``i_1DS, i_2DS`` (the text's minus
+  signs are OCR renderings of vector underbars, and 6c's ``i_XY`` is ``i_YU``);
+- eqs 8-11: the desired SM axes in present SM coordinates, rows
+  ``x_D, y_D, z_D`` of ``U_D^T U``;
+- eqs 12-15: the torquing angles, the same extraction as the 1969 note's
+  eqs 13-16 (Figure 2c swaps sin and cos of theta_X; eq 15 is right).
+
+The star angle difference check compares the angle between the two sighted
+stars with the catalogued angle between the same stars.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _components as c
+from ._batch import run_chunked
+from ._cases import Cases, finish
+from .checks import as_float_array, check_on_invalid
+from .eigen import (
+    DEGENERATE_SIN,
+    EDGE,
+    POOR_THETA,
+    theta_z_message,
+    torquing_from_a1,
+    two_vector_frame,
+)
+from .flags import Reason, Warn
+from .units import DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+STAR_ANGLE_TOL = 0.05 * DEG
+"""Default tolerance of the star angle difference check (radians); not from the document."""
+ZERO_NORM = 1e-9
+"""A star vector shorter than this is treated as zero."""
+
+
+@dataclass(frozen=True)
+class StarSolution:
+    """Result of :func:`star_torquing_angles`.  Angles in radians; batch shape ``(...)``.
+
+    Attributes
+    ----------
+    torquing : (..., 3)
+        Gyro torquing angles (theta_X, theta_Y, theta_Z), applied Y, Z, X.
+    star_angle_present, star_angle_reference : (...)
+        Angle between the two stars as sighted and as catalogued.
+    warnings, warning_flags, valid, reason
+        As in :class:`solver.DockedSolution`.
+    desired_in_present : (..., 3, 3)
+        Rows ``x_D, y_D, z_D``: the desired SM axes in present SM coordinates.
+    """
+
+    torquing: FloatArray
+    star_angle_present: FloatArray
+    star_angle_reference: FloatArray
+    warnings: tuple[str, ...]
+    warning_flags: npt.NDArray[np.int64]
+    valid: npt.NDArray[np.bool_]
+    reason: npt.NDArray[np.int64]
+    desired_in_present: FloatArray
+
+
+def _angle(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Angle between (3, n) unit vectors, accurate at every separation."""
+    return np.arctan2(np.sqrt(c.dot(x := c.cross(a, b), x)), c.dot(a, b))
+
+
+def _kernel(present: FloatArray, reference: FloatArray, m: FloatArray) -> dict[str, FloatArray]:
+    """Eqs 5-15 on component-major stars ``(2, 3, n)`` and ``M_R-DS`` ``(3, 3, n or 1)``."""
+    s1, _ = c.unit(present[0])
+    s2, _ = c.unit(present[1])
+    r1, _ = c.unit(reference[0])
+    r2, _ = c.unit(reference[1])
+    d1 = np.einsum("ij...,j...->i...", m, r1)  # eq 5a
+    d2 = np.einsum("ij...,j...->i...", m, r2)  # eq 5b
+    u, sin_s = two_vector_frame(s1, s2)  # eq 6
+    u_d, sin_d = two_vector_frame(d1, d2)  # eq 7
+    xd = c.transpose_times(u_d, u)  # eq 10: rows x_D, y_D, z_D
+    torquing, cos_z = torquing_from_a1(xd)  # eqs 12-15
+    return {
+        "torquing": torquing,
+        "desired_in_present": xd,
+        "angle_present": _angle(s1, s2),
+        "angle_reference": _angle(r1, r2),
+        "sin_between": np.minimum(sin_s, sin_d),
+        "cos_z": cos_z,
+    }
+
+
+def star_torquing_angles(
+    stars_present: npt.ArrayLike,
+    stars_reference: npt.ArrayLike,
+    m_r_ds: npt.ArrayLike,
+    *,
+    star_angle_tol: float = STAR_ANGLE_TOL,
+    on_invalid: str = "raise",
+) -> StarSolution:
+    """Gyro torquing angles from two stars sighted in the present platform (1972 method).
+
+    Parameters
+    ----------
+    stars_present : array_like, shape (..., 2, 3)
+        The two star directions in present stable-member coordinates (unit
+        vectors; other lengths are normalized, zero is refused).
+    stars_reference : array_like, shape (..., 2, 3)
+        The same stars in reference coordinates (the star catalog).
+    m_r_ds : array_like, shape (..., 3, 3)
+        Reference to desired stable member (a REFSMMAT).
+    star_angle_tol : float
+        Radians; a sighted star separation further than this from the
+        catalogued one gets a warning.
+    on_invalid : {"raise", "nan"}
+        As in :func:`solver.docked_torquing_angles`.
+
+    Raises
+    ------
+    ValueError
+        Malformed input: shape, NaN or inf, a zero star vector, an M_R-DS that
+        is not a rotation.
+    solver.DegenerateGeometryError
+        The stars are parallel (sin of their separation < 1e-3) or the
+        required theta_Z is within cos < 1e-3 of +-90 deg.
+    """
+    on_inv = check_on_invalid(on_invalid)
+    try:
+        tol = float(star_angle_tol)
+    except (TypeError, ValueError):
+        tol = float("nan")
+    if not (np.isfinite(tol) and tol >= 0.0):
+        raise ValueError(
+            "Expected `star_angle_tol` to be a finite angle >= 0 in radians, "
+            f"got {star_angle_tol!r}"
+        )
+    form = "two star unit vectors"
+    present = as_float_array("stars_present", stars_present, (2, 3), form)
+    reference = as_float_array("stars_reference", stars_reference, (2, 3), form)
+    m = as_float_array("m_r_ds", m_r_ds, (3, 3), "a rotation matrix, reference to desired SM")
+    cases = Cases(on_inv)
+    for name, arr in (("stars_present", present), ("stars_reference", reference)):
+        cases.add(name, arr)
+        cases.mark(_zero_stars(name, arr, on_inv), Reason.ZERO_VECTOR)
+    cases.add("m_r_ds", m, rotation=True)
+    cases.freeze()
+    res = run_chunked(_kernel, [cases.flat(present), cases.flat(reference), cases.flat(m)], cases.n)
+
+    cases.refuse(Reason.AXES_PARALLEL, res["sin_between"] < DEGENERATE_SIN)
+    cases.refuse(Reason.THETA_Z_NEAR_90, res["cos_z"] < DEGENERATE_SIN)
+    cases.raise_first(lambda reason, i: _degenerate_message(reason, i, res))
+
+    ap, ar = res["angle_present"], res["angle_reference"]
+    poor = (ar < POOR_THETA - EDGE) | (ar > np.pi - POOR_THETA + EDGE)
+    flags = np.where(poor, int(Warn.THETA_POOR), 0)
+    flags |= np.where(np.abs(ap - ar) > tol, int(Warn.STAR_ANGLE_DIFFERENCE), 0)
+    flags = flags.astype(np.int64)
+
+    def message(w: Warn, i: int) -> str:
+        if w is Warn.THETA_POOR:
+            return (
+                f"the stars are {float(ar[i]) / DEG:.4f} deg apart, outside 30-150 deg: the "
+                "second axis of the star frame is poorly defined; pick stars further apart"
+            )
+        return (
+            f"star angle difference {float(ap[i] - ar[i]) / DEG:+.4f} deg (sighted "
+            f"{float(ap[i]) / DEG:.4f} deg, catalogued {float(ar[i]) / DEG:.4f} deg) exceeds "
+            f"{tol / DEG:.4f} deg: a mark is bad or a star was misidentified"
+        )
+
+    msgs = cases.describe_warnings(flags, message)
+    f = finish(cases, res)
+    return StarSolution(
+        torquing=f("torquing", 1),
+        star_angle_present=f("angle_present"),
+        star_angle_reference=f("angle_reference"),
+        warnings=msgs,
+        warning_flags=cases.shaped(flags),
+        valid=cases.valid(),
+        reason=cases.reasons(),
+        desired_in_present=f("desired_in_present", 2),
+    )
+
+
+def _zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.bool_]:
+    """Per-case mask of star pairs with a zero vector; raises at the first one if asked."""
+    with np.errstate(invalid="ignore"):
+        zero = np.linalg.norm(arr, axis=-1) < ZERO_NORM
+    if on_invalid == "raise" and zero.any():
+        idx = tuple(int(i) for i in np.argwhere(zero)[0])
+        raise ValueError(
+            f"Expected `{name}` to hold nonzero star direction vectors, got "
+            f"{arr[idx].tolist()} (length {float(np.linalg.norm(arr[idx])):.3g}) for star "
+            f"{idx[-1] + 1}" + (f" at index {idx[:-1]}" if idx[:-1] else "")
+        )
+    return np.asarray(zero.any(axis=-1))
+
+
+def _degenerate_message(
+    reason: Reason, i: int, res: dict[str, FloatArray]
+) -> tuple[str, str, float]:
+    if reason is Reason.AXES_PARALLEL:
+        sep = float(res["angle_present"][i]) / DEG
+        return (
+            f"the stars are {sep:.4f} deg apart (sin = {float(res['sin_between'][i]):.2e} < "
+            f"{DEGENERATE_SIN:g}): unit(i_1S x i_2S) is 0/0; pick two stars at least 30 deg apart",
+            "star_separation",
+            sep,
+        )
+    return theta_z_message(res, i)

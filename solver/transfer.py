@@ -1,0 +1,185 @@
+"""The conventional docked transfer, which assumes the vehicles are docked nominally.
+
+Before the eigen vector method, the LM platform was aligned while docked by
+predicting the LM gimbal angles from the CSM's through the nominal docking
+relation (LM +X antiparallel to CSM +X, the docking ring angle around it), and
+simulators such as NASSP still do.  Any navigation-base misalignment goes
+straight into the result: the torquing angles it gives leave the LM platform
+off by exactly the misalignment.  This module is that method, for comparison.
+
+Nominal docking, CSM NB to LM NB: ``D = Q3(300 deg - ring) diag(-1, 1, -1)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _components as c
+from ._cases import Cases, finish, prepare_refsmmat_option
+from .checks import as_float_array, check_on_invalid
+from .eigen import (
+    DEGENERATE_SIN,
+    SIN_GIMBAL_LOCK_WARN,
+    mga_message,
+    theta_z_message,
+    torquing_from_a1,
+)
+from .flags import Reason, Warn
+from .gimbals import gimbals_from_smnb, q3, smnb, smnb_components
+from .units import DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+OGA_OFFSET = 300.0 * DEG
+"""The 300 deg of ``OGA_LM = 300 - ring - OGA_CSM`` (Tindall, 68-PA-T-134A)."""
+
+
+@dataclass(frozen=True)
+class TransferSolution:
+    """Result of :func:`transfer_torquing_angles`.  Radians; batch shape ``(...)``.
+
+    ``torquing`` (..., 3) is (theta_X, theta_Y, theta_Z), applied Y, Z, X;
+    ``a1`` (..., 3, 3) the desired SM axes in present LM SM coordinates as the
+    method estimates them.  The other fields are as in :class:`solver.DockedSolution`.
+    """
+
+    torquing: FloatArray
+    a1: FloatArray
+    warnings: tuple[str, ...]
+    warning_flags: npt.NDArray[np.int64]
+    valid: npt.NDArray[np.bool_]
+    reason: npt.NDArray[np.int64]
+
+
+def nominal_docking_matrix(ring_angle: npt.ArrayLike = 0.0) -> FloatArray:
+    """``D = Q3(300 deg - ring_angle) diag(-1, 1, -1)``, CSM NB to LM NB, ``(..., 3, 3)``."""
+    return q3(OGA_OFFSET - np.asarray(ring_angle, dtype=np.float64)) * np.array([-1.0, 1.0, -1.0])
+
+
+def _ring(ring_angle: object) -> FloatArray:
+    r = as_float_array("ring_angle", np.asarray(ring_angle)[..., None, None], (1, 1), "radians")
+    if not np.isfinite(r).all():
+        raise ValueError(f"Expected `ring_angle` to be finite radians, got {ring_angle!r}")
+    return r[..., 0, 0]
+
+
+def _platform_ratio(
+    refsmmat_csm: npt.ArrayLike | None, refsmmat_lm: npt.ArrayLike | None, names: tuple[str, str]
+) -> FloatArray | None:
+    """``REFSMMAT_CSM REFSMMAT_LM^T`` (checked), or None when both are absent."""
+    if (refsmmat_csm is None) != (refsmmat_lm is None):
+        raise ValueError(
+            f"Expected `{names[0]}` and `{names[1]}` both or neither, got only "
+            f"`{names[0] if refsmmat_csm is not None else names[1]}`"
+        )
+    if refsmmat_csm is None:
+        return None
+    form = "a rotation matrix, inertial to stable member"
+    cases = Cases("raise")
+    rc = cases.add(names[0], as_float_array(names[0], refsmmat_csm, (3, 3), form), rotation=True)
+    rl = cases.add(names[1], as_float_array(names[1], refsmmat_lm, (3, 3), form), rotation=True)
+    return rc @ np.swapaxes(rl, -1, -2)
+
+
+def transfer_lm_gimbals(
+    csm_gimbals: npt.ArrayLike,
+    *,
+    ring_angle: npt.ArrayLike = 0.0,
+    refsmmat_csm: npt.ArrayLike | None = None,
+    refsmmat_lm: npt.ArrayLike | None = None,
+) -> FloatArray:
+    """LM gimbal angles predicted from CSM gimbal angles, assuming nominal docking.
+
+    Parameters
+    ----------
+    csm_gimbals : array_like, shape (..., 3)
+        CSM (IGA, MGA, OGA), radians.
+    ring_angle : array_like, shape (...)
+        Docking ring angle, radians.
+    refsmmat_csm, refsmmat_lm : array_like, shape (..., 3, 3), optional
+        Both or neither; absent means a common REFSMMAT.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        LM (IGA, MGA, OGA) in radians (IGA, OGA in [0, 2 pi)):
+        ``SMNB_LM = D SMNB_CSM REFSMMAT_CSM REFSMMAT_LM^T``.  With a common
+        REFSMMAT this is ``(IGA + 180, -MGA, 300 - ring - OGA)`` degrees.
+    """
+    g = as_float_array("csm_gimbals", csm_gimbals, (3,), "(IGA, MGA, OGA) in radians")
+    Cases("raise").add("csm_gimbals", g[..., None, :])
+    ring = _ring(ring_angle)
+    ratio = _platform_ratio(refsmmat_csm, refsmmat_lm, ("refsmmat_csm", "refsmmat_lm"))
+    m = nominal_docking_matrix(ring)[..., :, :] @ smnb(g)
+    if ratio is not None:
+        m = m @ ratio
+    return gimbals_from_smnb(m)
+
+
+def transfer_torquing_angles(
+    csm_gimbals: npt.ArrayLike,
+    lm_gimbals: npt.ArrayLike,
+    *,
+    ring_angle: npt.ArrayLike = 0.0,
+    refsmmat_csm: npt.ArrayLike | None = None,
+    refsmmat_lm_desired: npt.ArrayLike | None = None,
+    on_invalid: str = "raise",
+) -> TransferSolution:
+    """Single-attitude LM torquing angles of the conventional docked transfer.
+
+    The LM platform is inferred from one simultaneous pair of readings as
+    ``REFSMMAT_LM = SMNB_LM^T D SMNB_CSM REFSMMAT_CSM`` (nominal docking ``D``),
+    so ``A1 = REFSMMAT_desired REFSMMAT_LM^T
+    = [REFSMMAT_desired REFSMMAT_CSM^T] SMNB_CSM^T D^T SMNB_LM``, and the
+    angles are extracted as in the 1969 note's eqs 13-16.
+
+    Parameters
+    ----------
+    csm_gimbals, lm_gimbals : array_like, shape (..., 3)
+        One simultaneous pair of (IGA, MGA, OGA) readings, radians.
+    ring_angle : array_like, shape (...)
+        Docking ring angle assumed, radians.
+    refsmmat_csm, refsmmat_lm_desired : optional (..., 3, 3)
+        Both or neither, as in :func:`solver.docked_torquing_angles`.
+    on_invalid : {"raise", "nan"}
+        As in :func:`solver.docked_torquing_angles`.
+    """
+    on_inv = check_on_invalid(on_invalid)
+    form = "(IGA, MGA, OGA) in radians"
+    csm = as_float_array("csm_gimbals", csm_gimbals, (3,), form)[..., None, :]
+    lm = as_float_array("lm_gimbals", lm_gimbals, (3,), form)[..., None, :]
+    ring = _ring(ring_angle)
+    cases = Cases(on_inv)
+    cases.add("csm_gimbals", csm)
+    cases.add("lm_gimbals", lm)
+    g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
+    cases.add("ring_angle", ring[..., None, None])
+    cases.freeze()
+    csm_f, lm_f, g_f = cases.flat(csm), cases.flat(lm), cases.flat(g)
+    ring_f = cases.flat(ring[..., None, None])
+    assert csm_f is not None and lm_f is not None and ring_f is not None
+    s_csm = smnb_components(*csm_f[0])  # component-major (3, 3, n)
+    s_lm = smnb_components(*lm_f[0])
+    d = np.moveaxis(nominal_docking_matrix(ring_f[0, 0]), 0, -1)
+    a1 = c.transpose_times(s_csm, c.transpose_times(d, s_lm))  # SMNB_CSM^T D^T SMNB_LM
+    if g_f is not None:
+        a1 = c.times(g_f, a1)
+    torquing, cos_z = torquing_from_a1(a1)
+    res = {"torquing": torquing, "a1": a1, "cos_z": cos_z}
+    cases.refuse(Reason.THETA_Z_NEAR_90, cos_z < DEGENERATE_SIN)
+    cases.raise_first(lambda reason, i: theta_z_message(res, i))
+    sin_mga = np.maximum(np.abs(s_csm[0, 1]), np.abs(s_lm[0, 1]))
+    flags = np.where(sin_mga > SIN_GIMBAL_LOCK_WARN, int(Warn.MGA_HIGH), 0).astype(np.int64)
+    msgs = cases.describe_warnings(flags, lambda w, i: mga_message(sin_mga, i))
+    f = finish(cases, res)
+    return TransferSolution(
+        torquing=f("torquing", 1),
+        a1=f("a1", 2),
+        warnings=msgs,
+        warning_flags=cases.shaped(flags),
+        valid=cases.valid(),
+        reason=cases.reasons(),
+    )
