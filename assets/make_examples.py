@@ -54,7 +54,7 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
         quantize_readings=True,
     )
     out["docked_mode1.json"] = (
-        docked_input(r.csm_gimbals, r.lm_gimbals, mode=1),
+        _rounded(docked_input(r.csm_gimbals, r.lm_gimbals, mode=1)),
         {
             "torquing_deg": (r.true_torquing / DEG).tolist(),
             "phi1_deg": 55.0,
@@ -72,7 +72,7 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
         quantize_readings=True,
     )
     out["docked_mode2.json"] = (
-        docked_input(r2.csm_gimbals, r2.lm_gimbals, mode=2, x_axis_attitude=1),
+        _rounded(docked_input(r2.csm_gimbals, r2.lm_gimbals, mode=2, x_axis_attitude=1)),
         {"torquing_deg": (r2.true_torquing / DEG).tolist(), "phi1_deg": 55.0},
     )
 
@@ -87,12 +87,14 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
         quantize_readings=True,
     )
     out["docked_refsmmat.json"] = (
-        docked_input(
-            r3.csm_gimbals,
-            r3.lm_gimbals,
-            mode=1,
-            refsmmat_csm=refsmmat_csm,
-            refsmmat_lm_desired=desired,
+        _rounded(
+            docked_input(
+                r3.csm_gimbals,
+                r3.lm_gimbals,
+                mode=1,
+                refsmmat_csm=refsmmat_csm,
+                refsmmat_lm_desired=desired,
+            )
         ),
         {"torquing_deg": (r3.true_torquing / DEG).tolist(), "phi1_deg": 55.0, "phi2_deg": 50.0},
     )
@@ -123,10 +125,35 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
     return out
 
 
+CDU_DEG = 360.0 / 2**15  # exact in binary, so whole counts print exactly
+
+
+def _rounded(doc: dict[str, Any]) -> dict[str, Any]:
+    """Quantized readings written as exact whole CDU counts (radians -> degrees rounds)."""
+    out = dict(doc)
+    for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
+        counts = np.round(np.asarray(out[key]) / CDU_DEG)
+        assert np.allclose(counts * CDU_DEG, out[key], atol=1e-9)
+        out[key] = (counts * CDU_DEG).tolist()
+    return out
+
+
+def dumps(doc: dict[str, Any]) -> str:
+    """JSON with one row of numbers a line, so a matrix reads as a matrix."""
+    parts = []
+    for key, value in doc.items():
+        if isinstance(value, list) and value and isinstance(value[0], list):
+            rows = ",\n".join(f"    {json.dumps(row)}" for row in value)
+            parts.append(f"  {json.dumps(key)}: [\n{rows}\n  ]")
+        else:
+            parts.append(f"  {json.dumps(key)}: {json.dumps(value)}")
+    return "{\n" + ",\n".join(parts) + "\n}\n"
+
+
 def main() -> None:
     HERE.mkdir(exist_ok=True)
     for name, (doc, _) in examples().items():
-        (HERE / name).write_text(json.dumps(doc, indent=2) + "\n")
+        (HERE / name).write_text(dumps(doc))
         print(f"wrote {HERE / name}")
 
 

@@ -42,10 +42,30 @@ def arccos_clipped(c: FloatArray) -> FloatArray:
 
 
 def transpose_times(n: FloatArray, m: FloatArray) -> FloatArray:
-    """``N^T M`` for ``(3, 3, n)`` matrices (1969 eq 12, 1972 eq 10)."""
-    return np.einsum("ki...,kj...->ij...", n, m, optimize=False)
+    """``N^T M`` for ``(3, 3, n)`` matrices (1969 eq 12, 1972 eq 10).
+
+    Written out element by element, not with einsum, so that every case is
+    computed by the same sequence of operations whatever the batch size: a
+    batch then equals a loop over singles to the last bit.
+    """
+    return np.stack(
+        [
+            np.stack([n[0, i] * m[0, j] + n[1, i] * m[1, j] + n[2, i] * m[2, j] for j in range(3)])
+            for i in range(3)
+        ]
+    )
 
 
 def times(g: FloatArray, a: FloatArray) -> FloatArray:
-    """``G A`` for ``(3, 3, n)`` (or ``(3, 3, 1)``) matrices."""
-    return np.einsum("ik...,kj...->ij...", g, a, optimize=False)
+    """``G A`` for ``(3, 3, n)`` (or ``(3, 3, 1)``) matrices, element by element."""
+    return np.stack(
+        [
+            np.stack([g[i, 0] * a[0, j] + g[i, 1] * a[1, j] + g[i, 2] * a[2, j] for j in range(3)])
+            for i in range(3)
+        ]
+    )
+
+
+def matvec(m: FloatArray, v: FloatArray) -> FloatArray:
+    """``M v`` for ``(3, 3, n)`` matrices and ``(3, n)`` vectors, element by element."""
+    return np.stack([m[i, 0] * v[0] + m[i, 1] * v[1] + m[i, 2] * v[2] for i in range(3)])

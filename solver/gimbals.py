@@ -101,7 +101,7 @@ def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
     Each branch uses the inverse function that is well conditioned there.
     Wherever ``S^2 + C^2 = 1`` this is ``atan2(S, C)``, except that S = -0
     gives +pi where atan2 gives -pi (Fortran's SIGN(1, -0.) is +1).  Output in
-    (-pi, pi], radians, broadcast shape of the inputs.
+    [-pi, pi] radians (the ends by rounding only), broadcast shape of the inputs.
     """
     s = np.asarray(s, dtype=np.float64)
     c = np.asarray(c, dtype=np.float64)
@@ -115,7 +115,7 @@ def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
     np.multiply(sign, out, out=out, where=use_acos)
     np.arcsin(s, out=out, where=use_asin)
     np.subtract(sign * np.pi, out, out=out, where=use_asin & (c < 0.0))
-    return out
+    return out[()]
 
 
 def extract_yzx(

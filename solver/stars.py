@@ -83,8 +83,8 @@ def _kernel(present: FloatArray, reference: FloatArray, m: FloatArray) -> dict[s
     s2, _ = c.unit(present[1])
     r1, _ = c.unit(reference[0])
     r2, _ = c.unit(reference[1])
-    d1 = np.einsum("ij...,j...->i...", m, r1)  # eq 5a
-    d2 = np.einsum("ij...,j...->i...", m, r2)  # eq 5b
+    d1 = c.matvec(m, r1)  # eq 5a
+    d2 = c.matvec(m, r2)  # eq 5b
     u, sin_s = two_vector_frame(s1, s2)  # eq 6
     u_d, sin_d = two_vector_frame(d1, d2)  # eq 7
     xd = c.transpose_times(u_d, u)  # eq 10: rows x_D, y_D, z_D
