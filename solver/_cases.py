@@ -40,6 +40,7 @@ class Cases:
         self.shape: tuple[int, ...] = ()
         self.n = 1
         self._reason: IntArray = np.zeros(1, dtype=np.int64)
+        self._input_ok: BoolArray = np.ones(1, dtype=bool)
 
     def add(self, name: str, arr: FloatArray, *, rotation: bool = False) -> FloatArray:
         """Register an input of shape ``(..., a, b)``; NaN, inf and (for ``rotation``)
@@ -71,6 +72,7 @@ class Cases:
         for mask, r in self._bad:
             reason |= np.where(np.broadcast_to(mask, self.shape), int(r), 0)
         self._reason = reason.reshape(-1)
+        self._input_ok = self._reason == 0
 
     def flat(self, arr: FloatArray | None) -> FloatArray | None:
         """``(..., a, b)`` as a contiguous component-major ``(a, b, n)`` (``(a, b, 1)`` if it
@@ -124,7 +126,9 @@ class Cases:
         Clears the flags of refused cases in place.
         """
         flags[self._reason != 0] = 0
-        out = []
+        out: list[str] = []
+        if not flags.any():
+            return ()
         for w in Warn:
             hit = (flags & int(w)) != 0
             count = int(hit.sum())
@@ -153,7 +157,9 @@ class Cases:
     def output(self, res: dict[str, FloatArray], key: str, n_tail: int = 0) -> FloatArray:
         """Kernel output ``(*tail, n)`` as ``(*batch, *tail)``, NaN for refused cases."""
         val = res[key]
-        out = np.moveaxis(val, -1, 0).reshape((*self.shape, *val.shape[:-1]))
+        out = val.transpose(val.ndim - 1, *range(val.ndim - 1)).reshape(
+            (*self.shape, *val.shape[:-1])
+        )
         if self._reason.any():
             bad = (self._reason != 0).reshape(self.shape + (1,) * n_tail)
             out = np.where(bad, np.nan, out)

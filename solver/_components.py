@@ -19,11 +19,22 @@ def dot(a: FloatArray, b: FloatArray) -> FloatArray:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
+def alloc(lead: tuple[int, ...], *rows: FloatArray) -> FloatArray:
+    """Output of shape ``(*lead, n)``, n the longest batch among ``rows`` (1 broadcasts).
+
+    Filling a preallocated array row by row costs a fraction of ``np.stack``,
+    which matters for single cases, where call overhead is all there is.
+    """
+    return np.empty((*lead, max(r.shape[-1] for r in rows)))
+
+
 def cross(a: FloatArray, b: FloatArray) -> FloatArray:
     """``a x b`` for ``(3, n)`` vectors."""
-    return np.stack(
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    )
+    out = alloc((3,), a[0], b[0])
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+    return out
 
 
 def unit(a: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -48,24 +59,25 @@ def transpose_times(n: FloatArray, m: FloatArray) -> FloatArray:
     computed by the same sequence of operations whatever the batch size: a
     batch then equals a loop over singles to the last bit.
     """
-    return np.stack(
-        [
-            np.stack([n[0, i] * m[0, j] + n[1, i] * m[1, j] + n[2, i] * m[2, j] for j in range(3)])
-            for i in range(3)
-        ]
-    )
+    out = alloc((3, 3), n[0, 0], m[0, 0])
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = n[0, i] * m[0, j] + n[1, i] * m[1, j] + n[2, i] * m[2, j]
+    return out
 
 
 def times(g: FloatArray, a: FloatArray) -> FloatArray:
     """``G A`` for ``(3, 3, n)`` (or ``(3, 3, 1)``) matrices, element by element."""
-    return np.stack(
-        [
-            np.stack([g[i, 0] * a[0, j] + g[i, 1] * a[1, j] + g[i, 2] * a[2, j] for j in range(3)])
-            for i in range(3)
-        ]
-    )
+    out = alloc((3, 3), g[0, 0], a[0, 0])
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = g[i, 0] * a[0, j] + g[i, 1] * a[1, j] + g[i, 2] * a[2, j]
+    return out
 
 
 def matvec(m: FloatArray, v: FloatArray) -> FloatArray:
     """``M v`` for ``(3, 3, n)`` matrices and ``(3, n)`` vectors, element by element."""
-    return np.stack([m[i, 0] * v[0] + m[i, 1] * v[1] + m[i, 2] * v[2] for i in range(3)])
+    out = alloc((3,), m[0, 0], v[0])
+    for i in range(3):
+        out[i] = m[i, 0] * v[0] + m[i, 1] * v[1] + m[i, 2] * v[2]
+    return out

@@ -34,7 +34,7 @@ from ._batch import run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import as_float_array, check_on_invalid
 from .flags import Reason, Warn
-from .gimbals import extract_yzx, smnb_components
+from .gimbals import extract_yzx, smnb_from_trig
 from .units import CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -135,7 +135,9 @@ def two_vector_frame(v1: FloatArray, v2: FloatArray) -> tuple[FloatArray, FloatA
     ux, _ = c.unit(v1)
     u2, _ = c.unit(v2)
     uy, sin_between = c.unit(c.cross(ux, u2))
-    return np.stack([ux, uy, c.cross(ux, uy)]), sin_between
+    frame = c.alloc((3, 3), ux[0])
+    frame[0], frame[1], frame[2] = ux, uy, c.cross(ux, uy)
+    return frame, sin_between
 
 
 def torquing_from_a1(a1: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -143,7 +145,9 @@ def torquing_from_a1(a1: FloatArray) -> tuple[FloatArray, FloatArray]:
     y, z, x, cos_z = extract_yzx(
         a1[0, 0], a1[0, 1], a1[0, 2], a1[1, 0], a1[1, 2], a1[2, 0], a1[2, 2]
     )
-    return np.stack([x, y, z]), cos_z
+    out = c.alloc((3,), x)
+    out[0], out[1], out[2] = x, y, z
+    return out, cos_z
 
 
 def _kernel(
@@ -155,41 +159,47 @@ def _kernel(
     x_axis_attitude: int,
 ) -> dict[str, FloatArray]:
     """The whole method on component-major readings ``(k, 3, n)``; ``g`` is the option's
-    ``REFSMMAT_LM,desired REFSMMAT_CSM^T`` as ``(3, 3, n or 1)`` or None."""
-    s_csm = [smnb_components(*csm[j]) for j in range(csm.shape[0])]  # eq 1, CSM sets
-    s_lm = [smnb_components(*lm[j]) for j in range(lm.shape[0])]  # eq 1, LM sets
-    rv1_c, sin1_c, phi1_c = eigen_axis(s_csm[0], s_csm[1])  # eqs 2a, 2c, 3
-    rv1_l, sin1_l, phi1_l = eigen_axis(s_lm[0], s_lm[1])  # eqs 5a, 5c, 6
+    ``REFSMMAT_LM,desired REFSMMAT_CSM^T`` as ``(3, 3, n or 1)`` or None.
+
+    Eqs 2-4 (CSM) and 5-7 (LM), and eqs 8-9 and 10-11, are the same formulas
+    on each vehicle's readings, so both vehicles go through them together: the
+    CSM cases in columns ``:n`` and the LM cases in ``n:``.
+    """
+    n = csm.shape[-1]
+    both = np.concatenate([csm, lm], axis=-1)  # (k, 3, 2n)
+    sin, cos = np.sin(both), np.cos(both)
+    s = [smnb_from_trig(sin[j], cos[j]) for j in range(both.shape[0])]  # eq 1, every set
+    rv1, sin1, phi1 = eigen_axis(s[0], s[1])  # eqs 2a, 2c, 3 and 5a, 5c, 6
     out: dict[str, FloatArray] = {}
     if mode == 1:
-        rv2_c, sin2_c, phi2_c = eigen_axis(s_csm[1], s_csm[2])  # eqs 2b, 2d, 4
-        rv2_l, sin2_l, phi2_l = eigen_axis(s_lm[1], s_lm[2])  # eqs 5b (with ^T), 5d, 7
-        out.update(phi2=phi2_c, phi2_lm=phi2_l, sin_phi2=np.minimum(sin2_c, sin2_l))
+        rv2, sin2, phi2 = eigen_axis(s[1], s[2])  # eqs 2b, 2d, 4 and 5b (with ^T), 5d, 7
+        out.update(phi2=phi2[:n], phi2_lm=phi2[n:], sin_phi2=np.minimum(sin2[:n], sin2[n:]))
     else:
-        j = x_axis_attitude - 1
-        rv2_c, _ = c.unit(-s_csm[j][0])  # eq 20a/20b: LM +X is CSM -X
-        rv2_l, _ = c.unit(s_lm[j][0])  # eq 22a/22b
-    n_frame, sin_t_c = two_vector_frame(rv1_c, rv2_c)  # eqs 8-9
-    m_frame, sin_t_l = two_vector_frame(rv1_l, rv2_l)  # eqs 10-11
-    a = c.transpose_times(n_frame, m_frame)  # eq 12
+        # Eqs 20a/20b and 22a/22b: -row 1 of the CSM SMNB, +row 1 of the LM's (LM +X is CSM -X).
+        rv2, _ = c.unit(s[x_axis_attitude - 1][0] * np.repeat([-1.0, 1.0], n))
+    frames, sin_t = two_vector_frame(rv1, rv2)  # eqs 8-9 (N) and 10-11 (M)
+    a = c.transpose_times(frames[..., :n], frames[..., n:])  # eq 12: A = N^T M
     a1 = a if g is None else c.times(g, a)  # section 4 option
     torquing, cos_z = torquing_from_a1(a1)  # eqs 13-16
-    mga = np.max(np.abs(np.stack([s[0, 1] for s in s_csm + s_lm])), axis=0)  # |sin MGA|
+    theta = c.arccos_clipped(c.dot(rv1, rv2))  # eq 18 (a dot product)
+    sin_mga = np.abs(s[0][0, 1])  # |sin MGA| = |SMNB(1,2)|, the largest over all readings
+    for m in s[1:]:
+        sin_mga = np.maximum(sin_mga, np.abs(m[0, 1]))
     out.update(
         torquing=torquing,
-        phi1=phi1_c,
-        phi1_lm=phi1_l,
-        theta=c.arccos_clipped(c.dot(rv1_c, rv2_c)),  # eq 18 (a dot product)
-        theta_lm=c.arccos_clipped(c.dot(rv1_l, rv2_l)),
-        rv1_csm=rv1_c,
-        rv2_csm=rv2_c,
-        rv1_lm=rv1_l,
-        rv2_lm=rv2_l,
+        phi1=phi1[:n],
+        phi1_lm=phi1[n:],
+        theta=theta[:n],
+        theta_lm=theta[n:],
+        rv1_csm=rv1[:, :n],
+        rv2_csm=rv2[:, :n],
+        rv1_lm=rv1[:, n:],
+        rv2_lm=rv2[:, n:],
         a1=a1,
-        sin_phi1=np.minimum(sin1_c, sin1_l),
-        sin_theta=np.minimum(sin_t_c, sin_t_l),
+        sin_phi1=np.minimum(sin1[:n], sin1[n:]),
+        sin_theta=np.minimum(sin_t[:n], sin_t[n:]),
         cos_z=cos_z,
-        sin_mga_max=mga,
+        sin_mga_max=np.maximum(sin_mga[:n], sin_mga[n:]),
     )
     return out
 

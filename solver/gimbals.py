@@ -57,9 +57,17 @@ def smnb_components(iga: FloatArray, mga: FloatArray, oga: FloatArray) -> FloatA
     ``out[i, j]`` is element (i+1, j+1) of SMNB.  Multiplying out saves the
     zero products of the three sparse factors; tests pin it to ``q3 @ q2 @ q1``.
     """
-    si, ci = np.sin(iga), np.cos(iga)
-    sm, cm = np.sin(mga), np.cos(mga)
-    so, co = np.sin(oga), np.cos(oga)
+    g = np.stack([iga, mga, oga])
+    return smnb_from_trig(np.sin(g), np.cos(g))
+
+
+def smnb_from_trig(sin: FloatArray, cos: FloatArray) -> FloatArray:
+    """Eq 1d from the sines and cosines of (IGA, MGA, OGA), each of shape ``(3, ...)``.
+
+    The kernels take the sine and cosine of every reading in one call each.
+    """
+    si, sm, so = sin
+    ci, cm, co = cos
     # Q2 Q1 = [[cm ci, sm, -cm si], [-sm ci, cm, sm si], [si, 0, ci]]; Q3 mixes rows 2 and 3.
     smci, smsi = sm * ci, sm * si
     out = np.empty((3, 3, *np.shape(si)))

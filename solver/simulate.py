@@ -27,6 +27,7 @@ FloatArray = npt.NDArray[np.float64]
 
 _X = np.array([1.0, 0.0, 0.0])
 _Y = np.array([0.0, 1.0, 0.0])
+_HALF_TURN_Y = rotation_about(_Y, np.pi)
 
 
 def nominal_docking(ring_angle: npt.ArrayLike = 0.0) -> FloatArray:
@@ -39,7 +40,7 @@ def nominal_docking(ring_angle: npt.ArrayLike = 0.0) -> FloatArray:
     ``OGA_LM = 300 - ring - OGA_CSM`` (degrees).
     """
     roll = -(300.0 * DEG - np.asarray(ring_angle, dtype=np.float64))
-    return rotation_about(_X, roll) @ rotation_about(_Y, np.pi)
+    return rotation_about(_X, roll) @ _HALF_TURN_Y
 
 
 def gimbal_angles(smnb_matrix: npt.ArrayLike) -> FloatArray:

@@ -51,6 +51,8 @@ def docked_cases(draw: st.DrawFn, mode: int | None = None) -> dict:
     )
     ring = draw(st.floats(-np.pi, np.pi))
     k = 3 if mode == 1 else 2
+    if mode == 2:  # the rotation axis must stand off the docked X axis (row 1 of the start)
+        assume(np.linalg.norm(np.cross(axes[0], start[0])) > 0.1)
     att = sim.maneuver(start, axes[: k - 1], phi[: k - 1])
     r = sim.simulate_docked(
         att,
