@@ -1,1 +1,6 @@
-"""The 3D docked-alignment explorer (viser).  Not built yet: see issue 3."""
+"""A live 3D explorer of docked IMU alignment (viser), for the browser.
+
+``imu-explorer`` (or ``python -m explorer``) serves it; :mod:`explorer.model`
+computes what it shows from a scenario, :mod:`explorer.session` is one tab's
+GUI and scene, :mod:`explorer.app` the server.
+"""

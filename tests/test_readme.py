@@ -21,17 +21,19 @@ def test_python_blocks_run(monkeypatch, capsys):
     assert "RMS platform error" in out
 
 
-def test_quick_start_output_is_what_the_cli_prints():
+def test_quick_start_is_the_explorer_and_the_tests():
     block = README.split("## Quick start", 1)[1]
     commands = re.findall(r"```sh\n(.*?)```", block, re.S)[0].strip().splitlines()
-    assert commands == [
-        "uv run imu-solve docked assets/examples/docked_mode1.json",
-        "uv run pytest",
-    ]
+    assert commands == ["uv run imu-explorer", "uv run pytest"]  # test_explorer_cli runs the first
+    assert (ROOT / "docs" / "explorer.png").stat().st_size > 20_000
+
+
+def test_cli_example_output_is_what_the_cli_prints():
+    block = README.split("## Quick start", 1)[1]
+    command = re.findall(r"```sh\n(uv run imu-solve.*?)```", block, re.S)[0].strip()
     shown = re.findall(r"```\n(LM IMU.*?)```", block, re.S)[0]
-    args = commands[0].split()[3:]
     p = subprocess.run(
-        [sys.executable, "-m", "solver", *args],
+        [sys.executable, "-m", "solver", *command.split()[3:]],
         cwd=ROOT,
         capture_output=True,
         text=True,

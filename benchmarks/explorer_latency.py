@@ -1,0 +1,124 @@
+"""Server-side latency of the explorer: from a slider update to the updated readout and scene.
+
+Two paths are timed:
+
+- in-process: set a slider's value on the server (what viser's websocket handler
+  does when a client moves it), then wait until the tab's worker has recomputed
+  the scenario and queued the new scene poses and readout;
+- websocket: a real client connection sends the slider message; timed from the
+  send to the same point (adds the websocket and viser's event loop).
+
+Each update changes a physical parameter (a gimbal angle or a misalignment), so
+every one of them is a full simulate + solve + draw.  Run:
+``uv run python benchmarks/explorer_latency.py [--updates N] [--smoke]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+KEYS = ("iga1", "mga2", "oga3", "mis_x", "lmp_y", "flex", "ring")
+
+
+RANGES = {
+    "iga1": (10, 40),
+    "mga2": (0, 20),
+    "oga3": (90, 120),
+    "mis_x": (-3, 3),
+    "lmp_y": (-5, 5),
+    "flex": (0, 0.5),
+    "ring": (-5, 5),
+}
+
+
+def _value(key: str, i: int, n: int) -> float:
+    """The i-th of n distinct values of a control (a repeated value fires no callback)."""
+    lo, hi = RANGES[key]
+    return lo + (hi - lo) * i / n
+
+
+def in_process(updates: int) -> list[float]:
+    import viser
+
+    from explorer.session import Session
+
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        session = Session(server.gui, server.scene)
+        session.wait_idle()
+        out = []
+        for i in range(updates):
+            key = KEYS[i % len(KEYS)]
+            t0 = time.perf_counter()
+            session.handles[key].value = _value(key, i, updates)
+            session.wait_idle()
+            out.append(time.perf_counter() - t0)
+        session.close()
+        return out
+    finally:
+        server.stop()
+
+
+def over_websocket(updates: int) -> list[float]:
+    from viser_client import Tab, wait_for
+
+    from explorer.app import App
+
+    app = App("127.0.0.1", 0)
+    try:
+        tab = Tab(app.port)
+        assert wait_for(lambda: app.sessions)
+        session = next(iter(app.sessions.values()))
+        session.wait_idle()
+        out = []
+        for i in range(updates):
+            key = KEYS[i % len(KEYS)]
+            served = session.computations
+            t0 = time.perf_counter()
+            tab.set_value(session.handles[key]._impl.uuid, _value(key, i, updates))
+            deadline = t0 + 10.0
+            while session.computations == served and time.perf_counter() < deadline:
+                time.sleep(0.0001)
+            session.wait_idle()
+            if session.computations == served:
+                raise RuntimeError(f"update {i} of {key} was never served")
+            out.append(time.perf_counter() - t0)
+        tab.close()
+        return out
+    finally:
+        app.stop()
+
+
+def report(name: str, seconds: list[float]) -> None:
+    ms = np.array(seconds) * 1e3
+    print(
+        f"{name:12s} n={len(ms):4d}  median {statistics.median(ms):6.2f} ms  "
+        f"p90 {np.percentile(ms, 90):6.2f} ms  max {ms.max():6.2f} ms"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--updates", type=int, default=400)
+    parser.add_argument("--smoke", action="store_true", help="a few updates, to check it runs")
+    args = parser.parse_args()
+    n = 8 if args.smoke else args.updates
+    print(
+        f"machine: {platform.machine()} {platform.processor() or ''} "
+        f"python {platform.python_version()}, {n} updates per path"
+    )
+    report("in-process", in_process(n))
+    report("websocket", over_websocket(n))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,7 @@
+"""``python -m explorer`` is ``imu-explorer``."""
+
+import sys
+
+from .app import main
+
+sys.exit(main())

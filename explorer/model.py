@@ -1,0 +1,221 @@
+"""What the explorer shows, computed from a scenario: no viser here.
+
+:func:`docked_view` runs the ground-truth simulator on the scenario, solves the
+readings with the eigen vector method and with the conventional transfer, and
+returns everything the scene and the readout need.  :func:`star_view` does the
+same for the two-star tab.  Both are pure functions of :class:`Params`, so the
+tests and the latency benchmark call them directly.
+
+Frames: the inertial frame is viser's world frame (+Z up).  The CSM platform
+is aligned with it (REFSMMAT_CSM = I), so the CSM gimbal angles of an attitude
+are the CSM's attitude in inertial space.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+import solver
+from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError
+from solver import simulate as sim
+from solver.rotations import rotation_from_vector
+
+from .params import NOISE_MODES, Params
+
+FloatArray = npt.NDArray[np.float64]
+
+REFSMMAT_CSM = np.eye(3)
+FLEX_AXES = np.array([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+"""Tunnel flex direction at attitudes 1-3 (LM NB axes): none, then about Y, then about Z."""
+
+
+@dataclass(frozen=True)
+class DockedView:
+    """One computed scenario.  Matrices are inertial-to-frame; angles radians."""
+
+    params: Params
+    readings: sim.DockedReadings
+    mode: int
+    eigen: solver.DockedSolution | None
+    eigen_error: str | None
+    conventional: solver.TransferSolution | None
+    conventional_error: str | None
+    truth: FloatArray  # (3,) x, y, z
+    residual_eigen: float | None  # arcsec after torquing with the eigen solution
+    residual_conventional: float | None
+    axes_csm: FloatArray | None  # (2, 3) eigen axes in inertial space, from the CSM readings
+    axes_lm: FloatArray | None  # (2, 3) the same from the LM readings
+
+    @property
+    def selected(self) -> str:
+        """'eigen' or 'conventional': the method the Torque button applies."""
+        return "conventional" if self.params.method.startswith("Conventional") else "eigen"
+
+    @property
+    def selected_torquing(self) -> FloatArray | None:
+        sol = self.conventional if self.selected == "conventional" else self.eigen
+        return None if sol is None else sol.torquing
+
+
+def _platforms(p: Params) -> tuple[FloatArray, FloatArray]:
+    """(REFSMMAT_LM actual, REFSMMAT_LM desired)."""
+    lm = solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG) @ REFSMMAT_CSM
+    if not p.desired_on:
+        return lm, REFSMMAT_CSM
+    des = solver.torquing_matrix(np.array([p.des_x, p.des_y, p.des_z]) * DEG) @ REFSMMAT_CSM
+    return lm, des
+
+
+def simulate(p: Params) -> sim.DockedReadings:
+    """The readings both IMUs would show for scenario ``p``."""
+    r_lm, r_des = _platforms(p)
+    attitudes = sim.nav_base_attitudes(np.array(p.csm_gimbals_deg()) * DEG, REFSMMAT_CSM)
+    noise = p.noise if p.noise in NOISE_MODES else "none"
+    return sim.simulate_docked(
+        attitudes,
+        refsmmat_csm=REFSMMAT_CSM,
+        refsmmat_lm=r_lm,
+        refsmmat_lm_desired=r_des,
+        misalignment=np.array([p.mis_x, p.mis_y, p.mis_z]) * DEG,
+        ring_angle=p.ring * DEG,
+        flex=FLEX_AXES * p.flex * DEG if p.flex else None,
+        noise_sigma=p.sigma * ARCSEC if noise == "Gaussian" else 0.0,
+        quantize_readings=noise == "CDU quantization",
+        rng=np.random.default_rng(p.seed),
+    )
+
+
+def reading_error(p: Params) -> float:
+    """Largest plausible reading error for the consistency warnings, radians."""
+    if p.noise == "Gaussian":
+        return max(4.0 * p.sigma * ARCSEC, CDU_COUNT / 2)
+    return CDU_COUNT / 2
+
+
+def residual_arcsec(r: sim.DockedReadings, torquing: FloatArray) -> float:
+    """Platform error left after torquing the actual LM platform, arcsec."""
+    new = solver.torque_platform(r.refsmmat_lm, torquing)
+    return float(solver.platform_error(new, r.refsmmat_lm_desired)) / ARCSEC
+
+
+def docked_view(p: Params) -> DockedView:
+    """Simulate, solve both ways, and measure both answers against the truth."""
+    r = simulate(p)
+    mode = p.mode()
+    k = 3 if mode == 1 else 2
+    option: dict[str, Any] = {}
+    if p.desired_on:
+        option = {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm_desired": r.refsmmat_lm_desired}
+    eigen = eigen_error = None
+    try:
+        eigen = solver.docked_torquing_angles(
+            r.csm_gimbals[:k],
+            r.lm_gimbals[:k],
+            mode=mode,
+            x_axis_attitude=p.x_axis_attitude if mode == 2 else 1,
+            reading_error=reading_error(p),
+            **option,
+        )
+    except DegenerateGeometryError as exc:
+        eigen_error = str(exc)
+    conventional = conventional_error = None
+    try:
+        conventional = solver.transfer_torquing_angles(
+            r.csm_gimbals[0], r.lm_gimbals[0], ring_angle=p.ring * DEG, **option
+        )
+    except DegenerateGeometryError as exc:
+        conventional_error = str(exc)
+    axes_csm = axes_lm = None
+    if eigen is not None:
+        axes_csm = np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm
+        axes_lm = np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm
+    return DockedView(
+        params=p,
+        readings=r,
+        mode=mode,
+        eigen=eigen,
+        eigen_error=eigen_error,
+        conventional=conventional,
+        conventional_error=conventional_error,
+        truth=r.true_torquing,
+        residual_eigen=None if eigen is None else residual_arcsec(r, eigen.torquing),
+        residual_conventional=(
+            None if conventional is None else residual_arcsec(r, conventional.torquing)
+        ),
+        axes_csm=axes_csm,
+        axes_lm=axes_lm,
+    )
+
+
+# The two-star tab ------------------------------------------------------------------------
+
+CATALOG_PATHS = (
+    Path(__file__).resolve().parent / "data" / "apollo_stars.csv",  # an installed wheel
+    Path(__file__).resolve().parents[1] / "assets" / "apollo_stars.csv",  # the repository
+)
+
+
+@dataclass(frozen=True)
+class Star:
+    code: str  # the DSKY octal code
+    name: str
+    vector: FloatArray  # (3,) basic reference frame
+
+
+def load_catalog() -> list[Star]:
+    """The Apollo 11 computer's 37 navigation stars (``assets/apollo_stars.csv``)."""
+    path = next(p for p in CATALOG_PATHS if p.exists())
+    stars = []
+    for line in path.read_text().splitlines()[1:]:
+        cols = line.split(",")
+        stars.append(Star(cols[0], cols[2], np.array([float(c) for c in cols[3:6]])))
+    return stars
+
+
+@dataclass(frozen=True)
+class StarView:
+    """The two-star case of scenario ``params``."""
+
+    stars: tuple[Star, Star]
+    refsmmat_present: FloatArray
+    refsmmat_desired: FloatArray
+    sighted: FloatArray  # (2, 3) present SM coordinates
+    solution: solver.StarSolution | None
+    error: str | None
+    truth: FloatArray
+    residual: float | None  # arcsec
+
+
+def star_view(p: Params, catalog: list[Star]) -> StarView:
+    """Sight two catalog stars from a misaligned platform and solve the 1972 method."""
+    s1 = catalog[min(max(p.star1, 0), len(catalog) - 1)]
+    s2 = catalog[min(max(p.star2, 0), len(catalog) - 1)]
+    desired = REFSMMAT_CSM
+    present = rotation_from_vector(np.array([p.smis_x, p.smis_y, p.smis_z]) * DEG) @ desired
+    ref = np.stack([s1.vector, s2.vector])
+    sighted = sim.simulate_stars(
+        ref, present, sigma=p.ssigma * ARCSEC, rng=np.random.default_rng(p.seed + 7)
+    )
+    sol = err = None
+    residual = None
+    try:
+        sol = solver.star_torquing_angles(sighted, ref, desired)
+        new = solver.torque_platform(present, sol.torquing)
+        residual = float(solver.platform_error(new, desired)) / ARCSEC
+    except (DegenerateGeometryError, ValueError) as exc:
+        err = str(exc)
+    return StarView(
+        stars=(s1, s2),
+        refsmmat_present=present,
+        refsmmat_desired=desired,
+        sighted=sighted,
+        solution=sol,
+        error=err,
+        truth=sim.true_torquing_angles(present, desired),
+        residual=residual,
+    )

@@ -1,0 +1,170 @@
+"""The explorer's scenario parameters: their ranges, defaults and validation.
+
+Everything a student can set is a named :class:`Spec` here, in degrees (or
+arcseconds), so the GUI, the clamping of untrusted client values and the
+presets all read one table.  :class:`Params` is one whole scenario.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+from typing import Any
+
+NOISE_MODES = ("none", "CDU quantization", "Gaussian")
+METHODS = (
+    "Mode 1 (three attitudes)",
+    "Mode 2 (two attitudes + X axis)",
+    "Conventional (one attitude)",
+)
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A numeric parameter: GUI label, range, step, and where it lives in :class:`Params`."""
+
+    key: str
+    label: str
+    lo: float
+    hi: float
+    step: float
+    hint: str = ""
+
+    def clamp(self, value: object) -> float | None:
+        """The value clamped into range, or None if it is not a finite number."""
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return None
+        v = float(value)
+        if not math.isfinite(v):
+            return None
+        return min(max(v, self.lo), self.hi)
+
+
+def _gimbal_specs() -> list[Spec]:
+    out = []
+    for j in (1, 2, 3):
+        out += [
+            Spec(f"iga{j}", "IGA", 0.0, 360.0, 0.1, f"CSM inner gimbal angle at attitude {j}, deg"),
+            Spec(
+                f"mga{j}", "MGA", -89.0, 89.0, 0.1, f"CSM middle gimbal angle at attitude {j}, deg"
+            ),
+            Spec(f"oga{j}", "OGA", 0.0, 360.0, 0.1, f"CSM outer gimbal angle at attitude {j}, deg"),
+        ]
+    return out
+
+
+def _xyz(prefix: str, label: str, lo: float, hi: float, step: float, hint: str) -> list[Spec]:
+    return [Spec(f"{prefix}_{a}", f"{label} {a.upper()}", lo, hi, step, hint) for a in "xyz"]
+
+
+SPECS: dict[str, Spec] = {
+    s.key: s
+    for s in [
+        *_gimbal_specs(),
+        *_xyz(
+            "mis",
+            "NB misalign",
+            -20.0,
+            20.0,
+            0.01,
+            "LM navigation base turned from nominal docking about its own X, Y, Z, deg",
+        ),
+        Spec(
+            "ring",
+            "Ring angle",
+            -30.0,
+            30.0,
+            0.1,
+            "docking ring angle, deg (OGA_LM = 300 - ring - OGA_CSM)",
+        ),
+        *_xyz(
+            "lmp",
+            "LM platform",
+            -180.0,
+            180.0,
+            0.1,
+            "LM platform = CSM platform torqued by these angles (Y, then Z, then X), deg",
+        ),
+        *_xyz(
+            "des",
+            "Desired",
+            -180.0,
+            180.0,
+            0.1,
+            "desired LM platform = CSM platform torqued by these angles, deg",
+        ),
+        Spec(
+            "flex",
+            "Tunnel flex",
+            0.0,
+            2.0,
+            0.01,
+            "tunnel flex: the LM turns this much about its Y at attitude 2 and its Z at attitude 3, deg",
+        ),
+        Spec("sigma", "Noise sigma", 0.0, 600.0, 1.0, "Gaussian reading noise, arcsec"),
+        *_xyz(
+            "smis",
+            "Platform error",
+            -10.0,
+            10.0,
+            0.01,
+            "present platform = desired platform turned by this rotation vector, deg",
+        ),
+        Spec("ssigma", "Sighting noise", 0.0, 120.0, 0.5, "star sighting noise per axis, arcsec"),
+    ]
+}
+
+
+@dataclass(frozen=True)
+class Params:
+    """One whole scenario.  Angles in degrees, noise in arcseconds."""
+
+    iga1: float = 20.0
+    mga1: float = 10.0
+    oga1: float = 30.0
+    # phi1 = phi2 = 60 deg about inertial axes 90 deg apart (see presets.attitudes).
+    iga2: float = 75.9
+    mga2: float = 4.3
+    oga2: float = 45.8
+    iga3: float = 56.5
+    mga3: float = -3.5
+    oga3: float = 102.5
+    mis_x: float = 0.0
+    mis_y: float = 0.0
+    mis_z: float = 0.0
+    ring: float = 0.0
+    lmp_x: float = 1.5
+    lmp_y: float = -2.0
+    lmp_z: float = 0.8
+    desired_on: bool = False
+    des_x: float = 0.0
+    des_y: float = 0.0
+    des_z: float = 0.0
+    flex: float = 0.0
+    noise: str = "CDU quantization"
+    sigma: float = 20.0
+    seed: int = 1
+    method: str = METHODS[0]
+    x_axis_attitude: int = 1
+    attitude: int = 1
+    show_nb: bool = False
+    star1: int = 0
+    star2: int = 32
+    smis_x: float = 0.15
+    smis_y: float = -0.25
+    smis_z: float = 0.1
+    ssigma: float = 5.0
+    extra: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+
+    def csm_gimbals_deg(self) -> list[list[float]]:
+        return [[getattr(self, f"{g}{j}") for g in ("iga", "mga", "oga")] for j in (1, 2, 3)]
+
+    def mode(self) -> int:
+        """The eigen vector method's mode: 2 for the mode-2 choice, else 1."""
+        return 2 if self.method == METHODS[1] else 1
+
+    def with_(self, **changes: Any) -> Params:
+        return replace(self, **changes)
+
+
+PARAM_NAMES = tuple(f.name for f in fields(Params) if f.name != "extra")

@@ -1,0 +1,108 @@
+"""``imu-explorer`` as a user starts it: the printed URL is the real one, and it serves."""
+
+from __future__ import annotations
+
+import re
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+EXE = str(Path(sys.executable).parent / "imu-explorer")
+
+
+def start(*args: str) -> tuple[subprocess.Popen[str], list[str]]:
+    proc = subprocess.Popen(
+        [EXE, *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+    lines: list[str] = []
+    deadline = time.monotonic() + 60
+    assert proc.stdout is not None
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        if not line:
+            break
+        lines.append(line.rstrip())
+        if line.startswith("imu-explorer: serving"):
+            break
+    return proc, lines
+
+
+def stop(proc: subprocess.Popen[str]) -> None:
+    proc.terminate()
+    try:
+        proc.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+    assert proc.stdout is not None
+    proc.stdout.close()
+
+
+def served_url(lines: list[str]) -> str:
+    m = next(
+        re.search(r"(http://\S+)", ln) for ln in lines if ln.startswith("imu-explorer: serving")
+    )
+    assert m is not None
+    return m.group(1)
+
+
+def test_default_start_serves_the_printed_url():
+    proc, lines = start()
+    try:
+        url = served_url(lines)
+        assert url.startswith("http://127.0.0.1:")
+        with urllib.request.urlopen(url, timeout=10) as resp:
+            assert resp.status == 200
+            assert b"<html" in resp.read().lower()
+    finally:
+        stop(proc)
+
+
+def test_a_busy_port_is_reported_and_the_real_url_printed():
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        proc, lines = start("--port", str(port))
+        try:
+            url = served_url(lines)
+            real = int(url.rsplit(":", 1)[1])
+            assert real != port
+            assert any(f"port {port} was busy; using {real}" in ln for ln in lines)
+            with urllib.request.urlopen(url, timeout=10) as resp:
+                assert resp.status == 200
+        finally:
+            stop(proc)
+
+
+def test_all_interfaces_is_announced_as_classroom_mode():
+    proc, lines = start("--host", "0.0.0.0", "--port", "0")
+    try:
+        assert any("ALL network interfaces (classroom mode)" in ln for ln in lines), lines
+        port = int(served_url(lines).rsplit(":", 1)[1])
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}", timeout=10) as resp:
+            assert resp.status == 200
+    finally:
+        stop(proc)
+
+
+@pytest.mark.parametrize(
+    ("args", "text"),
+    [(["--port", "70000"], "--port must be 0..65535"), (["--port", "x"], "invalid int value")],
+)
+def test_bad_arguments(args, text):
+    p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2
+    assert text in p.stderr and "Traceback" not in p.stderr
+
+
+def test_help():
+    p = subprocess.run(
+        [sys.executable, "-m", "explorer", "--help"], capture_output=True, text=True, timeout=60
+    )
+    assert p.returncode == 0 and "--host" in p.stdout and "classroom" in p.stdout

@@ -1,0 +1,382 @@
+"""The explorer in-process: a session on a real server (port 0), GUI values set from Python,
+scene poses and readout checked against the solver and the simulator."""
+
+from __future__ import annotations
+
+import json
+import re
+import threading
+
+import numpy as np
+import pytest
+import viser
+from explorer_oracle import expected, parse_readout, quat_matrix
+
+import solver
+import solver.cli
+from explorer import session as session_module
+from explorer.meshes import CSM_IMU, LM_IMU, csm_parts, extent, lm_parts
+from explorer.params import METHODS, SPECS, Params
+from explorer.presets import PRESET_NAMES, PRESETS
+from explorer.session import Session
+from solver import ARCSEC, DEG
+
+ATOL_DEG = 6e-5  # the readout prints 4 decimals
+
+
+@pytest.fixture
+def server():
+    srv = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    yield srv
+    srv.stop()
+
+
+@pytest.fixture
+def session(server):
+    s = Session(server.gui, server.scene)
+    assert s.wait_idle()
+    yield s
+    s.close()
+
+
+def set_values(s: Session, **values: object) -> None:
+    for key, value in values.items():
+        handle = s.handles[key]
+        if key in ("attitude", "x_axis_attitude"):
+            value = str(value)
+        handle.value = value
+    assert s.wait_idle()
+
+
+def assert_readout_matches(s: Session) -> None:
+    p = s.params()
+    exp = expected(p)
+    got = parse_readout(s.readout.content)
+    assert exp.eigen is not None
+    np.testing.assert_allclose(got["eigen"][:3], exp.eigen.torquing / DEG, atol=ATOL_DEG)
+    np.testing.assert_allclose(got["eigen"][3], exp.residual_eigen, atol=0.06)
+    np.testing.assert_allclose(
+        got["conventional"][:3], exp.conventional.torquing / DEG, atol=ATOL_DEG
+    )
+    np.testing.assert_allclose(got["conventional"][3], exp.residual_conventional, atol=0.06)
+    np.testing.assert_allclose(got["true"], exp.readings.true_torquing / DEG, atol=ATOL_DEG)
+
+
+def same_rotation(wxyz: np.ndarray, m: np.ndarray, atol: float = 1e-6) -> None:
+    np.testing.assert_allclose(quat_matrix(np.asarray(wxyz)), m, atol=atol)
+
+
+def test_meshes_are_roughly_to_scale():
+    assert 10.5 < extent(csm_parts()) < 11.5  # CSM about 11 m
+    assert 6.5 < extent(lm_parts()) < 7.5  # LM about 7 m
+
+
+def test_default_readout_matches_the_solver(session):
+    assert "**Torquing angles**" in session.readout.content
+    assert_readout_matches(session)
+    assert "phi1 = 60.0" in session.readout.content
+
+
+def test_slider_change_updates_readout_and_scene(session):
+    set_values(session, iga2=80.0, mga3=-6.0)
+    assert session.params().iga2 == 80.0
+    assert_readout_matches(session)
+    exp = expected(session.params())
+    r = exp.readings
+    for att in (1, 2, 3):
+        set_values(session, attitude=att)
+        j = att - 1
+        same_rotation(session.stack.csm.wxyz, r.csm_attitudes[j].T)
+        same_rotation(session.stack.lm.wxyz, r.lm_attitudes[j].T)
+        np.testing.assert_allclose(
+            session.stack.csm_platform.position, r.csm_attitudes[j].T @ CSM_IMU, atol=1e-9
+        )
+        np.testing.assert_allclose(
+            session.stack.lm_platform.position, r.lm_attitudes[j].T @ LM_IMU, atol=1e-9
+        )
+
+
+def test_platform_triads_are_oriented_in_inertial_space(session):
+    set_values(session, lmp_x=10.0, lmp_y=-20.0, lmp_z=30.0, desired_on=True, des_x=5.0)
+    r = expected(session.params()).readings
+    same_rotation(session.stack.csm_platform.wxyz, r.refsmmat_csm.T)
+    same_rotation(session.stack.lm_platform.wxyz, r.refsmmat_lm.T)
+    same_rotation(session.stack.lm_desired.wxyz, r.refsmmat_lm_desired.T)
+    assert_readout_matches(session)
+
+
+def inertial_axis(b_a: np.ndarray, b_b: np.ndarray) -> np.ndarray:
+    """The stack's inertial rotation axis from attitude a to b (scipy)."""
+    from scipy.spatial.transform import Rotation
+
+    v = Rotation.from_matrix(b_b.T @ b_a).as_rotvec()  # active inertial rotation
+    return v / np.linalg.norm(v)
+
+
+def arrow_direction(node) -> np.ndarray:
+    return quat_matrix(np.asarray(node.wxyz)) @ [1.0, 0.0, 0.0]
+
+
+def test_eigen_arrows_lie_along_the_true_rotation_axes(session):
+    r = expected(session.params()).readings
+    for j, name in ((0, "rv1"), (1, "rv2")):
+        axis = inertial_axis(r.csm_attitudes[j], r.csm_attitudes[j + 1])
+        for vehicle in ("csm", "lm"):
+            np.testing.assert_allclose(
+                arrow_direction(session.stack.eigen[f"{name}_{vehicle}"]), axis, atol=2e-4
+            )
+
+
+def test_tunnel_flex_splits_the_csm_and_lm_axes(session):
+    set_values(session, flex=0.5, noise="none")
+    split = np.arccos(
+        np.clip(
+            arrow_direction(session.stack.eigen["rv2_csm"])
+            @ arrow_direction(session.stack.eigen["rv2_lm"]),
+            -1,
+            1,
+        )
+    )
+    assert split > 0.1 * DEG
+    assert "disagree" in session.readout.content
+    assert_readout_matches(session)
+
+
+def test_noise_modes(session):
+    set_values(session, noise="none")
+    assert parse_readout(session.readout.content)["eigen"][3] == pytest.approx(0.0, abs=0.05)
+    set_values(session, noise="CDU quantization")
+    assert 1.0 < parse_readout(session.readout.content)["eigen"][3] < 200.0
+    set_values(session, noise="Gaussian", sigma=100.0)
+    assert_readout_matches(session)
+    before = session.readout.content
+    session.request("reseed")
+    assert session.wait_idle()
+    assert session.readout.content != before
+    assert_readout_matches(session)
+
+
+def test_navigation_base_misalignment_breaks_only_the_conventional_method(session):
+    set_values(session, noise="none", mis_x=4.0, mis_y=-3.0, mis_z=6.0)
+    got = parse_readout(session.readout.content)
+    assert got["eigen"][3] < 0.05
+    assert got["conventional"][3] == pytest.approx(np.sqrt(16 + 9 + 36) * 3600, rel=1e-4)
+    assert_readout_matches(session)
+
+
+def test_mode2_and_the_x_axis_attitude(session):
+    for xa in (1, 2):
+        set_values(session, method=METHODS[1], x_axis_attitude=xa, noise="none")
+        assert "Eigen vector, mode 2" in session.readout.content
+        assert "phi2 = —" in session.readout.content
+        exp = expected(session.params())
+        np.testing.assert_allclose(
+            parse_readout(session.readout.content)["eigen"][:3],
+            exp.eigen.torquing / DEG,
+            atol=ATOL_DEG,
+        )
+        assert parse_readout(session.readout.content)["eigen"][3] < 0.05
+
+
+def test_degenerate_geometry_shows_a_message_and_keeps_the_last_good_scene(session):
+    before = {name: np.array(node.wxyz) for name, node in session.stack.eigen.items()}
+    csm_before = np.array(session.stack.csm.wxyz)
+    set_values(session, iga2=20.0, mga2=10.0, oga2=30.0)  # attitude 2 = attitude 1
+    text = session.readout.content
+    assert "Eigen vector method refused" in text and re.search(r"phi1 = 0\.0000 deg", text)
+    assert "maneuver between 30 and 150 deg" in text
+    for name, node in session.stack.eigen.items():
+        np.testing.assert_array_equal(node.wxyz, before[name])
+    np.testing.assert_array_equal(session.stack.csm.wxyz, csm_before)
+    assert session.last_error is None
+    set_values(session, oga2=60.0)  # and it recovers
+    assert "refused" not in session.readout.content
+
+
+def test_torque_button_turns_the_lm_platform_onto_the_desired_one(session, monkeypatch):
+    monkeypatch.setattr(session_module, "TORQUE_SECONDS", 0.1)
+    set_values(
+        session, noise="none", lmp_x=20.0, lmp_y=-35.0, lmp_z=15.0, desired_on=True, des_z=10.0
+    )
+    session.request("torque")
+    assert session.wait_idle()
+    r = expected(session.params()).readings
+    same_rotation(session.stack.lm_platform.wxyz, r.refsmmat_lm_desired.T, atol=1e-5)
+    assert session.after_torque is not None and session.after_torque < 0.01
+    assert "After torquing" in session.readout.content
+    set_values(session, lmp_x=21.0)  # a new scenario resets the platform
+    same_rotation(session.stack.lm_platform.wxyz, expected(session.params()).readings.refsmmat_lm.T)
+
+
+def test_torque_with_the_conventional_method_leaves_the_misalignment(session, monkeypatch):
+    monkeypatch.setattr(session_module, "TORQUE_SECONDS", 0.1)
+    set_values(session, noise="none", mis_y=3.0, method=METHODS[2])
+    session.request("torque")
+    assert session.wait_idle()
+    assert session.after_torque == pytest.approx(3.0 * 3600, rel=1e-4)
+
+
+def test_play_maneuver_turns_about_the_axes_and_returns(session, monkeypatch):
+    monkeypatch.setattr(session_module, "MANEUVER_SECONDS", 0.3)
+    r = expected(session.params()).readings
+    seen = []
+    original = session.stack.pose_stack
+
+    def spy(b_csm, b_lm):
+        seen.append(b_csm.copy())
+        original(b_csm, b_lm)
+
+    monkeypatch.setattr(session.stack, "pose_stack", spy)
+    session.request("play")
+    assert session.wait_idle()
+    assert len(seen) > 10
+    # Mid-leg attitudes lie on the rotation about the first eigen axis.
+    axis = inertial_axis(r.csm_attitudes[0], r.csm_attitudes[1])
+    mid = seen[len(seen) // 4]
+    turned = inertial_axis(r.csm_attitudes[0], mid)
+    np.testing.assert_allclose(turned, axis, atol=1e-9)
+    np.testing.assert_allclose(seen[-1], r.csm_attitudes[0], atol=1e-12)  # back at attitude 1
+
+
+def test_export_is_what_imu_solve_reads(session, tmp_path, capsys):
+    set_values(session, desired_on=True, des_y=12.0)
+    session.request("export")
+    assert session.wait_idle()
+    text = session.export_text.content
+    doc = json.loads(text.split("```json\n")[1].split("```")[0])
+    path = tmp_path / "readings.json"
+    path.write_text(json.dumps(doc))
+    assert solver.cli.main(["docked", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    got = parse_readout(session.readout.content)["eigen"]
+    np.testing.assert_allclose([out["torquing_deg"][k] for k in "xyz"], got[:3], atol=ATOL_DEG)
+
+
+@pytest.mark.parametrize("name", PRESET_NAMES)
+def test_presets_apply_whole_scenarios_with_explanations(session, name):
+    session.preset.value = name
+    assert session.wait_idle()
+    p = next(x for x in PRESETS if x.name == name).params()
+    assert session.params() == p
+    text = session.preset_text.content
+    assert 2 <= text.count(". ") + text.endswith(".") <= 4
+    content = session.readout.content
+    assert_readout_matches(session)
+    if name.startswith("Poor"):
+        assert (
+            "phi1 = " in content and "below 30 deg" in content and "outside 30-150 deg" in content
+        )
+    if name == "Mode 2, X-axis assumption violated":
+        assert "disagree on theta" in content
+    if name == "Gimbal lock danger":
+        assert "|MGA| = 75" in content
+    if name == "Tunnel flex":
+        assert "disagree" in content
+    if name.startswith("Large"):
+        assert parse_readout(content)["conventional"][3] > 20000
+    # Moving a control afterwards makes the scenario custom again.
+    session.handles["iga1"].value = 21.0
+    assert session.wait_idle()
+    assert session.preset.value == "(custom)"
+
+
+def test_a_burst_of_updates_coalesces_and_ends_consistent(session):
+    rng = np.random.default_rng(0)
+    values = rng.uniform(0, 60, 300).round(1)
+    start = session.computations
+
+    def hammer(chunk):
+        for v in chunk:
+            session.handles["iga1"].value = float(v)
+
+    threads = [threading.Thread(target=hammer, args=(c,)) for c in np.array_split(values, 16)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert session.wait_idle()
+    final = session.handles["iga1"].value
+    assert session.params().iga1 == final
+    assert session.computations - start < 150
+    assert_readout_matches(session)
+
+
+def test_programmatic_bad_values_are_clamped_or_refused(session):
+    session.handles["iga1"].value = 1e9
+    assert session.wait_idle()
+    assert session.params().iga1 == SPECS["iga1"].hi
+    assert "clamped to 360" in session.readout.content
+    session.handles["mga1"].value = float("nan")
+    assert session.wait_idle()
+    assert session.params().mga1 == 10.0
+    assert "refused nan" in session.readout.content
+    session.handles["method"].value = "Mode 9"
+    assert session.wait_idle()
+    assert session.params().method == METHODS[0]
+    assert_readout_matches(session)
+
+
+def test_navigation_base_triads_switch_on(session):
+    assert not session.stack.csm_nb.visible
+    set_values(session, show_nb=True, attitude=2)
+    assert session.stack.csm_nb.visible and session.stack.lm_nb.visible
+    r = expected(session.params()).readings
+    same_rotation(session.stack.lm_nb.wxyz, r.lm_attitudes[1].T)
+
+
+def test_star_tab(session):
+    names = session.handles["star1"].options
+    session.handles["star1"].value = names[10]
+    session.handles["star2"].value = names[20]
+    set_values(session, smis_x=1.0, ssigma=0.0)
+    text = session.star_readout.content
+    assert names[10].split(" ", 1)[1] in text and names[20].split(" ", 1)[1] in text
+    sv = session.star
+    assert sv is not None and sv.residual is not None and sv.residual < 1e-6
+    m = re.search(r"\| 1972 method \| ([-+\d.]+) \| ([-+\d.]+) \| ([-+\d.]+) \|", text)
+    present = solver.rotations.rotation_from_vector(np.array([1.0, -0.25, 0.1]) * DEG)
+    truth = solver.simulate.true_torquing_angles(present, np.eye(3))
+    np.testing.assert_allclose([float(g) for g in m.groups()], truth / DEG, atol=ATOL_DEG)
+    catalog = session.catalog
+    direction = quat_matrix(np.asarray(session.stack.stars.lines[0][0].wxyz)) @ [1.0, 0, 0]
+    np.testing.assert_allclose(
+        direction, catalog[10].vector / np.linalg.norm(catalog[10].vector), atol=1e-6
+    )
+    set_values(session, ssigma=60.0)
+    assert "Residual after torquing" in session.star_readout.content
+    assert session.star.residual > 1.0
+
+
+def test_parallel_stars_are_refused_in_the_panel(session):
+    names = session.handles["star1"].options
+    session.handles["star1"].value = names[3]
+    session.handles["star2"].value = names[3]
+    assert session.wait_idle()
+    assert "Refused" in session.star_readout.content and "deg apart" in session.star_readout.content
+
+
+def test_params_round_trip_through_the_controls(session):
+    p = Params().with_(
+        iga1=33.3,
+        mis_x=1.25,
+        noise="Gaussian",
+        sigma=42.0,
+        method=METHODS[1],
+        x_axis_attitude=2,
+        attitude=3,
+        star1=5,
+    )
+    session.apply_params(p)
+    assert session.wait_idle()
+    assert session.params() == p
+    assert session.handles["iga1"].value == 33.3
+    assert session.handles["star1"].value == session.handles["star1"].options[5]
+
+
+def test_residuals_are_in_arcsec(session):
+    set_values(session, noise="none", mis_x=1.0, method=METHODS[2])
+    got = parse_readout(session.readout.content)
+    assert got["conventional"][3] == pytest.approx(3600.0, rel=1e-4)
+    assert expected(session.params()).residual_conventional * ARCSEC == pytest.approx(
+        1.0 * DEG, rel=1e-4
+    )
