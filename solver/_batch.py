@@ -11,15 +11,18 @@ import os
 import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
 FloatArray = npt.NDArray[np.float64]
-Kernel = Callable[..., dict[str, FloatArray]]
+Outputs = dict[str, npt.NDArray[Any]]
+"""A kernel's results by name, each with the batch as its last axis."""
+Kernel = Callable[..., Outputs]
 
-CHUNK = 2048
-"""Cases per chunk."""
+CHUNK = 4096
+"""Cases per chunk: its temporaries (two vehicles, so 2 x 4096 doubles each) stay in L2."""
 PARALLEL_MIN = 4 * CHUNK
 """Batches smaller than this run on the calling thread: threads would cost more than they save."""
 
@@ -40,25 +43,39 @@ def _executor() -> ThreadPoolExecutor:
         return _pool
 
 
-def _take(arr: FloatArray | None, start: int, stop: int) -> FloatArray | None:
-    """The chunk of an input whose last axis is the batch (length 1 broadcasts)."""
-    if arr is None or arr.shape[-1] == 1:
-        return arr
-    return arr[..., start:stop]
+def _chunk(rows: FloatArray | None, start: int, stop: int, sanitize: bool) -> FloatArray | None:
+    """Rows ``start:stop`` of a batch-first input (a length-1 batch broadcasts), component-major.
+
+    The transposition happens here, in the worker thread, so it runs in parallel too.
+    """
+    if rows is None:
+        return None
+    part = rows if rows.shape[0] == 1 else rows[start:stop]
+    out = np.ascontiguousarray(np.moveaxis(part, 0, -1), dtype=np.float64)
+    if sanitize:  # refused cases' NaN and inf become 0, so no formula warns about them
+        out[~np.isfinite(out)] = 0.0
+    return out
 
 
 def run_chunked(
-    kernel: Kernel, inputs: Sequence[FloatArray | None], n: int, **options: object
-) -> dict[str, FloatArray]:
-    """``kernel(*inputs, **options)`` over the last axis (length ``n``) in chunks.
+    kernel: Kernel,
+    inputs: Sequence[FloatArray | None],
+    n: int,
+    *,
+    sanitize: bool = False,
+    **options: object,
+) -> Outputs:
+    """``kernel(*inputs, **options)`` over a batch of ``n`` cases in chunks.
 
-    Every output of the kernel has the batch as its last axis; the chunks'
-    outputs are written into arrays of the full length.
+    ``inputs`` are batch-first ``(n, ...)`` (or ``(1, ...)`` to broadcast); the
+    kernel sees each chunk component-major ``(..., m)``.  Every output of the
+    kernel has the batch as its last axis; the chunks' outputs are written into
+    arrays of the full length.
     """
     bounds = [(a, min(a + CHUNK, n)) for a in range(0, max(n, 1), CHUNK)]
 
-    def run(bound: tuple[int, int]) -> dict[str, FloatArray]:
-        return kernel(*(_take(x, *bound) for x in inputs), **options)
+    def run(bound: tuple[int, int]) -> Outputs:
+        return kernel(*(_chunk(x, *bound, sanitize) for x in inputs), **options)
 
     first = run(bounds[0])
     if len(bounds) == 1:

@@ -15,6 +15,7 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
+from ._batch import Outputs
 from .checks import (
     OnInvalid,
     as_float_array,
@@ -40,7 +41,6 @@ class Cases:
         self.shape: tuple[int, ...] = ()
         self.n = 1
         self._reason: IntArray = np.zeros(1, dtype=np.int64)
-        self._input_ok: BoolArray = np.ones(1, dtype=bool)
 
     def add(self, name: str, arr: FloatArray, *, rotation: bool = False) -> FloatArray:
         """Register an input of shape ``(..., a, b)``; NaN, inf and (for ``rotation``)
@@ -72,30 +72,25 @@ class Cases:
         for mask, r in self._bad:
             reason |= np.where(np.broadcast_to(mask, self.shape), int(r), 0)
         self._reason = reason.reshape(-1)
-        self._input_ok = self._reason == 0
 
-    def flat(self, arr: FloatArray | None) -> FloatArray | None:
-        """``(..., a, b)`` as a contiguous component-major ``(a, b, n)`` (``(a, b, 1)`` if it
-        has no batch), with non-finite elements (refused cases) replaced by 0."""
+    def rows(self, arr: FloatArray | None) -> FloatArray | None:
+        """``(..., a, b)`` batch-first as ``(n, a, b)``, or ``(1, a, b)`` if it has no batch
+        (it then broadcasts); a view unless broadcasting needs a copy."""
         if arr is None:
             return None
+        tail = arr.shape[-2:]
         if math.prod(arr.shape[:-2]) == 1:
-            out = arr.reshape(*arr.shape[-2:], 1)
-        else:
-            full = np.broadcast_to(arr, (*self.shape, *arr.shape[-2:])).reshape(-1, *arr.shape[-2:])
-            out = np.moveaxis(full, 0, -1)
-        out = np.ascontiguousarray(out, dtype=np.float64)
-        if not np.isfinite(out).all():
-            out = np.where(np.isfinite(out), out, 0.0)
-        return out
+            return arr.reshape(1, *tail)
+        return np.broadcast_to(arr, (*self.shape, *tail)).reshape(-1, *tail)
 
-    def refuse(self, reason: Reason, mask: BoolArray) -> None:
-        """Refuse the flat cases in ``mask`` for a geometry ``reason``.  Cases already
-        refused for their input are left with that reason alone."""
-        clean = (
-            self._reason & (Reason.NONFINITE_INPUT | Reason.NOT_ORTHONORMAL | Reason.ZERO_VECTOR)
-        ) == 0
-        self._reason |= np.where(mask & clean, int(reason), 0)
+    @property
+    def sanitize(self) -> bool:
+        """Some input holds NaN or inf: the kernel must zero it (those cases are refused)."""
+        return bool((self._reason & int(Reason.NONFINITE_INPUT)).any())
+
+    def merge(self, geometry: IntArray) -> None:
+        """Add the kernel's geometry reasons (flat ``(n,)``), except where an input was refused."""
+        self._reason = np.where(self._reason != 0, self._reason, geometry)
 
     def raise_first(self, message: Callable[[Reason, int], tuple[str, str, float]]) -> None:
         """With ``on_invalid="raise"``, raise DegenerateGeometryError for the first refused case."""
@@ -125,11 +120,13 @@ class Cases:
 
         Clears the flags of refused cases in place.
         """
-        flags[self._reason != 0] = 0
+        if self._reason.any():
+            flags[self._reason != 0] = 0
+        present = int(np.bitwise_or.reduce(flags)) if flags.size else 0
         out: list[str] = []
-        if not flags.any():
-            return ()
         for w in Warn:
+            if not present & int(w):
+                continue
             hit = (flags & int(w)) != 0
             count = int(hit.sum())
             if not count:
@@ -154,19 +151,19 @@ class Cases:
         """A flat per-case ``(n,)`` array in the batch shape."""
         return flat.reshape(self.shape)[()]
 
-    def output(self, res: dict[str, FloatArray], key: str, n_tail: int = 0) -> FloatArray:
+    def output(self, res: Outputs, key: str, n_tail: int = 0) -> FloatArray:
         """Kernel output ``(*tail, n)`` as ``(*batch, *tail)``, NaN for refused cases."""
         val = res[key]
+        if self._reason.any():
+            val[..., self._reason != 0] = np.nan  # the kernel's own buffer: no copy
+        # A view, not a copy: the batch axis moves to the front by strides alone.
         out = val.transpose(val.ndim - 1, *range(val.ndim - 1)).reshape(
             (*self.shape, *val.shape[:-1])
         )
-        if self._reason.any():
-            bad = (self._reason != 0).reshape(self.shape + (1,) * n_tail)
-            out = np.where(bad, np.nan, out)
-        return np.ascontiguousarray(out) if out.ndim else out[()]
+        return out if out.ndim else out[()]
 
 
-def finish(cases: Cases, res: dict[str, FloatArray]) -> Callable[..., FloatArray]:
+def finish(cases: Cases, res: Outputs) -> Callable[..., FloatArray]:
     """``f(key, n_tail=0)``: the shaped output of ``key``."""
     return lambda key, n_tail=0: cases.output(res, key, n_tail)
 

@@ -60,18 +60,26 @@ def transpose_times(n: FloatArray, m: FloatArray) -> FloatArray:
     batch then equals a loop over singles to the last bit.
     """
     out = alloc((3, 3), n[0, 0], m[0, 0])
+    tmp = np.empty(out.shape[-1])
     for i in range(3):
         for j in range(3):
-            out[i, j] = n[0, i] * m[0, j] + n[1, i] * m[1, j] + n[2, i] * m[2, j]
+            o = out[i, j]
+            np.multiply(n[0, i], m[0, j], out=o)
+            o += np.multiply(n[1, i], m[1, j], out=tmp)
+            o += np.multiply(n[2, i], m[2, j], out=tmp)
     return out
 
 
 def times(g: FloatArray, a: FloatArray) -> FloatArray:
     """``G A`` for ``(3, 3, n)`` (or ``(3, 3, 1)``) matrices, element by element."""
     out = alloc((3, 3), g[0, 0], a[0, 0])
+    tmp = np.empty(out.shape[-1])
     for i in range(3):
         for j in range(3):
-            out[i, j] = g[i, 0] * a[0, j] + g[i, 1] * a[1, j] + g[i, 2] * a[2, j]
+            o = out[i, j]
+            np.multiply(g[i, 0], a[0, j], out=o)
+            o += np.multiply(g[i, 1], a[1, j], out=tmp)
+            o += np.multiply(g[i, 2], a[2, j], out=tmp)
     return out
 
 

@@ -30,7 +30,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _components as c
-from ._batch import run_chunked
+from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import as_float_array, check_on_invalid
 from .flags import Reason, Warn
@@ -108,21 +108,26 @@ class DockedSolution:
     mode: int
 
 
-def eigen_axis(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+def eigen_axis(
+    a: FloatArray, b: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """Eqs 2-4 and 17 for component-major SMNBs ``a``, ``b`` of shape ``(3, 3, n)``.
 
-    ``R = a^T b``.  The skew vector ``[S32, S13, S21]`` of ``S = R^T - R`` equals
-    ``sum_k a_k x b_k`` over the rows ``a_k``, ``b_k`` (the axial vector of
-    ``x y^T - y x^T`` is ``y x x``), and ``trace R = sum_k a_k . b_k``; this
-    skips the six elements of R that the method never uses.
+    ``R = a^T b``, ``S = R^T - R``, ``RV = Unit[S32, S13, S21]``,
+    ``phi = ARCOS[(trace R - 1) / 2]``.
 
-    Returns ``(RV, sin_phi, phi)``: the unit eigen axis ``(3, n)``,
-    ``|S vector| / 2 = sin(phi)`` and ``phi = ARCOS[(trace R - 1) / 2]``.
+    Returns ``(RV, sin_phi, phi, sin_half_phi)``: the unit eigen axis ``(3, n)``,
+    ``|[S32, S13, S21]| / 2 = sin(phi)``, phi, and ``sin(phi / 2)`` (for the
+    consistency tolerances).
     """
-    v = c.cross(a[0], b[0]) + c.cross(a[1], b[1]) + c.cross(a[2], b[2])
-    trace = c.dot(a[0], b[0]) + c.dot(a[1], b[1]) + c.dot(a[2], b[2])
-    rv, norm = c.unit(v)
-    return rv, 0.5 * norm, c.arccos_clipped(0.5 * (trace - 1.0))
+    r = c.transpose_times(a, b)  # eqs 2a/2b, 5a/5b
+    v = c.alloc((3,), r[0, 0])
+    np.subtract(r[1, 2], r[2, 1], out=v[0])  # S32 = R23 - R32
+    np.subtract(r[2, 0], r[0, 2], out=v[1])  # S13 = R31 - R13
+    np.subtract(r[0, 1], r[1, 0], out=v[2])  # S21 = R12 - R21
+    rv, norm = c.unit(v)  # eqs 3, 4, 6, 7
+    cos_phi = np.clip(0.5 * (r[0, 0] + r[1, 1] + r[2, 2] - 1.0), -1.0, 1.0)
+    return rv, 0.5 * norm, np.arccos(cos_phi), np.sqrt(0.5 * (1.0 - cos_phi))
 
 
 def two_vector_frame(v1: FloatArray, v2: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -157,34 +162,51 @@ def _kernel(
     *,
     mode: int,
     x_axis_attitude: int,
-) -> dict[str, FloatArray]:
+    reading_error: float,
+) -> Outputs:
     """The whole method on component-major readings ``(k, 3, n)``; ``g`` is the option's
     ``REFSMMAT_LM,desired REFSMMAT_CSM^T`` as ``(3, 3, n or 1)`` or None.
 
     Eqs 2-4 (CSM) and 5-7 (LM), and eqs 8-9 and 10-11, are the same formulas
     on each vehicle's readings, so both vehicles go through them together: the
-    CSM cases in columns ``:n`` and the LM cases in ``n:``.
+    CSM cases in columns ``:n`` and the LM cases in ``n:``.  The refusal
+    reasons and warning flags of each case are worked out here too, so that
+    they run chunk by chunk on every core.
     """
     n = csm.shape[-1]
-    both = np.concatenate([csm, lm], axis=-1)  # (k, 3, 2n)
-    sin, cos = np.sin(both), np.cos(both)
-    s = [smnb_from_trig(sin[j], cos[j]) for j in range(both.shape[0])]  # eq 1, every set
-    rv1, sin1, phi1 = eigen_axis(s[0], s[1])  # eqs 2a, 2c, 3 and 5a, 5c, 6
-    out: dict[str, FloatArray] = {}
+    k = csm.shape[0]
+    # Every reading in one array (angle, attitude, case), CSM cases then LM cases, so that
+    # eq 1 and eqs 2-7 are each a few long passes (long passes are what two threads share).
+    both = np.empty((3, k, 2 * n))
+    both[..., :n] = csm.transpose(1, 0, 2)
+    both[..., n:] = lm.transpose(1, 0, 2)
+    flat = both.reshape(3, k * 2 * n)
+    s_all = smnb_from_trig(np.sin(flat), np.cos(flat))  # eq 1: (3, 3, k * 2n)
+    w = 2 * n
+    out: Outputs = {}
     if mode == 1:
-        rv2, sin2, phi2 = eigen_axis(s[1], s[2])  # eqs 2b, 2d, 4 and 5b (with ^T), 5d, 7
-        out.update(phi2=phi2[:n], phi2_lm=phi2[n:], sin_phi2=np.minimum(sin2[:n], sin2[n:]))
+        # R1 = SMNB1^T SMNB2 and R2 = SMNB2^T SMNB3 for both vehicles, in one pass.
+        rv, sin_phi, phi, half = eigen_axis(s_all[..., : 2 * w], s_all[..., w:])
+        rv1, rv2 = rv[:, :w], rv[:, w:]
+        sin1, phi1, half1 = sin_phi[:w], phi[:w], half[:w]
+        out.update(
+            phi2=phi[w + 0 : w + n],
+            phi2_lm=phi[w + n :],
+            sin_phi2=np.minimum(sin_phi[w : w + n], sin_phi[w + n :]),
+            sin_half_phi2=half[w : w + n],
+        )
     else:
+        rv1, sin1, phi1, half1 = eigen_axis(s_all[..., :w], s_all[..., w:])
         # Eqs 20a/20b and 22a/22b: -row 1 of the CSM SMNB, +row 1 of the LM's (LM +X is CSM -X).
-        rv2, _ = c.unit(s[x_axis_attitude - 1][0] * np.repeat([-1.0, 1.0], n))
+        j = x_axis_attitude - 1
+        rv2, _ = c.unit(s_all[0, :, j * w : (j + 1) * w] * np.repeat([-1.0, 1.0], n))
     frames, sin_t = two_vector_frame(rv1, rv2)  # eqs 8-9 (N) and 10-11 (M)
     a = c.transpose_times(frames[..., :n], frames[..., n:])  # eq 12: A = N^T M
     a1 = a if g is None else c.times(g, a)  # section 4 option
     torquing, cos_z = torquing_from_a1(a1)  # eqs 13-16
     theta = c.arccos_clipped(c.dot(rv1, rv2))  # eq 18 (a dot product)
-    sin_mga = np.abs(s[0][0, 1])  # |sin MGA| = |SMNB(1,2)|, the largest over all readings
-    for m in s[1:]:
-        sin_mga = np.maximum(sin_mga, np.abs(m[0, 1]))
+    # |sin MGA| = |SMNB(1,2)|, the largest over all the readings of a case.
+    sin_mga = np.abs(s_all[0, 1]).reshape(k, 2, n).max(axis=(0, 1))
     out.update(
         torquing=torquing,
         phi1=phi1[:n],
@@ -199,9 +221,22 @@ def _kernel(
         sin_phi1=np.minimum(sin1[:n], sin1[n:]),
         sin_theta=np.minimum(sin_t[:n], sin_t[n:]),
         cos_z=cos_z,
-        sin_mga_max=np.maximum(sin_mga[:n], sin_mga[n:]),
+        sin_mga_max=sin_mga,
+        sin_half_phi1=half1[:n],
     )
+    out["reason"] = _refusals(out, mode)
+    out["flags"] = _warnings(out, mode, reading_error)
     return out
+
+
+def _refusals(res: Outputs, mode: int) -> npt.NDArray[np.int64]:
+    """Reason bits of the cases the formulas cannot serve (0/0 in a unit vector)."""
+    reason = np.where(res["sin_phi1"] < DEGENERATE_SIN, int(Reason.PHI1_DEGENERATE), 0)
+    if mode == 1:
+        reason |= np.where(res["sin_phi2"] < DEGENERATE_SIN, int(Reason.PHI2_DEGENERATE), 0)
+    reason |= np.where(res["sin_theta"] < DEGENERATE_SIN, int(Reason.AXES_PARALLEL), 0)
+    reason |= np.where(res["cos_z"] < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
+    return reason.astype(np.int64)
 
 
 def _check_int(name: str, value: object, allowed: tuple[int, ...]) -> int:
@@ -292,20 +327,17 @@ def docked_torquing_angles(
     cases.freeze()
     res = run_chunked(
         _kernel,
-        [cases.flat(csm), cases.flat(lm), cases.flat(g)],
+        [cases.rows(csm), cases.rows(lm), cases.rows(g)],
         cases.n,
+        sanitize=cases.sanitize,
         mode=mode,
         x_axis_attitude=xatt,
+        reading_error=err,
     )
-
-    cases.refuse(Reason.PHI1_DEGENERATE, res["sin_phi1"] < DEGENERATE_SIN)
-    if mode == 1:
-        cases.refuse(Reason.PHI2_DEGENERATE, res["sin_phi2"] < DEGENERATE_SIN)
-    cases.refuse(Reason.AXES_PARALLEL, res["sin_theta"] < DEGENERATE_SIN)
-    cases.refuse(Reason.THETA_Z_NEAR_90, res["cos_z"] < DEGENERATE_SIN)
+    cases.merge(res["reason"])
     cases.raise_first(lambda reason, i: _degenerate_message(reason, i, res, mode))
 
-    flags = _warnings(res, mode, err)
+    flags = res["flags"]
     msgs = cases.describe_warnings(flags, lambda w, i: _warning_message(w, i, res, mode, err))
     f = finish(cases, res)
     return DockedSolution(
@@ -330,7 +362,7 @@ def docked_torquing_angles(
 
 
 def consistency_tolerances(
-    phi1: FloatArray, phi2: FloatArray | None, reading_error: float
+    sin_half_phi1: FloatArray, sin_half_phi2: FloatArray | None, reading_error: float
 ) -> tuple[float, FloatArray]:
     """Largest CSM-minus-LM differences of phi and theta that reading errors explain.
 
@@ -339,16 +371,16 @@ def consistency_tolerances(
     rotation is a metric) and each eigen axis, to first order, by at most
     ``6 e / (2 sin(phi / 2))``; the mode-2 X axis by at most ``3 e``.  A
     CSM-minus-LM difference doubles each bound.  Returns (phi_tol, theta_tol)
-    in radians.
+    in radians.  Arguments are sin(phi / 2) of the CSM's rotations (None for mode 2).
     """
     e = reading_error
     phi_tol = 12.0 * e + ROUNDING_FLOOR
-    axis1 = 3.0 * e / np.maximum(np.sin(0.5 * phi1), 1e-12)
-    axis2 = 3.0 * e / np.maximum(np.sin(0.5 * phi2), 1e-12) if phi2 is not None else 3.0 * e
+    axis1 = 3.0 * e / np.maximum(sin_half_phi1, 1e-12)
+    axis2 = 3.0 * e / np.maximum(sin_half_phi2, 1e-12) if sin_half_phi2 is not None else 3.0 * e
     return phi_tol, 2.0 * (axis1 + axis2) + ROUNDING_FLOOR
 
 
-def _warnings(res: dict[str, FloatArray], mode: int, err: float) -> npt.NDArray[np.int64]:
+def _warnings(res: Outputs, mode: int, err: float) -> npt.NDArray[np.int64]:
     phi2 = res.get("phi2")
     flags = np.zeros(res["phi1"].shape, dtype=np.int64)
     flags |= np.where(res["phi1"] < POOR_PHI - EDGE, int(Warn.PHI1_SMALL), 0)
@@ -356,7 +388,7 @@ def _warnings(res: dict[str, FloatArray], mode: int, err: float) -> npt.NDArray[
     poor = (theta < POOR_THETA - EDGE) | (theta > np.pi - POOR_THETA + EDGE)
     flags |= np.where(poor, int(Warn.THETA_POOR), 0)
     flags |= np.where(res["sin_mga_max"] > SIN_GIMBAL_LOCK_WARN, int(Warn.MGA_HIGH), 0)
-    phi_tol, theta_tol = consistency_tolerances(res["phi1"], phi2, err)
+    phi_tol, theta_tol = consistency_tolerances(res["sin_half_phi1"], res.get("sin_half_phi2"), err)
     dphi = np.abs(res["phi1"] - res["phi1_lm"])
     if phi2 is not None:
         flags |= np.where(phi2 < POOR_PHI - EDGE, int(Warn.PHI2_SMALL), 0)
@@ -371,7 +403,7 @@ def _deg(x: FloatArray, i: int) -> str:
     return f"{float(x[i]) / DEG:.4f} deg"
 
 
-def _warning_message(w: Warn, i: int, res: dict[str, FloatArray], mode: int, err: float) -> str:
+def _warning_message(w: Warn, i: int, res: Outputs, mode: int, err: float) -> str:
     if w is Warn.PHI1_SMALL:
         return (
             f"phi1 = {_deg(res['phi1'], i)} is below 30 deg: eigen axis 1 is sensitive to "
@@ -389,9 +421,9 @@ def _warning_message(w: Warn, i: int, res: dict[str, FloatArray], mode: int, err
         )
     if w is Warn.MGA_HIGH:
         return mga_message(res["sin_mga_max"], i)
-    phi2 = res.get("phi2")
+    half2 = res.get("sin_half_phi2")
     phi_tol, theta_tol = consistency_tolerances(
-        res["phi1"][i : i + 1], None if phi2 is None else phi2[i : i + 1], err
+        res["sin_half_phi1"][i : i + 1], None if half2 is None else half2[i : i + 1], err
     )
     if w is Warn.PHI_DISAGREE:
         pairs = [("phi1", "phi1_lm")] + ([("phi2", "phi2_lm")] if mode == 1 else [])
@@ -409,9 +441,7 @@ def _warning_message(w: Warn, i: int, res: dict[str, FloatArray], mode: int, err
     )
 
 
-def _degenerate_message(
-    reason: Reason, i: int, res: dict[str, FloatArray], mode: int
-) -> tuple[str, str, float]:
+def _degenerate_message(reason: Reason, i: int, res: Outputs, mode: int) -> tuple[str, str, float]:
     """(message, quantity, value in degrees) for a refused case at flat index ``i``."""
     if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
         j = 1 if reason is Reason.PHI1_DEGENERATE else 2
@@ -438,7 +468,7 @@ def _degenerate_message(
     return theta_z_message(res, i)
 
 
-def theta_z_message(res: dict[str, FloatArray], i: int) -> tuple[str, str, float]:
+def theta_z_message(res: Outputs, i: int) -> tuple[str, str, float]:
     """The refusal of a required theta_Z at +-90 deg, from kernel outputs torquing and cos_z."""
     tz = float(res["torquing"][2, i]) / DEG
     cos_z = float(res["cos_z"][i])

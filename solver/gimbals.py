@@ -69,17 +69,25 @@ def smnb_from_trig(sin: FloatArray, cos: FloatArray) -> FloatArray:
     si, sm, so = sin
     ci, cm, co = cos
     # Q2 Q1 = [[cm ci, sm, -cm si], [-sm ci, cm, sm si], [si, 0, ci]]; Q3 mixes rows 2 and 3.
-    smci, smsi = sm * ci, sm * si
+    # Written into the output in place: each element is one or two passes over the batch.
     out = np.empty((3, 3, *np.shape(si)))
-    out[0, 0] = cm * ci
+    smci, smsi = sm * ci, sm * si
+    tmp = np.empty(np.shape(si))
+    np.multiply(cm, ci, out=out[0, 0])
     out[0, 1] = sm
-    out[0, 2] = -cm * si
-    out[1, 0] = so * si - co * smci
-    out[1, 1] = co * cm
-    out[1, 2] = co * smsi + so * ci
-    out[2, 0] = so * smci + co * si
-    out[2, 1] = -so * cm
-    out[2, 2] = co * ci - so * smsi
+    np.multiply(cm, si, out=out[0, 2])
+    np.negative(out[0, 2], out=out[0, 2])
+    np.multiply(so, si, out=out[1, 0])
+    np.subtract(out[1, 0], np.multiply(co, smci, out=tmp), out=out[1, 0])
+    np.multiply(co, cm, out=out[1, 1])
+    np.multiply(co, smsi, out=out[1, 2])
+    np.add(out[1, 2], np.multiply(so, ci, out=tmp), out=out[1, 2])
+    np.multiply(so, smci, out=out[2, 0])
+    np.add(out[2, 0], np.multiply(co, si, out=tmp), out=out[2, 0])
+    np.multiply(so, cm, out=out[2, 1])
+    np.negative(out[2, 1], out=out[2, 1])
+    np.multiply(co, ci, out=out[2, 2])
+    np.subtract(out[2, 2], np.multiply(so, smsi, out=tmp), out=out[2, 2])
     return out
 
 
@@ -98,32 +106,32 @@ def smnb(gimbals: npt.ArrayLike) -> FloatArray:
         ``Rotation.from_euler('YZX', [IGA, MGA, OGA]).as_matrix().T``.
     """
     g = as_float_array("gimbals", gimbals, (3,), "(IGA, MGA, OGA) in radians")
-    return np.moveaxis(smnb_components(g[..., 0], g[..., 1], g[..., 2]), (0, 1), (-2, -1))
+    flat = g.reshape(-1, 3)
+    m = smnb_components(flat[:, 0], flat[:, 1], flat[:, 2])
+    return np.moveaxis(m, -1, 0).reshape((*g.shape[:-1], 3, 3))
 
 
 def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
-    """The 1969 note's FUNCTION ARCTRIG [S, C], transcribed branch for branch.
+    """The 1969 note's FUNCTION ARCTRIG [S, C], branch for branch.
 
     For ``|S| >= 0.7072`` it returns ``SIGN(1, S) * ARCOS(C)``; otherwise
-    ``ARSIN(S)``, moved to the far side (``SIGN(1,S)*pi - ARSIN(S)``) when C < 0.
-    Each branch uses the inverse function that is well conditioned there.
-    Wherever ``S^2 + C^2 = 1`` this is ``atan2(S, C)``, except that S = -0
-    gives +pi where atan2 gives -pi (Fortran's SIGN(1, -0.) is +1).  Output in
-    [-pi, pi] radians (the ends by rounding only), broadcast shape of the inputs.
+    ``ARSIN(S)``, moved to the far side (``SIGN(1, S) * pi - ARSIN(S)``) when
+    C < 0.  Each branch uses the inverse function that is well conditioned
+    there.  On the ARCOS branch |C| < 0.7072, where ``ARCOS(C) = pi/2 - ARSIN(C)``
+    holds to rounding (no cancellation), so one inverse-sine pass over the
+    batch serves both branches; ``tests/test_gimbals.py`` checks this against a
+    literal transcription with ARCOS.  Wherever ``S^2 + C^2 = 1`` the result is
+    ``atan2(S, C)``, except that S = -0 gives +pi where atan2 gives -pi
+    (Fortran's SIGN(1, -0.) is +1).  Output in [-pi, pi] radians (the ends by
+    rounding only), broadcast shape of the inputs.
     """
     s = np.asarray(s, dtype=np.float64)
     c = np.asarray(c, dtype=np.float64)
-    s, c = np.broadcast_arrays(s, c)
-    sign = np.where(s >= 0.0, 1.0, -1.0)  # Fortran SIGN(1, S); +1 for S = 0
     use_acos = np.abs(s) >= ARCTRIG_SWITCH
-    use_asin = ~use_acos
-    out = np.empty(s.shape)
-    # `where=` keeps each inverse function to its own branch: no domain warnings.
-    np.arccos(c, out=out, where=use_acos)
-    np.multiply(sign, out, out=out, where=use_acos)
-    np.arcsin(s, out=out, where=use_asin)
-    np.subtract(sign * np.pi, out, out=out, where=use_asin & (c < 0.0))
-    return out[()]
+    r = np.arcsin(np.clip(np.where(use_acos, c, s), -1.0, 1.0))
+    sign = np.where(s >= 0.0, 1.0, -1.0)  # Fortran SIGN(1, S); +1 for S = 0
+    far = np.where(c < 0.0, sign * np.pi - r, r)  # IF (C) 4: X * 3.141592654 - ARCTRIG
+    return np.where(use_acos, sign * (0.5 * np.pi - r), far)[()]
 
 
 def extract_yzx(
@@ -142,16 +150,22 @@ def extract_yzx(
     norm that eq 13 divides by (the caller decides when it is too small).
     Y and X are in (-pi, pi], Z in [-pi/2, pi/2].
     """
-    cos_z = np.hypot(a13, a11)
+    cos_z = np.sqrt(a13 * a13 + a11 * a11)  # |[-A13, 0, A11]|; hypot is ten times slower
     # Eq 13: Z'_D = Unit[-A(1,3), 0, A(1,1)].  At exactly cos_z = 0 only y + x (or y - x)
     # is defined; Z'_D = (0, 0, 1) then puts all of it in x.  Near 0 is the caller's error.
     lock = cos_z == 0.0
     inv = 1.0 / np.where(lock, 1.0, cos_z)
     zd1 = -a13 * inv
     zd3 = np.where(lock, 1.0, a11 * inv)
-    y = arctrig(zd1, zd3)  # eq 14
-    z = arctrig(a12, zd3 * a11 - zd1 * a13)  # eq 15
-    x = arctrig(zd1 * a21 + zd3 * a23, zd1 * a31 + zd3 * a33)  # eq 16
+    # The sine and cosine arguments of eqs 14, 15 and 16, side by side, through one ARCTRIG.
+    shape = np.broadcast_shapes(np.shape(a11), np.shape(a12), np.shape(a21), np.shape(a31))
+    sc = np.empty((2, 3, *shape))
+    sc[0, 0], sc[1, 0] = zd1, zd3  # eq 14
+    sc[0, 1] = a12  # eq 15
+    np.subtract(zd3 * a11, zd1 * a13, out=sc[1, 1])
+    np.add(zd1 * a21, zd3 * a23, out=sc[0, 2])  # eq 16
+    np.add(zd1 * a31, zd3 * a33, out=sc[1, 2])
+    y, z, x = arctrig(sc[0], sc[1])
     return y, z, x, cos_z
 
 
@@ -171,13 +185,9 @@ def gimbals_from_smnb(m: npt.ArrayLike) -> FloatArray:
         determined; OGA is then reported as the whole of it.
     """
     a = as_float_array("m", m, (3, 3), "a rotation matrix")
+    f = a.reshape(-1, 3, 3)
     i, mid, o, _ = extract_yzx(
-        a[..., 0, 0],
-        a[..., 0, 1],
-        a[..., 0, 2],
-        a[..., 1, 0],
-        a[..., 1, 2],
-        a[..., 2, 0],
-        a[..., 2, 2],
+        f[:, 0, 0], f[:, 0, 1], f[:, 0, 2], f[:, 1, 0], f[:, 1, 2], f[:, 2, 0], f[:, 2, 2]
     )
-    return np.stack([np.mod(i, 2 * np.pi), mid, np.mod(o, 2 * np.pi)], axis=-1)
+    out = np.stack([np.mod(i, 2 * np.pi), mid, np.mod(o, 2 * np.pi)], axis=-1)
+    return out.reshape((*a.shape[:-2], 3))

@@ -24,7 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _components as c
-from ._batch import run_chunked
+from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish
 from .checks import as_float_array, check_on_invalid
 from .eigen import (
@@ -77,8 +77,11 @@ def _angle(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.arctan2(np.sqrt(c.dot(x := c.cross(a, b), x)), c.dot(a, b))
 
 
-def _kernel(present: FloatArray, reference: FloatArray, m: FloatArray) -> dict[str, FloatArray]:
-    """Eqs 5-15 on component-major stars ``(2, 3, n)`` and ``M_R-DS`` ``(3, 3, n or 1)``."""
+def _kernel(
+    present: FloatArray, reference: FloatArray, m: FloatArray, *, star_angle_tol: float
+) -> Outputs:
+    """Eqs 5-15 on component-major stars ``(2, 3, n)`` and ``M_R-DS`` ``(3, 3, n or 1)``,
+    with each case's refusal reasons and warning flags."""
     s1, _ = c.unit(present[0])
     s2, _ = c.unit(present[1])
     r1, _ = c.unit(reference[0])
@@ -89,13 +92,22 @@ def _kernel(present: FloatArray, reference: FloatArray, m: FloatArray) -> dict[s
     u_d, sin_d = two_vector_frame(d1, d2)  # eq 7
     xd = c.transpose_times(u_d, u)  # eq 10: rows x_D, y_D, z_D
     torquing, cos_z = torquing_from_a1(xd)  # eqs 12-15
+    ap, ar = _angle(s1, s2), _angle(r1, r2)
+    sin_between = np.minimum(sin_s, sin_d)
+    reason = np.where(sin_between < DEGENERATE_SIN, int(Reason.AXES_PARALLEL), 0)
+    reason |= np.where(cos_z < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
+    poor = (ar < POOR_THETA - EDGE) | (ar > np.pi - POOR_THETA + EDGE)
+    flags = np.where(poor, int(Warn.THETA_POOR), 0)
+    flags |= np.where(np.abs(ap - ar) > star_angle_tol, int(Warn.STAR_ANGLE_DIFFERENCE), 0)
     return {
         "torquing": torquing,
         "desired_in_present": xd,
-        "angle_present": _angle(s1, s2),
-        "angle_reference": _angle(r1, r2),
-        "sin_between": np.minimum(sin_s, sin_d),
+        "angle_present": ap,
+        "angle_reference": ar,
+        "sin_between": sin_between,
         "cos_z": cos_z,
+        "reason": reason.astype(np.int64),
+        "flags": flags.astype(np.int64),
     }
 
 
@@ -153,17 +165,16 @@ def star_torquing_angles(
         cases.mark(_zero_stars(name, arr, on_inv), Reason.ZERO_VECTOR)
     cases.add("m_r_ds", m, rotation=True)
     cases.freeze()
-    res = run_chunked(_kernel, [cases.flat(present), cases.flat(reference), cases.flat(m)], cases.n)
-
-    cases.refuse(Reason.AXES_PARALLEL, res["sin_between"] < DEGENERATE_SIN)
-    cases.refuse(Reason.THETA_Z_NEAR_90, res["cos_z"] < DEGENERATE_SIN)
+    res = run_chunked(
+        _kernel,
+        [cases.rows(present), cases.rows(reference), cases.rows(m)],
+        cases.n,
+        sanitize=cases.sanitize,
+        star_angle_tol=tol,
+    )
+    cases.merge(res["reason"])
     cases.raise_first(lambda reason, i: _degenerate_message(reason, i, res))
-
-    ap, ar = res["angle_present"], res["angle_reference"]
-    poor = (ar < POOR_THETA - EDGE) | (ar > np.pi - POOR_THETA + EDGE)
-    flags = np.where(poor, int(Warn.THETA_POOR), 0)
-    flags |= np.where(np.abs(ap - ar) > tol, int(Warn.STAR_ANGLE_DIFFERENCE), 0)
-    flags = flags.astype(np.int64)
+    ap, ar, flags = res["angle_present"], res["angle_reference"], res["flags"]
 
     def message(w: Warn, i: int) -> str:
         if w is Warn.THETA_POOR:
@@ -205,9 +216,7 @@ def _zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.b
     return np.asarray(zero.any(axis=-1))
 
 
-def _degenerate_message(
-    reason: Reason, i: int, res: dict[str, FloatArray]
-) -> tuple[str, str, float]:
+def _degenerate_message(reason: Reason, i: int, res: Outputs) -> tuple[str, str, float]:
     if reason is Reason.AXES_PARALLEL:
         sep = float(res["angle_present"][i]) / DEG
         return (

@@ -18,6 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _components as c
+from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import as_float_array, check_on_invalid
 from .eigen import (
@@ -82,6 +83,26 @@ def _platform_ratio(
     rc = cases.add(names[0], as_float_array(names[0], refsmmat_csm, (3, 3), form), rotation=True)
     rl = cases.add(names[1], as_float_array(names[1], refsmmat_lm, (3, 3), form), rotation=True)
     return rc @ np.swapaxes(rl, -1, -2)
+
+
+def _kernel(csm: FloatArray, lm: FloatArray, ring: FloatArray, g: FloatArray | None) -> Outputs:
+    """Component-major readings ``(1, 3, n)``, ring angle ``(1, 1, n or 1)``, option ``g``."""
+    s_csm = smnb_components(*csm[0])  # (3, 3, n)
+    s_lm = smnb_components(*lm[0])
+    d = np.moveaxis(nominal_docking_matrix(ring[0, 0]), 0, -1)
+    a1 = c.transpose_times(s_csm, c.transpose_times(d, s_lm))  # SMNB_CSM^T D^T SMNB_LM
+    if g is not None:
+        a1 = c.times(g, a1)
+    torquing, cos_z = torquing_from_a1(a1)
+    sin_mga = np.maximum(np.abs(s_csm[0, 1]), np.abs(s_lm[0, 1]))
+    return {
+        "torquing": torquing,
+        "a1": a1,
+        "cos_z": cos_z,
+        "sin_mga": sin_mga,
+        "reason": np.where(cos_z < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0).astype(np.int64),
+        "flags": np.where(sin_mga > SIN_GIMBAL_LOCK_WARN, int(Warn.MGA_HIGH), 0).astype(np.int64),
+    }
 
 
 def transfer_lm_gimbals(
@@ -158,22 +179,16 @@ def transfer_torquing_angles(
     g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
     cases.add("ring_angle", ring[..., None, None])
     cases.freeze()
-    csm_f, lm_f, g_f = cases.flat(csm), cases.flat(lm), cases.flat(g)
-    ring_f = cases.flat(ring[..., None, None])
-    assert csm_f is not None and lm_f is not None and ring_f is not None
-    s_csm = smnb_components(*csm_f[0])  # component-major (3, 3, n)
-    s_lm = smnb_components(*lm_f[0])
-    d = np.moveaxis(nominal_docking_matrix(ring_f[0, 0]), 0, -1)
-    a1 = c.transpose_times(s_csm, c.transpose_times(d, s_lm))  # SMNB_CSM^T D^T SMNB_LM
-    if g_f is not None:
-        a1 = c.times(g_f, a1)
-    torquing, cos_z = torquing_from_a1(a1)
-    res = {"torquing": torquing, "a1": a1, "cos_z": cos_z}
-    cases.refuse(Reason.THETA_Z_NEAR_90, cos_z < DEGENERATE_SIN)
+    res = run_chunked(
+        _kernel,
+        [cases.rows(csm), cases.rows(lm), cases.rows(ring[..., None, None]), cases.rows(g)],
+        cases.n,
+        sanitize=cases.sanitize,
+    )
+    cases.merge(res["reason"])
     cases.raise_first(lambda reason, i: theta_z_message(res, i))
-    sin_mga = np.maximum(np.abs(s_csm[0, 1]), np.abs(s_lm[0, 1]))
-    flags = np.where(sin_mga > SIN_GIMBAL_LOCK_WARN, int(Warn.MGA_HIGH), 0).astype(np.int64)
-    msgs = cases.describe_warnings(flags, lambda w, i: mga_message(sin_mga, i))
+    flags = res["flags"]
+    msgs = cases.describe_warnings(flags, lambda w, i: mga_message(res["sin_mga"], i))
     f = finish(cases, res)
     return TransferSolution(
         torquing=f("torquing", 1),
