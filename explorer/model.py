@@ -119,6 +119,7 @@ def docked_view(p: Params) -> DockedView:
             mode=mode,
             x_axis_attitude=p.x_axis_attitude if mode == 2 else 1,
             reading_error=reading_error(p),
+            details=True,
             **option,
         )
     except DegenerateGeometryError as exc:
@@ -132,6 +133,8 @@ def docked_view(p: Params) -> DockedView:
         conventional_error = str(exc)
     axes_csm = axes_lm = None
     if eigen is not None:
+        assert eigen.rv1_csm is not None and eigen.rv2_csm is not None
+        assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
         axes_csm = np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm
         axes_lm = np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm
     return DockedView(

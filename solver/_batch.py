@@ -21,8 +21,8 @@ Outputs = dict[str, npt.NDArray[Any]]
 """A kernel's results by name, each with the batch as its last axis."""
 Kernel = Callable[..., Outputs]
 
-CHUNK = 4096
-"""Cases per chunk: its temporaries (two vehicles, so 2 x 4096 doubles each) stay in L2."""
+CHUNK = 8192
+"""Cases per chunk: long enough numpy passes for two threads to share, short enough for the cache."""
 PARALLEL_MIN = 4 * CHUNK
 """Batches smaller than this run on the calling thread: threads would cost more than they save."""
 
@@ -43,18 +43,22 @@ def _executor() -> ThreadPoolExecutor:
         return _pool
 
 
-def _chunk(rows: FloatArray | None, start: int, stop: int, sanitize: bool) -> FloatArray | None:
+def _chunk(
+    rows: FloatArray | None, start: int, stop: int, sanitize: bool, transpose: bool
+) -> FloatArray | None:
     """Rows ``start:stop`` of a batch-first input (a length-1 batch broadcasts), component-major.
 
-    The transposition happens here, in the worker thread, so it runs in parallel too.
+    The transposition happens here, in the worker thread, so it runs in parallel too;
+    ``transpose=False`` hands the kernel the batch-first rows themselves.
     """
     if rows is None:
         return None
     part = rows if rows.shape[0] == 1 else rows[start:stop]
-    out = np.ascontiguousarray(np.moveaxis(part, 0, -1), dtype=np.float64)
+    if transpose:
+        part = np.ascontiguousarray(np.moveaxis(part, 0, -1), dtype=np.float64)
     if sanitize:  # refused cases' NaN and inf become 0, so no formula warns about them
-        out[~np.isfinite(out)] = 0.0
-    return out
+        part = np.where(np.isfinite(part), part, 0.0)
+    return part
 
 
 def run_chunked(
@@ -63,6 +67,8 @@ def run_chunked(
     n: int,
     *,
     sanitize: bool = False,
+    keep: frozenset[str] | None = None,
+    transpose: bool = True,
     **options: object,
 ) -> Outputs:
     """``kernel(*inputs, **options)`` over a batch of ``n`` cases in chunks.
@@ -70,28 +76,47 @@ def run_chunked(
     ``inputs`` are batch-first ``(n, ...)`` (or ``(1, ...)`` to broadcast); the
     kernel sees each chunk component-major ``(..., m)``.  Every output of the
     kernel has the batch as its last axis; the chunks' outputs are written into
-    arrays of the full length.
+    arrays of the full length.  ``keep`` names the outputs to return (default all):
+    the others are the kernel's intermediates, not worth copying out of every chunk.
     """
     bounds = [(a, min(a + CHUNK, n)) for a in range(0, max(n, 1), CHUNK)]
 
     def run(bound: tuple[int, int]) -> Outputs:
-        return kernel(*(_chunk(x, *bound, sanitize) for x in inputs), **options)
+        res = kernel(*(_chunk(x, *bound, sanitize, transpose) for x in inputs), **options)
+        return res if keep is None else {k: v for k, v in res.items() if k in keep}
 
-    first = run(bounds[0])
     if len(bounds) == 1:
-        return first
-    out = {key: np.empty((*val.shape[:-1], n), dtype=val.dtype) for key, val in first.items()}
+        return run(bounds[0])
+    out: Outputs = {}
+    ready = threading.Event()  # set once the first chunk has sized the outputs
 
     def store(group: Sequence[tuple[int, int]]) -> None:
         for bound in group:
-            res = first if bound is bounds[0] else run(bound)
+            res = run(bound)
+            if not ready.is_set():
+                if bound is bounds[0]:
+                    for key, val in res.items():
+                        out[key] = np.empty((*val.shape[:-1], n), dtype=val.dtype)
+                    ready.set()
+                else:
+                    ready.wait()
+                    if not out:  # the first chunk failed; its thread reports why
+                        return
             for key, val in res.items():
                 out[key][..., bound[0] : bound[1]] = val
 
     w = workers()
     if n < PARALLEL_MIN or w == 1:
         store(bounds)
-    else:
-        # Interleaved groups of chunks, one per thread, so each thread gets an even share.
-        list(_executor().map(store, [bounds[i::w] for i in range(w)]))
+        return out
+    # Interleaved groups of chunks: the calling thread takes the first (which sizes the
+    # outputs) and the pool the others, all starting at once.
+    groups = [bounds[i::w] for i in range(w)]
+    futures = [_executor().submit(store, g) for g in groups[1:]]
+    try:
+        store(groups[0])
+    finally:
+        ready.set()  # never leave a worker waiting, even if this thread failed
+        for f in futures:
+            f.result()
     return out

@@ -38,14 +38,24 @@ class Cases:
         self.on_invalid = on_invalid
         self._inputs: list[tuple[str, FloatArray]] = []
         self._bad: list[tuple[BoolArray, Reason]] = []
+        self._deferred: list[tuple[str, FloatArray]] = []
         self.shape: tuple[int, ...] = ()
         self.n = 1
         self._reason: IntArray = np.zeros(1, dtype=np.int64)
 
-    def add(self, name: str, arr: FloatArray, *, rotation: bool = False) -> FloatArray:
+    def add(
+        self, name: str, arr: FloatArray, *, rotation: bool = False, kernel_checks: bool = False
+    ) -> FloatArray:
         """Register an input of shape ``(..., a, b)``; NaN, inf and (for ``rotation``)
-        non-rotation matrices are raised at once or marked as refused cases."""
+        non-rotation matrices are raised at once or marked as refused cases.
+
+        With ``kernel_checks`` the finiteness test is left to the kernel, which
+        runs it chunk by chunk on every core and reports it to :meth:`nonfinite`.
+        """
         self._inputs.append((name, arr))
+        if kernel_checks:
+            self._deferred.append((name, arr))
+            return arr
         nonfinite = nonfinite_cases(name, arr, 2, self.on_invalid)
         self._bad.append((nonfinite, Reason.NONFINITE_INPUT))
         if rotation:
@@ -85,8 +95,19 @@ class Cases:
 
     @property
     def sanitize(self) -> bool:
-        """Some input holds NaN or inf: the kernel must zero it (those cases are refused)."""
+        """Some checked input holds NaN or inf: zero it before the kernel (those cases are
+        refused); ``kernel_checks`` inputs are the kernel's own business."""
         return bool((self._reason & int(Reason.NONFINITE_INPUT)).any())
+
+    def nonfinite(self, bad: BoolArray) -> None:
+        """The kernel found NaN or inf in the flat cases ``bad`` of the ``kernel_checks``
+        inputs: raise as :meth:`add` would, or refuse those cases."""
+        if not bad.any():
+            return
+        if self.on_invalid == "raise":
+            for name, arr in self._deferred:  # the first offending input raises, by name
+                nonfinite_cases(name, arr, 2, "raise")
+        self._reason = np.where(bad, self._reason | int(Reason.NONFINITE_INPUT), self._reason)
 
     def merge(self, geometry: IntArray) -> None:
         """Add the kernel's geometry reasons (flat ``(n,)``), except where an input was refused."""

@@ -44,7 +44,7 @@ def unit(a: FloatArray) -> tuple[FloatArray, FloatArray]:
     norm against their threshold and refuse those cases.
     """
     norm = np.sqrt(dot(a, a))
-    return a * (1.0 / np.where(norm > 0.0, norm, 1.0)), norm
+    return a * (1.0 / np.maximum(norm, 1e-300)), norm
 
 
 def arccos_clipped(c: FloatArray) -> FloatArray:

@@ -170,12 +170,78 @@ def build_parser() -> argparse.ArgumentParser:
         p = sub.add_parser(name, help=help_text, description=help_text)
         p.add_argument("file", metavar="FILE", help="JSON input file, or - for stdin")
         p.add_argument("--json", action="store_true", help="print the result as JSON")
+    text = "Monte Carlo accuracy study: residual platform error over phi x theta (modes 1 and 2) and of the conventional transfer against misalignment, with the predicted error"
+    acc = sub.add_parser("accuracy", help=text.split(":")[0], description=text)
+    acc.add_argument(
+        "--cases",
+        type=_positive_int,
+        default=50_000,
+        help="Monte Carlo cases in all, spread over the cells (default 50000)",
+    )
+    acc.add_argument(
+        "--noise",
+        default="cdu",
+        metavar="cdu|gauss:SIGMA_ARCSEC",
+        help="reading noise: CDU quantization (default) or Gaussian with sigma in arcsec",
+    )
+    acc.add_argument("--plot", metavar="FILE.png", help="write heat maps of the table to FILE.png")
+    acc.add_argument("--seed", type=int, default=1969, help="random seed (default 1969)")
+    acc.add_argument("--json", action="store_true", help="print the table as JSON")
     return parser
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number of cases, got {text!r}"
+        ) from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1 case, got {value}")
+    return value
+
+
+def _progress(done: int, total: int, what: str) -> None:
+    """A one-line progress bar on stderr (only when stderr is a terminal)."""
+    width = 30
+    filled = width * done // total
+    end = "\n" if done == total else ""
+    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {what:<45s}{end}")
+    sys.stderr.flush()
+
+
+def _accuracy(args: argparse.Namespace) -> str:
+    from . import study
+
+    try:
+        noise = study.Noise.parse(args.noise)
+    except ValueError as exc:
+        raise CliError(f"--noise: {exc}", EXIT_USAGE) from None
+    if args.plot is not None:
+        try:
+            import matplotlib  # noqa: F401
+        except ImportError:
+            raise CliError(
+                "--plot needs matplotlib: `uv sync --extra plot` or `pip install matplotlib`",
+                EXIT_USAGE,
+            ) from None
+    result = study.run(
+        args.cases, noise, seed=args.seed, progress=_progress if sys.stderr.isatty() else None
+    )
+    if args.plot is not None:
+        try:
+            study.plot(result, args.plot)
+        except OSError as exc:
+            raise CliError(f"cannot write {args.plot}: {exc.strerror or exc}", EXIT_INPUT) from None
+    return json.dumps(study.to_json(result), indent=2) if args.json else study.table(result)
 
 
 def run(argv: Sequence[str] | None = None) -> str:
     """Parse ``argv``, solve, and return the text to print; raises CliError."""
     args = build_parser().parse_args(argv)
+    if args.command == "accuracy":
+        return _accuracy(args)
     doc = _read(args.file)
     solve = COMMANDS[args.command][0]
     try:

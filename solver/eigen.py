@@ -24,6 +24,7 @@ section-4 A1 line, the mode-2 footnote) are listed in the README and pinned by
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,7 +35,7 @@ from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import as_float_array, check_on_invalid
 from .flags import Reason, Warn
-from .gimbals import extract_yzx, smnb_from_trig
+from .gimbals import extract_yzx, sin_cos, smnb_from_trig
 from .units import CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -77,14 +78,12 @@ class DockedSolution:
     valid, reason : (...) bool and int
         False and the :class:`solver.flags.Reason` bits where a case was refused
         (only with ``on_invalid="nan"``; its outputs are then NaN).
-    phi1_lm, phi2_lm, theta_lm : (...)
-        The same angles from the LM readings; they agree with the CSM's up to
-        reading errors when the readings are consistent.
-    rv1_csm, rv2_csm, rv1_lm, rv2_lm : (..., 3)
+    rv1_csm, rv2_csm, rv1_lm, rv2_lm : (..., 3) or None
         The eigen axes in CSM and LM stable-member coordinates (in mode 2, RV2
-        is the docked X axis).
-    a1 : (..., 3, 3)
-        ``A1``: rows are the desired SM axes in present LM SM coordinates.
+        is the docked X axis); with ``details=True`` only.
+    a1 : (..., 3, 3) or None
+        ``A1``: rows are the desired SM axes in present LM SM coordinates; with
+        ``details=True`` only.
     mode : int
         1 or 2.
     """
@@ -97,28 +96,22 @@ class DockedSolution:
     warning_flags: npt.NDArray[np.int64]
     valid: npt.NDArray[np.bool_]
     reason: npt.NDArray[np.int64]
-    phi1_lm: FloatArray
-    phi2_lm: FloatArray | None
-    theta_lm: FloatArray
-    rv1_csm: FloatArray
-    rv2_csm: FloatArray
-    rv1_lm: FloatArray
-    rv2_lm: FloatArray
-    a1: FloatArray
+    rv1_csm: FloatArray | None
+    rv2_csm: FloatArray | None
+    rv1_lm: FloatArray | None
+    rv2_lm: FloatArray | None
+    a1: FloatArray | None
     mode: int
 
 
-def eigen_axis(
-    a: FloatArray, b: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """Eqs 2-4 and 17 for component-major SMNBs ``a``, ``b`` of shape ``(3, 3, n)``.
+def eigen_axis(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Eqs 2-4 for component-major SMNBs ``a``, ``b`` of shape ``(3, 3, n)``, and eq 17's cosine.
 
-    ``R = a^T b``, ``S = R^T - R``, ``RV = Unit[S32, S13, S21]``,
-    ``phi = ARCOS[(trace R - 1) / 2]``.
+    ``R = a^T b``, ``S = R^T - R``, ``RV = Unit[S32, S13, S21]``.
 
-    Returns ``(RV, sin_phi, phi, sin_half_phi)``: the unit eigen axis ``(3, n)``,
-    ``|[S32, S13, S21]| / 2 = sin(phi)``, phi, and ``sin(phi / 2)`` (for the
-    consistency tolerances).
+    Returns ``(RV, sin_phi, cos_phi)``: the unit eigen axis ``(3, n)``,
+    ``|[S32, S13, S21]| / 2 = sin(phi)`` and ``(trace R - 1) / 2 = cos(phi)``
+    (clipped to [-1, 1] against rounding); eq 17 is ``phi = ARCOS[cos_phi]``.
     """
     r = c.transpose_times(a, b)  # eqs 2a/2b, 5a/5b
     v = c.alloc((3,), r[0, 0])
@@ -127,19 +120,20 @@ def eigen_axis(
     np.subtract(r[0, 1], r[1, 0], out=v[2])  # S21 = R12 - R21
     rv, norm = c.unit(v)  # eqs 3, 4, 6, 7
     cos_phi = np.clip(0.5 * (r[0, 0] + r[1, 1] + r[2, 2] - 1.0), -1.0, 1.0)
-    return rv, 0.5 * norm, np.arccos(cos_phi), np.sqrt(0.5 * (1.0 - cos_phi))
+    return rv, 0.5 * norm, cos_phi
 
 
 def two_vector_frame(v1: FloatArray, v2: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Eqs 8-11 (1972 eqs 6-7): rows ``UX, UY, UZ`` as a ``(3, 3, n)`` matrix, and ``|UX x U2|``.
 
     ``UX = Unit[v1]``, ``UY = Unit[Unit[v1] x Unit[v2]]``, ``UZ = UX x UY``.
+    ``v1`` and ``v2`` must already be unit vectors (the eigen axes are the
+    output of a Unit[]), so the inner Unit[] are the identity and are skipped.
     The second output is sin of the angle between the vectors; where it is 0
     the frame is undefined (UY is then 0) and the caller refuses the case.
     """
-    ux, _ = c.unit(v1)
-    u2, _ = c.unit(v2)
-    uy, sin_between = c.unit(c.cross(ux, u2))
+    ux = v1
+    uy, sin_between = c.unit(c.cross(ux, v2))
     frame = c.alloc((3, 3), ux[0])
     frame[0], frame[1], frame[2] = ux, uy, c.cross(ux, uy)
     return frame, sin_between
@@ -164,8 +158,8 @@ def _kernel(
     x_axis_attitude: int,
     reading_error: float,
 ) -> Outputs:
-    """The whole method on component-major readings ``(k, 3, n)``; ``g`` is the option's
-    ``REFSMMAT_LM,desired REFSMMAT_CSM^T`` as ``(3, 3, n or 1)`` or None.
+    """The whole method on batch-first readings ``(n, k, 3)``; ``g`` is the option's
+    ``REFSMMAT_LM,desired REFSMMAT_CSM^T`` as ``(n or 1, 3, 3)`` or None.
 
     Eqs 2-4 (CSM) and 5-7 (LM), and eqs 8-9 and 10-11, are the same formulas
     on each vehicle's readings, so both vehicles go through them together: the
@@ -173,46 +167,57 @@ def _kernel(
     reasons and warning flags of each case are worked out here too, so that
     they run chunk by chunk on every core.
     """
-    n = csm.shape[-1]
-    k = csm.shape[0]
-    # Every reading in one array (angle, attitude, case), CSM cases then LM cases, so that
-    # eq 1 and eqs 2-7 are each a few long passes (long passes are what two threads share).
+    n = csm.shape[0]
+    k = csm.shape[1]
+    # Every reading in one component-major array (angle, attitude, case), CSM cases then
+    # LM cases, so that eq 1 and eqs 2-7 are each a few long passes (long passes are what
+    # two threads share); the one copy here is the transposition from batch-first.
     both = np.empty((3, k, 2 * n))
-    both[..., :n] = csm.transpose(1, 0, 2)
-    both[..., n:] = lm.transpose(1, 0, 2)
+    both[..., :n] = csm.transpose(2, 1, 0)
+    both[..., n:] = lm.transpose(2, 1, 0)
     flat = both.reshape(3, k * 2 * n)
-    s_all = smnb_from_trig(np.sin(flat), np.cos(flat))  # eq 1: (3, 3, k * 2n)
+    # NaN or inf in a reading: report the case, and zero it so that no formula warns.
+    finite = np.isfinite(flat)
+    nonfinite = np.asarray(~finite.all(axis=0).reshape(k, 2, n).all(axis=0).all(axis=0))
+    if nonfinite.any():
+        flat[~finite] = 0.0
+    s_all = smnb_from_trig(*sin_cos(flat))  # eq 1: (3, 3, k * 2n)
     w = 2 * n
     out: Outputs = {}
     if mode == 1:
         # R1 = SMNB1^T SMNB2 and R2 = SMNB2^T SMNB3 for both vehicles, in one pass.
-        rv, sin_phi, phi, half = eigen_axis(s_all[..., : 2 * w], s_all[..., w:])
+        rv, sin_phi, cos_phi = eigen_axis(s_all[..., : 2 * w], s_all[..., w:])
         rv1, rv2 = rv[:, :w], rv[:, w:]
-        sin1, phi1, half1 = sin_phi[:w], phi[:w], half[:w]
+        sin1, cos1 = sin_phi[:w], cos_phi[:w]
         out.update(
-            phi2=phi[w + 0 : w + n],
-            phi2_lm=phi[w + n :],
+            phi2=np.arccos(cos_phi[w : w + n]),  # eq 17 (CSM, as section 4 says)
+            cos_phi2=cos_phi[w : w + n],
+            cos_phi2_lm=cos_phi[w + n :],
+            sin_phi2_csm=sin_phi[w : w + n],
             sin_phi2=np.minimum(sin_phi[w : w + n], sin_phi[w + n :]),
-            sin_half_phi2=half[w : w + n],
         )
     else:
-        rv1, sin1, phi1, half1 = eigen_axis(s_all[..., :w], s_all[..., w:])
+        rv1, sin1, cos1 = eigen_axis(s_all[..., :w], s_all[..., w:])
         # Eqs 20a/20b and 22a/22b: -row 1 of the CSM SMNB, +row 1 of the LM's (LM +X is CSM -X).
         j = x_axis_attitude - 1
         rv2, _ = c.unit(s_all[0, :, j * w : (j + 1) * w] * np.repeat([-1.0, 1.0], n))
     frames, sin_t = two_vector_frame(rv1, rv2)  # eqs 8-9 (N) and 10-11 (M)
     a = c.transpose_times(frames[..., :n], frames[..., n:])  # eq 12: A = N^T M
-    a1 = a if g is None else c.times(g, a)  # section 4 option
+    a1 = a if g is None else c.times(np.ascontiguousarray(g.transpose(1, 2, 0)), a)  # section 4
     torquing, cos_z = torquing_from_a1(a1)  # eqs 13-16
-    theta = c.arccos_clipped(c.dot(rv1, rv2))  # eq 18 (a dot product)
+    cos_theta = np.clip(c.dot(rv1, rv2), -1.0, 1.0)  # both vehicles
+    theta = np.arccos(cos_theta[:n])  # eq 18 (a dot product)
     # |sin MGA| = |SMNB(1,2)|, the largest over all the readings of a case.
     sin_mga = np.abs(s_all[0, 1]).reshape(k, 2, n).max(axis=(0, 1))
     out.update(
         torquing=torquing,
-        phi1=phi1[:n],
-        phi1_lm=phi1[n:],
-        theta=theta[:n],
-        theta_lm=theta[n:],
+        phi1=np.arccos(cos1[:n]),  # eq 17
+        cos_phi1=cos1[:n],
+        cos_phi1_lm=cos1[n:],
+        sin_phi1_csm=sin1[:n],
+        theta=theta,
+        cos_theta=cos_theta[:n],
+        cos_theta_lm=cos_theta[n:],
         rv1_csm=rv1[:, :n],
         rv2_csm=rv2[:, :n],
         rv1_lm=rv1[:, n:],
@@ -220,13 +225,19 @@ def _kernel(
         a1=a1,
         sin_phi1=np.minimum(sin1[:n], sin1[n:]),
         sin_theta=np.minimum(sin_t[:n], sin_t[n:]),
+        sin_theta_csm=sin_t[:n],
+        sin_theta_lm=sin_t[n:],
         cos_z=cos_z,
         sin_mga_max=sin_mga,
-        sin_half_phi1=half1[:n],
     )
+    out["nonfinite"] = nonfinite
     out["reason"] = _refusals(out, mode)
     out["flags"] = _warnings(out, mode, reading_error)
     return out
+
+
+RESULT_KEYS = frozenset({"torquing", "phi1", "phi2", "theta", "reason", "flags", "nonfinite"})
+"""The kernel outputs a result always carries; the rest are kept with ``details=True``."""
 
 
 def _refusals(res: Outputs, mode: int) -> npt.NDArray[np.int64]:
@@ -269,6 +280,7 @@ def docked_torquing_angles(
     refsmmat_lm_desired: npt.ArrayLike | None = None,
     reading_error: float = CDU_COUNT / 2,
     on_invalid: str = "raise",
+    details: bool = False,
 ) -> DockedSolution:
     """LM gyro torquing angles from simultaneous CSM and LM gimbal readings (eigen vector method).
 
@@ -293,6 +305,9 @@ def docked_torquing_angles(
     on_invalid : {"raise", "nan"}
         "raise" (default): the first refused case raises.  "nan": refused cases
         come back as NaN with ``valid`` False and their ``reason`` bits.
+    details : bool
+        Also return the eigen axes (``rv1_csm`` ... ``rv2_lm``) and ``a1``; they
+        are None otherwise, which keeps large batches lean.
 
     Returns
     -------
@@ -321,25 +336,35 @@ def docked_torquing_angles(
     lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
 
     cases = Cases(on_inv)
-    cases.add("csm_gimbals", csm)
-    cases.add("lm_gimbals", lm)
+    cases.add("csm_gimbals", csm, kernel_checks=True)
+    cases.add("lm_gimbals", lm, kernel_checks=True)
     g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
     cases.freeze()
+    inputs = [cases.rows(csm), cases.rows(lm), cases.rows(g)]
+    options = {"mode": mode, "x_axis_attitude": xatt, "reading_error": err}
+    keep = None if details else RESULT_KEYS
     res = run_chunked(
-        _kernel,
-        [cases.rows(csm), cases.rows(lm), cases.rows(g)],
-        cases.n,
-        sanitize=cases.sanitize,
-        mode=mode,
-        x_axis_attitude=xatt,
-        reading_error=err,
+        _kernel, inputs, cases.n, sanitize=cases.sanitize, keep=keep, transpose=False, **options
     )
+
+    def detail(i: int) -> Outputs:
+        """Every kernel output of flat case i (the messages need more than the result keeps)."""
+        one = [None if x is None else x[i : i + 1] if x.shape[0] > 1 else x for x in inputs]
+        return run_chunked(
+            _kernel, one, 1, sanitize=cases.sanitize, keep=None, transpose=False, **options
+        )
+
+    cases.nonfinite(res["nonfinite"])
     cases.merge(res["reason"])
-    cases.raise_first(lambda reason, i: _degenerate_message(reason, i, res, mode))
+    cases.raise_first(lambda reason, i: _degenerate_message(reason, 0, detail(i), mode))
 
     flags = res["flags"]
-    msgs = cases.describe_warnings(flags, lambda w, i: _warning_message(w, i, res, mode, err))
+    msgs = cases.describe_warnings(flags, lambda w, i: _warning_message(w, 0, detail(i), mode, err))
     f = finish(cases, res)
+
+    def extra(key: str, n_tail: int) -> FloatArray | None:
+        return f(key, n_tail) if details else None
+
     return DockedSolution(
         torquing=f("torquing", 1),
         phi1=f("phi1"),
@@ -349,20 +374,17 @@ def docked_torquing_angles(
         warning_flags=cases.shaped(flags),
         valid=cases.valid(),
         reason=cases.reasons(),
-        phi1_lm=f("phi1_lm"),
-        phi2_lm=f("phi2_lm") if mode == 1 else None,
-        theta_lm=f("theta_lm"),
-        rv1_csm=f("rv1_csm", 1),
-        rv2_csm=f("rv2_csm", 1),
-        rv1_lm=f("rv1_lm", 1),
-        rv2_lm=f("rv2_lm", 1),
-        a1=f("a1", 2),
+        rv1_csm=extra("rv1_csm", 1),
+        rv2_csm=extra("rv2_csm", 1),
+        rv1_lm=extra("rv1_lm", 1),
+        rv2_lm=extra("rv2_lm", 1),
+        a1=extra("a1", 2),
         mode=mode,
     )
 
 
 def consistency_tolerances(
-    sin_half_phi1: FloatArray, sin_half_phi2: FloatArray | None, reading_error: float
+    cos_phi1: FloatArray, cos_phi2: FloatArray | None, reading_error: float
 ) -> tuple[float, FloatArray]:
     """Largest CSM-minus-LM differences of phi and theta that reading errors explain.
 
@@ -371,32 +393,51 @@ def consistency_tolerances(
     rotation is a metric) and each eigen axis, to first order, by at most
     ``6 e / (2 sin(phi / 2))``; the mode-2 X axis by at most ``3 e``.  A
     CSM-minus-LM difference doubles each bound.  Returns (phi_tol, theta_tol)
-    in radians.  Arguments are sin(phi / 2) of the CSM's rotations (None for mode 2).
+    in radians.  Arguments are cos(phi) of the CSM's rotations (None for mode 2);
+    ``sin(phi / 2) = sqrt((1 - cos phi) / 2)``.
     """
     e = reading_error
     phi_tol = 12.0 * e + ROUNDING_FLOOR
-    axis1 = 3.0 * e / np.maximum(sin_half_phi1, 1e-12)
-    axis2 = 3.0 * e / np.maximum(sin_half_phi2, 1e-12) if sin_half_phi2 is not None else 3.0 * e
+
+    def axis(cos_phi: FloatArray) -> FloatArray:
+        return 3.0 * e / np.maximum(np.sqrt(0.5 * (1.0 - cos_phi)), 1e-12)
+
+    axis1 = axis(cos_phi1)
+    axis2 = axis(cos_phi2) if cos_phi2 is not None else 3.0 * e
     return phi_tol, 2.0 * (axis1 + axis2) + ROUNDING_FLOOR
+
+
+def _phi_disagree(
+    cos_csm: FloatArray, sin_csm: FloatArray, cos_lm: FloatArray, tol: float
+) -> npt.NDArray[np.bool_]:
+    """``|phi_LM - phi_CSM| > tol`` without ARCOS (phi in [0, pi], cos decreasing on it):
+    phi_LM beyond phi_CSM + tol means cos phi_LM < cos(phi_CSM + tol), and so on."""
+    ct, st = math.cos(tol), math.sin(tol)
+    above = (cos_csm > -ct) & (cos_lm < cos_csm * ct - sin_csm * st)
+    below = (cos_csm < ct) & (cos_lm > cos_csm * ct + sin_csm * st)
+    return above | below
 
 
 def _warnings(res: Outputs, mode: int, err: float) -> npt.NDArray[np.int64]:
     phi2 = res.get("phi2")
-    flags = np.zeros(res["phi1"].shape, dtype=np.int64)
-    flags |= np.where(res["phi1"] < POOR_PHI - EDGE, int(Warn.PHI1_SMALL), 0)
+    flags = (res["phi1"] < POOR_PHI - EDGE) * int(Warn.PHI1_SMALL)
     theta = res["theta"]
     poor = (theta < POOR_THETA - EDGE) | (theta > np.pi - POOR_THETA + EDGE)
-    flags |= np.where(poor, int(Warn.THETA_POOR), 0)
-    flags |= np.where(res["sin_mga_max"] > SIN_GIMBAL_LOCK_WARN, int(Warn.MGA_HIGH), 0)
-    phi_tol, theta_tol = consistency_tolerances(res["sin_half_phi1"], res.get("sin_half_phi2"), err)
-    dphi = np.abs(res["phi1"] - res["phi1_lm"])
+    flags |= poor * int(Warn.THETA_POOR)
+    flags |= (res["sin_mga_max"] > SIN_GIMBAL_LOCK_WARN) * int(Warn.MGA_HIGH)
+    phi_tol, theta_tol = consistency_tolerances(res["cos_phi1"], res.get("cos_phi2"), err)
+    dphi = _phi_disagree(res["cos_phi1"], res["sin_phi1_csm"], res["cos_phi1_lm"], phi_tol)
     if phi2 is not None:
-        flags |= np.where(phi2 < POOR_PHI - EDGE, int(Warn.PHI2_SMALL), 0)
-        dphi = np.maximum(dphi, np.abs(phi2 - res["phi2_lm"]))
-    flags |= np.where(dphi > phi_tol, int(Warn.PHI_DISAGREE), 0)
-    dtheta = np.abs(theta - res["theta_lm"])
-    flags |= np.where(dtheta > theta_tol, int(Warn.THETA_DISAGREE), 0)
-    return flags
+        flags |= (phi2 < POOR_PHI - EDGE) * int(Warn.PHI2_SMALL)
+        dphi |= _phi_disagree(res["cos_phi2"], res["sin_phi2_csm"], res["cos_phi2_lm"], phi_tol)
+    flags |= dphi * int(Warn.PHI_DISAGREE)
+    # |theta_LM - theta_CSM| > tol  <=>  cos(theta_LM - theta_CSM) < cos(tol), without ARCOS;
+    # cos(tol) to its t^6 term, which is monotonic on [0, pi] and below -1 at pi (never flags).
+    cos_diff = res["cos_theta_lm"] * res["cos_theta"] + res["sin_theta_lm"] * res["sin_theta_csm"]
+    t2 = np.minimum(theta_tol, np.pi) ** 2
+    cos_tol = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0 - t2 / 720.0))
+    flags |= (cos_diff < cos_tol) * int(Warn.THETA_DISAGREE)
+    return flags.astype(np.int64)
 
 
 def _deg(x: FloatArray, i: int) -> str:
@@ -421,20 +462,26 @@ def _warning_message(w: Warn, i: int, res: Outputs, mode: int, err: float) -> st
         )
     if w is Warn.MGA_HIGH:
         return mga_message(res["sin_mga_max"], i)
-    half2 = res.get("sin_half_phi2")
+    cos2 = res.get("cos_phi2")
     phi_tol, theta_tol = consistency_tolerances(
-        res["sin_half_phi1"][i : i + 1], None if half2 is None else half2[i : i + 1], err
+        res["cos_phi1"][i : i + 1], None if cos2 is None else cos2[i : i + 1], err
     )
     if w is Warn.PHI_DISAGREE:
-        pairs = [("phi1", "phi1_lm")] + ([("phi2", "phi2_lm")] if mode == 1 else [])
-        name, lm = max(pairs, key=lambda p: abs(float(res[p[0]][i] - res[p[1]][i])))
+        lm_phi = {
+            f"phi{j}": np.arccos(res[f"cos_phi{j}_lm"][i : i + 1])
+            for j in (1, 2)
+            if f"phi{j}" in res
+        }
+        name = max(lm_phi, key=lambda p: abs(float(res[p][i] - lm_phi[p][0])))
+        lm_value = lm_phi[name]
         return (
-            f"CSM and LM disagree on {name}: {_deg(res[name], i)} vs {_deg(res[lm], i)}, more "
+            f"CSM and LM disagree on {name}: {_deg(res[name], i)} vs {_deg(lm_value, 0)}, more "
             f"than reading errors explain ({phi_tol / DEG:.4f} deg); the readings were not "
             "simultaneous or the tunnel flexed"
         )
     return (
-        f"CSM and LM disagree on theta: {_deg(res['theta'], i)} vs {_deg(res['theta_lm'], i)}, "
+        f"CSM and LM disagree on theta: {_deg(res['theta'], i)} vs "
+        f"{_deg(np.arccos(res['cos_theta_lm']), i)}, "
         f"more than reading errors explain ({float(theta_tol[0]) / DEG:.4f} deg); the readings "
         "were not simultaneous, the tunnel flexed"
         + (", or the X axes are not antiparallel" if mode == 2 else "")

@@ -57,8 +57,29 @@ def smnb_components(iga: FloatArray, mga: FloatArray, oga: FloatArray) -> FloatA
     ``out[i, j]`` is element (i+1, j+1) of SMNB.  Multiplying out saves the
     zero products of the three sparse factors; tests pin it to ``q3 @ q2 @ q1``.
     """
-    g = np.stack([iga, mga, oga])
-    return smnb_from_trig(np.sin(g), np.cos(g))
+    return smnb_from_trig(*sin_cos(np.stack([iga, mga, oga])))
+
+
+def sin_cos(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``(sin x, cos x)`` from one tangent of the half angle: ``t = tan(x/2)``,
+    ``sin x = 2t / (1 + t^2)``, ``cos x = (1 - t^2) / (1 + t^2)``.
+
+    One transcendental call instead of two: the method needs both of all 18
+    gimbal angles of a case, which is most of a batch's work.  Exact to an
+    ulp or two (at x = pi, t is 1.6e16 and the formulas still give
+    1.2e-16 and -1); ``tests/test_gimbals.py`` compares with np.sin and np.cos.
+    """
+    # In place: each line one pass over the batch, and no temporaries to allocate.
+    t = np.multiply(x, 0.5)
+    np.tan(t, out=t)
+    t2 = np.multiply(t, t)
+    d = np.add(t2, 1.0)
+    np.reciprocal(d, out=d)
+    cos = np.subtract(1.0, t2, out=t2)
+    cos *= d
+    t *= d
+    t *= 2.0
+    return t, cos
 
 
 def smnb_from_trig(sin: FloatArray, cos: FloatArray) -> FloatArray:
@@ -127,11 +148,16 @@ def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
     """
     s = np.asarray(s, dtype=np.float64)
     c = np.asarray(c, dtype=np.float64)
-    use_acos = np.abs(s) >= ARCTRIG_SWITCH
-    r = np.arcsin(np.clip(np.where(use_acos, c, s), -1.0, 1.0))
-    sign = np.where(s >= 0.0, 1.0, -1.0)  # Fortran SIGN(1, S); +1 for S = 0
-    far = np.where(c < 0.0, sign * np.pi - r, r)  # IF (C) 4: X * 3.141592654 - ARCTRIG
-    return np.where(use_acos, sign * (0.5 * np.pi - r), far)[()]
+    # Branch choices as 0/1 factors: x * 1 and x * 0 are exact, and this is several
+    # times faster than np.where on a batch.
+    acos = (np.abs(s) >= ARCTRIG_SWITCH).astype(np.float64)  # IF (SP - 0.7072) 1, 2, 2
+    asin = 1.0 - acos
+    r = np.arcsin(np.clip(acos * c + asin * s, -1.0, 1.0))
+    sign = 2.0 * (s >= 0.0) - 1.0  # Fortran SIGN(1, S); +1 for S = 0
+    far = asin * (c < 0.0)  # IF (C) 4, 3, 3 on the ARSIN branch
+    # 2: X * ARCOS[C] = X (pi/2 - ARSIN[C]);  1: ARSIN[S];  4: X * pi - ARSIN[S].
+    out = acos * (sign * (0.5 * np.pi - r)) + (asin - far) * r + far * (sign * np.pi - r)
+    return out[()]
 
 
 def extract_yzx(
@@ -153,10 +179,9 @@ def extract_yzx(
     cos_z = np.sqrt(a13 * a13 + a11 * a11)  # |[-A13, 0, A11]|; hypot is ten times slower
     # Eq 13: Z'_D = Unit[-A(1,3), 0, A(1,1)].  At exactly cos_z = 0 only y + x (or y - x)
     # is defined; Z'_D = (0, 0, 1) then puts all of it in x.  Near 0 is the caller's error.
-    lock = cos_z == 0.0
-    inv = 1.0 / np.where(lock, 1.0, cos_z)
+    inv = 1.0 / np.maximum(cos_z, 1e-300)
     zd1 = -a13 * inv
-    zd3 = np.where(lock, 1.0, a11 * inv)
+    zd3 = a11 * inv + (cos_z == 0.0)  # at cos_z = 0, a11 = 0 and Z'_D = (0, 0, 1)
     # The sine and cosine arguments of eqs 14, 15 and 16, side by side, through one ARCTRIG.
     shape = np.broadcast_shapes(np.shape(a11), np.shape(a12), np.shape(a21), np.shape(a31))
     sc = np.empty((2, 3, *shape))

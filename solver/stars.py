@@ -86,8 +86,8 @@ def _kernel(
     s2, _ = c.unit(present[1])
     r1, _ = c.unit(reference[0])
     r2, _ = c.unit(reference[1])
-    d1 = c.matvec(m, r1)  # eq 5a
-    d2 = c.matvec(m, r2)  # eq 5b
+    d1, _ = c.unit(c.matvec(m, r1))  # eq 5a (M_R-DS is a rotation only to 1e-6: keep them unit)
+    d2, _ = c.unit(c.matvec(m, r2))  # eq 5b
     u, sin_s = two_vector_frame(s1, s2)  # eq 6
     u_d, sin_d = two_vector_frame(d1, d2)  # eq 7
     xd = c.transpose_times(u_d, u)  # eq 10: rows x_D, y_D, z_D

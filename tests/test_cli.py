@@ -321,3 +321,44 @@ def test_warnings_are_printed(capsys, tmp_path):
     assert "|MGA| = 75.00 deg" in out and "disagree" in out
     status, out, _ = run(capsys, "docked", write(tmp_path, d), "--json")
     assert any("GIMBAL LOCK" in w for w in json.loads(out)["warnings"])
+
+
+def test_accuracy_command_json(capsys):
+    status, out, err = run(capsys, "accuracy", "--cases", "940", "--json", "--seed", "2")
+    assert status == 0 and err == ""
+    doc = json.loads(out)
+    assert list(doc) == ["mode1", "mode2", "conventional"]
+    assert len(doc["mode1"]) == len(doc["mode2"]) == 20
+    assert all(c["predicted_arcsec"] > 0 for c in doc["mode1"])
+
+
+def test_accuracy_command_table_plot_and_gauss(capsys, tmp_path):
+    png = tmp_path / "acc.png"
+    status, out, _ = run(
+        capsys, "accuracy", "--cases", "470", "--noise", "gauss:10", "--plot", str(png)
+    )
+    assert status == 0
+    assert "MODE 1" in out and "MODE 2" in out and "CONVENTIONAL TRANSFER" in out
+    assert "Gaussian, sigma = 10 arcsec" in out
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    ("argv", "status", "text"),
+    [
+        (
+            ["accuracy", "--noise", "gauss:abc"],
+            2,
+            "--noise: Expected the noise to be 'cdu' or 'gauss:SIGMA_ARCSEC'",
+        ),
+        (["accuracy", "--cases", "0"], 2, "expected at least 1 case, got 0"),
+        (["accuracy", "--cases", "many"], 2, "expected a whole number of cases"),
+        (
+            ["accuracy", "--cases", "47", "--plot", "/nonexistent/dir/x.png"],
+            1,
+            "cannot write /nonexistent/dir/x.png",
+        ),
+    ],
+)
+def test_accuracy_command_errors(capsys, argv, status, text):
+    assert_one_line_error(*run(capsys, *argv), status, text)

@@ -58,7 +58,7 @@ def test_mode2_round_trip(rng, x_axis_attitude, desired):
     kw = {"mode": 2, "x_axis_attitude": x_axis_attitude}
     sol = solve_option(s.readings, **kw) if desired else solve(s.readings, **kw)
     assert residual(sol, s.readings).max() < TIGHT
-    assert sol.phi2 is None and sol.phi2_lm is None
+    assert sol.phi2 is None
 
 
 def test_mode1_large_lm_platform_offsets(rng):
@@ -98,15 +98,13 @@ def test_phi_and_theta_equal_the_true_maneuver(rng):
     true_theta = np.arccos(np.sum(s.axes[:, 0] * s.axes[:, 1], -1))
     np.testing.assert_allclose(sol.phi1, s.phi[:, 0], atol=1e-12)
     np.testing.assert_allclose(sol.phi2, s.phi[:, 1], atol=1e-12)
-    np.testing.assert_allclose(sol.phi1_lm, s.phi[:, 0], atol=1e-12)
     np.testing.assert_allclose(sol.theta, true_theta, atol=1e-12)
-    np.testing.assert_allclose(sol.theta_lm, true_theta, atol=1e-12)
 
 
 def test_eigen_axes_are_the_inertial_axes_in_each_platform(rng):
     s = random_scenario(rng, 200)
     r = s.readings
-    sol = solve(r)
+    sol = solve(r, details=True)
     for j, (rv_c, rv_l) in enumerate(((sol.rv1_csm, sol.rv1_lm), (sol.rv2_csm, sol.rv2_lm))):
         np.testing.assert_allclose(
             rv_c, np.einsum("nij,nj->ni", r.refsmmat_csm, s.axes[:, j]), atol=1e-12
@@ -120,7 +118,7 @@ def test_mode2_x_axis_is_the_docking_axis(rng):
     s = random_scenario(rng, 50, k=2, misalignment_deg=0.0)
     r = s.readings
     for xa in (1, 2):
-        sol = solve(r, mode=2, x_axis_attitude=xa)
+        sol = solve(r, mode=2, x_axis_attitude=xa, details=True)
         lm_x_inertial = r.lm_attitudes[:, xa - 1, 0]  # LM +X, inertial
         np.testing.assert_allclose(
             sol.rv2_lm, np.einsum("nij,nj->ni", r.refsmmat_lm, lm_x_inertial), atol=1e-12
@@ -133,7 +131,7 @@ def test_mode2_x_axis_is_the_docking_axis(rng):
 def test_a1_is_desired_axes_in_present_platform(rng):
     s = random_scenario(rng, 100, desired=True)
     r = s.readings
-    sol = solve_option(r)
+    sol = solve_option(r, details=True)
     np.testing.assert_allclose(
         sol.a1, r.refsmmat_lm_desired @ np.swapaxes(r.refsmmat_lm, -1, -2), atol=1e-12
     )
@@ -256,15 +254,23 @@ def test_two_dimensional_batch_shapes(rng):
     r = s.readings
     csm = r.csm_gimbals.reshape(3, 4, 3, 3)
     lm = r.lm_gimbals.reshape(3, 4, 3, 3)
-    sol = docked_torquing_angles(csm, lm)
+    sol = docked_torquing_angles(csm, lm, details=True)
     assert sol.torquing.shape == (3, 4, 3)
     assert sol.phi1.shape == sol.theta.shape == sol.valid.shape == (3, 4)
     assert sol.a1.shape == (3, 4, 3, 3)
     np.testing.assert_allclose(sol.torquing.reshape(12, 3), solve(r).torquing, atol=1e-14)
 
 
+def test_details_are_kept_only_when_asked():
+    r = single_case().readings
+    lean, full = solve(r), solve(r, details=True)
+    assert lean.a1 is None and lean.rv1_csm is None and lean.rv2_lm is None
+    np.testing.assert_array_equal(lean.torquing, full.torquing)
+    assert full.a1 is not None and full.rv1_csm is not None
+
+
 def test_single_case_fields_are_scalars():
-    sol = solve(single_case().readings)
+    sol = solve(single_case().readings, details=True)
     assert isinstance(sol.phi1, float) and isinstance(sol.theta, float)
     assert sol.torquing.shape == (3,) and sol.a1.shape == (3, 3)
     assert bool(sol.valid) and int(sol.reason) == 0

@@ -101,7 +101,11 @@ def test_a1_equals_lm_desired_times_lm_actual_transposed():
     r = s.readings
     desired = random_rotations(np.random.default_rng(5))
     sol = docked_torquing_angles(
-        r.csm_gimbals, r.lm_gimbals, refsmmat_csm=r.refsmmat_csm, refsmmat_lm_desired=desired
+        r.csm_gimbals,
+        r.lm_gimbals,
+        refsmmat_csm=r.refsmmat_csm,
+        refsmmat_lm_desired=desired,
+        details=True,
     )
     np.testing.assert_allclose(sol.a1, desired @ r.refsmmat_lm.T, atol=1e-12)
 
@@ -157,7 +161,7 @@ def test_docked_relations_of_the_nominal_docking(rng):
 
 def test_rotation_vector_sign_agrees_between_vehicles():
     s = single_case(misalignment_deg=(20, 30, 40))
-    sol = docked_torquing_angles(s.readings.csm_gimbals, s.readings.lm_gimbals)
+    sol = docked_torquing_angles(s.readings.csm_gimbals, s.readings.lm_gimbals, details=True)
     r = s.readings
     # Both are the same inertial axis, in each platform's coordinates, with the same sign.
     np.testing.assert_allclose(r.refsmmat_csm.T @ sol.rv1_csm, s.axes[0], atol=1e-12)

@@ -158,7 +158,7 @@ def test_nan_mode_marks_only_the_bad_entries(rng):
     csm[2], lm[2] = bad.csm_gimbals, bad.lm_gimbals
     csm[5, 1, 1] = np.nan
     lm[6, 0, 0] = np.inf
-    sol = docked_torquing_angles(csm, lm, on_invalid="nan")
+    sol = docked_torquing_angles(csm, lm, on_invalid="nan", details=True)
     assert sol.valid.tolist() == [True, True, False, True, True, False, False, True]
     assert sol.reason[2] == Reason.PHI1_DEGENERATE
     assert sol.reason[5] == Reason.NONFINITE_INPUT and sol.reason[6] == Reason.NONFINITE_INPUT
@@ -354,7 +354,7 @@ def test_other_value_errors(call, pattern):
 def test_outputs_are_finite_exactly_where_valid(rng):
     s = random_scenario(rng, 2000, phi_deg=(0.0, 180.0), theta_deg=(0.0, 180.0))
     r = s.readings
-    sol = docked_torquing_angles(r.csm_gimbals, r.lm_gimbals, on_invalid="nan")
+    sol = docked_torquing_angles(r.csm_gimbals, r.lm_gimbals, on_invalid="nan", details=True)
     assert 0 < (~sol.valid).sum() < 2000
     for field in (sol.torquing, sol.rv1_csm, sol.a1, sol.phi1, sol.theta):
         flat = field.reshape(2000, -1)

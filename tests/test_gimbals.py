@@ -112,3 +112,46 @@ def test_arctrig_broadcasts(rng):
     a = rng.uniform(-np.pi, np.pi, (4, 5))
     assert arctrig(np.sin(a), np.cos(a)).shape == (4, 5)
     assert isinstance(arctrig(0.5, np.sqrt(0.75)), float)
+
+
+def fortran_arctrig(s: float, c: float) -> float:
+    """The note's FUNCTION ARCTRIG line by line, with ARCOS and ARSIN themselves."""
+    import math
+
+    sp = abs(s)
+    x = math.copysign(1.0, s) if s != 0 else 1.0  # SIGN(1, S); +1 for S = 0
+    if sp - 0.7072 >= 0:  # IF (SP - 0.7072) 1, 2, 2
+        return x * math.acos(c)  # 2 ARCTRIG = X * ARCOS[C]
+    out = math.asin(s)  # 1 ARCTRIG = ARSIN[S]
+    if c < 0:  # IF (C) 4, 3, 3
+        out = x * 3.141592654 - out  # 4 ARCTRIG = X * 3.141592654 - ARCTRIG
+    return out
+
+
+def test_arctrig_matches_the_fortran_line_by_line(rng):
+    s = rng.uniform(-1, 1, 4000)
+    c = rng.uniform(-1, 1, 4000)  # not unit pairs: every branch as written, on any input
+    a = rng.uniform(-np.pi, np.pi, 4000)
+    s = np.concatenate([s, np.sin(a), [0.0, -0.0, 0.7072, -0.7072]])
+    c = np.concatenate([c, np.cos(a), [-1.0, -1.0, 0.5, -0.5]])
+    want = np.array([fortran_arctrig(float(x), float(y)) for x, y in zip(s, c, strict=True)])
+    # The Fortran's 3.141592654 is pi to 10 digits; the library uses pi itself.
+    np.testing.assert_allclose(arctrig(s, c), want, rtol=0, atol=1e-9)
+    exact_pi = np.where(
+        np.abs(s) < 0.7072, np.where(c < 0, np.sign(want) * (np.pi - 3.141592654), 0), 0
+    )
+    np.testing.assert_allclose(arctrig(s, c), want + exact_pi, rtol=0, atol=5e-16)
+
+
+def test_sin_cos_from_the_half_angle_tangent_is_numpy_to_an_ulp(rng):
+    from solver.gimbals import sin_cos
+
+    x = np.concatenate([
+        rng.uniform(-2 * np.pi, 2 * np.pi, 200_000),
+        rng.uniform(-1e4, 1e4, 10_000),
+        [0.0, -0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2, 2 * np.pi, 1e-300, 3 * np.pi],
+    ])
+    s, c = sin_cos(x)
+    np.testing.assert_allclose(s, np.sin(x), rtol=0, atol=4.5e-16)
+    np.testing.assert_allclose(c, np.cos(x), rtol=0, atol=4.5e-16)
+    assert np.isfinite(s).all() and np.isfinite(c).all()

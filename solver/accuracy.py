@@ -1,0 +1,270 @@
+"""Predicted accuracy: linear error propagation through the methods' own formulas.
+
+For a docked solution the platform error left after torquing is, to first
+order, ``e = J dg``: ``dg`` the errors of the 6k gimbal readings and ``J`` the
+(3 x 6k) Jacobian of the error rotation with respect to them.  ``J`` is worked
+out analytically here, step by step along the 1969 note's equations:
+
+- eq 1: an error ``dg`` in (IGA, MGA, OGA) turns the navigation base by
+  ``w = dIGA a_IGA + dMGA a_MGA + dOGA a_OGA`` (the gimbal axes in NB
+  coordinates), so ``SMNB -> (I - [w]x) SMNB``;
+- eqs 2-7: ``R = SMNB_a^T SMNB_b -> (I + [eps]x) R`` with
+  ``eps = SMNB_a^T (w_a - w_b)``; the eigen axis is the unit skew vector of R;
+- mode 2: row 1 of SMNB turns with it;
+- eqs 8-12: the two-vector frames and ``A = N^T M``; ``A1 = G A``;
+- the error rotation of the torqued platform is ``E = A1' A1^T = I + [e]x``.
+
+With independent reading errors of standard deviation sigma, the covariance
+of ``e`` is ``sigma^2 J J^T``; the predicted 1-sigma platform error is
+``sqrt(trace)`` (the RMS of the error angle) and per axis ``sqrt(diag)``,
+about the desired platform's X, Y and Z.  The default noise is the Apollo
+CDU's quantization, uniform over one count: ``sigma = count / sqrt(12)``.
+
+The two-star method is propagated the same way from sighting errors across
+each line of sight (two angles per star).  ``tests/test_accuracy.py`` checks
+both Jacobians against finite differences through the solvers and the
+predictions against Monte Carlo runs of the simulator.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .checks import as_float_array
+from .gimbals import smnb
+from .rotations import skew
+from .units import CDU_SIGMA
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class PredictedError:
+    """1-sigma platform error after torquing, radians; batch shape ``(...)``.
+
+    Attributes
+    ----------
+    total : (...)
+        RMS of the error angle, ``sqrt(trace(covariance))``.
+    per_axis : (..., 3)
+        About the desired platform's X, Y and Z axes.
+    covariance : (..., 3, 3)
+        Of the small error rotation vector.
+    jacobian : (..., 3, P)
+        Error rotation per radian of each input error: for the docked method
+        the CSM readings then the LM readings, attitude by attitude, (IGA,
+        MGA, OGA) within each; for the stars, star 1 then star 2, two
+        directions across each line of sight.
+    """
+
+    total: FloatArray
+    per_axis: FloatArray
+    covariance: FloatArray
+    jacobian: FloatArray
+
+
+def _vex(m: FloatArray) -> FloatArray:
+    """``[M32, M13, M21]`` of ``(..., 3, 3)`` matrices."""
+    return np.stack([m[..., 2, 1], m[..., 0, 2], m[..., 1, 0]], axis=-1)
+
+
+def _unit_tangent(v: FloatArray, dv: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``u = v/|v|`` of ``(..., 3)`` and its tangents for ``dv`` ``(..., P, 3)``."""
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    u = v / norm
+    du = (dv - u[..., None, :] * np.sum(u[..., None, :] * dv, -1, keepdims=True)) / norm[
+        ..., None, :
+    ]
+    return u, du
+
+
+def _frame_tangent(
+    v1: FloatArray, dv1: FloatArray, v2: FloatArray, dv2: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """Eqs 8-11 (1972 eqs 6-7): the frame of rows UX, UY, UZ ``(..., 3, 3)`` and its tangents
+    ``(..., P, 3, 3)``."""
+    ux, dux = _unit_tangent(v1, dv1)
+    u2, du2 = _unit_tangent(v2, dv2)
+    uy, duy = _unit_tangent(
+        np.cross(ux, u2), np.cross(dux, u2[..., None, :]) + np.cross(ux[..., None, :], du2)
+    )
+    uz = np.cross(ux, uy)
+    duz = np.cross(dux, uy[..., None, :]) + np.cross(ux[..., None, :], duy)
+    return np.stack([ux, uy, uz], -2), np.stack([dux, duy, duz], -2)
+
+
+def gimbal_axes(gimbals: FloatArray) -> FloatArray:
+    """NB-frame axes of the inner, middle and outer gimbals, ``(..., 3, 3)`` (rows).
+
+    A reading error ``dg`` turns the navigation base relative to the platform
+    by ``w = sum_i dg_i axes[i]``: ``SMNB -> (I - [w]x) SMNB``.
+    """
+    mga, oga = gimbals[..., 1], gimbals[..., 2]
+    sm, cm, so, co = np.sin(mga), np.cos(mga), np.sin(oga), np.cos(oga)
+    z, o = np.zeros_like(sm), np.ones_like(sm)
+    return np.stack(
+        [np.stack([sm, co * cm, -so * cm], -1), np.stack([z, so, co], -1), np.stack([o, z, z], -1)],
+        -2,
+    )
+
+
+def _vehicle_frame(
+    g: FloatArray, mode: int, x_axis_attitude: int, x_sign: float
+) -> tuple[FloatArray, FloatArray]:
+    """One vehicle's eigen-axis frame ``(..., 3, 3)`` and its tangents ``(..., 3k, 3, 3)`` for
+    its 3k readings (eqs 1-11)."""
+    k = g.shape[-2]
+    s = smnb(g)  # (..., k, 3, 3)
+    axes = gimbal_axes(g)  # (..., k, 3, 3): [j, i] is reading (j, i)'s NB axis
+    p = 3 * k
+    # w[..., q, j, :]: the NB turn of attitude j per unit error of reading q.
+    w = np.zeros((*g.shape[:-2], p, k, 3))
+    for j in range(k):
+        w[..., 3 * j : 3 * j + 3, j, :] = axes[..., j, :, :]
+
+    def eigen(a: int, b: int) -> tuple[FloatArray, FloatArray]:
+        r = np.swapaxes(s[..., a, :, :], -1, -2) @ s[..., b, :, :]
+        sv = _vex(np.swapaxes(r, -1, -2) - r)
+        eps = np.einsum("...ji,...qj->...qi", s[..., a, :, :], w[..., a, :] - w[..., b, :])
+        dr = skew(eps) @ r[..., None, :, :]
+        return _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
+
+    rv1, d1 = eigen(0, 1)
+    if mode == 1:
+        rv2, d2 = eigen(1, 2)
+    else:
+        j = x_axis_attitude - 1
+        row = s[..., j, 0, :]
+        # Row 1 of (I - [w]x) SMNB changes by -([w]x SMNB)[0].
+        drow = -(skew(w[..., j, :]) @ s[..., j, None, :, :])[..., 0, :]
+        rv2, d2 = _unit_tangent(x_sign * row, x_sign * drow)
+    return _frame_tangent(rv1, d1, rv2, d2)
+
+
+def _sigma(noise: float | str) -> float:
+    if isinstance(noise, str):
+        if noise != "cdu":
+            raise ValueError(f"Expected `noise` to be 'cdu' or a sigma in radians, got {noise!r}")
+        return CDU_SIGMA
+    sigma = float(noise)
+    if not (np.isfinite(sigma) and sigma >= 0.0):
+        raise ValueError(f"Expected `noise` to be 'cdu' or a sigma >= 0 in radians, got {noise!r}")
+    return sigma
+
+
+def _predicted(jac: FloatArray, sigma: float) -> PredictedError:
+    cov = sigma**2 * jac @ np.swapaxes(jac, -1, -2)
+    diag = np.diagonal(cov, axis1=-2, axis2=-1)
+    return PredictedError(
+        total=np.sqrt(diag.sum(-1))[()],
+        per_axis=np.sqrt(diag),
+        covariance=cov,
+        jacobian=jac,
+    )
+
+
+def _error_rotation(a1: FloatArray, da1: FloatArray) -> FloatArray:
+    """``e`` of ``A1' A1^T = I + [e]x`` per tangent: ``(..., P, 3, 3) -> (..., 3, P)``."""
+    return np.swapaxes(_vex(da1 @ np.swapaxes(a1, -1, -2)[..., None, :, :]), -1, -2)
+
+
+def docked_jacobian(
+    csm_gimbals: npt.ArrayLike,
+    lm_gimbals: npt.ArrayLike,
+    *,
+    mode: int = 1,
+    x_axis_attitude: int = 1,
+    refsmmat_csm: npt.ArrayLike | None = None,
+    refsmmat_lm_desired: npt.ArrayLike | None = None,
+) -> FloatArray:
+    """Analytic Jacobian ``(..., 3, 6k)`` of the platform error after torquing with respect to
+    every reading (radians per radian); readings as for :func:`solver.docked_torquing_angles`."""
+    k = 3 if mode == 1 else 2
+    form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
+    csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
+    lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
+    n_frame, dn = _vehicle_frame(csm, mode, x_axis_attitude, -1.0)  # eqs 8-9
+    m_frame, dm = _vehicle_frame(lm, mode, x_axis_attitude, +1.0)  # eqs 10-11
+    n_t = np.swapaxes(n_frame, -1, -2)
+    a = n_t @ m_frame  # eq 12
+    da = np.concatenate(
+        [np.swapaxes(dn, -1, -2) @ m_frame[..., None, :, :], n_t[..., None, :, :] @ dm], axis=-3
+    )
+    if refsmmat_csm is not None and refsmmat_lm_desired is not None:
+        g = np.asarray(refsmmat_lm_desired, float) @ np.swapaxes(
+            np.asarray(refsmmat_csm, float), -1, -2
+        )
+        a, da = g @ a, g[..., None, :, :] @ da
+    return _error_rotation(a, da)
+
+
+def predicted_docked_error(
+    csm_gimbals: npt.ArrayLike,
+    lm_gimbals: npt.ArrayLike,
+    *,
+    mode: int = 1,
+    x_axis_attitude: int = 1,
+    refsmmat_csm: npt.ArrayLike | None = None,
+    refsmmat_lm_desired: npt.ArrayLike | None = None,
+    noise: float | str = "cdu",
+) -> PredictedError:
+    """Predicted 1-sigma platform error of the eigen vector method's solution.
+
+    ``noise`` is ``"cdu"`` (quantization to whole CDU counts, sigma =
+    count/sqrt(12)) or the standard deviation of Gaussian reading noise in
+    radians.  Other arguments as for :func:`solver.docked_torquing_angles`.
+    """
+    sigma = _sigma(noise)
+    jac = docked_jacobian(
+        csm_gimbals,
+        lm_gimbals,
+        mode=mode,
+        x_axis_attitude=x_axis_attitude,
+        refsmmat_csm=refsmmat_csm,
+        refsmmat_lm_desired=refsmmat_lm_desired,
+    )
+    return _predicted(jac, sigma)
+
+
+def across(v: FloatArray) -> FloatArray:
+    """Two unit directions ``(..., 2, 3)`` across each unit vector ``v`` (..., 3)."""
+    helper = np.where(np.abs(v[..., 2:3]) < 0.9, [0.0, 0.0, 1.0], [1.0, 0.0, 0.0])
+    p1 = np.cross(helper, v)
+    p1 /= np.linalg.norm(p1, axis=-1, keepdims=True)
+    return np.stack([p1, np.cross(v, p1)], -2)
+
+
+def star_jacobian(
+    stars_present: npt.ArrayLike, stars_reference: npt.ArrayLike, m_r_ds: npt.ArrayLike
+) -> FloatArray:
+    """Analytic Jacobian ``(..., 3, 4)`` of the platform error after torquing with respect to
+    the sighting errors: star 1 then star 2, along :func:`across` each line of sight."""
+    sp = as_float_array("stars_present", stars_present, (2, 3), "two star vectors")
+    sr = as_float_array("stars_reference", stars_reference, (2, 3), "two star vectors")
+    m = as_float_array("m_r_ds", m_r_ds, (3, 3), "a rotation matrix")
+    sp = sp / np.linalg.norm(sp, axis=-1, keepdims=True)
+    sr = sr / np.linalg.norm(sr, axis=-1, keepdims=True)
+    d = np.einsum("...ij,...kj->...ki", m, sr)  # eq 5
+    dirs = across(sp)  # (..., 2, 2, 3)
+    zero = np.zeros_like(dirs[..., 0, :, :])
+    dv1 = np.concatenate([dirs[..., 0, :, :], zero], -2)  # (..., 4, 3)
+    dv2 = np.concatenate([zero, dirs[..., 1, :, :]], -2)
+    u, du = _frame_tangent(sp[..., 0, :], dv1, sp[..., 1, :], dv2)  # eq 6
+    u_d, _ = _frame_tangent(d[..., 0, :], np.zeros_like(dv1), d[..., 1, :], np.zeros_like(dv1))
+    u_d_t = np.swapaxes(u_d, -1, -2)
+    return _error_rotation(u_d_t @ u, u_d_t[..., None, :, :] @ du)  # eq 10
+
+
+def predicted_star_error(
+    stars_present: npt.ArrayLike,
+    stars_reference: npt.ArrayLike,
+    m_r_ds: npt.ArrayLike,
+    *,
+    sigma: float,
+) -> PredictedError:
+    """Predicted 1-sigma platform error of the two-star solution for sighting noise ``sigma``
+    (radians per axis across each line of sight)."""
+    return _predicted(star_jacobian(stars_present, stars_reference, m_r_ds), _sigma(sigma))

@@ -1,0 +1,401 @@
+"""The accuracy study: Monte Carlo of the simulator, solved, against the predicted error.
+
+Every cell of the study is a set of random docked cases with a fixed geometry:
+random CSM and LM platforms, a random start attitude and navigation-base
+misalignment, rotations of ``phi`` about inertial axes ``theta`` apart (mode 1;
+in mode 2 ``theta`` is the angle between the rotation axis and the docked X
+axis, and there is no misalignment, which mode 2 assumes away).  The readings
+are quantized to CDU counts or get Gaussian noise; the residual platform error
+after torquing is measured against the truth and compared with
+:mod:`solver.accuracy`'s prediction.  The conventional transfer is run against
+navigation-base misalignment.
+
+Cases are simulated and solved in blocks, so memory stays bounded whatever the
+number of cases.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from . import accuracy
+from . import simulate as sim
+from .eigen import docked_torquing_angles
+from .platform import platform_error, torque_platform
+from .rotations import random_rotations, random_unit_vectors
+from .transfer import transfer_torquing_angles
+from .units import ARCSEC, CDU_SIGMA, DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+PHI_DEG = (10.0, 30.0, 60.0, 90.0, 150.0)
+THETA_DEG = (10.0, 30.0, 60.0, 90.0)
+MISALIGNMENT_DEG = (0.0, 0.01, 0.1, 0.3, 1.0, 3.0, 10.0)
+BLOCK = 20_000
+"""Cases simulated and solved at a time."""
+PREDICTED_SAMPLE = 2_000
+"""Cases per cell whose predicted error is computed (it is smooth across a cell)."""
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Reading noise: CDU quantization, or Gaussian with ``sigma`` radians."""
+
+    kind: str
+    sigma: float
+
+    @staticmethod
+    def parse(text: str) -> Noise:
+        """``"cdu"`` or ``"gauss:SIGMA_ARCSEC"``."""
+        if text == "cdu":
+            return Noise("cdu", CDU_SIGMA)
+        if text.startswith("gauss:"):
+            try:
+                arcsec = float(text.split(":", 1)[1])
+            except ValueError:
+                arcsec = math.nan
+            if math.isfinite(arcsec) and arcsec > 0:
+                return Noise("gauss", arcsec * ARCSEC)
+        raise ValueError(
+            f"Expected the noise to be 'cdu' or 'gauss:SIGMA_ARCSEC' with SIGMA_ARCSEC > 0, got {text!r}"
+        )
+
+    def label(self) -> str:
+        if self.kind == "cdu":
+            return "CDU quantization (1 count = 39.55 arcsec, sigma = count/sqrt(12))"
+        return f"Gaussian, sigma = {self.sigma / ARCSEC:g} arcsec"
+
+    def options(self) -> dict[str, object]:
+        if self.kind == "cdu":
+            return {"quantize_readings": True}
+        return {"noise_sigma": self.sigma}
+
+    def prediction(self) -> float | str:
+        return "cdu" if self.kind == "cdu" else self.sigma
+
+
+@dataclass(frozen=True)
+class Cell:
+    """Residual platform error of one geometry, arcsec."""
+
+    phi_deg: float
+    theta_deg: float
+    rms_arcsec: float
+    max_arcsec: float
+    predicted_arcsec: float
+    cases: int
+
+
+@dataclass(frozen=True)
+class Row:
+    """Residual platform error of the conventional transfer at one misalignment, arcsec."""
+
+    misalignment_deg: float
+    rms_arcsec: float
+    max_arcsec: float
+    predicted_arcsec: float
+    cases: int
+
+
+@dataclass(frozen=True)
+class Study:
+    noise: Noise
+    mode1: tuple[Cell, ...]
+    mode2: tuple[Cell, ...]
+    conventional: tuple[Row, ...]
+
+
+class _Tally:
+    """Sum of squares, maximum and count of residuals, block by block."""
+
+    def __init__(self) -> None:
+        self.sq = 0.0
+        self.max = 0.0
+        self.n = 0
+
+    def add(self, residual: FloatArray) -> None:
+        r = residual[np.isfinite(residual)]
+        self.sq += float(np.sum(r * r))
+        self.max = max(self.max, float(r.max(initial=0.0)))
+        self.n += r.size
+
+    def rms(self) -> float:
+        return math.sqrt(self.sq / self.n) if self.n else math.nan
+
+
+def _blocks(n: int) -> Iterator[int]:
+    while n > 0:
+        yield min(n, BLOCK)
+        n -= BLOCK
+
+
+def _geometry_cases(
+    rng: np.random.Generator, n: int, phi: float, theta: float, mode: int, noise: Noise
+) -> tuple[sim.DockedReadings, int]:
+    """n random cases of one cell: readings from the simulator."""
+    start = random_rotations(rng, (n,))
+    if mode == 1:
+        axes = sim.axes_at_angle(rng, theta, (n,))
+        angles = np.full((n, 2), phi)
+        mis = random_unit_vectors(rng, (n,)) * rng.uniform(0, 10 * DEG, (n, 1))
+    else:
+        # The rotation axis is theta from the docked X axis (LM +X = CSM -X, row 1 of B).
+        x_axis = -start[:, 0]
+        pair = sim.axes_at_angle(rng, theta, (n,))
+        # Turn each random pair so that its first axis is the X axis.
+        axes = _rotate_onto(pair, x_axis)[:, 1:2]
+        angles = np.full((n, 1), phi)
+        mis = np.zeros((n, 3))
+    attitudes = sim.maneuver(start, axes, angles)
+    readings = sim.simulate_docked(
+        attitudes,
+        refsmmat_csm=random_rotations(rng, (n,)),
+        refsmmat_lm=random_rotations(rng, (n,)),
+        misalignment=mis,
+        ring_angle=rng.uniform(-np.pi, np.pi, n),
+        rng=rng,
+        **noise.options(),  # type: ignore[arg-type]
+    )
+    return readings, 3 if mode == 1 else 2
+
+
+def _rotate_onto(pair: FloatArray, target: FloatArray) -> FloatArray:
+    """Rotate each pair of axes ``(n, 2, 3)`` rigidly so that its first axis is ``target``."""
+    a = pair[:, 0]
+    v = np.cross(a, target)
+    s = np.linalg.norm(v, axis=-1, keepdims=True)
+    c = np.sum(a * target, -1, keepdims=True)
+    k = v / np.where(s > 0, s, 1.0)
+    ang = np.arctan2(s, c)
+    rot = sim.rotation_from_vector(k * ang)
+    return np.einsum("nij,nkj->nki", rot, pair)
+
+
+def docked_cell(
+    rng: np.random.Generator, cases: int, phi_deg: float, theta_deg: float, mode: int, noise: Noise
+) -> Cell:
+    """Monte Carlo of one geometry cell, with the predicted error on a sample of it."""
+    tally = _Tally()
+    pred_sq: list[FloatArray] = []
+    for n in _blocks(cases):
+        r, k = _geometry_cases(rng, n, phi_deg * DEG, theta_deg * DEG, mode, noise)
+        sol = docked_torquing_angles(r.csm_gimbals, r.lm_gimbals, mode=mode, on_invalid="nan")
+        tally.add(
+            platform_error(torque_platform(r.refsmmat_lm, sol.torquing), r.refsmmat_lm_desired)
+            / ARCSEC
+        )
+        have = sum(p.size for p in pred_sq)
+        if have < PREDICTED_SAMPLE:
+            m = min(n, PREDICTED_SAMPLE - have)
+            pred = accuracy.predicted_docked_error(
+                r.csm_gimbals[:m], r.lm_gimbals[:m], mode=mode, noise=noise.prediction()
+            )
+            pred_sq.append(pred.total**2)
+        del k
+    predicted = math.sqrt(float(np.mean(np.concatenate(pred_sq)))) / ARCSEC
+    return Cell(phi_deg, theta_deg, tally.rms(), tally.max, predicted, tally.n)
+
+
+def conventional_row(
+    rng: np.random.Generator, cases: int, misalignment_deg: float, noise: Noise
+) -> Row:
+    """The conventional transfer's residual at one navigation-base misalignment.
+
+    Predicted: the transfer's error rotation is ``e = SMNB_CSM^T (w_CSM - D^T w_LM)``
+    plus the misalignment, with ``w`` each vehicle's NB turn from its reading
+    errors; every gimbal axis is a unit vector, so the noise part has RMS
+    ``sigma sqrt(6)`` and the two add in quadrature.
+    """
+    tally = _Tally()
+    for n in _blocks(cases):
+        mis = random_unit_vectors(rng, (n,)) * misalignment_deg * DEG
+        ring = rng.uniform(-np.pi, np.pi, n)
+        r = sim.simulate_docked(
+            random_rotations(rng, (n, 1)),
+            refsmmat_csm=random_rotations(rng, (n,)),
+            refsmmat_lm=random_rotations(rng, (n,)),
+            misalignment=mis,
+            ring_angle=ring,
+            rng=rng,
+            **noise.options(),  # type: ignore[arg-type]
+        )
+        sol = transfer_torquing_angles(
+            r.csm_gimbals[:, 0], r.lm_gimbals[:, 0], ring_angle=ring, on_invalid="nan"
+        )
+        tally.add(
+            platform_error(torque_platform(r.refsmmat_lm, sol.torquing), r.refsmmat_lm_desired)
+            / ARCSEC
+        )
+    predicted = math.hypot(misalignment_deg * 3600.0, math.sqrt(6.0) * noise.sigma / ARCSEC)
+    return Row(misalignment_deg, tally.rms(), tally.max, predicted, tally.n)
+
+
+def run(
+    cases: int,
+    noise: Noise,
+    *,
+    seed: int = 1969,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> Study:
+    """The whole study: ``cases`` Monte Carlo cases spread evenly over every cell."""
+    rng = np.random.default_rng(seed)
+    grid = [(p, t) for p in PHI_DEG for t in THETA_DEG]
+    jobs = len(grid) * 2 + len(MISALIGNMENT_DEG)
+    per = max(1, cases // jobs)
+    done = 0
+
+    def tick(what: str) -> None:
+        nonlocal done
+        done += 1
+        if progress is not None:
+            progress(done, jobs, what)
+
+    mode1: list[Cell] = []
+    mode2: list[Cell] = []
+    for mode, out in ((1, mode1), (2, mode2)):
+        for p, t in grid:
+            out.append(docked_cell(rng, per, p, t, mode, noise))
+            tick(f"mode {mode}, phi {p:g}, theta {t:g}")
+    rows = []
+    for m in MISALIGNMENT_DEG:
+        rows.append(conventional_row(rng, per, m, noise))
+        tick(f"conventional, misalignment {m:g} deg")
+    return Study(noise, tuple(mode1), tuple(mode2), tuple(rows))
+
+
+def to_json(study: Study) -> dict[str, list[dict[str, float]]]:
+    """The documented JSON form of a study."""
+
+    def cell(c: Cell) -> dict[str, float]:
+        return {
+            "phi_deg": c.phi_deg,
+            "theta_deg": c.theta_deg,
+            "rms_arcsec": c.rms_arcsec,
+            "max_arcsec": c.max_arcsec,
+            "predicted_arcsec": c.predicted_arcsec,
+        }
+
+    return {
+        "mode1": [cell(c) for c in study.mode1],
+        "mode2": [cell(c) for c in study.mode2],
+        "conventional": [
+            {
+                "misalignment_deg": r.misalignment_deg,
+                "rms_arcsec": r.rms_arcsec,
+                "max_arcsec": r.max_arcsec,
+                "predicted_arcsec": r.predicted_arcsec,
+            }
+            for r in study.conventional
+        ],
+    }
+
+
+def table(study: Study) -> str:
+    """The study as text tables: observed RMS (predicted) and max, arcsec."""
+    lines = [f"RESIDUAL PLATFORM ERROR AFTER TORQUING (ARCSEC)   NOISE: {study.noise.label()}"]
+    for name, cells in (
+        ("MODE 1 (theta between the eigen axes)", study.mode1),
+        ("MODE 2 (theta between the rotation axis and the docked X axis)", study.mode2),
+    ):
+        lines += ["", name, "  RMS observed / predicted, and max; rows phi, columns theta (deg)"]
+        lines.append("  phi\\theta " + "".join(f"{t:>24g}" for t in THETA_DEG))
+        for p in PHI_DEG:
+            row = [c for c in cells if c.phi_deg == p]
+            lines.append(
+                f"  {p:>8g} "
+                + "".join(
+                    f"{c.rms_arcsec:>9.1f} /{c.predicted_arcsec:>7.1f} ({c.max_arcsec:>5.0f})"
+                    for c in row
+                )
+            )
+    lines += [
+        "",
+        "CONVENTIONAL TRANSFER (one attitude, nominal docking assumed)",
+        "  misalignment (deg)   RMS observed   predicted        max",
+    ]
+    for r in study.conventional:
+        lines.append(
+            f"  {r.misalignment_deg:>18g} {r.rms_arcsec:>14.1f} {r.predicted_arcsec:>11.1f} {r.max_arcsec:>10.1f}"
+        )
+    return "\n".join(lines)
+
+
+def plot(study: Study, path: str) -> None:
+    """Heat maps of observed RMS (mode 1, mode 2) and the conventional curve, as a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+
+    fig, axs = plt.subplots(1, 3, figsize=(15, 4.6), gridspec_kw={"width_ratios": [1, 1, 1.1]})
+    grids = []
+    for cells in (study.mode1, study.mode2):
+        grids.append(
+            np.array(
+                [
+                    [
+                        next(c.rms_arcsec for c in cells if c.phi_deg == p and c.theta_deg == t)
+                        for t in THETA_DEG
+                    ]
+                    for p in PHI_DEG
+                ]
+            )
+        )
+    norm = LogNorm(vmin=max(min(g.min() for g in grids), 1e-3), vmax=max(g.max() for g in grids))
+    for ax, g, cells, title in zip(
+        axs[:2],
+        grids,
+        (study.mode1, study.mode2),
+        ("Mode 1: theta between the eigen axes", "Mode 2: theta to the docked X axis"),
+        strict=True,
+    ):
+        im = ax.imshow(g, norm=norm, cmap="viridis_r", origin="lower", aspect="auto")
+        ax.set_xticks(range(len(THETA_DEG)), [f"{t:g}" for t in THETA_DEG])
+        ax.set_yticks(range(len(PHI_DEG)), [f"{p:g}" for p in PHI_DEG])
+        ax.set_xlabel("theta (deg)")
+        ax.set_title(title, fontsize=10)
+        for i, p in enumerate(PHI_DEG):
+            for j, t in enumerate(THETA_DEG):
+                c = next(c for c in cells if c.phi_deg == p and c.theta_deg == t)
+                ax.text(
+                    j,
+                    i,
+                    f"{c.rms_arcsec:.0f}\n({c.predicted_arcsec:.0f})",
+                    ha="center",
+                    va="center",
+                    fontsize=8,
+                    color="white" if c.rms_arcsec > 100 else "black",
+                )
+    axs[0].set_ylabel("phi (deg)")
+    fig.colorbar(im, ax=axs[:2], label="RMS residual, arcsec (predicted in brackets)")
+    ax = axs[2]
+    mis = [r.misalignment_deg for r in study.conventional]
+    ax.loglog(
+        [max(m, 3e-3) for m in mis],
+        [r.rms_arcsec for r in study.conventional],
+        "o-",
+        label="observed RMS",
+    )
+    ax.loglog(
+        [max(m, 3e-3) for m in mis],
+        [r.predicted_arcsec for r in study.conventional],
+        "k--",
+        label="predicted",
+    )
+    best = min(c.rms_arcsec for c in study.mode1)
+    ax.axhline(best, color="tab:green", lw=1, label=f"eigen vector method, best cell ({best:.0f})")
+    ax.set_xlabel("navigation-base misalignment (deg; 0 drawn at 0.003)")
+    ax.set_ylabel("RMS residual (arcsec)")
+    ax.set_title("Conventional transfer", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.suptitle(
+        f"Residual LM platform error after torquing. Noise: {study.noise.label()}", fontsize=11
+    )
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
