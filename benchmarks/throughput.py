@@ -80,7 +80,9 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--smoke", action="store_true")
     args = parser.parse_args()
-    n, n_loop, repeats = (2_000, 20, 1) if args.smoke else (args.cases, args.loop_cases, args.repeats)
+    n, n_loop, repeats = (
+        (2_000, 20, 1) if args.smoke else (args.cases, args.loop_cases, args.repeats)
+    )
 
     r = cases(n)
     csm, lm = r.csm_gimbals, r.lm_gimbals
@@ -90,7 +92,9 @@ def main() -> None:
     batch = solver.docked_torquing_angles(csm, lm)
     for i in range(min(n_loop, 20)):
         t = scipy_triad(csm[i], lm[i])
-        assert np.allclose(solver.torquing_matrix(t), solver.torquing_matrix(batch.torquing[i]), atol=1e-9)
+        assert np.allclose(
+            solver.torquing_matrix(t), solver.torquing_matrix(batch.torquing[i]), atol=1e-9
+        )
 
     def floor() -> None:
         np.sin(angles)
@@ -123,12 +127,16 @@ def main() -> None:
         "scipy per case": n_loop / min(t_scipy),
         "trig floor": n / min(min(t_floor), min(t_floor_c)),
     }
-    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
-          f"numpy {np.__version__}; batch {n} cases, loops {n_loop} cases, best of {repeats}")
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+        f"numpy {np.__version__}; batch {n} cases, loops {n_loop} cases, best of {repeats}"
+    )
     for name, value in rate.items():
         print(f"  {name:15s} {value:14,.0f} solutions/s")
     print(f"  batch / trig floor      {rate['batch API'] / rate['trig floor']:8.2f}  (target >= 1)")
-    print(f"  batch / scipy per case  {rate['batch API'] / rate['scipy per case']:8.0f}  (target >= 300)")
+    print(
+        f"  batch / scipy per case  {rate['batch API'] / rate['scipy per case']:8.0f}  (target >= 300)"
+    )
     print(f"  batch / API per case    {rate['batch API'] / rate['API per case']:8.0f}")
 
 

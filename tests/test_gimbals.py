@@ -146,11 +146,13 @@ def test_arctrig_matches_the_fortran_line_by_line(rng):
 def test_sin_cos_from_the_half_angle_tangent_is_numpy_to_an_ulp(rng):
     from solver.gimbals import sin_cos
 
-    x = np.concatenate([
-        rng.uniform(-2 * np.pi, 2 * np.pi, 200_000),
-        rng.uniform(-1e4, 1e4, 10_000),
-        [0.0, -0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2, 2 * np.pi, 1e-300, 3 * np.pi],
-    ])
+    x = np.concatenate(
+        [
+            rng.uniform(-2 * np.pi, 2 * np.pi, 200_000),
+            rng.uniform(-1e4, 1e4, 10_000),
+            [0.0, -0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2, 2 * np.pi, 1e-300, 3 * np.pi],
+        ]
+    )
     s, c = sin_cos(x)
     np.testing.assert_allclose(s, np.sin(x), rtol=0, atol=4.5e-16)
     np.testing.assert_allclose(c, np.cos(x), rtol=0, atol=4.5e-16)
