@@ -8,6 +8,10 @@ Two paths are timed:
 - websocket: a real client connection sends the slider message; timed from the
   send to the same point (adds the websocket and viser's event loop).
 
+The predicted error line and the accuracy map are drawn once the controls have
+rested for 50 ms (a dragged slider keeps the worker on the angles and the
+scene); their own cost is reported too.
+
 Each update changes a physical parameter (a gimbal angle or a misalignment), so
 every one of them is a full simulate + solve + draw.  Run:
 ``uv run python benchmarks/explorer_latency.py [--updates N] [--smoke]``.
@@ -46,7 +50,7 @@ def _value(key: str, i: int, n: int) -> float:
     return lo + (hi - lo) * i / n
 
 
-def in_process(updates: int) -> list[float]:
+def in_process(updates: int) -> tuple[list[float], list[float]]:
     import viser
 
     from explorer.session import Session
@@ -55,20 +59,23 @@ def in_process(updates: int) -> list[float]:
     try:
         session = Session(server.gui, server.scene)
         session.wait_idle()
-        out = []
+        out, full = [], []
         for i in range(updates):
             key = KEYS[i % len(KEYS)]
+            drawn = session.drawn
             t0 = time.perf_counter()
             session.handles[key].value = _value(key, i, updates)
-            session.wait_idle()
+            session.wait_drawn(drawn)  # a condition wait: polling would steal the GIL
             out.append(time.perf_counter() - t0)
+            session.wait_idle()
+            full.append(session.predict_seconds)
         session.close()
-        return out
+        return out, full
     finally:
         server.stop()
 
 
-def over_websocket(updates: int) -> list[float]:
+def over_websocket(updates: int) -> tuple[list[float], list[float]]:
     from viser_client import Tab, wait_for
 
     from explorer.app import App
@@ -79,21 +86,19 @@ def over_websocket(updates: int) -> list[float]:
         assert wait_for(lambda: app.sessions)
         session = next(iter(app.sessions.values()))
         session.wait_idle()
-        out = []
+        out, full = [], []
         for i in range(updates):
             key = KEYS[i % len(KEYS)]
-            served = session.computations
+            drawn = session.drawn
             t0 = time.perf_counter()
             tab.set_value(session.handles[key]._impl.uuid, _value(key, i, updates))
-            deadline = t0 + 10.0
-            while session.computations == served and time.perf_counter() < deadline:
-                time.sleep(0.0001)
-            session.wait_idle()
-            if session.computations == served:
+            if not session.wait_drawn(drawn):
                 raise RuntimeError(f"update {i} of {key} was never served")
             out.append(time.perf_counter() - t0)
+            session.wait_idle()
+            full.append(session.predict_seconds)
         tab.close()
-        return out
+        return out, full
     finally:
         app.stop()
 
@@ -116,8 +121,10 @@ def main() -> None:
         f"machine: {platform.machine()} {platform.processor() or ''} "
         f"python {platform.python_version()}, {n} updates per path"
     )
-    report("in-process", in_process(n))
-    report("websocket", over_websocket(n))
+    for name, run in (("in-process", in_process), ("websocket", over_websocket)):
+        readout_and_scene, everything = run(n)
+        report(name, readout_and_scene)
+        report("  predicted error and map, after the rest", everything)
 
 
 if __name__ == "__main__":

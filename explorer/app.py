@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 import viser
 
-from . import model
+from . import accuracy_map, model
 from .session import Session
 
 DEFAULT_PORT = 8080
@@ -33,6 +33,13 @@ class App:
         self._lock = threading.Lock()
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)
+        # The accuracy maps take a second to compute: do it now, not in the first tab.
+        threading.Thread(target=self._warm, name="accuracy-maps", daemon=True).start()
+
+    @staticmethod
+    def _warm() -> None:
+        for mode in (1, 2):
+            accuracy_map.base_image(mode)
 
     def _connect(self, client: viser.ClientHandle) -> None:
         session = Session(client.gui, client.scene, client=client, catalog=self.catalog)

@@ -21,7 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 import solver
-from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError
+from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, accuracy
 from solver import simulate as sim
 from solver.rotations import rotation_from_vector
 
@@ -95,6 +95,32 @@ def reading_error(p: Params) -> float:
     if p.noise == "Gaussian":
         return max(4.0 * p.sigma * ARCSEC, CDU_COUNT / 2)
     return CDU_COUNT / 2
+
+
+def predicted_error(view: DockedView) -> tuple[accuracy.PredictedError | None, str]:
+    """The eigen solution's predicted 1-sigma error for the scenario's noise, and its label.
+
+    Exact readings have no error; the prediction is then shown for CDU quantization.
+    """
+    p = view.params
+    if view.eigen is None:
+        return None, ""
+    r = view.readings
+    k = 3 if view.mode == 1 else 2
+    gauss = p.noise == "Gaussian" and p.sigma > 0
+    option: dict[str, Any] = {}
+    if p.desired_on:
+        option = {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm_desired": r.refsmmat_lm_desired}
+    pred = accuracy.predicted_docked_error(
+        r.csm_gimbals[:k],
+        r.lm_gimbals[:k],
+        mode=view.mode,
+        x_axis_attitude=p.x_axis_attitude if view.mode == 2 else 1,
+        noise=p.sigma * ARCSEC if gauss else "cdu",
+        **option,
+    )
+    label = f"Gaussian readings, sigma {p.sigma:g} arcsec" if gauss else "CDU-quantized readings"
+    return pred, label
 
 
 def residual_arcsec(r: sim.DockedReadings, torquing: FloatArray) -> float:

@@ -12,7 +12,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from solver import DEG
+from solver import ARCSEC, DEG
+from solver.accuracy import PredictedError
 from solver.jsonio import docked_input
 
 from .model import DockedView, StarView
@@ -35,10 +36,26 @@ def _escape(text: str) -> str:
     return html.escape(text, quote=False)
 
 
+def predicted_line(predicted: PredictedError | None, noise_label: str) -> str:
+    """One line for the predicted 1-sigma platform error of the eigen vector solution."""
+    if predicted is None:
+        return "Predicted 1-sigma error: computing ..."
+    t = float(predicted.total) / ARCSEC
+    x, y, z = (float(v) / ARCSEC for v in predicted.per_axis)
+    return (
+        f"Predicted 1-sigma error ({noise_label}): **{t:.1f} arcsec** "
+        f"(about X {x:.1f}, Y {y:.1f}, Z {z:.1f})"
+    )
+
+
 def docked_markdown(
-    view: DockedView, *, after_torque: float | None = None, notes: tuple[str, ...] = ()
+    view: DockedView,
+    *,
+    after_torque: float | None = None,
+    notes: tuple[str, ...] = (),
+    predicted: str | None = None,
 ) -> str:
-    """The readout of a docked scenario."""
+    """The readout of a docked scenario; ``predicted`` is the predicted-error line."""
     eigen_name = f"Eigen vector, mode {view.mode}"
     sel = view.selected
     eig_t = None if view.eigen is None else view.eigen.torquing
@@ -64,6 +81,9 @@ def docked_markdown(
         lines.append(
             f"phi1 = {float(e.phi1) / DEG:.3f}, phi2 = {phi2}, theta = {float(e.theta) / DEG:.3f} deg"
         )
+    if view.eigen is not None and predicted is not None:
+        lines.append("")
+        lines.append(predicted)
     if view.eigen_error:
         lines.append(f"**Eigen vector method refused:** {_escape(view.eigen_error)}")
     if view.conventional_error:

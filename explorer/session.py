@@ -23,19 +23,22 @@ from collections.abc import Callable
 from dataclasses import asdict
 from typing import Any
 
+import numpy as np
 import viser
 
 import solver
 from solver import DEG
 from solver.rotations import rotation_from_vector, rotation_vector
 
-from . import model, readout
+from . import accuracy_map, model, readout
 from .params import METHODS, NOISE_MODES, SPECS, Params, Spec
 from .presets import PRESET_NAMES, preset
 from .scene import StackScene
 
 PHYSICS_KEYS = tuple(k for k in asdict(Params()) if k not in ("attitude", "show_nb", "extra"))
 STAR_KEYS = ("star1", "star2", "smis_x", "smis_y", "smis_z", "ssigma", "seed")
+REST_SECONDS = 0.05
+"""Quiet time after an update before the predicted error and the accuracy map are drawn."""
 CAMERA_POSITION = (17.0, -15.0, 9.0)
 CAMERA_LOOK_AT = (0.0, -3.0, -1.0)
 FRAME_SECONDS = 1.0 / 30.0
@@ -70,12 +73,21 @@ class Session:
         self._suspend = 0
         self.computations = 0
         """How many times the worker has recomputed (for the coalescing tests)."""
+        self.drawn = 0
+        """How many updates have reached the scene and the readout (the latency benchmark's
+        end point; the predicted error and the accuracy map follow)."""
         self.view: model.DockedView | None = None
         self.good_view: model.DockedView | None = None
         self.star: model.StarView | None = None
         self.star_params: Params | None = None
         self.after_torque: float | None = None
         self.last_error: str | None = None
+        self._predicted_for: object | None = None
+        self._predicted_text = ""
+        self._unpredicted: model.DockedView | None = None
+        self._map_key: tuple[int, int] | None = None
+        self.predict_seconds = 0.0
+        """How long the last predicted error and map took (the latency benchmark reports it)."""
 
         self.stack = StackScene(scene)
         self.handles: dict[str, Any] = {}
@@ -135,6 +147,14 @@ class Session:
             self._button(
                 "Play maneuver", "play", "animate attitude 1 to 2 to 3 about the eigen axes"
             )
+            with gui.add_folder("Accuracy map"):
+                self.map_image = gui.add_image(
+                    np.full((60, 60, 3), 235, dtype=np.uint8),
+                    format="jpeg",  # a smooth map: JPEG encodes in a fifth of PNG's time
+                    jpeg_quality=92,
+                    label="predicted error, phi by theta",
+                )
+                self.map_text = gui.add_markdown("computing the map ...")
             with gui.add_folder("Presets"):
                 names = ("(custom)", *PRESET_NAMES)
                 self.preset: Any = gui.add_dropdown(
@@ -343,6 +363,17 @@ class Session:
             self.client.camera.position = CAMERA_POSITION
             self.client.camera.look_at = CAMERA_LOOK_AT
 
+    def wait_drawn(self, count: int, timeout: float = 10.0) -> bool:
+        """Block until more than ``count`` updates have reached the scene and the readout."""
+        deadline = time.monotonic() + timeout
+        with self._done:
+            while self.drawn <= count:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._done.wait(left)
+        return True
+
     def close(self) -> None:
         self._closed = True
         self._wake.set()
@@ -364,6 +395,10 @@ class Session:
                 notes = tuple(self._notes)
             try:
                 self._update(params, action, notes)
+                # The predicted error and the accuracy map once the controls rest: a
+                # slider being dragged keeps the worker on the angles and the scene.
+                if self._unpredicted is not None and not self._wake.wait(REST_SECONDS):
+                    self._predict(self._unpredicted, notes)
                 self.last_error = None
             except Exception as exc:  # keep the tab alive, and say what happened
                 self.last_error = f"{type(exc).__name__}: {exc}"
@@ -406,13 +441,55 @@ class Session:
             self.star_readout.content = readout.star_markdown(self.star)
         if action == "torque":
             self._torque(view)
+        fresh = self._predicted_for is not view.readings
+        predicted = readout.predicted_line(None, "") if fresh else self._predicted_text
         self.readout.content = readout.docked_markdown(
-            view, after_torque=self.after_torque, notes=notes
+            view, after_torque=self.after_torque, notes=notes, predicted=predicted
         )
+        with self._done:
+            self.drawn += 1  # the scene and the readout's angles are up to date
+            self._done.notify_all()
         if action == "play" and view.eigen is not None:
             self._play(view, p)
         if action == "export":
             self._export(view)
+        # The predicted error and the accuracy map follow (see _loop): a few ms more, which
+        # the torquing angles above do not wait for.
+        self._unpredicted = view if fresh and view.eigen is not None else None
+
+    def _predict(self, view: model.DockedView, notes: tuple[str, ...]) -> None:
+        self._unpredicted = None
+        t0 = time.perf_counter()
+        pred, label = model.predicted_error(view)
+        self._predicted_text = readout.predicted_line(pred, label)
+        self._predicted_for = view.readings
+        self.readout.content = readout.docked_markdown(
+            view, after_torque=self.after_torque, notes=notes, predicted=self._predicted_text
+        )
+        e = view.eigen
+        assert e is not None and pred is not None
+        theta = float(e.theta) / DEG
+        marks = [(float(e.phi1) / DEG, theta)]
+        if e.phi2 is not None:
+            marks.append((float(e.phi2) / DEG, theta))
+        img = accuracy_map.image(view.mode, marks)
+        if self._map_key != (view.mode, img.tobytes().__hash__()):
+            self._map_key = (view.mode, img.tobytes().__hash__())
+            self.map_image.image = img
+        at = accuracy_map.lookup(view.mode, marks[0][0], theta)
+        theta_text = (
+            "the eigen axes" if view.mode == 1 else "the rotation axis and the docked X axis"
+        )
+        self.map_text.content = (
+            f"Predicted RMS error of mode {view.mode} for CDU-quantized readings over phi "
+            f"(up, 5-175 deg) and theta (right, 5-175 deg; between {theta_text}); yellow "
+            f"{accuracy_map.LO_ARCSEC:g} arcsec or less, purple {accuracy_map.HI_ARCSEC:g} or more. "
+            f"The crosses are this case's phi1{' and phi2' if e.phi2 is not None else ''} at its "
+            f"theta: the map gives {at:.0f} arcsec there"
+            f"{' (both rotations equal)' if e.phi2 is not None else ''}, this case "
+            f"{float(pred.total) / solver.ARCSEC:.0f} ({label})."
+        )
+        self.predict_seconds = time.perf_counter() - t0
 
     def _frames(self, seconds: float) -> Any:
         """Fractions 0..1 of an animation, one per frame, stopping early for new input."""

@@ -11,6 +11,7 @@ Radians throughout; gimbal triples are (IGA, MGA, OGA); torquing angles are
 (x, y, z), applied Y, then Z, then X.
 """
 
+from .accuracy import PredictedError, predicted_docked_error, predicted_star_error
 from .eigen import DockedSolution, docked_torquing_angles
 from .errors import DegenerateGeometryError
 from .flags import Reason, Warn
@@ -34,6 +35,7 @@ __all__ = [
     "DEG",
     "DegenerateGeometryError",
     "DockedSolution",
+    "PredictedError",
     "Reason",
     "StarSolution",
     "TransferSolution",
@@ -44,6 +46,8 @@ __all__ = [
     "gimbals_from_smnb",
     "nominal_docking_matrix",
     "platform_error",
+    "predicted_docked_error",
+    "predicted_star_error",
     "q1",
     "q2",
     "q3",

@@ -112,10 +112,11 @@ def gimbal_axes(gimbals: FloatArray) -> FloatArray:
 
 
 def _vehicle_frame(
-    g: FloatArray, mode: int, x_axis_attitude: int, x_sign: float
+    g: FloatArray, mode: int, x_axis_attitude: int, x_sign: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
-    """One vehicle's eigen-axis frame ``(..., 3, 3)`` and its tangents ``(..., 3k, 3, 3)`` for
-    its 3k readings (eqs 1-11)."""
+    """Each vehicle's eigen-axis frame ``(..., 3, 3)`` and its tangents ``(..., 3k, 3, 3)`` for
+    its 3k readings (eqs 1-11).  ``x_sign`` (broadcast against ``g[..., 0, 0]``) is the sign
+    of row 1 of SMNB in mode 2: -1 for the CSM, +1 for the LM."""
     k = g.shape[-2]
     s = smnb(g)  # (..., k, 3, 3)
     axes = gimbal_axes(g)  # (..., k, 3, 3): [j, i] is reading (j, i)'s NB axis
@@ -140,7 +141,8 @@ def _vehicle_frame(
         row = s[..., j, 0, :]
         # Row 1 of (I - [w]x) SMNB changes by -([w]x SMNB)[0].
         drow = -(skew(w[..., j, :]) @ s[..., j, None, :, :])[..., 0, :]
-        rv2, d2 = _unit_tangent(x_sign * row, x_sign * drow)
+        sign = x_sign[..., None]
+        rv2, d2 = _unit_tangent(sign * row, sign[..., None] * drow)
     return _frame_tangent(rv1, d1, rv2, d2)
 
 
@@ -186,8 +188,11 @@ def docked_jacobian(
     form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
     csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
     lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
-    n_frame, dn = _vehicle_frame(csm, mode, x_axis_attitude, -1.0)  # eqs 8-9
-    m_frame, dm = _vehicle_frame(lm, mode, x_axis_attitude, +1.0)  # eqs 10-11
+    # Both vehicles through eqs 1-11 at once (the same formulas): N and M, eqs 8-9 and 10-11.
+    both = np.stack(np.broadcast_arrays(csm, lm))
+    signs = np.array([-1.0, 1.0]).reshape((2,) + (1,) * (both.ndim - 3))
+    frames, dframes = _vehicle_frame(both, mode, x_axis_attitude, signs)
+    n_frame, m_frame, dn, dm = frames[0], frames[1], dframes[0], dframes[1]
     n_t = np.swapaxes(n_frame, -1, -2)
     a = n_t @ m_frame  # eq 12
     da = np.concatenate(

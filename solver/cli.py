@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
 from . import __version__
+from .accuracy import predicted_docked_error
 from .eigen import docked_torquing_angles
 from .errors import DegenerateGeometryError
 from .jsonio import (
@@ -28,6 +29,7 @@ from .jsonio import (
 )
 from .stars import star_torquing_angles
 from .transfer import transfer_lm_gimbals
+from .units import ARCSEC
 
 EXIT_INPUT = 1
 EXIT_USAGE = 2
@@ -91,13 +93,20 @@ def _torquing_lines(t: dict[str, float]) -> list[str]:
     ]
 
 
-def show_docked(out: dict[str, Any], mode: int) -> str:
+def show_docked(out: dict[str, Any], mode: int, predicted_arcsec: float | None = None) -> str:
     """The RTCC-style display of a docked solution."""
     phi2 = "  ----  " if out["phi2_deg"] is None else f"{out['phi2_deg']:9.4f}"
     lines = [
         f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  MODE {mode}",
         *_torquing_lines(out["torquing_deg"]),
         f"  PHI1 {out['phi1_deg']:9.4f}   PHI2 {phi2}   THETA {out['theta_deg']:9.4f}   (DEG)",
+        *(
+            [
+                f"  PREDICTED 1-SIGMA PLATFORM ERROR {predicted_arcsec:7.1f} ARCSEC (CDU-QUANTIZED READINGS)"
+            ]
+            if predicted_arcsec is not None
+            else []
+        ),
         *_warning_lines(out["warnings"]),
     ]
     return "\n".join(lines)
@@ -133,7 +142,15 @@ def show_transfer(out: dict[str, Any]) -> str:
 def _docked(doc: Any) -> tuple[dict[str, Any], str]:
     kwargs = read_docked(doc)
     out = docked_output(docked_torquing_angles(**kwargs))
-    return out, show_docked(out, kwargs["mode"])
+    predicted = predicted_docked_error(
+        kwargs["csm_gimbals"],
+        kwargs["lm_gimbals"],
+        mode=kwargs["mode"],
+        x_axis_attitude=kwargs.get("x_axis_attitude", 1),
+        refsmmat_csm=kwargs.get("refsmmat_csm"),
+        refsmmat_lm_desired=kwargs.get("refsmmat_lm_desired"),
+    )
+    return out, show_docked(out, kwargs["mode"], float(predicted.total) / ARCSEC)
 
 
 def _stars(doc: Any) -> tuple[dict[str, Any], str]:

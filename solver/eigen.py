@@ -24,6 +24,7 @@ section-4 A1 line, the mode-2 footnote) are listed in the README and pinned by
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -347,19 +348,26 @@ def docked_torquing_angles(
         _kernel, inputs, cases.n, sanitize=cases.sanitize, keep=keep, transpose=False, **options
     )
 
-    def detail(i: int) -> Outputs:
-        """Every kernel output of flat case i (the messages need more than the result keeps)."""
+    @functools.cache
+    def detail(i: int) -> tuple[Outputs, int]:
+        """Every kernel output of flat case i and its index there: the messages need more
+        than a lean result keeps, so the case is run again on its own."""
+        if keep is None:
+            return res, i
         one = [None if x is None else x[i : i + 1] if x.shape[0] > 1 else x for x in inputs]
-        return run_chunked(
+        full = run_chunked(
             _kernel, one, 1, sanitize=cases.sanitize, keep=None, transpose=False, **options
         )
+        return full, 0
 
     cases.nonfinite(res["nonfinite"])
     cases.merge(res["reason"])
-    cases.raise_first(lambda reason, i: _degenerate_message(reason, 0, detail(i), mode))
+    cases.raise_first(lambda reason, i: _degenerate_message(reason, *_swap(detail(i)), mode))
 
     flags = res["flags"]
-    msgs = cases.describe_warnings(flags, lambda w, i: _warning_message(w, 0, detail(i), mode, err))
+    msgs = cases.describe_warnings(
+        flags, lambda w, i: _warning_message(w, *_swap(detail(i)), mode, err)
+    )
     f = finish(cases, res)
 
     def extra(key: str, n_tail: int) -> FloatArray | None:
@@ -381,6 +389,11 @@ def docked_torquing_angles(
         a1=extra("a1", 2),
         mode=mode,
     )
+
+
+def _swap(pair: tuple[Outputs, int]) -> tuple[int, Outputs]:
+    """(res, i) -> (i, res), the messages' argument order."""
+    return pair[1], pair[0]
 
 
 def consistency_tolerances(

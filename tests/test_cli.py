@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -362,3 +363,17 @@ def test_accuracy_command_table_plot_and_gauss(capsys, tmp_path):
 )
 def test_accuracy_command_errors(capsys, argv, status, text):
     assert_one_line_error(*run(capsys, *argv), status, text)
+
+
+def test_docked_display_carries_the_predicted_error(capsys):
+    from solver import ARCSEC, predicted_docked_error
+    from solver.jsonio import read_docked
+
+    status, out, _ = run(capsys, "docked", str(EXAMPLES / "docked_mode1.json"))
+    kw = read_docked(DOCKED_MODE1)
+    pred = predicted_docked_error(kw["csm_gimbals"], kw["lm_gimbals"])
+    m = re.search(
+        r"PREDICTED 1-SIGMA PLATFORM ERROR +([\d.]+) ARCSEC \(CDU-QUANTIZED READINGS\)", out
+    )
+    assert status == 0 and m
+    assert float(m.group(1)) == pytest.approx(float(pred.total) / ARCSEC, abs=0.06)

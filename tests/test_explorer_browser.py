@@ -95,6 +95,9 @@ def test_explorer_in_headless_chromium(app):
             session.reset_camera()
             for close in page.locator("button.mantine-Notification-closeButton").all():
                 close.click()
+            page.evaluate(  # the slider's focus scrolled the panel: show the readout again
+                "document.querySelectorAll('*').forEach(e => { if (e.scrollTop > 0) e.scrollTop = 0; })"
+            )
             time.sleep(4)
             page.screenshot(path=str(ARTIFACTS / "explorer.png"))
         finally:

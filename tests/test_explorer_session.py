@@ -380,3 +380,48 @@ def test_residuals_are_in_arcsec(session):
     assert expected(session.params()).residual_conventional * ARCSEC == pytest.approx(
         1.0 * DEG, rel=1e-4
     )
+
+
+def test_predicted_error_is_shown_next_to_the_torquing_angles(session):
+    from solver import accuracy
+
+    exp = expected(session.params())
+    pred = accuracy.predicted_docked_error(exp.readings.csm_gimbals, exp.readings.lm_gimbals)
+    m = re.search(
+        r"Predicted 1-sigma error \(CDU-quantized readings\): \*\*([\d.]+) arcsec\*\* \(about X ([\d.]+), Y ([\d.]+), Z ([\d.]+)\)",
+        session.readout.content,
+    )
+    assert m, session.readout.content
+    assert float(m.group(1)) == pytest.approx(float(pred.total) / ARCSEC, abs=0.06)
+    np.testing.assert_allclose(
+        [float(g) for g in m.groups()[1:]], pred.per_axis / ARCSEC, atol=0.06
+    )
+    set_values(session, noise="Gaussian", sigma=60.0)
+    m2 = re.search(
+        r"Predicted 1-sigma error \(Gaussian readings, sigma 60 arcsec\): \*\*([\d.]+) arcsec",
+        session.readout.content,
+    )
+    exp2 = expected(session.params())
+    pred2 = accuracy.predicted_docked_error(
+        exp2.readings.csm_gimbals, exp2.readings.lm_gimbals, noise=60 * ARCSEC
+    )
+    assert m2 and float(m2.group(1)) == pytest.approx(float(pred2.total) / ARCSEC, abs=0.06)
+
+
+def test_accuracy_map_marks_the_current_geometry(session):
+    from explorer import accuracy_map
+    from solver import study
+
+    img = np.asarray(session.map_image.image)
+    n = len(accuracy_map.ANGLES_DEG) * accuracy_map.PIXELS
+    assert img.shape == (n, n, 3)
+    # The marker: white at its centre, where the base map has no white.
+    base = accuracy_map.base_image(1)
+    assert not (base == 255).all(axis=-1).any()
+    assert (img == 255).all(axis=-1).sum() > 0
+    assert "this case" in session.map_text.content
+    # The map agrees with a Monte Carlo of the simulator at one of its cells.
+    cell = study.docked_cell(np.random.default_rng(4), 2000, 60, 90, 1, study.Noise.parse("cdu"))
+    assert accuracy_map.lookup(1, 60, 90) == pytest.approx(cell.rms_arcsec, rel=0.15)
+    set_values(session, method=METHODS[1])
+    assert "mode 2" in session.map_text.content

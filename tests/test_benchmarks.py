@@ -1,0 +1,32 @@
+"""The benchmark scripts run (smoke mode, tiny sizes); no timing is asserted."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize(
+    ("script", "expect"),
+    [
+        ("throughput.py", ["batch API", "scipy per case", "trig floor", "batch / trig floor"]),
+        ("accuracy.py", ["worst predicted/observed ratio", "mode1:", "conventional:"]),
+        ("explorer_latency.py", ["in-process", "websocket", "predicted error and map"]),
+    ],
+)
+def test_benchmark_smoke(script, expect):
+    p = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / script), "--smoke"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert p.returncode == 0, p.stderr[-2000:]
+    for text in expect:
+        assert text in p.stdout
