@@ -25,6 +25,7 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -50,6 +51,23 @@ def _value(key: str, i: int, n: int) -> float:
     return lo + (hi - lo) * i / n
 
 
+def _time_updates(session: Any, updates: int, send: Any) -> tuple[list[float], list[float]]:
+    """Send ``updates`` distinct slider values with ``send(key, value)``; return the times to
+    the updated readout and scene, and each update's predicted-error-and-map time."""
+    out, full = [], []
+    for i in range(updates):
+        key = KEYS[i % len(KEYS)]
+        drawn = session.drawn
+        t0 = time.perf_counter()
+        send(key, _value(key, i, updates))
+        if not session.wait_drawn(drawn):  # a condition wait: polling would steal the GIL
+            raise RuntimeError(f"update {i} of {key} was never served")
+        out.append(time.perf_counter() - t0)
+        session.wait_idle()
+        full.append(session.predict_seconds)
+    return out, full
+
+
 def in_process(updates: int) -> tuple[list[float], list[float]]:
     import viser
 
@@ -59,18 +77,13 @@ def in_process(updates: int) -> tuple[list[float], list[float]]:
     try:
         session = Session(server.gui, server.scene)
         session.wait_idle()
-        out, full = [], []
-        for i in range(updates):
-            key = KEYS[i % len(KEYS)]
-            drawn = session.drawn
-            t0 = time.perf_counter()
-            session.handles[key].value = _value(key, i, updates)
-            session.wait_drawn(drawn)  # a condition wait: polling would steal the GIL
-            out.append(time.perf_counter() - t0)
-            session.wait_idle()
-            full.append(session.predict_seconds)
+
+        def send(key: str, value: float) -> None:
+            session.handles[key].value = value
+
+        result = _time_updates(session, updates, send)
         session.close()
-        return out, full
+        return result
     finally:
         server.stop()
 
@@ -86,19 +99,13 @@ def over_websocket(updates: int) -> tuple[list[float], list[float]]:
         assert wait_for(lambda: app.sessions)
         session = next(iter(app.sessions.values()))
         session.wait_idle()
-        out, full = [], []
-        for i in range(updates):
-            key = KEYS[i % len(KEYS)]
-            drawn = session.drawn
-            t0 = time.perf_counter()
-            tab.set_value(session.handles[key]._impl.uuid, _value(key, i, updates))
-            if not session.wait_drawn(drawn):
-                raise RuntimeError(f"update {i} of {key} was never served")
-            out.append(time.perf_counter() - t0)
-            session.wait_idle()
-            full.append(session.predict_seconds)
+
+        def send(key: str, value: float) -> None:
+            tab.set_value(session.handles[key]._impl.uuid, value)
+
+        result = _time_updates(session, updates, send)
         tab.close()
-        return out, full
+        return result
     finally:
         app.stop()
 
@@ -106,7 +113,7 @@ def over_websocket(updates: int) -> tuple[list[float], list[float]]:
 def report(name: str, seconds: list[float]) -> None:
     ms = np.array(seconds) * 1e3
     print(
-        f"{name:12s} n={len(ms):4d}  median {statistics.median(ms):6.2f} ms  "
+        f"{name:40s} n={len(ms):4d}  median {statistics.median(ms):6.2f} ms  "
         f"p90 {np.percentile(ms, 90):6.2f} ms  max {ms.max():6.2f} ms"
     )
 

@@ -90,6 +90,25 @@ def simulate(p: Params) -> sim.DockedReadings:
     )
 
 
+def _option(p: Params, r: sim.DockedReadings) -> dict[str, Any]:
+    """The REFSMMAT option's two matrices, when the scenario uses it."""
+    if not p.desired_on:
+        return {}
+    return {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm_desired": r.refsmmat_lm_desired}
+
+
+def _eigen_readings(p: Params, r: sim.DockedReadings) -> tuple[FloatArray, FloatArray]:
+    """The readings the selected mode uses: three attitudes, or the first two."""
+    k = 3 if p.mode() == 1 else 2
+    return r.csm_gimbals[:k], r.lm_gimbals[:k]
+
+
+def _eigen_args(p: Params, r: sim.DockedReadings) -> dict[str, Any]:
+    """Mode, X-axis attitude and REFSMMAT option for the eigen vector method's functions."""
+    mode = p.mode()
+    return {"mode": mode, "x_axis_attitude": p.x_axis_attitude if mode == 2 else 1, **_option(p, r)}
+
+
 def reading_error(p: Params) -> float:
     """Largest plausible reading error for the consistency warnings, radians."""
     if p.noise == "Gaussian":
@@ -106,18 +125,11 @@ def predicted_error(view: DockedView) -> tuple[accuracy.PredictedError | None, s
     if view.eigen is None:
         return None, ""
     r = view.readings
-    k = 3 if view.mode == 1 else 2
     gauss = p.noise == "Gaussian" and p.sigma > 0
-    option: dict[str, Any] = {}
-    if p.desired_on:
-        option = {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm_desired": r.refsmmat_lm_desired}
     pred = accuracy.predicted_docked_error(
-        r.csm_gimbals[:k],
-        r.lm_gimbals[:k],
-        mode=view.mode,
-        x_axis_attitude=p.x_axis_attitude if view.mode == 2 else 1,
+        *_eigen_readings(p, r),
+        **_eigen_args(p, r),
         noise=p.sigma * ARCSEC if gauss else "cdu",
-        **option,
     )
     label = f"Gaussian readings, sigma {p.sigma:g} arcsec" if gauss else "CDU-quantized readings"
     return pred, label
@@ -133,20 +145,14 @@ def docked_view(p: Params) -> DockedView:
     """Simulate, solve both ways, and measure both answers against the truth."""
     r = simulate(p)
     mode = p.mode()
-    k = 3 if mode == 1 else 2
-    option: dict[str, Any] = {}
-    if p.desired_on:
-        option = {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm_desired": r.refsmmat_lm_desired}
+    option = _option(p, r)
     eigen = eigen_error = None
     try:
         eigen = solver.docked_torquing_angles(
-            r.csm_gimbals[:k],
-            r.lm_gimbals[:k],
-            mode=mode,
-            x_axis_attitude=p.x_axis_attitude if mode == 2 else 1,
+            *_eigen_readings(p, r),
+            **_eigen_args(p, r),
             reading_error=reading_error(p),
             details=True,
-            **option,
         )
     except DegenerateGeometryError as exc:
         eigen_error = str(exc)

@@ -119,6 +119,20 @@ class _Poser:
             self.node.position = t
 
 
+def _ghost_triad(scene: viser.SceneApi, name: str, length: float, label: str) -> Any:
+    """A desired platform: pale X, Y, Z arrows from the origin, labelled at its X tip."""
+    node = scene.add_arrows(
+        name,
+        _triad_points(length),
+        np.array(GHOST, np.uint8),
+        shaft_radius=0.011 * length,
+        head_radius=0.032 * length,
+        head_length=0.1 * length,
+    )
+    scene.add_label(f"{name}/label", label, position=(length + 0.1, 0.0, 0.3))
+    return node
+
+
 def _triad_points(length: float) -> FloatArray:
     return np.array(
         [[[0, 0, 0], [length, 0, 0]], [[0, 0, 0], [0, length, 0]], [[0, 0, 0], [0, 0, length]]],
@@ -139,15 +153,7 @@ class StackScene:
         scene.add_label("/platform/csm/label", "CSM platform", position=(0.0, 0.0, 3.9))
         self.lm_platform = scene.add_frame("/platform/lm", axes_length=3.6, axes_radius=0.1)
         scene.add_label("/platform/lm/label", "LM platform", position=(0.0, 0.0, 3.9))
-        self.lm_desired = scene.add_arrows(
-            "/platform/lm_desired",
-            _triad_points(4.4),
-            np.array(GHOST, np.uint8),
-            shaft_radius=0.05,
-            head_radius=0.14,
-            head_length=0.4,
-        )
-        scene.add_label("/platform/lm_desired/label", "LM desired", position=(4.5, 0.0, 0.3))
+        self.lm_desired = _ghost_triad(scene, "/platform/lm_desired", 4.4, "LM desired")
         self.csm_nb = scene.add_frame("/nb/csm", axes_length=1.6, axes_radius=0.035, visible=False)
         scene.add_label("/nb/csm/label", "CSM NB", position=(1.7, 0.0, 0.0))
         self.lm_nb = scene.add_frame("/nb/lm", axes_length=1.6, axes_radius=0.035, visible=False)
@@ -230,15 +236,7 @@ class StarsScene:
         scene.add_label("/stars/title", "Two-star fine alignment (1972)", position=(0.0, 0.0, -1.2))
         self.present = scene.add_frame("/stars/present", axes_length=2.4, axes_radius=0.06)
         scene.add_label("/stars/present/label", "present platform", position=(0.0, 0.0, 2.6))
-        self.desired = scene.add_arrows(
-            "/stars/desired",
-            _triad_points(3.0),
-            np.array(GHOST, np.uint8),
-            shaft_radius=0.03,
-            head_radius=0.09,
-            head_length=0.3,
-        )
-        scene.add_label("/stars/desired/label", "desired", position=(3.1, 0.0, 0.3))
+        self.desired = _ghost_triad(scene, "/stars/desired", 3.0, "desired")
         self.lines = []
         self.labels = []
         for i in range(2):
