@@ -55,10 +55,13 @@ def arccos_clipped(c: FloatArray) -> FloatArray:
 def transpose_times(n: FloatArray, m: FloatArray) -> FloatArray:
     """``N^T M`` for ``(3, 3, n)`` matrices (1969 eq 12, 1972 eq 10).
 
-    Written out element by element, not with einsum, so that every case is
-    computed by the same sequence of operations whatever the batch size: a
-    batch then equals a loop over singles to the last bit.
+    Every case is computed by the same sequence of operations whatever the
+    batch size, so that a batch equals a loop over singles to the last bit:
+    einsum does that (and fastest) when both have the same batch length,
+    which tests/test_properties.py pins; a broadcast one is written out.
     """
+    if n.shape == m.shape:
+        return np.einsum("ki...,kj...->ij...", n, m, optimize=False)
     out = alloc((3, 3), n[0, 0], m[0, 0])
     tmp = np.empty(out.shape[-1])
     for i in range(3):

@@ -60,26 +60,43 @@ def smnb_components(iga: FloatArray, mga: FloatArray, oga: FloatArray) -> FloatA
     return smnb_from_trig(*sin_cos(np.stack([iga, mga, oga])))
 
 
-def sin_cos(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """``(sin x, cos x)`` from one tangent of the half angle: ``t = tan(x/2)``,
-    ``sin x = 2t / (1 + t^2)``, ``cos x = (1 - t^2) / (1 + t^2)``.
+TWO_PI_PARTS = (6.283185303211212, 3.968374295837407e-09, 2.2884754904439327e-17)
+"""2 pi in three parts, the first two of 27 bits: k times them is exact for |k| < 2^26."""
 
-    One transcendental call instead of two: the method needs both of all 18
-    gimbal angles of a case, which is most of a batch's work.  Exact to an
-    ulp or two (at x = pi, t is 1.6e16 and the formulas still give
-    1.2e-16 and -1); ``tests/test_gimbals.py`` compares with np.sin and np.cos.
+
+def sin_cos(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``(sin x, cos x)`` from one tangent of the quarter angle.
+
+    ``x`` is reduced by whole turns to [-pi, pi] (Cody-Waite, exact for any
+    angle a gimbal can read); then ``u = tan(x/4)``, whose argument lies in
+    tan's fast range [-pi/4, pi/4]; ``sin(x/2) = 2u/(1+u^2)``,
+    ``cos(x/2) = (1-u^2)/(1+u^2)``; and the double angle gives sin x and
+    cos x.  One transcendental call, and a cheap one, instead of two: the
+    method needs both of all 18 gimbal angles of a case, most of a batch's
+    work.  Within 4 ulp of np.sin and np.cos (``tests/test_gimbals.py``).
     """
-    # In place: each line one pass over the batch, and no temporaries to allocate.
-    t = np.multiply(x, 0.5)
-    np.tan(t, out=t)
-    t2 = np.multiply(t, t)
-    d = np.add(t2, 1.0)
+    p1, p2, p3 = TWO_PI_PARTS
+    k = np.rint(x * (0.5 / np.pi))
+    # In place from here: each line one pass over the batch, no temporaries to allocate.
+    r = np.multiply(k, -p1)
+    r += x
+    r -= k * p2
+    r -= k * p3
+    r *= 0.25
+    np.tan(r, out=r)  # u = tan(x / 4)
+    u2 = np.multiply(r, r)
+    d = np.add(u2, 1.0)
     np.reciprocal(d, out=d)
-    cos = np.subtract(1.0, t2, out=t2)
-    cos *= d
-    t *= d
-    t *= 2.0
-    return t, cos
+    sin_half = r
+    sin_half *= 2.0
+    sin_half *= d
+    cos_half = np.subtract(1.0, u2, out=u2)
+    cos_half *= d
+    sin = np.multiply(sin_half, cos_half)
+    sin *= 2.0
+    cos = np.subtract(cos_half, sin_half, out=d)
+    cos *= cos_half + sin_half
+    return sin, cos
 
 
 def smnb_from_trig(sin: FloatArray, cos: FloatArray) -> FloatArray:

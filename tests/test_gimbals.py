@@ -143,17 +143,21 @@ def test_arctrig_matches_the_fortran_line_by_line(rng):
     np.testing.assert_allclose(arctrig(s, c), want + exact_pi, rtol=0, atol=5e-16)
 
 
-def test_sin_cos_from_the_half_angle_tangent_is_numpy_to_an_ulp(rng):
+def test_sin_cos_from_the_quarter_angle_tangent_is_numpy_to_a_few_ulp(rng):
     from solver.gimbals import sin_cos
 
     x = np.concatenate(
         [
             rng.uniform(-2 * np.pi, 2 * np.pi, 200_000),
             rng.uniform(-1e4, 1e4, 10_000),
+            rng.uniform(-1e7, 1e7, 10_000),
             [0.0, -0.0, np.pi, -np.pi, np.pi / 2, -np.pi / 2, 2 * np.pi, 1e-300, 3 * np.pi],
+            [np.nextafter(np.pi, 0), np.nextafter(-np.pi, 0), 1e-9, -1e-9],
         ]
     )
     s, c = sin_cos(x)
-    np.testing.assert_allclose(s, np.sin(x), rtol=0, atol=4.5e-16)
-    np.testing.assert_allclose(c, np.cos(x), rtol=0, atol=4.5e-16)
+    np.testing.assert_allclose(s, np.sin(x), rtol=0, atol=4 * 2.2e-16)
+    np.testing.assert_allclose(c, np.cos(x), rtol=0, atol=4 * 2.2e-16)
+    small = np.abs(x) < 1e-6  # and relative accuracy where the sine is tiny
+    np.testing.assert_allclose(s[small], np.sin(x[small]), rtol=1e-15)
     assert np.isfinite(s).all() and np.isfinite(c).all()
