@@ -47,11 +47,6 @@ def unit(a: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a * (1.0 / np.maximum(norm, 1e-300)), norm
 
 
-def arccos_clipped(c: FloatArray) -> FloatArray:
-    """ARCOS of a cosine that rounding may have pushed a few ulp beyond [-1, 1]."""
-    return np.arccos(np.clip(c, -1.0, 1.0))
-
-
 def transpose_times(n: FloatArray, m: FloatArray) -> FloatArray:
     """``N^T M`` for ``(3, 3, n)`` matrices (1969 eq 12, 1972 eq 10).
 

@@ -362,3 +362,15 @@ def test_outputs_are_finite_exactly_where_valid(rng):
     # The valid ones alone, in raise mode, give the same finite answers.
     ok = docked_torquing_angles(r.csm_gimbals[sol.valid], r.lm_gimbals[sol.valid])
     np.testing.assert_array_equal(ok.torquing, sol.torquing[sol.valid])
+
+
+def test_flag_names_decode_the_bits():
+    assert solver.flags.reason_names(int(Reason.PHI1_DEGENERATE | Reason.AXES_PARALLEL)) == [
+        "phi1_degenerate",
+        "axes_parallel",
+    ]
+    assert solver.flags.warn_names(int(solver.Warn.MGA_HIGH | solver.Warn.PHI1_SMALL)) == [
+        "phi1_small",
+        "mga_high",
+    ]
+    assert solver.flags.warn_names(0) == []
