@@ -129,14 +129,15 @@ def test_cdu_sigma_is_a_uniform_count():
     assert CDU_COUNT / ARCSEC == pytest.approx(39.55, abs=0.01)
 
 
-def test_star_prediction_matches_monte_carlo():
-    rng = np.random.default_rng(9)
+@pytest.mark.parametrize("sep_deg", [20.0, 70.0, 120.0, 160.0])
+def test_star_prediction_matches_monte_carlo(sep_deg):
+    rng = np.random.default_rng(int(sep_deg))
     n, sigma = 6000, 20 * ARCSEC
     a = random_unit_vectors(rng, (n,))
     p = random_unit_vectors(rng, (n,))
     p -= np.sum(p * a, -1, keepdims=True) * a
     p /= np.linalg.norm(p, axis=-1, keepdims=True)
-    sep = 70 * DEG
+    sep = sep_deg * DEG
     ref = np.stack([a, np.cos(sep) * a + np.sin(sep) * p], -2)
     m = random_rotations(rng, (n,))
     present = random_rotations(rng, (n,))
