@@ -1,8 +1,9 @@
 """The phi-by-theta accuracy map: predicted platform error over the maneuver geometry.
 
-For each cell (phi, theta) a few random docked cases with both rotations phi
-about axes theta apart (mode 1; in mode 2, theta is between the rotation axis
-and the docked X axis) give the RMS of :func:`solver.accuracy.predicted_docked_error`
+For each cell (phi, theta) a few random docked cases of the accuracy study's
+geometry (:func:`solver.study.geometry_cases`: both rotations phi about axes
+theta apart in mode 1; in mode 2, theta between the rotation axis and the
+docked X axis) give the RMS of :func:`solver.accuracy.predicted_docked_error`
 for CDU-quantized readings.  The error is proportional to the reading noise,
 so other noise levels scale the same map.  The map is computed once per
 process (in a fraction of a second) and drawn as a small RGB image with the
@@ -17,9 +18,7 @@ from functools import cache
 import numpy as np
 import numpy.typing as npt
 
-from solver import ARCSEC, DEG, accuracy
-from solver import simulate as sim
-from solver.rotations import random_rotations
+from solver import ARCSEC, DEG, accuracy, study
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -45,19 +44,7 @@ def _grid(mode: int) -> FloatArray:
     phi_grid, theta_grid = np.meshgrid(ANGLES_DEG * DEG, ANGLES_DEG * DEG, indexing="ij")
     phi = np.repeat(phi_grid.reshape(-1), SAMPLES)
     theta = np.repeat(theta_grid.reshape(-1), SAMPLES)
-    n = phi.size
-    start = random_rotations(rng, (n,))
-    pair = sim.axes_at_angle(rng, theta, (n,))
-    if mode == 1:
-        att = sim.maneuver(start, pair, np.stack([phi, phi], -1))
-    else:
-        # The rotation axis theta from the docked X axis: build it in the start's NB frame.
-        x = -start[:, 0]
-        perp = pair[:, 0] - np.sum(pair[:, 0] * x, -1, keepdims=True) * x
-        perp /= np.linalg.norm(perp, axis=-1, keepdims=True)
-        axis = np.cos(theta)[:, None] * x + np.sin(theta)[:, None] * perp
-        att = sim.maneuver(start, axis[:, None], phi[:, None])
-    r = sim.simulate_docked(att, refsmmat_csm=np.eye(3), refsmmat_lm=np.eye(3))
+    r = study.geometry_cases(rng, phi.size, phi, theta, mode, study.Noise.parse("cdu"))
     pred = accuracy.predicted_docked_error(r.csm_gimbals, r.lm_gimbals, mode=mode)
     rms = np.sqrt(np.mean(pred.total.reshape(-1, SAMPLES) ** 2, axis=-1)) / ARCSEC
     return rms.reshape(len(ANGLES_DEG), len(ANGLES_DEG))

@@ -90,14 +90,14 @@ def simulate(p: Params) -> sim.DockedReadings:
     )
 
 
-def _option(p: Params, r: sim.DockedReadings) -> dict[str, Any]:
+def refsmmat_option(p: Params, r: sim.DockedReadings) -> dict[str, Any]:
     """The REFSMMAT option's two matrices, when the scenario uses it."""
     if not p.desired_on:
         return {}
     return {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm_desired": r.refsmmat_lm_desired}
 
 
-def _eigen_readings(p: Params, r: sim.DockedReadings) -> tuple[FloatArray, FloatArray]:
+def eigen_readings(p: Params, r: sim.DockedReadings) -> tuple[FloatArray, FloatArray]:
     """The readings the selected mode uses: three attitudes, or the first two."""
     k = 3 if p.mode() == 1 else 2
     return r.csm_gimbals[:k], r.lm_gimbals[:k]
@@ -106,7 +106,11 @@ def _eigen_readings(p: Params, r: sim.DockedReadings) -> tuple[FloatArray, Float
 def _eigen_args(p: Params, r: sim.DockedReadings) -> dict[str, Any]:
     """Mode, X-axis attitude and REFSMMAT option for the eigen vector method's functions."""
     mode = p.mode()
-    return {"mode": mode, "x_axis_attitude": p.x_axis_attitude if mode == 2 else 1, **_option(p, r)}
+    return {
+        "mode": mode,
+        "x_axis_attitude": p.x_axis_attitude if mode == 2 else 1,
+        **refsmmat_option(p, r),
+    }
 
 
 def reading_error(p: Params) -> float:
@@ -127,7 +131,7 @@ def predicted_error(view: DockedView) -> tuple[accuracy.PredictedError | None, s
     r = view.readings
     gauss = p.noise == "Gaussian" and p.sigma > 0
     pred = accuracy.predicted_docked_error(
-        *_eigen_readings(p, r),
+        *eigen_readings(p, r),
         **_eigen_args(p, r),
         noise=p.sigma * ARCSEC if gauss else "cdu",
     )
@@ -145,11 +149,11 @@ def docked_view(p: Params) -> DockedView:
     """Simulate, solve both ways, and measure both answers against the truth."""
     r = simulate(p)
     mode = p.mode()
-    option = _option(p, r)
+    option = refsmmat_option(p, r)
     eigen = eigen_error = None
     try:
         eigen = solver.docked_torquing_angles(
-            *_eigen_readings(p, r),
+            *eigen_readings(p, r),
             **_eigen_args(p, r),
             reading_error=reading_error(p),
             details=True,

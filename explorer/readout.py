@@ -7,7 +7,6 @@ the headless tests can parse exactly what a student sees.
 from __future__ import annotations
 
 import html
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -16,7 +15,7 @@ from solver import ARCSEC, DEG
 from solver.accuracy import PredictedError
 from solver.jsonio import docked_input
 
-from .model import DockedView, StarView
+from .model import DockedView, StarView, eigen_readings, refsmmat_option
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -137,15 +136,10 @@ def star_markdown(view: StarView) -> str:
 
 def export_document(view: DockedView) -> dict[str, object]:
     """The scenario's readings as the JSON that ``imu-solve docked`` reads."""
-    r = view.readings
-    k = 3 if view.mode == 1 else 2
-    option: dict[str, Any] = {}
-    if view.params.desired_on:
-        option = {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm_desired": r.refsmmat_lm_desired}
+    p, r = view.params, view.readings
     return docked_input(
-        r.csm_gimbals[:k],
-        r.lm_gimbals[:k],
+        *eigen_readings(p, r),
         mode=view.mode,
-        x_axis_attitude=view.params.x_axis_attitude,
-        **option,
+        x_axis_attitude=p.x_axis_attitude,
+        **refsmmat_option(p, r),
     )

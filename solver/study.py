@@ -27,7 +27,7 @@ from . import accuracy
 from . import simulate as sim
 from .eigen import docked_torquing_angles
 from .platform import platform_error, torque_platform
-from .rotations import random_rotations, random_unit_vectors
+from .rotations import random_rotations, random_unit_vectors, rotation_from_vector
 from .transfer import transfer_torquing_angles
 from .units import ARCSEC, CDU_SIGMA, DEG
 
@@ -134,14 +134,22 @@ def _blocks(n: int) -> Iterator[int]:
         n -= BLOCK
 
 
-def _geometry_cases(
-    rng: np.random.Generator, n: int, phi: float, theta: float, mode: int, noise: Noise
-) -> tuple[sim.DockedReadings, int]:
-    """n random cases of one cell: readings from the simulator."""
+def geometry_cases(
+    rng: np.random.Generator,
+    n: int,
+    phi: npt.ArrayLike,
+    theta: npt.ArrayLike,
+    mode: int,
+    noise: Noise,
+) -> sim.DockedReadings:
+    """n random cases of a geometry (radians; scalars, or one value per case): readings from
+    the simulator, with random platforms, start attitudes, ring angles and (mode 1)
+    misalignments up to 10 deg."""
     start = random_rotations(rng, (n,))
+    phi_col = np.asarray(phi, dtype=np.float64)[..., None]
     if mode == 1:
         axes = sim.axes_at_angle(rng, theta, (n,))
-        angles = np.full((n, 2), phi)
+        angles = np.broadcast_to(phi_col, (n, 2))
         mis = random_unit_vectors(rng, (n,)) * rng.uniform(0, 10 * DEG, (n, 1))
     else:
         # The rotation axis is theta from the docked X axis (LM +X = CSM -X, row 1 of B).
@@ -149,7 +157,7 @@ def _geometry_cases(
         pair = sim.axes_at_angle(rng, theta, (n,))
         # Turn each random pair so that its first axis is the X axis.
         axes = _rotate_onto(pair, x_axis)[:, 1:2]
-        angles = np.full((n, 1), phi)
+        angles = np.broadcast_to(phi_col, (n, 1))
         mis = np.zeros((n, 3))
     attitudes = sim.maneuver(start, axes, angles)
     readings = sim.simulate_docked(
@@ -161,7 +169,7 @@ def _geometry_cases(
         rng=rng,
         **noise.options(),  # type: ignore[arg-type]
     )
-    return readings, 3 if mode == 1 else 2
+    return readings
 
 
 def _rotate_onto(pair: FloatArray, target: FloatArray) -> FloatArray:
@@ -172,7 +180,7 @@ def _rotate_onto(pair: FloatArray, target: FloatArray) -> FloatArray:
     c = np.sum(a * target, -1, keepdims=True)
     k = v / np.where(s > 0, s, 1.0)
     ang = np.arctan2(s, c)
-    rot = sim.rotation_from_vector(k * ang)
+    rot = rotation_from_vector(k * ang)
     return np.einsum("nij,nkj->nki", rot, pair)
 
 
@@ -183,7 +191,7 @@ def docked_cell(
     tally = _Tally()
     pred_sq: list[FloatArray] = []
     for n in _blocks(cases):
-        r, k = _geometry_cases(rng, n, phi_deg * DEG, theta_deg * DEG, mode, noise)
+        r = geometry_cases(rng, n, phi_deg * DEG, theta_deg * DEG, mode, noise)
         sol = docked_torquing_angles(r.csm_gimbals, r.lm_gimbals, mode=mode, on_invalid="nan")
         tally.add(
             platform_error(torque_platform(r.refsmmat_lm, sol.torquing), r.refsmmat_lm_desired)
@@ -196,7 +204,6 @@ def docked_cell(
                 r.csm_gimbals[:m], r.lm_gimbals[:m], mode=mode, noise=noise.prediction()
             )
             pred_sq.append(pred.total**2)
-        del k
     predicted = math.sqrt(float(np.mean(np.concatenate(pred_sq)))) / ARCSEC
     return Cell(phi_deg, theta_deg, tally.rms(), tally.max, predicted, tally.n)
 
