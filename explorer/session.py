@@ -20,7 +20,7 @@ import threading
 import time
 import traceback
 from collections.abc import Callable
-from dataclasses import asdict
+from dataclasses import asdict, replace
 from typing import Any
 
 import numpy as np
@@ -426,7 +426,7 @@ class Session:
             self.after_torque = None
             self.computations += 1
         else:
-            self.view = model.DockedView(**{**self.view.__dict__, "params": p})
+            self.view = replace(self.view, params=p)
         view = self.view
         if view.eigen is not None:
             self.good_view = view
