@@ -422,12 +422,12 @@ class Session:
             p = p.with_(seed=p.seed + 1)
         old = self.view
         if old is None or any(getattr(old.params, k) != getattr(p, k) for k in PHYSICS_KEYS):
-            self.view = model.docked_view(p)
+            view = model.docked_view(p)
             self.after_torque = None
             self.computations += 1
         else:
-            self.view = replace(self.view, params=p)
-        view = self.view
+            view = replace(old, params=p)
+        self.view = view
         if view.eigen is not None:
             self.good_view = view
         shown = self.good_view or view
