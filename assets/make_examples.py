@@ -50,7 +50,7 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
         refsmmat_csm=refsmmat_csm,
         refsmmat_lm=refsmmat_lm,
         misalignment=mis,
-        ring_angle=0.0,
+        docking_index=0.0,
         quantize_readings=True,
     )
     out["docked_mode1.json"] = (
@@ -68,7 +68,7 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
         attitudes[:2],
         refsmmat_csm=refsmmat_csm,
         refsmmat_lm=refsmmat_lm,
-        ring_angle=0.0,
+        docking_index=0.0,
         quantize_readings=True,
     )
     out["docked_mode2.json"] = (
@@ -119,7 +119,7 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
     )
 
     out["transfer.json"] = (
-        {"csm_gimbals_deg": [12.0, 8.0, 35.0], "ring_angle_deg": 0.0},
+        {"csm_gimbals_deg": [12.0, 8.0, 35.0], "docking_index_deg": 0.0},
         {"lm_gimbals_deg": [192.0, -8.0, 265.0]},  # Tindall: IGA + 180, -MGA, 300 - OGA
     )
     return out

@@ -31,7 +31,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-KEYS = ("iga1", "mga2", "oga3", "mis_x", "lmp_y", "flex", "ring")
+KEYS = ("iga1", "mga2", "oga3", "mis_x", "lmp_y", "flex", "docking_index")
 
 
 RANGES = {
@@ -41,7 +41,7 @@ RANGES = {
     "mis_x": (-3, 3),
     "lmp_y": (-5, 5),
     "flex": (0, 0.5),
-    "ring": (-5, 5),
+    "docking_index": (-5, 5),
 }
 
 

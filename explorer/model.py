@@ -82,7 +82,7 @@ def simulate(p: Params) -> sim.DockedReadings:
         refsmmat_lm=r_lm,
         refsmmat_lm_desired=r_des,
         misalignment=np.array([p.mis_x, p.mis_y, p.mis_z]) * DEG,
-        ring_angle=p.ring * DEG,
+        docking_index=p.docking_index * DEG,
         flex=FLEX_AXES * p.flex * DEG if p.flex else None,
         noise_sigma=p.sigma * ARCSEC if noise == "Gaussian" else 0.0,
         quantize_readings=noise == "CDU quantization",
@@ -163,7 +163,7 @@ def docked_view(p: Params) -> DockedView:
     conventional = conventional_error = None
     try:
         conventional = solver.transfer_torquing_angles(
-            r.csm_gimbals[0], r.lm_gimbals[0], ring_angle=p.ring * DEG, **option
+            r.csm_gimbals[0], r.lm_gimbals[0], docking_index=p.docking_index * DEG, **option
         )
     except DegenerateGeometryError as exc:
         conventional_error = str(exc)

@@ -70,12 +70,12 @@ SPECS: dict[str, Spec] = {
             "LM navigation base turned from nominal docking about its own X, Y, Z, deg",
         ),
         Spec(
-            "ring",
-            "Ring angle",
+            "docking_index",
+            "Docking index",
             -30.0,
             30.0,
             0.1,
-            "docking ring angle, deg (OGA_LM = 300 - ring - OGA_CSM)",
+            "docking index as the crew reads it in the tunnel, deg (OGA_LM = 300 + index - OGA_CSM)",
         ),
         *_xyz(
             "lmp",
@@ -132,7 +132,7 @@ class Params:
     mis_x: float = 0.0
     mis_y: float = 0.0
     mis_z: float = 0.0
-    ring: float = 0.0
+    docking_index: float = 0.0
     lmp_x: float = 1.5
     lmp_y: float = -2.0
     lmp_z: float = 0.8

@@ -195,7 +195,7 @@ class Session:
                         for g in ("iga", "mga", "oga"):
                             self._slider(f"{g}{j}")
             with gui.add_folder("Misalignments (deg)", expand_by_default=False):
-                for key in ("mis_x", "mis_y", "mis_z", "ring", "lmp_x", "lmp_y", "lmp_z"):
+                for key in ("mis_x", "mis_y", "mis_z", "docking_index", "lmp_x", "lmp_y", "lmp_z"):
                     self._slider(key)
                 self._checkbox(
                     "desired_on",

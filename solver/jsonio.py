@@ -31,7 +31,23 @@ DOCKED_KEYS = (
     "refsmmat_lm_desired",
 )
 STARS_KEYS = ("stars_present", "stars_reference", "m_r_ds")
-TRANSFER_KEYS = ("csm_gimbals_deg", "ring_angle_deg", "refsmmat_csm", "refsmmat_lm")
+TRANSFER_KEYS = (
+    "csm_gimbals_deg",
+    "lm_gimbals_deg",
+    "docking_index_deg",
+    "refsmmat_csm",
+    "refsmmat_lm",
+)
+
+
+RETIRED_KEYS = {
+    "ring_angle_deg": (
+        "The key `ring_angle_deg` is gone: give `docking_index_deg`, the docking index with "
+        "its sign as the crew read it in the tunnel (OGA_LM = 300 + index - OGA_CSM); the "
+        "1968 memo's ring angle is minus the index"
+    ),
+}
+"""Keys of earlier versions, refused with a message that says what replaced them."""
 
 
 def _reject_constant(name: str) -> float:
@@ -81,6 +97,8 @@ def _object(
     if not isinstance(doc, dict):
         raise ValueError(f"Expected the {what} input to be a JSON object, got {_shape_of(doc)}")
     for key in doc:
+        if key in RETIRED_KEYS:
+            raise ValueError(RETIRED_KEYS[key])
         if key not in keys:
             raise ValueError(
                 f"Unknown key `{key}` in the {what} input; the keys are {', '.join(keys)}"
@@ -145,8 +163,8 @@ def read_transfer(doc: object) -> dict[str, Any]:
             "csm_gimbals_deg", d["csm_gimbals_deg"], (3,), "[IGA, MGA, OGA] in degrees"
         )
         * DEG,
-        "ring_angle": float(
-            numbers("ring_angle_deg", d.get("ring_angle_deg", 0.0), (), "a number of degrees")
+        "docking_index": float(
+            numbers("docking_index_deg", d.get("docking_index_deg", 0.0), (), "a number of degrees")
         )
         * DEG,
     }

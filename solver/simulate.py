@@ -30,16 +30,17 @@ _Y = np.array([0.0, 1.0, 0.0])
 _HALF_TURN_Y = rotation_about(_Y, np.pi)
 
 
-def nominal_docking(ring_angle: npt.ArrayLike = 0.0) -> FloatArray:
+def nominal_docking(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
     """CSM NB to LM NB for nominal docking, ``(..., 3, 3)``.
 
     Built physically: a half turn about Y puts LM +X antiparallel to CSM +X
-    (nose to nose), then a roll about X by ``-(300 deg - ring_angle)``.  With a
-    common REFSMMAT this gives the published relations (Tindall, 68-PA-T-134A)
-    ``IGA_LM = IGA_CSM + 180``, ``MGA_LM = -MGA_CSM``,
-    ``OGA_LM = 300 - ring - OGA_CSM`` (degrees).
+    (nose to nose), then a roll about X by ``-(300 deg + docking_index)``, the
+    index as the crew read it in the tunnel.  With a common REFSMMAT this gives
+    the flown relations ``IGA_LM = IGA_CSM + 180``, ``MGA_LM = -MGA_CSM``,
+    ``OGA_LM = 300 + index - OGA_CSM`` (degrees; Apollo 13 and 17 coarse aligns).
+    The 1968 memo 68-PA-T-134A writes ``300 - ring``: its ring angle is ``-index``.
     """
-    roll = -(300.0 * DEG - np.asarray(ring_angle, dtype=np.float64))
+    roll = -(300.0 * DEG + np.asarray(docking_index, dtype=np.float64))
     return rotation_about(_X, roll) @ _HALF_TURN_Y
 
 
@@ -143,7 +144,7 @@ def simulate_docked(
     refsmmat_lm: npt.ArrayLike,
     refsmmat_lm_desired: npt.ArrayLike | None = None,
     misalignment: npt.ArrayLike = (0.0, 0.0, 0.0),
-    ring_angle: npt.ArrayLike = 0.0,
+    docking_index: npt.ArrayLike = 0.0,
     flex: npt.ArrayLike | None = None,
     noise_sigma: float = 0.0,
     quantize_readings: bool = False,
@@ -162,8 +163,9 @@ def simulate_docked(
     misalignment : (..., 3)
         Navigation-base misalignment: the LM NB is turned from its nominal
         docked orientation by this rotation vector, in LM NB axes (radians).
-    ring_angle : (...)
-        Docking ring angle of the nominal docking, radians.
+    docking_index : (...)
+        Docking index of the nominal docking as the crew read it (flown sign),
+        radians.
     flex : (..., k, 3), optional
         Tunnel flex: a further rotation vector of the LM NB at each attitude.
     noise_sigma : float
@@ -178,7 +180,7 @@ def simulate_docked(
     r_lm = np.asarray(refsmmat_lm, dtype=np.float64)
     r_des = r_csm if refsmmat_lm_desired is None else np.asarray(refsmmat_lm_desired, float)
     mis = rotation_from_vector(misalignment)
-    docking = np.swapaxes(mis, -1, -2) @ nominal_docking(ring_angle)  # CSM NB -> LM NB
+    docking = np.swapaxes(mis, -1, -2) @ nominal_docking(docking_index)  # CSM NB -> LM NB
     b_lm = docking[..., None, :, :] @ b_csm
     if flex is not None:
         b_lm = np.swapaxes(rotation_from_vector(flex), -1, -2) @ b_lm

@@ -143,7 +143,7 @@ def geometry_cases(
     noise: Noise,
 ) -> sim.DockedReadings:
     """n random cases of a geometry (radians; scalars, or one value per case): readings from
-    the simulator, with random platforms, start attitudes, ring angles and (mode 1)
+    the simulator, with random platforms, start attitudes, docking indexes and (mode 1)
     misalignments up to 10 deg."""
     start = random_rotations(rng, (n,))
     phi_col = np.asarray(phi, dtype=np.float64)[..., None]
@@ -165,7 +165,7 @@ def geometry_cases(
         refsmmat_csm=random_rotations(rng, (n,)),
         refsmmat_lm=random_rotations(rng, (n,)),
         misalignment=mis,
-        ring_angle=rng.uniform(-np.pi, np.pi, n),
+        docking_index=rng.uniform(-np.pi, np.pi, n),
         rng=rng,
         **noise.options(),  # type: ignore[arg-type]
     )
@@ -221,18 +221,18 @@ def conventional_row(
     tally = _Tally()
     for n in _blocks(cases):
         mis = random_unit_vectors(rng, (n,)) * misalignment_deg * DEG
-        ring = rng.uniform(-np.pi, np.pi, n)
+        index = rng.uniform(-np.pi, np.pi, n)
         r = sim.simulate_docked(
             random_rotations(rng, (n, 1)),
             refsmmat_csm=random_rotations(rng, (n,)),
             refsmmat_lm=random_rotations(rng, (n,)),
             misalignment=mis,
-            ring_angle=ring,
+            docking_index=index,
             rng=rng,
             **noise.options(),  # type: ignore[arg-type]
         )
         sol = transfer_torquing_angles(
-            r.csm_gimbals[:, 0], r.lm_gimbals[:, 0], ring_angle=ring, on_invalid="nan"
+            r.csm_gimbals[:, 0], r.lm_gimbals[:, 0], docking_index=index, on_invalid="nan"
         )
         tally.add(
             platform_error(torque_platform(r.refsmmat_lm, sol.torquing), r.refsmmat_lm_desired)

@@ -2,12 +2,15 @@
 
 Before the eigen vector method, the LM platform was aligned while docked by
 predicting the LM gimbal angles from the CSM's through the nominal docking
-relation (LM +X antiparallel to CSM +X, the docking ring angle around it), and
+relation (LM +X antiparallel to CSM +X, the docking index around it), and
 simulators such as NASSP still do.  Any navigation-base misalignment goes
 straight into the result: the torquing angles it gives leave the LM platform
 off by exactly the misalignment.  This module is that method, for comparison.
 
-Nominal docking, CSM NB to LM NB: ``D = Q3(300 deg - ring) diag(-1, 1, -1)``.
+Nominal docking, CSM NB to LM NB: ``D = Q3(300 deg + index) diag(-1, 1, -1)``,
+with the docking index as the crews read it in the tunnel (the flown sign: Apollo
+13 at 058:02 GET, Apollo 17 at 109:09).  The 1968 memo 68-PA-T-134A writes
+``OGA_LM = 300 - ring - OGA_CSM``: its ring angle is minus the index.
 """
 
 from __future__ import annotations
@@ -35,7 +38,7 @@ from .units import DEG
 FloatArray = npt.NDArray[np.float64]
 
 OGA_OFFSET = 300.0 * DEG
-"""The 300 deg of ``OGA_LM = 300 - ring - OGA_CSM`` (Tindall, 68-PA-T-134A)."""
+"""The 300 deg of ``OGA_LM = 300 + index - OGA_CSM`` (Tindall, 68-PA-T-134A)."""
 
 
 @dataclass(frozen=True)
@@ -55,15 +58,18 @@ class TransferSolution:
     reason: npt.NDArray[np.int64]
 
 
-def nominal_docking_matrix(ring_angle: npt.ArrayLike = 0.0) -> FloatArray:
-    """``D = Q3(300 deg - ring_angle) diag(-1, 1, -1)``, CSM NB to LM NB, ``(..., 3, 3)``."""
-    return q3(OGA_OFFSET - np.asarray(ring_angle, dtype=np.float64)) * np.array([-1.0, 1.0, -1.0])
+def nominal_docking_matrix(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
+    """``D = Q3(300 deg + docking_index) diag(-1, 1, -1)``, CSM NB to LM NB, ``(..., 3, 3)``."""
+    index = np.asarray(docking_index, dtype=np.float64)
+    return q3(OGA_OFFSET + index) * np.array([-1.0, 1.0, -1.0])
 
 
-def _ring(ring_angle: object) -> FloatArray:
-    r = as_float_array("ring_angle", np.asarray(ring_angle)[..., None, None], (1, 1), "radians")
+def _index(docking_index: object) -> FloatArray:
+    r = as_float_array(
+        "docking_index", np.asarray(docking_index)[..., None, None], (1, 1), "radians"
+    )
     if not np.isfinite(r).all():
-        raise ValueError(f"Expected `ring_angle` to be finite radians, got {ring_angle!r}")
+        raise ValueError(f"Expected `docking_index` to be finite radians, got {docking_index!r}")
     return r[..., 0, 0]
 
 
@@ -85,11 +91,11 @@ def _platform_ratio(
     return rc @ np.swapaxes(rl, -1, -2)
 
 
-def _kernel(csm: FloatArray, lm: FloatArray, ring: FloatArray, g: FloatArray | None) -> Outputs:
-    """Component-major readings ``(1, 3, n)``, ring angle ``(1, 1, n or 1)``, option ``g``."""
+def _kernel(csm: FloatArray, lm: FloatArray, index: FloatArray, g: FloatArray | None) -> Outputs:
+    """Component-major readings ``(1, 3, n)``, docking index ``(1, 1, n or 1)``, option ``g``."""
     s_csm = smnb_components(*csm[0])  # (3, 3, n)
     s_lm = smnb_components(*lm[0])
-    d = np.moveaxis(nominal_docking_matrix(ring[0, 0]), 0, -1)
+    d = np.moveaxis(nominal_docking_matrix(index[0, 0]), 0, -1)
     a1 = c.transpose_times(s_csm, c.transpose_times(d, s_lm))  # SMNB_CSM^T D^T SMNB_LM
     if g is not None:
         a1 = c.times(g, a1)
@@ -108,7 +114,7 @@ def _kernel(csm: FloatArray, lm: FloatArray, ring: FloatArray, g: FloatArray | N
 def transfer_lm_gimbals(
     csm_gimbals: npt.ArrayLike,
     *,
-    ring_angle: npt.ArrayLike = 0.0,
+    docking_index: npt.ArrayLike = 0.0,
     refsmmat_csm: npt.ArrayLike | None = None,
     refsmmat_lm: npt.ArrayLike | None = None,
 ) -> FloatArray:
@@ -118,8 +124,8 @@ def transfer_lm_gimbals(
     ----------
     csm_gimbals : array_like, shape (..., 3)
         CSM (IGA, MGA, OGA), radians.
-    ring_angle : array_like, shape (...)
-        Docking ring angle, radians.
+    docking_index : array_like, shape (...)
+        Docking index as the crew read it (flown sign), radians.
     refsmmat_csm, refsmmat_lm : array_like, shape (..., 3, 3), optional
         Both or neither; absent means a common REFSMMAT.
 
@@ -128,13 +134,13 @@ def transfer_lm_gimbals(
     ndarray, shape (..., 3)
         LM (IGA, MGA, OGA) in radians (IGA, OGA in [0, 2 pi)):
         ``SMNB_LM = D SMNB_CSM REFSMMAT_CSM REFSMMAT_LM^T``.  With a common
-        REFSMMAT this is ``(IGA + 180, -MGA, 300 - ring - OGA)`` degrees.
+        REFSMMAT this is ``(IGA + 180, -MGA, 300 + index - OGA)`` degrees.
     """
     g = as_float_array("csm_gimbals", csm_gimbals, (3,), "(IGA, MGA, OGA) in radians")
     Cases("raise").add("csm_gimbals", g[..., None, :])
-    ring = _ring(ring_angle)
+    index = _index(docking_index)
     ratio = _platform_ratio(refsmmat_csm, refsmmat_lm, ("refsmmat_csm", "refsmmat_lm"))
-    m = nominal_docking_matrix(ring)[..., :, :] @ smnb(g)
+    m = nominal_docking_matrix(index)[..., :, :] @ smnb(g)
     if ratio is not None:
         m = m @ ratio
     return gimbals_from_smnb(m)
@@ -144,7 +150,7 @@ def transfer_torquing_angles(
     csm_gimbals: npt.ArrayLike,
     lm_gimbals: npt.ArrayLike,
     *,
-    ring_angle: npt.ArrayLike = 0.0,
+    docking_index: npt.ArrayLike = 0.0,
     refsmmat_csm: npt.ArrayLike | None = None,
     refsmmat_lm_desired: npt.ArrayLike | None = None,
     on_invalid: str = "raise",
@@ -161,8 +167,8 @@ def transfer_torquing_angles(
     ----------
     csm_gimbals, lm_gimbals : array_like, shape (..., 3)
         One simultaneous pair of (IGA, MGA, OGA) readings, radians.
-    ring_angle : array_like, shape (...)
-        Docking ring angle assumed, radians.
+    docking_index : array_like, shape (...)
+        Docking index assumed (as the crew read it), radians.
     refsmmat_csm, refsmmat_lm_desired : optional (..., 3, 3)
         Both or neither, as in :func:`solver.docked_torquing_angles`.
     on_invalid : {"raise", "nan"}
@@ -172,16 +178,16 @@ def transfer_torquing_angles(
     form = "(IGA, MGA, OGA) in radians"
     csm = as_float_array("csm_gimbals", csm_gimbals, (3,), form)[..., None, :]
     lm = as_float_array("lm_gimbals", lm_gimbals, (3,), form)[..., None, :]
-    ring = _ring(ring_angle)
+    index = _index(docking_index)
     cases = Cases(on_inv)
     cases.add("csm_gimbals", csm)
     cases.add("lm_gimbals", lm)
     g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
-    cases.add("ring_angle", ring[..., None, None])
+    cases.add("docking_index", index[..., None, None])
     cases.freeze()
     res = run_chunked(
         _kernel,
-        [cases.rows(csm), cases.rows(lm), cases.rows(ring[..., None, None]), cases.rows(g)],
+        [cases.rows(csm), cases.rows(lm), cases.rows(index[..., None, None]), cases.rows(g)],
         cases.n,
         sanitize=cases.sanitize,
     )

@@ -47,7 +47,7 @@ def expected(p: Params) -> Expected:
         refsmmat_lm=r_lm,
         refsmmat_lm_desired=r_des,
         misalignment=np.array([p.mis_x, p.mis_y, p.mis_z]) * DEG,
-        ring_angle=p.ring * DEG,
+        docking_index=p.docking_index * DEG,
         flex=flex,
         quantize_readings=p.noise == "CDU quantization",
         noise_sigma=p.sigma * ARCSEC if p.noise == "Gaussian" else 0.0,
@@ -67,7 +67,7 @@ def expected(p: Params) -> Expected:
     except solver.DegenerateGeometryError:
         eigen = None
     conv = solver.transfer_torquing_angles(
-        r.csm_gimbals[0], r.lm_gimbals[0], ring_angle=p.ring * DEG, **option
+        r.csm_gimbals[0], r.lm_gimbals[0], docking_index=p.docking_index * DEG, **option
     )
 
     def residual(t: np.ndarray) -> float:

@@ -89,7 +89,7 @@ def test_transfer_with_refsmmats(capsys, tmp_path):
     g = [40.0, 10.0, 70.0]
     doc = {
         "csm_gimbals_deg": g,
-        "ring_angle_deg": 2.0,
+        "docking_index_deg": 2.0,
         "refsmmat_csm": rc.tolist(),
         "refsmmat_lm": rl.tolist(),
     }
@@ -300,8 +300,8 @@ def test_stars_degenerate(capsys, tmp_path):
             "Expected `csm_gimbals_deg` to be [IGA, MGA, OGA] in degrees, got a list of 2",
         ),
         (
-            {"csm_gimbals_deg": [1, 2, 3], "ring_angle_deg": "0"},
-            "Expected `ring_angle_deg` to be a number of degrees, got str",
+            {"csm_gimbals_deg": [1, 2, 3], "docking_index_deg": "0"},
+            "Expected `docking_index_deg` to be a number of degrees, got str",
         ),
         (
             {"csm_gimbals_deg": [1, 2, 3], "refsmmat_lm": np.eye(3).tolist()},

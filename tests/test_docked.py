@@ -46,14 +46,14 @@ def test_mode1_refsmmat_option_round_trip(rng, mis_deg):
 @pytest.mark.parametrize("x_axis_attitude", [1, 2])
 @pytest.mark.parametrize("desired", [False, True])
 def test_mode2_round_trip(rng, x_axis_attitude, desired):
-    # Mode 2 assumes the X axes antiparallel: no misalignment (any ring angle, any platforms).
+    # Mode 2 assumes the X axes antiparallel: no misalignment (any docking index, any platforms).
     s = random_scenario(
         rng,
         400,
         misalignment_deg=0.0,
         desired=desired,
         k=2,
-        ring_angle=rng.uniform(-np.pi, np.pi, 400),
+        docking_index=rng.uniform(-np.pi, np.pi, 400),
     )
     kw = {"mode": 2, "x_axis_attitude": x_axis_attitude}
     sol = solve_option(s.readings, **kw) if desired else solve(s.readings, **kw)
@@ -74,7 +74,7 @@ def test_independent_of_navigation_base_misalignment():
     """The same attitudes and platforms with four different misalignments: one answer."""
     answers = []
     for mis in ([0, 0, 0], [2.0, -1.0, 0.5], [40.0, 30.0, -60.0], [0, 180.0, 0]):
-        s = single_case(misalignment_deg=tuple(mis), ring_angle=0.4)
+        s = single_case(misalignment_deg=tuple(mis), docking_index=0.4)
         sol = solve(s.readings)
         assert residual(sol, s.readings) < TIGHT
         answers.append(sol.torquing)
@@ -83,9 +83,9 @@ def test_independent_of_navigation_base_misalignment():
 
 def test_conventional_transfer_is_off_by_exactly_the_misalignment():
     for mis in ([0.5, 0.0, 0.0], [0.0, -2.0, 0.0], [1.0, 1.0, -3.0], [30.0, 40.0, 50.0]):
-        s = single_case(misalignment_deg=tuple(mis), ring_angle=0.4)
+        s = single_case(misalignment_deg=tuple(mis), docking_index=0.4)
         r = s.readings
-        conv = solver.transfer_torquing_angles(r.csm_gimbals[0], r.lm_gimbals[0], ring_angle=0.4)
+        conv = solver.transfer_torquing_angles(r.csm_gimbals[0], r.lm_gimbals[0], docking_index=0.4)
         new = solver.torque_platform(r.refsmmat_lm, conv.torquing)
         err = solver.platform_error(new, r.refsmmat_lm_desired)
         assert err == pytest.approx(np.linalg.norm(mis) * DEG, abs=1e-12)

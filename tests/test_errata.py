@@ -111,7 +111,7 @@ def test_a1_equals_lm_desired_times_lm_actual_transposed():
 
 
 def test_mode2_x_axes_are_antiparallel_not_coincident():
-    s = single_case(k=2, ring_angle=0.7)
+    s = single_case(k=2, docking_index=0.7)
     r = s.readings
     good = literal.docked(r.csm_gimbals, r.lm_gimbals, mode=2)
     assert error_after(good["torquing"], r) < TIGHT
@@ -146,16 +146,19 @@ def test_torquing_order_is_y_then_z_then_x():
 
 
 def test_docked_relations_of_the_nominal_docking(rng):
-    """IGA_LM = IGA_CSM + 180, MGA_LM = -MGA_CSM, OGA_LM = 300 - ring - OGA_CSM (degrees)."""
+    """IGA_LM = IGA_CSM + 180, MGA_LM = -MGA_CSM, OGA_LM = 300 + index - OGA_CSM (degrees).
+
+    The flown sign of the docking index (Apollo 13, 17); the 1968 memo's ring angle is -index.
+    """
     g = np.stack(
         [rng.uniform(0, 360, 500), rng.uniform(-85, 85, 500), rng.uniform(0, 360, 500)], -1
     )
-    ring = rng.uniform(-30, 30, 500)
+    index = rng.uniform(-30, 30, 500)
     r = random_rotations(rng, (500,))
     b = sim.nav_base_attitudes(g * DEG, r)[:, None]
-    readings = sim.simulate_docked(b, refsmmat_csm=r, refsmmat_lm=r, ring_angle=ring * DEG)
+    readings = sim.simulate_docked(b, refsmmat_csm=r, refsmmat_lm=r, docking_index=index * DEG)
     lm = readings.lm_gimbals[:, 0] / DEG
-    expected = np.stack([g[:, 0] + 180, -g[:, 1], 300 - ring - g[:, 2]], -1)
+    expected = np.stack([g[:, 0] + 180, -g[:, 1], 300 + index - g[:, 2]], -1)
     np.testing.assert_allclose(wrap((lm - expected) * DEG), 0, atol=1e-11)
 
 

@@ -334,8 +334,8 @@ def test_star_angle_tol_must_be_an_angle():
         ),
         (lambda: solver.transfer_lm_gimbals([np.nan, 0, 0]), r"`csm_gimbals` to be finite"),
         (
-            lambda: solver.transfer_lm_gimbals([0, 0, 0], ring_angle=np.inf),
-            r"`ring_angle` to be finite",
+            lambda: solver.transfer_lm_gimbals([0, 0, 0], docking_index=np.inf),
+            r"`docking_index` to be finite",
         ),
         (lambda: solver.transfer_torquing_angles([0, 0, 0], [0, 0]), r"`lm_gimbals` to have shape"),
         (lambda: solver.smnb([1, 2]), r"`gimbals` to have shape \(\.\.\., 3\)"),

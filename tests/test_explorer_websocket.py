@@ -78,8 +78,10 @@ def test_each_tab_has_its_own_scenario(app):
 def test_hostile_values_are_refused_or_clamped(app, key, value, expect, note):
     tab, s = connect(app)
     tab.set_value(uuid(s, key), value)
-    tab.send({"type": "GuiUpdateMessage", "uuid": uuid(s, "ring"), "updates": {"value": 1.5}})
-    assert wait_for(lambda: s.params().ring == 1.5), "the server stopped serving this tab"
+    tab.send(
+        {"type": "GuiUpdateMessage", "uuid": uuid(s, "docking_index"), "updates": {"value": 1.5}}
+    )
+    assert wait_for(lambda: s.params().docking_index == 1.5), "the server stopped serving this tab"
     assert s.wait_idle()
     assert getattr(s.params(), key) == expect
     for name, spec in SPECS.items():

@@ -33,7 +33,7 @@ def unit_vectors(draw: st.DrawFn) -> np.ndarray:
 
 @st.composite
 def docked_cases(draw: st.DrawFn, mode: int | None = None) -> dict:
-    """One docked case: platforms anywhere, misalignment up to 180 deg, any ring angle."""
+    """One docked case: platforms anywhere, misalignment up to 180 deg, any docking index."""
     mode = draw(st.sampled_from([1, 2])) if mode is None else mode
     a = draw(unit_vectors())
     theta = draw(angles) * DEG
@@ -49,7 +49,7 @@ def docked_cases(draw: st.DrawFn, mode: int | None = None) -> dict:
         if mode == 2
         else np.array(draw(st.lists(st.floats(-1.8, 1.8), min_size=3, max_size=3)))
     )
-    ring = draw(st.floats(-np.pi, np.pi))
+    index = draw(st.floats(-np.pi, np.pi))
     k = 3 if mode == 1 else 2
     if mode == 2:  # the rotation axis must stand off the docked X axis (row 1 of the start)
         assume(np.linalg.norm(np.cross(axes[0], start[0])) > 0.1)
@@ -60,7 +60,7 @@ def docked_cases(draw: st.DrawFn, mode: int | None = None) -> dict:
         refsmmat_lm=r_lm,
         refsmmat_lm_desired=desired,
         misalignment=mis,
-        ring_angle=ring,
+        docking_index=index,
     )
     # theta_Z within 1 deg of 90 is near the refusal threshold; the residual test wants margin.
     assume(abs(r.true_torquing[2]) < 89 * DEG)

@@ -15,9 +15,9 @@ from solver.rotations import random_rotations
 def test_common_refsmmat_reproduces_tindall_relations(rng):
     n = 1000
     g = np.stack([rng.uniform(0, 360, n), rng.uniform(-89, 89, n), rng.uniform(0, 360, n)], -1)
-    ring = rng.uniform(-20, 20, n)
-    lm = transfer_lm_gimbals(g * DEG, ring_angle=ring * DEG) / DEG
-    expected = np.stack([g[:, 0] + 180, -g[:, 1], 300 - ring - g[:, 2]], -1)
+    index = rng.uniform(-20, 20, n)
+    lm = transfer_lm_gimbals(g * DEG, docking_index=index * DEG) / DEG
+    expected = np.stack([g[:, 0] + 180, -g[:, 1], 300 + index - g[:, 2]], -1)
     np.testing.assert_allclose(wrap((lm - expected) * DEG), 0, atol=1e-11)
     assert (lm[:, 0] >= 0).all() and (lm[:, 0] < 360).all()
 
@@ -26,8 +26,10 @@ def test_predicted_gimbals_equal_the_simulated_ones_without_misalignment(rng):
     n = 300
     rc, rl = random_rotations(rng, (n,)), random_rotations(rng, (n,))
     b = random_rotations(rng, (n,))[:, None]
-    r = sim.simulate_docked(b, refsmmat_csm=rc, refsmmat_lm=rl, ring_angle=0.25)
-    got = transfer_lm_gimbals(r.csm_gimbals[:, 0], ring_angle=0.25, refsmmat_csm=rc, refsmmat_lm=rl)
+    r = sim.simulate_docked(b, refsmmat_csm=rc, refsmmat_lm=rl, docking_index=0.25)
+    got = transfer_lm_gimbals(
+        r.csm_gimbals[:, 0], docking_index=0.25, refsmmat_csm=rc, refsmmat_lm=rl
+    )
     np.testing.assert_allclose(solver.smnb(got), solver.smnb(r.lm_gimbals[:, 0]), atol=1e-12)
 
 
@@ -36,12 +38,12 @@ def test_single_attitude_torquing_is_exact_when_docked_nominally(rng):
     rc, rl, rd = (random_rotations(rng, (n,)) for _ in range(3))
     b = random_rotations(rng, (n,))[:, None]
     r = sim.simulate_docked(
-        b, refsmmat_csm=rc, refsmmat_lm=rl, refsmmat_lm_desired=rd, ring_angle=-0.1
+        b, refsmmat_csm=rc, refsmmat_lm=rl, refsmmat_lm_desired=rd, docking_index=-0.1
     )
     sol = transfer_torquing_angles(
         r.csm_gimbals[:, 0],
         r.lm_gimbals[:, 0],
-        ring_angle=-0.1,
+        docking_index=-0.1,
         refsmmat_csm=rc,
         refsmmat_lm_desired=rd,
         on_invalid="nan",
