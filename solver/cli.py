@@ -1,24 +1,32 @@
 """``imu-solve``: the solvers from the command line, on JSON files in degrees.
 
 Exit status: 0 solved; 1 the input was refused (unreadable file, bad JSON,
-unknown key, bad value); 2 bad command line; 3 the geometry is degenerate (the
-formulas are 0/0 there); 70 an internal error (a bug: please report it).
-On any error one line goes to stderr and nothing to stdout.
+unknown or duplicate key, bad value, too large or too deeply nested); 2 bad
+command line; 3 the geometry is degenerate (the formulas are 0/0 there); 70 an
+internal error (a bug: please report it); 74 the result could not be written
+(stdout closed, full, or a broken pipe).  On any error exactly one line, of at
+most :data:`LINE_CHARS` characters with control characters escaped, goes to
+stderr and nothing to stdout; Python warnings never reach stderr.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
+
+import numpy as np
 
 from . import __version__
 from .accuracy import predicted_docked_error
 from .eigen import docked_torquing_angles
 from .errors import DegenerateGeometryError
 from .jsonio import (
+    clip,
     docked_output,
     loads,
     read_docked,
@@ -35,7 +43,16 @@ EXIT_INPUT = 1
 EXIT_USAGE = 2
 EXIT_DEGENERATE = 3
 EXIT_INTERNAL = 70
+EXIT_OUTPUT = 74  # EX_IOERR of sysexits.h, as 70 is EX_SOFTWARE
 PROG = "imu-solve"
+MAX_INPUT_BYTES = 10 * 1024 * 1024
+"""Largest input FILE read (10 MiB; the forms take a few hundred bytes)."""
+LINE_CHARS = 300
+"""Longest error line written to stderr, prefix included."""
+MIN_SIGMA_ARCSEC = 1e-6
+MAX_SIGMA_ARCSEC = 3600.0
+"""Range of --noise gauss:SIGMA_ARCSEC: beyond a degree a reading is not merely noisy, and
+below a micro-arcsecond the noise is lost in float64 rounding of the angles."""
 
 
 class CliError(Exception):
@@ -52,25 +69,63 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         raise CliError(f"{message} (see `{PROG} --help`)", EXIT_USAGE)
 
+    def _print_message(self, message: str, file: Any = None) -> None:
+        # Only --help and --version print (to stdout: argparse passes None when it is
+        # closed); argparse would swallow a failed write and exit 0 with nothing shown.
+        if not message:
+            return
+        if file is None:
+            raise CliError("cannot write to stdout: it is closed", EXIT_OUTPUT)
+        try:
+            file.write(message)
+            file.flush()
+        except (OSError, ValueError) as exc:
+            _silence_stdout()
+            raise CliError(f"cannot write to stdout: {_reason(exc)}", EXIT_OUTPUT) from None
+
 
 def _read(path: str) -> Any:
+    """The decoded JSON document at ``path`` (``-`` for stdin), at most MAX_INPUT_BYTES.
+
+    Reads MAX_INPUT_BYTES + 1 bytes at most, so /dev/zero or a huge file costs
+    10 MiB of memory and is then refused, rather than read until memory runs out.
+    """
+    name = "stdin" if path == "-" else clip(path, 80)
     try:
         if path == "-":
-            text = sys.stdin.read()
+            if sys.stdin is None:  # started with stdin closed (<&-)
+                raise CliError("cannot read stdin: it is closed", EXIT_INPUT)
+            stream = getattr(sys.stdin, "buffer", None)
+            data = (
+                stream.read(MAX_INPUT_BYTES + 1)
+                if stream is not None
+                else sys.stdin.read(MAX_INPUT_BYTES + 1).encode("utf-8", "surrogatepass")
+            )
         else:
-            with open(path, encoding="utf-8") as f:
-                text = f.read()
+            with open(path, "rb") as f:
+                data = f.read(MAX_INPUT_BYTES + 1)
     except OSError as exc:
-        raise CliError(f"cannot read {path}: {exc.strerror or exc}", EXIT_INPUT) from None
+        raise CliError(f"cannot read {name}: {exc.strerror or exc}", EXIT_INPUT) from None
+    except ValueError as exc:  # a closed or odd stdin object, an embedded NUL in the path
+        raise CliError(f"cannot read {name}: {exc}", EXIT_INPUT) from None
+    if len(data) > MAX_INPUT_BYTES:
+        raise CliError(
+            f"cannot read {name}: it is larger than the input limit of "
+            f"{MAX_INPUT_BYTES // 2**20} MiB ({MAX_INPUT_BYTES} bytes)",
+            EXIT_INPUT,
+        )
+    try:
+        text = data.decode("utf-8")
     except UnicodeDecodeError:
-        raise CliError(f"cannot read {path}: it is not UTF-8 text", EXIT_INPUT) from None
+        raise CliError(f"cannot read {name}: it is not UTF-8 text", EXIT_INPUT) from None
     try:
         return loads(text)
     except json.JSONDecodeError as exc:
-        name = "stdin" if path == "-" else path
         raise CliError(f"{name} is not valid JSON: {exc}", EXIT_INPUT) from None
     except ValueError as exc:
-        raise CliError(f"{path}: {exc}", EXIT_INPUT) from None
+        raise CliError(f"{name}: {exc}", EXIT_INPUT) from None
+    except RecursionError:  # loads refuses deep nesting first; this is a last guard
+        raise CliError(f"{name}: the JSON is nested too deeply", EXIT_INPUT) from None
 
 
 def _signed(x: float) -> str:
@@ -178,7 +233,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog=PROG,
         description="IMU platform alignment of the Apollo and Shuttle era. Input and output "
         "JSON are in degrees; see the README for the forms and assets/examples/ for samples.",
-        epilog="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate geometry",
+        epilog="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
+        "geometry, 70 internal error (a bug), 74 the result could not be written. Input is "
+        f"at most {MAX_INPUT_BYTES // 2**20} MiB; errors are one line on stderr.",
     )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
@@ -201,8 +258,15 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="cdu|gauss:SIGMA_ARCSEC",
         help="reading noise: CDU quantization (default) or Gaussian with sigma in arcsec",
     )
-    acc.add_argument("--plot", metavar="FILE.png", help="write heat maps of the table to FILE.png")
-    acc.add_argument("--seed", type=int, default=1969, help="random seed (default 1969)")
+    acc.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        type=_plot_path,
+        help="write heat maps of the table to exactly this file (.png, .pdf or .svg)",
+    )
+    acc.add_argument(
+        "--seed", type=_seed, default=1969, help="random seed, 0 to 2**64 - 1 (default 1969)"
+    )
     acc.add_argument("--json", action="store_true", help="print the table as JSON")
     return parser
 
@@ -219,6 +283,47 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number from 0 to 2**64 - 1, got {clip(repr(text))}"
+        ) from None
+    if not 0 <= value < 2**64:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number from 0 to 2**64 - 1, got {clip(str(value))}"
+        )
+    return value
+
+
+def _plot_path(text: str) -> str:
+    """The --plot FILE: written as given, so its extension must name a format we write
+    (matplotlib would append .png to a name without one, and refuse .txt late, after
+    the whole study ran)."""
+    from .study import PLOT_FORMATS
+
+    if os.path.splitext(text)[1].lower().removeprefix(".") not in PLOT_FORMATS:
+        raise argparse.ArgumentTypeError(
+            f"expected a file name ending in .{', .'.join(PLOT_FORMATS)}, got {clip(repr(text))}"
+        )
+    return text
+
+
+def _check_writable(path: str) -> None:
+    """Refuse a --plot FILE that cannot be written before the study runs for minutes."""
+    folder = os.path.dirname(path) or "."
+    if os.path.isdir(path):
+        reason = "it is a directory"
+    elif not os.path.isdir(folder):
+        reason = f"no directory {folder}"
+    elif not os.access(folder, os.W_OK):
+        reason = f"directory {folder} is not writable"
+    else:
+        return
+    raise CliError(f"cannot write {clip(path, 80)}: {clip(reason, 100)}", EXIT_INPUT)
+
+
 def _progress(done: int, total: int, what: str) -> None:
     """A one-line progress bar on stderr (only when stderr is a terminal)."""
     width = 30
@@ -233,9 +338,18 @@ def _accuracy(args: argparse.Namespace) -> str:
 
     try:
         noise = study.Noise.parse(args.noise)
-    except ValueError as exc:
-        raise CliError(f"--noise: {exc}", EXIT_USAGE) from None
+        ok = noise.kind != "gauss" or MIN_SIGMA_ARCSEC <= noise.sigma / ARCSEC <= MAX_SIGMA_ARCSEC
+    except ValueError:
+        ok = False
+    if not ok:
+        raise CliError(
+            "--noise: Expected the noise to be 'cdu' or 'gauss:SIGMA_ARCSEC' with SIGMA_ARCSEC "
+            f"from {MIN_SIGMA_ARCSEC:g} to {MAX_SIGMA_ARCSEC:g} (one degree), "
+            f"got {clip(repr(args.noise))}",
+            EXIT_USAGE,
+        )
     if args.plot is not None:
+        _check_writable(args.plot)
         try:
             import matplotlib  # noqa: F401
         except ImportError:
@@ -244,13 +358,18 @@ def _accuracy(args: argparse.Namespace) -> str:
                 EXIT_USAGE,
             ) from None
     result = study.run(
-        args.cases, noise, seed=args.seed, progress=_progress if sys.stderr.isatty() else None
+        args.cases,
+        noise,
+        seed=args.seed,
+        progress=_progress if sys.stderr is not None and sys.stderr.isatty() else None,
     )
     if args.plot is not None:
         try:
             study.plot(result, args.plot)
         except OSError as exc:
-            raise CliError(f"cannot write {args.plot}: {exc.strerror or exc}", EXIT_INPUT) from None
+            raise CliError(
+                f"cannot write {clip(args.plot, 80)}: {exc.strerror or exc}", EXIT_INPUT
+            ) from None
     return json.dumps(study.to_json(result), indent=2) if args.json else study.table(result)
 
 
@@ -265,31 +384,89 @@ def run(argv: Sequence[str] | None = None) -> str:
         out, text = solve(doc)
     except DegenerateGeometryError as exc:
         raise CliError(f"degenerate geometry: {exc}", EXIT_DEGENERATE) from None
+    except OverflowError:
+        raise CliError(_TOO_LARGE, EXIT_INPUT) from None
     except ValueError as exc:
         raise CliError(str(exc), EXIT_INPUT) from None
-    return json.dumps(out, indent=2) if args.json else text
+    try:  # a number that overflowed on the way must not print as NaN or Infinity
+        as_json = json.dumps(out, indent=2, allow_nan=False)
+    except ValueError:
+        raise CliError(_TOO_LARGE, EXIT_INPUT) from None
+    return as_json if args.json else text
+
+
+_TOO_LARGE = "the input's numbers are too large to compute with: the result is not finite"
+
+
+def one_line(message: str, prefix: str = f"{PROG}: error: ") -> str:
+    """``prefix + message`` as one line of at most LINE_CHARS: whitespace runs become one
+    space, control characters are escaped, and a longer line is cut with ``...``."""
+    room = LINE_CHARS - len(prefix)
+    body = " ".join(message[: 4 * LINE_CHARS].split())  # cut first: the message may be huge
+    return prefix + clip(body, room)
+
+
+def _say(line: str) -> None:
+    """Write one line to stderr if there is a stderr that works."""
+    try:
+        if sys.stderr is not None:  # print(file=None) would write to stdout
+            print(line, file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass  # nowhere left to report to; the exit status still tells
+
+
+def _reason(exc: Exception) -> str:
+    return getattr(exc, "strerror", None) or str(exc)
+
+
+def _silence_stdout() -> None:
+    """Point stdout's descriptor at /dev/null, so that the interpreter's final flush of
+    what could not be written succeeds instead of printing a second error (the recipe
+    of the Python docs for SIGPIPE)."""
+    try:
+        fd = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(fd, sys.stdout.fileno())
+        os.close(fd)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _write(text: str) -> int:
+    """Print ``text`` to stdout; the exit status (0, or EXIT_OUTPUT with one line said)."""
+    if sys.stdout is None:  # started with stdout closed (>&-)
+        _say(one_line("cannot write the result: stdout is closed"))
+        return EXIT_OUTPUT
+    try:
+        sys.stdout.write(text + "\n")
+        sys.stdout.flush()
+    except (OSError, ValueError) as exc:  # ValueError: the stream was closed under us
+        _silence_stdout()
+        _say(one_line(f"cannot write the result to stdout: {_reason(exc)}"))
+        return EXIT_OUTPUT
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point; returns the exit status."""
     try:
-        text = run(argv)
+        # Warnings (numpy's RuntimeWarnings on overflowing input, say) are not for the
+        # user: inputs are refused with a message, and results are checked to be finite.
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            text = run(argv)
     except CliError as exc:
-        print(f"{PROG}: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        _say(one_line(str(exc)))
         return exc.status
     except KeyboardInterrupt:
-        print(f"{PROG}: interrupted", file=sys.stderr)
+        _say(f"{PROG}: interrupted")
         return 130
-    except Exception as exc:  # a bug of ours: still one line, never a traceback
-        print(f"{PROG}: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+    except MemoryError:
+        _say(one_line("out of memory", f"{PROG}: internal error: "))
         return EXIT_INTERNAL
-    try:
-        print(text)
-        sys.stdout.flush()
-    except BrokenPipeError:
-        sys.stderr.close()  # the reader went away; say nothing more
-        return 0
-    return 0
+    except Exception as exc:  # a bug of ours: still one line, never a traceback
+        _say(one_line(f"{type(exc).__name__}: {exc}", f"{PROG}: internal error: "))
+        return EXIT_INTERNAL
+    return _write(text)
 
 
 if __name__ == "__main__":

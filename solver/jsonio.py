@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import json
 import math
+import re
+import sys
 from typing import Any
 
 import numpy as np
@@ -50,6 +52,29 @@ RETIRED_KEYS = {
 """Keys of earlier versions, refused with a message that says what replaced them."""
 
 
+MAX_DEPTH = 32
+"""Deepest nesting of arrays and objects that :func:`loads` reads (the forms need 3)."""
+VALUE_CHARS = 60
+"""Longest echo of a value (a key, a number) in an error message; longer ones are cut."""
+
+_CONTROL = re.compile(
+    r"[\x00-\x1f\x7f-\x9f\u200b-\u200f\u2028-\u202e\u2066-\u2069\ufeff\ud800-\udfff]"
+)
+_STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
+_NOT_BRACKET = re.compile(r"[^\[\]{}]+")
+
+
+def clip(text: str, limit: int = VALUE_CHARS) -> str:
+    """``text`` made safe to echo in a one-line message: control characters (and the
+    invisible ones that reorder a terminal line) escaped, cut to ``limit`` characters
+    with ``...``.  Cuts before escaping, so a 50 MB value costs nothing."""
+    cut = len(text) > limit
+    text = _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text[:limit])
+    if cut or len(text) > limit:
+        return text[: max(limit - 3, 0)] + "..."
+    return text
+
+
 def _reject_constant(name: str) -> float:
     raise ValueError(f"JSON number {name} is not allowed: every value must be finite")
 
@@ -57,24 +82,92 @@ def _reject_constant(name: str) -> float:
 def _finite_float(text: str) -> float:
     value = float(text)
     if not math.isfinite(value):
-        raise ValueError(f"JSON number {text} is out of range: every value must be finite")
+        raise ValueError(f"JSON number {clip(text)} is out of range: every value must be finite")
     return value
 
 
+_INT_DIGITS = len(str(int(sys.float_info.max)))
+
+
+def _finite_int(text: str) -> int:
+    # Refuse before int() sees it: a 10**400 would overflow float64 later, and a
+    # string of millions of digits costs quadratic time (and trips Python's limit).
+    digits = len(text.lstrip("-"))
+    value = int(text) if digits <= _INT_DIGITS else None
+    if value is None or abs(value) > sys.float_info.max:
+        raise ValueError(
+            f"JSON number {clip(text, 20)} ({digits} digits) is out of range: every value "
+            "must be finite as a 64-bit float"
+        )
+    return value
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    doc = dict(pairs)
+    if len(doc) != len(pairs):
+        seen: set[str] = set()
+        for key, _ in pairs:
+            if key in seen:
+                raise ValueError(f"Duplicate key `{clip(key)}` in a JSON object: give each once")
+            seen.add(key)
+    return doc
+
+
+def nesting_depth(text: str) -> int:
+    """How deep arrays and objects nest in JSON ``text`` (brackets inside strings do not
+    count); linear time, no recursion, so it can run before the parser does."""
+    brackets = _NOT_BRACKET.sub("", _STRING.sub("", text)).encode("ascii")
+    b = np.frombuffer(brackets, dtype=np.uint8)
+    step = ((b == ord("[")) | (b == ord("{"))).astype(np.int32)
+    step -= (b == ord("]")) | (b == ord("}"))
+    return int(np.cumsum(step).max(initial=0))
+
+
 def loads(text: str) -> Any:
-    """``json.loads`` that refuses NaN, Infinity and numbers that overflow to inf."""
-    return json.loads(text, parse_constant=_reject_constant, parse_float=_finite_float)
+    """``json.loads`` for the input forms, strict.
+
+    Refuses NaN, Infinity, numbers that overflow float64 (``1e999``, ``10**400``),
+    duplicate keys (json would keep the last silently), and nesting deeper than
+    :data:`MAX_DEPTH` (checked before parsing, which recurses).  Raises ValueError
+    (``json.JSONDecodeError`` for a syntax error).
+    """
+    # Counting brackets first keeps the common case (a few dozen of them) free.
+    if text.count("[") + text.count("{") > MAX_DEPTH and nesting_depth(text) > MAX_DEPTH:
+        raise ValueError(
+            f"Expected JSON nested at most {MAX_DEPTH} deep, got deeper nesting of arrays "
+            "or objects"
+        )
+    return json.loads(
+        text,
+        parse_constant=_reject_constant,
+        parse_float=_finite_float,
+        parse_int=_finite_int,
+        object_pairs_hook=_unique_keys,
+    )
 
 
 def _is_number(v: object) -> bool:
     return isinstance(v, int | float) and not isinstance(v, bool)
 
 
-def _shape_of(value: object) -> str:
+_SHAPE_ITEMS = 4
+_SHAPE_DEPTH = 3
+
+
+def _shape_of(value: object, depth: int = 0) -> str:
+    """What ``value`` is, for a message: its list lengths and element types, from at most
+    the first few elements of each list and a few levels down, so that describing a
+    huge or deep value stays cheap (``...`` marks what was not looked at)."""
     if isinstance(value, list):
-        return f"a list of {len(value)}" + (
-            f" ({', '.join(sorted({_shape_of(v) for v in value}))})" if value else ""
-        )
+        if not value:
+            return "a list of 0"
+        if depth >= _SHAPE_DEPTH:
+            return f"a list of {len(value)} (...)"
+        kinds = sorted({_shape_of(v, depth + 1) for v in value[:_SHAPE_ITEMS]})
+        more = ", ..." if len(value) > _SHAPE_ITEMS else ""
+        return f"a list of {len(value)} ({', '.join(kinds)}{more})"
+    if isinstance(value, dict):
+        return "an object"
     return type(value).__name__ if value is not None else "null"
 
 
@@ -101,7 +194,7 @@ def _object(
             raise ValueError(RETIRED_KEYS[key])
         if key not in keys:
             raise ValueError(
-                f"Unknown key `{key}` in the {what} input; the keys are {', '.join(keys)}"
+                f"Unknown key `{clip(key)}` in the {what} input; the keys are {', '.join(keys)}"
             )
     for key in required:
         if key not in doc:
@@ -144,13 +237,26 @@ def read_docked(doc: object) -> dict[str, Any]:
     return out
 
 
+def _scaled_down(v: FloatArray) -> FloatArray:
+    """Star vectors ``(..., 3)`` longer than 1 scaled by a power of two to a largest
+    component in [0.5, 1): only their direction counts, and a vector of length 1e200
+    would overflow the solver's norm (its square is 1e400).  A power of two scales
+    exactly, so an ordinary vector gives the same bits as before; short vectors are
+    left alone for the solver's zero-length check."""
+    big = np.max(np.abs(v), axis=-1, keepdims=True)
+    exponent = np.where(big >= 1.0, np.frexp(big)[1], 0)
+    return np.ldexp(v, -exponent)
+
+
 def read_stars(doc: object) -> dict[str, Any]:
     """Positional arguments for :func:`solver.star_torquing_angles`, as a dict."""
     d = _object(doc, STARS_KEYS, STARS_KEYS, "stars")
     form = "two star vectors as a list of 2 lists of 3 numbers"
     return {
-        "stars_present": numbers("stars_present", d["stars_present"], (2, 3), form),
-        "stars_reference": numbers("stars_reference", d["stars_reference"], (2, 3), form),
+        "stars_present": _scaled_down(numbers("stars_present", d["stars_present"], (2, 3), form)),
+        "stars_reference": _scaled_down(
+            numbers("stars_reference", d["stars_reference"], (2, 3), form)
+        ),
         "m_r_ds": numbers("m_r_ds", d["m_r_ds"], (3, 3), MATRIX_FORM),
     }
 

@@ -17,6 +17,7 @@ number of cases.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
@@ -332,8 +333,20 @@ def table(study: Study) -> str:
     return "\n".join(lines)
 
 
+PLOT_FORMATS = ("png", "pdf", "svg")
+
+
 def plot(study: Study, path: str) -> None:
-    """Heat maps of observed RMS (mode 1, mode 2) and the conventional curve, as a PNG."""
+    """Heat maps of observed RMS (mode 1, mode 2) and the conventional curve, written to
+    exactly ``path``, whose extension (.png, .pdf or .svg) gives the format.
+
+    This and the CLI are the only places that write files.
+    """
+    fmt = os.path.splitext(path)[1].lower().removeprefix(".")
+    if fmt not in PLOT_FORMATS:
+        # matplotlib would append ".png" to a name without an extension (so `DIR`
+        # became `DIR.png`), and refuse others only after drawing.
+        raise ValueError(f"Expected `path` to end in .png, .pdf or .svg, got {path[:80]!r}")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -404,5 +417,5 @@ def plot(study: Study, path: str) -> None:
     fig.suptitle(
         f"Residual LM platform error after torquing. Noise: {study.noise.label()}", fontsize=11
     )
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    fig.savefig(path, format=fmt, dpi=110, bbox_inches="tight")
     plt.close(fig)
