@@ -412,3 +412,15 @@ def test_process_overflowing_refsmmat_prints_no_numpy_warning(tmp_path):
     p = subprocess.run([EXE, "docked", path], capture_output=True, text=True, timeout=60)
     assert p.returncode == 1
     assert "Expected `refsmmat_lm_desired` to be a rotation matrix" in check_line(p.stderr)
+
+
+def test_readme_states_the_limits_the_code_enforces():
+    readme = " ".join((ROOT / "README.md").read_text().split())
+    assert f"at most 10 MiB ({cli.MAX_INPUT_BYTES:,} bytes)" in readme
+    assert cli.MAX_INPUT_BYTES == 10 * 2**20
+    assert f"The line is at most {cli.LINE_CHARS} characters" in readme
+    assert f"nest at most {MAX_DEPTH} deep" in readme
+    for status in (cli.EXIT_INPUT, cli.EXIT_USAGE, cli.EXIT_DEGENERATE, 70, cli.EXIT_OUTPUT):
+        assert f"| {status} |" in readme
+    sigma = f"SIGMA_ARCSEC is from {cli.MIN_SIGMA_ARCSEC:g} to {cli.MAX_SIGMA_ARCSEC:g}"
+    assert sigma.replace("1e-06", "1e-6") in readme
