@@ -61,7 +61,6 @@ _CONTROL = re.compile(
     r"[\x00-\x1f\x7f-\x9f\u200b-\u200f\u2028-\u202e\u2066-\u2069\ufeff\ud800-\udfff]"
 )
 _STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
-_NOT_BRACKET = re.compile(r"[^\[\]{}]+")
 
 
 def clip(text: str, limit: int = VALUE_CHARS) -> str:
@@ -92,6 +91,8 @@ _INT_DIGITS = len(str(int(sys.float_info.max)))
 def _finite_int(text: str) -> int:
     # Refuse before int() sees it: a 10**400 would overflow float64 later, and a
     # string of millions of digits costs quadratic time (and trips Python's limit).
+    if len(text) < _INT_DIGITS:  # fewer than 309 digits: below 1e308, the common case
+        return int(text)
     digits = len(text.lstrip("-"))
     value = int(text) if digits <= _INT_DIGITS else None
     if value is None or abs(value) > sys.float_info.max:
@@ -116,11 +117,11 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
 def nesting_depth(text: str) -> int:
     """How deep arrays and objects nest in JSON ``text`` (brackets inside strings do not
     count); linear time, no recursion, so it can run before the parser does."""
-    brackets = _NOT_BRACKET.sub("", _STRING.sub("", text)).encode("ascii")
-    b = np.frombuffer(brackets, dtype=np.uint8)
-    step = ((b == ord("[")) | (b == ord("{"))).astype(np.int32)
-    step -= (b == ord("]")) | (b == ord("}"))
-    return int(np.cumsum(step).max(initial=0))
+    b = np.frombuffer(_STRING.sub("", text).encode("utf-8", "surrogatepass"), dtype=np.uint8)
+    opens = (b == ord("[")) | (b == ord("{"))
+    at = np.flatnonzero(opens | (b == ord("]")) | (b == ord("}")))
+    step = opens[at].astype(np.int32) * 2 - 1  # +1 opens, -1 closes
+    return int(np.cumsum(step, dtype=np.int32).max(initial=0))
 
 
 def loads(text: str) -> Any:
