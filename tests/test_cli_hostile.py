@@ -387,23 +387,32 @@ def _limit_memory() -> None:
     resource.setrlimit(resource.RLIMIT_AS, (2 * 2**30, 2 * 2**30))
 
 
-@pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
-def test_process_endless_file_is_refused_in_bounded_memory(tmp_path, device):
+def _run_measured(tmp_path: Path, file: str) -> tuple[int, str, str, int]:
+    """Run ``imu-solve docked FILE``: status, stdout, stderr and peak RSS in kilobytes."""
     out_path, err_path = tmp_path / "out", tmp_path / "err"
     with open(out_path, "w") as out, open(err_path, "w") as err:
         proc = subprocess.Popen(
-            [EXE, "docked", device], stdout=out, stderr=err, preexec_fn=_limit_memory
+            [EXE, "docked", file], stdout=out, stderr=err, preexec_fn=_limit_memory
         )
         _, wait_status, usage = os.wait4(proc.pid, 0)
     proc.returncode = os.waitstatus_to_exitcode(wait_status)  # reaped here, not by Popen
-    assert proc.returncode == 1
-    line = check_line(err_path.read_text(), out_path.read_text())
-    assert line == (
+    return proc.returncode, out_path.read_text(), err_path.read_text(), usage.ru_maxrss
+
+
+@pytest.mark.parametrize("device", ["/dev/zero", "/dev/urandom"])
+def test_process_endless_file_is_refused_in_bounded_memory(tmp_path, device):
+    status, out, err, peak = _run_measured(tmp_path, device)
+    assert status == 1
+    assert check_line(err, out) == (
         f"imu-solve: error: cannot read {device}: it is larger than the input limit of "
         "10 MiB (10485760 bytes)"
     )
-    # It read 10 MiB + 1 bytes and stopped: an idle run takes about 40 MB.
-    assert usage.ru_maxrss < 150 * 1024, usage.ru_maxrss  # kilobytes
+    # It read 10 MiB + 1 bytes and stopped.  Linux carries the peak RSS over fork and
+    # exec (so it includes this pytest process's), hence the comparison with a run on
+    # an ordinary file started the same way.
+    base_status, _, _, base_peak = _run_measured(tmp_path, str(EXAMPLES / "docked_mode1.json"))
+    assert base_status == 0
+    assert peak < base_peak + 64 * 1024, (peak, base_peak)  # kilobytes
 
 
 def test_process_overflowing_refsmmat_prints_no_numpy_warning(tmp_path):
