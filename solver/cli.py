@@ -19,17 +19,22 @@ from .accuracy import predicted_docked_error
 from .eigen import docked_torquing_angles
 from .errors import DegenerateGeometryError
 from .jsonio import (
+    GimbalOrder,
     docked_output,
     loads,
     read_docked,
+    read_options,
     read_stars,
     read_transfer,
+    read_transfer_lm,
     stars_output,
+    torquing_output,
     transfer_output,
 )
+from .platform import platform_error, torquing_matrix
 from .stars import star_torquing_angles
-from .transfer import transfer_lm_gimbals
-from .units import ARCSEC
+from .transfer import transfer_lm_gimbals, transfer_torquing_angles
+from .units import ARCSEC, DEG
 
 EXIT_INPUT = 1
 EXIT_USAGE = 2
@@ -93,8 +98,26 @@ def _torquing_lines(t: dict[str, float]) -> list[str]:
     ]
 
 
-def show_docked(out: dict[str, Any], mode: int, predicted_arcsec: float | None = None) -> str:
-    """The RTCC-style display of a docked solution."""
+def _conventional_lines(conv: dict[str, Any], docking_index_deg: float) -> list[str]:
+    diff = conv["difference_arcsec"]
+    return [
+        "CONVENTIONAL TRANSFER FROM ATTITUDE 1  (NOMINAL DOCKING ASSUMED)",
+        f"  DOCKING INDEX {docking_index_deg:+7.2f} DEG (AS READ IN THE TUNNEL)",
+        *_torquing_lines(conv["torquing_deg"]),
+        f"  EIGEN MINUS CONVENTIONAL {diff:9.1f} ARCSEC  ({diff / 3600:.4f} DEG)",
+        "  (A DIFFERENCE BEYOND THE PREDICTED ERROR IS NAVIGATION-BASE MISALIGNMENT",
+        "   OR A WRONG DOCKING INDEX: THE EIGEN VECTOR METHOD DOES NOT ASSUME EITHER)",
+        *_warning_lines(conv["warnings"]),
+    ]
+
+
+def show_docked(
+    out: dict[str, Any],
+    mode: int,
+    predicted_arcsec: float | None = None,
+    docking_index_deg: float | None = None,
+) -> str:
+    """The RTCC-style display of a docked solution, with the conventional one if given."""
     phi2 = "  ----  " if out["phi2_deg"] is None else f"{out['phi2_deg']:9.4f}"
     lines = [
         f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  MODE {mode}",
@@ -109,6 +132,8 @@ def show_docked(out: dict[str, Any], mode: int, predicted_arcsec: float | None =
         ),
         *_warning_lines(out["warnings"]),
     ]
+    if "conventional" in out and docking_index_deg is not None:
+        lines += _conventional_lines(out["conventional"], docking_index_deg)
     return "\n".join(lines)
 
 
@@ -125,23 +150,59 @@ def show_stars(out: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def show_transfer(out: dict[str, Any]) -> str:
-    """The display of a predicted set of LM gimbal angles."""
-    i, m, o = out["lm_gimbals_deg"]
-    return "\n".join(
-        [
-            "LM GIMBAL ANGLES  CONVENTIONAL DOCKED TRANSFER (NOMINAL DOCKING)",
-            "  GIMBAL        ANGLE (DEG)",
-            f"  IGA          {i:11.5f}",
-            f"  MGA          {m:+11.5f}",
-            f"  OGA          {o:11.5f}",
+_N20_ROWS = {"OGA": "R1 OGA (ROLL) ", "IGA": "R2 IGA (PITCH)", "MGA": "R3 MGA (YAW)  "}
+
+
+def show_transfer(
+    out: dict[str, Any],
+    docking_index_deg: float,
+    order: GimbalOrder = GimbalOrder.IGA_MGA_OGA,
+) -> str:
+    """The display of the predicted LM gimbal angles, and of the torquing angles if given."""
+    lines = [
+        "LM GIMBAL ANGLES  CONVENTIONAL DOCKED TRANSFER (NOMINAL DOCKING)",
+        f"  DOCKING INDEX {docking_index_deg:+7.2f} DEG (AS READ IN THE TUNNEL)",
+        "  GIMBAL        ANGLE (DEG)",
+    ]
+    for name, value in zip(order.labels(), out["lm_gimbals_deg"], strict=True):
+        if order is GimbalOrder.N20:  # as the DSKY shows them, 0 to 360
+            lines.append(f"  {_N20_ROWS[name]}  {value:10.2f}")
+        else:
+            lines.append(
+                f"  {name:<12s} {value:+11.5f}" if name == "MGA" else f"  {name:<12s} {value:11.5f}"
+            )
+    if "torquing_deg" in out:
+        lines += [
+            "LM IMU TORQUING ANGLES  DOCKED  CONVENTIONAL TRANSFER",
+            *_torquing_lines(out["torquing_deg"]),
         ]
-    )
+        lines += _warning_lines(out["warnings"])
+    return "\n".join(lines)
 
 
 def _docked(doc: Any) -> tuple[dict[str, Any], str]:
     kwargs = read_docked(doc)
-    out = docked_output(docked_torquing_angles(**kwargs))
+    options = read_options(doc)
+    sol = docked_torquing_angles(**kwargs)
+    out = docked_output(sol)
+    index_deg = None
+    if options.docking_index is not None:
+        # The method the note replaces, from attitude 1's pair: the comparison the explorer shows.
+        conv = transfer_torquing_angles(
+            kwargs["csm_gimbals"][0],
+            kwargs["lm_gimbals"][0],
+            docking_index=options.docking_index,
+            refsmmat_csm=kwargs.get("refsmmat_csm"),
+            refsmmat_lm_desired=kwargs.get("refsmmat_lm_desired"),
+        )
+        # Both torque the same platform, so the angle between T_eigen and T_conv is theirs.
+        diff = platform_error(torquing_matrix(sol.torquing), torquing_matrix(conv.torquing))
+        out["conventional"] = {
+            "torquing_deg": torquing_output(conv.torquing),
+            "difference_arcsec": float(diff) / ARCSEC,
+            "warnings": list(conv.warnings),
+        }
+        index_deg = options.docking_index / DEG
     predicted = predicted_docked_error(
         kwargs["csm_gimbals"],
         kwargs["lm_gimbals"],
@@ -150,7 +211,7 @@ def _docked(doc: Any) -> tuple[dict[str, Any], str]:
         refsmmat_csm=kwargs.get("refsmmat_csm"),
         refsmmat_lm_desired=kwargs.get("refsmmat_lm_desired"),
     )
-    return out, show_docked(out, kwargs["mode"], float(predicted.total) / ARCSEC)
+    return out, show_docked(out, kwargs["mode"], float(predicted.total) / ARCSEC, index_deg)
 
 
 def _stars(doc: Any) -> tuple[dict[str, Any], str]:
@@ -159,8 +220,25 @@ def _stars(doc: Any) -> tuple[dict[str, Any], str]:
 
 
 def _transfer(doc: Any) -> tuple[dict[str, Any], str]:
-    out = transfer_output(transfer_lm_gimbals(**read_transfer(doc)))
-    return out, show_transfer(out)
+    kwargs = read_transfer(doc)
+    lm_read = read_transfer_lm(doc)
+    order = read_options(doc).gimbal_order
+    torquing = None
+    warnings: list[str] = []
+    if lm_read is not None:
+        # The LM platform goes to the one the predicted angles assume: refsmmat_lm (or common).
+        sol = transfer_torquing_angles(
+            kwargs["csm_gimbals"],
+            lm_read,
+            docking_index=kwargs["docking_index"],
+            refsmmat_csm=kwargs.get("refsmmat_csm"),
+            refsmmat_lm_desired=kwargs.get("refsmmat_lm"),
+        )
+        torquing, warnings = sol.torquing, list(sol.warnings)
+    out = transfer_output(transfer_lm_gimbals(**kwargs), torquing, order)
+    if lm_read is not None:
+        out["warnings"] = warnings
+    return out, show_transfer(out, kwargs["docking_index"] / DEG, order)
 
 
 COMMANDS: dict[str, tuple[Callable[[Any], tuple[dict[str, Any], str]], str]] = {

@@ -9,8 +9,10 @@ go through here.
 
 from __future__ import annotations
 
+import enum
 import json
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -29,6 +31,9 @@ DOCKED_KEYS = (
     "x_axis_attitude",
     "refsmmat_csm",
     "refsmmat_lm_desired",
+    "gimbal_order",
+    "docking_index_deg",
+    "about",
 )
 STARS_KEYS = ("stars_present", "stars_reference", "m_r_ds")
 TRANSFER_KEYS = (
@@ -37,6 +42,8 @@ TRANSFER_KEYS = (
     "docking_index_deg",
     "refsmmat_csm",
     "refsmmat_lm",
+    "gimbal_order",
+    "about",
 )
 
 
@@ -112,6 +119,75 @@ def _object(
 MATRIX_FORM = "a 3x3 rotation matrix as a list of 3 rows of 3 numbers"
 
 
+class GimbalOrder(enum.Enum):
+    """How a JSON gimbal triple is ordered.
+
+    ``IGA_MGA_OGA`` is the library's order.  ``N20`` is the DSKY's Noun 20, as
+    the crews and the ground read the angles aloud: R1 OGA (roll), R2 IGA
+    (pitch), R3 MGA (yaw).
+    """
+
+    IGA_MGA_OGA = "iga_mga_oga"
+    N20 = "n20"
+
+    def labels(self) -> tuple[str, str, str]:
+        """The names of a triple's three places, in this order."""
+        return ("IGA", "MGA", "OGA") if self is GimbalOrder.IGA_MGA_OGA else ("OGA", "IGA", "MGA")
+
+    def to_library(self, triples: FloatArray) -> FloatArray:
+        """Triples ``(..., 3)`` in this order, as (IGA, MGA, OGA)."""
+        return triples if self is GimbalOrder.IGA_MGA_OGA else triples[..., [1, 2, 0]]
+
+    def from_library(self, gimbals: FloatArray) -> FloatArray:
+        """(IGA, MGA, OGA) triples ``(..., 3)`` in this order; N20 in [0, 2 pi) as the DSKY shows."""
+        if self is GimbalOrder.IGA_MGA_OGA:
+            return gimbals
+        return np.mod(gimbals[..., [2, 0, 1]], 2 * np.pi)
+
+
+def gimbal_order(doc: dict[str, Any]) -> GimbalOrder:
+    """The input's ``gimbal_order`` (default ``"iga_mga_oga"``)."""
+    value = doc.get("gimbal_order", GimbalOrder.IGA_MGA_OGA.value)
+    for order in GimbalOrder:
+        if value == order.value:
+            return order
+    names = " or ".join(f'"{o.value}"' for o in GimbalOrder)
+    raise ValueError(f"Expected `gimbal_order` to be {names}, got {json.dumps(value)[:40]}")
+
+
+def _triples(
+    doc: dict[str, Any], key: str, shape: tuple[int, ...], form: str, order: GimbalOrder
+) -> FloatArray:
+    """Gimbal triples of ``doc[key]`` in degrees and ``order``, as (IGA, MGA, OGA) radians."""
+    names = ", ".join(order.labels())
+    values = numbers(key, doc[key], shape, form.replace("IGA, MGA, OGA", names))
+    return order.to_library(values) * DEG
+
+
+def _degrees(doc: dict[str, Any], key: str, default: float | None) -> float | None:
+    """A number of degrees as radians, or ``default`` when the key is absent."""
+    if key not in doc:
+        return default
+    return float(numbers(key, doc[key], (), "a number of degrees")) * DEG
+
+
+@dataclass(frozen=True)
+class InputOptions:
+    """What an input says about its own form, apart from the solver's arguments.
+
+    ``gimbal_order``: the order of every triple, in and out.  ``docking_index``:
+    radians (the crew's reading, flown sign), or None when not given.
+    """
+
+    gimbal_order: GimbalOrder
+    docking_index: float | None
+
+
+def read_options(doc: dict[str, Any]) -> InputOptions:
+    """The :class:`InputOptions` of a docked or transfer input already read by its reader."""
+    return InputOptions(gimbal_order(doc), _degrees(doc, "docking_index_deg", None))
+
+
 def _refsmmat_pair(doc: dict[str, Any], a: str, b: str) -> dict[str, FloatArray]:
     if (a in doc) != (b in doc):
         raise ValueError(
@@ -130,9 +206,11 @@ def read_docked(doc: object) -> dict[str, Any]:
         raise ValueError(f"Expected `mode` to be 1 or 2, got {json.dumps(mode)}")
     k = 3 if mode == 1 else 2
     out: dict[str, Any] = {"mode": mode}
+    order = gimbal_order(d)
     for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
         form = f"a list of {k} attitudes [IGA, MGA, OGA] in degrees for mode {mode}"
-        out[key.removesuffix("_deg")] = numbers(key, d[key], (k, 3), form) * DEG
+        out[key.removesuffix("_deg")] = _triples(d, key, (k, 3), form, order)
+    _degrees(d, "docking_index_deg", None)  # checked with the rest; see read_options
     if "x_axis_attitude" in d:
         xa = d["x_axis_attitude"]
         if mode != 2:
@@ -158,18 +236,22 @@ def read_stars(doc: object) -> dict[str, Any]:
 def read_transfer(doc: object) -> dict[str, Any]:
     """Keyword arguments for :func:`solver.transfer_lm_gimbals` from the transfer JSON form."""
     d = _object(doc, TRANSFER_KEYS, ("csm_gimbals_deg",), "transfer")
+    order = gimbal_order(d)
+    form = "[IGA, MGA, OGA] in degrees"
     out: dict[str, Any] = {
-        "csm_gimbals": numbers(
-            "csm_gimbals_deg", d["csm_gimbals_deg"], (3,), "[IGA, MGA, OGA] in degrees"
-        )
-        * DEG,
-        "docking_index": float(
-            numbers("docking_index_deg", d.get("docking_index_deg", 0.0), (), "a number of degrees")
-        )
-        * DEG,
+        "csm_gimbals": _triples(d, "csm_gimbals_deg", (3,), form, order),
+        "docking_index": _degrees(d, "docking_index_deg", 0.0),
     }
     out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm"))
     return out
+
+
+def read_transfer_lm(doc: object) -> FloatArray | None:
+    """The transfer input's optional ``lm_gimbals_deg`` as (IGA, MGA, OGA) radians, or None."""
+    d = _object(doc, TRANSFER_KEYS, ("csm_gimbals_deg",), "transfer")
+    if "lm_gimbals_deg" not in d:
+        return None
+    return _triples(d, "lm_gimbals_deg", (3,), "[IGA, MGA, OGA] in degrees", gimbal_order(d))
 
 
 def _deg(x: object) -> float:
@@ -201,9 +283,21 @@ def stars_output(sol: StarSolution) -> dict[str, Any]:
     }
 
 
-def transfer_output(lm_gimbals: FloatArray) -> dict[str, Any]:
-    """The transfer output object."""
-    return {"lm_gimbals_deg": [_deg(v) for v in lm_gimbals]}
+def torquing_output(torquing: FloatArray) -> dict[str, float]:
+    """Torquing angles ``(3,)`` in radians as the ``{"x", "y", "z"}`` degrees object."""
+    return _xyz_deg(torquing)
+
+
+def transfer_output(
+    lm_gimbals: FloatArray,
+    torquing: FloatArray | None = None,
+    order: GimbalOrder = GimbalOrder.IGA_MGA_OGA,
+) -> dict[str, Any]:
+    """The transfer output object; ``torquing_deg`` only when the LM readings were given."""
+    out: dict[str, Any] = {"lm_gimbals_deg": [_deg(v) for v in order.from_library(lm_gimbals)]}
+    if torquing is not None:
+        out["torquing_deg"] = _xyz_deg(torquing)
+    return out
 
 
 def docked_input(

@@ -41,3 +41,28 @@ def test_cli_example_output_is_what_the_cli_prints():
     )
     assert p.returncode == 0
     assert p.stdout == shown
+
+
+def test_apollo13_display_is_what_the_cli_prints():
+    block = README.split("## Apollo's own numbers", 1)[1].split("\n## ", 1)[0]
+    command = re.findall(r"```sh\n(uv run imu-solve transfer.*?)```", block, re.S)[0].strip()
+    shown = re.findall(r"```\n(LM GIMBAL.*?)```", block, re.S)[0]
+    p = subprocess.run(
+        [sys.executable, "-m", "solver", *command.split()[3:]],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert p.returncode == 0
+    assert p.stdout == shown
+
+
+def test_nothing_points_at_the_shared_folder():
+    """Users clone the repository alone: no file may refer to ../shared."""
+    files = subprocess.run(
+        ["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True
+    ).stdout.split()
+    needle = ".." + "/shared"  # spelled so that this file does not match itself
+    hits = [f for f in files if needle in (ROOT / f).read_text(errors="ignore")]
+    assert hits == [], hits
