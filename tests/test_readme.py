@@ -59,7 +59,7 @@ def test_apollo13_display_is_what_the_cli_prints():
 
 
 def test_nothing_points_at_the_shared_folder():
-    """Users clone the repository alone: no file may refer to ../shared."""
+    """Users clone the repository alone: no file may refer to the sibling shared folder."""
     files = subprocess.run(
         ["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True
     ).stdout.split()
