@@ -179,9 +179,12 @@ def test_mode2_and_the_x_axis_attitude(session):
 
 
 def test_degenerate_geometry_shows_a_message_and_keeps_the_last_good_scene(session):
+    # The last good scene is the one drawn just before the refused values: set them so that
+    # only the last change makes the case degenerate (the worker may draw each state).
+    set_values(session, iga2=20.0, mga2=10.0)
     before = {name: np.array(node.wxyz) for name, node in session.stack.eigen.items()}
     csm_before = np.array(session.stack.csm.wxyz)
-    set_values(session, iga2=20.0, mga2=10.0, oga2=30.0)  # attitude 2 = attitude 1
+    set_values(session, oga2=30.0)  # attitude 2 = attitude 1
     text = session.readout.content
     assert "Eigen vector method refused" in text and re.search(r"phi1 = 0\.0000 deg", text)
     assert "maneuver between 30 and 150 deg" in text
