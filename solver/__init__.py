@@ -2,6 +2,8 @@
 
 - :func:`docked_torquing_angles`: the 1969 RTCC eigen vector method (LM IMU
   torquing angles while docked to the CSM), modes 1 and 2 and the REFSMMAT option.
+- :func:`docked_least_squares`: the same observations at any number of attitudes,
+  weighted and solved as a Wahba problem, with its predicted error.
 - :func:`star_torquing_angles`: the 1972 Shuttle two-star fine alignment.
 - :func:`transfer_lm_gimbals`, :func:`transfer_torquing_angles`: the conventional
   docked transfer that assumes nominal docking.
@@ -16,6 +18,7 @@ from .eigen import DockedSolution, docked_torquing_angles
 from .errors import DegenerateGeometryError
 from .flags import Reason, Warn
 from .gimbals import arctrig, gimbals_from_smnb, q1, q2, q3, smnb
+from .least_squares import LeastSquaresSolution, docked_least_squares
 from .platform import platform_error, torque_platform, torquing_matrix
 from .stars import StarSolution, star_torquing_angles
 from .transfer import (
@@ -35,6 +38,7 @@ __all__ = [
     "DEG",
     "DegenerateGeometryError",
     "DockedSolution",
+    "LeastSquaresSolution",
     "PredictedError",
     "Reason",
     "StarSolution",
@@ -42,6 +46,7 @@ __all__ = [
     "Warn",
     "__version__",
     "arctrig",
+    "docked_least_squares",
     "docked_torquing_angles",
     "gimbals_from_smnb",
     "nominal_docking_matrix",

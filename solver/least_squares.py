@@ -1,0 +1,457 @@
+"""Least squares over any number of docked attitudes: beyond the 1969 note's three.
+
+The note builds its frames from exactly two vector observations (two eigen
+axes, or one and the docked X axis) and treats the first as exact.  With k
+attitudes there are k - 1 eigen axes, one per consecutive pair of readings
+(eqs 2-7 of the note), each seen in both platforms, and optionally the docked X
+axis at chosen attitudes (mode 2's eqs 19-22: ``-row 1`` of SMNB_CSM and
+``+row 1`` of SMNB_LM).  Every observation is a unit vector ``u_i`` in CSM SM
+coordinates and ``v_i`` in LM SM coordinates of one inertial direction, so
+``u_i = A v_i`` with the note's ``A = N^T M = REFSMMAT_CSM REFSMMAT_LM^T``.
+
+A is the solution of the weighted Wahba problem
+``min sum_i w_i |u_i - A v_i|^2`` over rotations, solved exactly from the SVD of
+``B = sum_i w_i u_i v_i^T`` with the determinant correction
+(``A = U diag(1, 1, det U det V) V^T``).  The weight of each observation is the
+inverse of its predicted variance: the first-order propagation of independent
+reading errors (sigma per gimbal) through eq 1 and eqs 2-7 (or row 1 of SMNB)
+into ``u_i`` and ``v_i`` (the same small-rotation model as :mod:`solver.accuracy`),
+``var_i = sigma^2 (|du_i/dg|^2 + |dv_i/dg|^2)``.  It grows as 1/sin^2(phi_i / 2),
+the square of the bound ``6 e / (2 sin(phi / 2))`` the consistency test uses.
+
+The torquing angles follow mode 1: ``A1 = A`` or, with the REFSMMAT option,
+``A1 = REFSMMAT_LM,desired REFSMMAT_CSM^T A``, then eqs 13-16.
+
+The predicted error is the same linear propagation carried through the fit: a
+small error ``r_i = du_i - A dv_i`` of the observations turns the fitted A by
+``delta = (sum_i w_i (I - u_i u_i^T))^-1 sum_i w_i u_i x r_i`` (the normal
+equations of the linearized problem), and the torqued platform by ``G delta``.
+Observations that share an attitude share its reading errors, and the
+Jacobian carries that correlation exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from ._cases import Cases, prepare_refsmmat_option
+from .accuracy import _sigma, _unit_tangent, _vex, gimbal_axes
+from .checks import as_float_array, check_on_invalid
+from .eigen import (
+    DEGENERATE_SIN,
+    EDGE,
+    POOR_PHI,
+    POOR_THETA,
+    ROUNDING_FLOOR,
+    SIN_GIMBAL_LOCK_WARN,
+    mga_message,
+    theta_z_message,
+    torquing_from_a1,
+)
+from .flags import Reason, Warn
+from .gimbals import smnb
+from .rotations import skew
+from .units import CDU_COUNT, DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+BLOCK = 4096
+"""Cases solved at a time, so that the Jacobians of a block stay in tens of MB whatever n is."""
+
+
+@dataclass(frozen=True)
+class LeastSquaresSolution:
+    """Result of :func:`docked_least_squares`.  Angles in radians; batch shape ``(...)``.
+
+    Attributes
+    ----------
+    torquing : (..., 3)
+        Gyro torquing angles (theta_X, theta_Y, theta_Z) = (OT, IN, MI), torqued
+        Y, then Z, then X, as in mode 1.
+    predicted_error : (...)
+        Predicted 1-sigma platform error after torquing, ``sqrt(trace(covariance))``.
+    covariance : (..., 3, 3)
+        Of the small error rotation vector of the torqued platform, about the
+        desired platform's X, Y, Z axes (radians^2).
+    phi : (..., k - 1)
+        Rotation angles of the stack between consecutive attitudes, from the CSM
+        readings (eq 17).
+    theta : (...)
+        The spread of the observations, in [0, 90] deg:
+        ``2 atan(sqrt(lambda_2 / lambda_1))`` of the weighted scatter
+        ``sum_i w_i u_i u_i^T``.  For two equally weighted axes it is the angle
+        between them (or 180 deg minus it); it is small when the observations are
+        nearly parallel or all but one are weak.
+    warnings, warning_flags, valid, reason :
+        As in :class:`solver.DockedSolution`.  ``Warn.PHI2_SMALL`` and
+        ``Reason.PHI2_DEGENERATE`` stand for any rotation after the first;
+        ``Warn.THETA_DISAGREE`` means the fitted observations disagree between the
+        vehicles by more than reading errors explain.
+    weights : (..., m)
+        The normalized weight of each observation: the k - 1 eigen axes, then
+        the X axes in the order of ``x_axis_attitudes``.
+    x_axis_attitudes : tuple of int
+        As given (1-based).
+    """
+
+    torquing: FloatArray
+    predicted_error: FloatArray
+    covariance: FloatArray
+    phi: FloatArray
+    theta: FloatArray
+    warnings: tuple[str, ...]
+    warning_flags: npt.NDArray[np.int64]
+    valid: npt.NDArray[np.bool_]
+    reason: npt.NDArray[np.int64]
+    weights: FloatArray
+    x_axis_attitudes: tuple[int, ...]
+
+
+def _observations(
+    g: FloatArray, x_axes: tuple[int, ...], x_sign: float
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """One vehicle's observations and their tangents, from its readings ``(n, k, 3)``.
+
+    Returns ``obs (n, m, 3)`` (unit vectors: the k - 1 eigen axes, then the X
+    axes), ``dobs (n, m, 3k, 3)`` (per radian of each reading, attitude by
+    attitude, IGA, MGA, OGA within each), ``sin_phi``, ``cos_phi`` ``(n, k - 1)``
+    and ``|sin MGA|`` of every reading ``(n, k)``.
+    """
+    n, k = g.shape[:2]
+    s = smnb(g)  # eq 1: (n, k, 3, 3)
+    axes = gimbal_axes(g)  # (n, k, 3, 3): the NB axes of the three gimbals of each reading
+    p = 3 * k
+    # w[:, q, j]: the NB turn of attitude j per unit error of reading q (SMNB -> (I - [w]x) SMNB).
+    w = np.zeros((n, p, k, 3))
+    for j in range(k):
+        w[:, 3 * j : 3 * j + 3, j, :] = axes[:, j]
+    obs, dobs = [], []
+    sin_phi, cos_phi = [], []
+    for a in range(k - 1):
+        sa, sb = s[:, a], s[:, a + 1]
+        r = np.swapaxes(sa, -1, -2) @ sb  # eqs 2, 5: R = SMNB_a^T SMNB_b
+        sv = _vex(np.swapaxes(r, -1, -2) - r)  # eqs 3-4: [S32, S13, S21], |.| = 2 sin phi
+        # R -> (I + [eps]x) R with eps = SMNB_a^T (w_a - w_b) (see solver.accuracy).
+        eps = np.einsum("nji,nqj->nqi", sa, w[:, :, a] - w[:, :, a + 1])
+        dr = skew(eps) @ r[:, None]
+        norm = np.linalg.norm(sv, axis=-1)
+        # phi exactly 0 or 180 deg: the axis is 0/0; any unit vector stands in (the case is
+        # refused, and a near-degenerate axis gets no weight).
+        sv = np.where(norm[:, None] > 1e-150, sv, [1.0, 0.0, 0.0])
+        u, du = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
+        obs.append(u)
+        dobs.append(du)
+        sin_phi.append(0.5 * norm)
+        cos_phi.append(np.clip(0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0))
+    for att in x_axes:
+        j = att - 1
+        row = s[:, j, 0]  # row 1 of SMNB: the NB X axis in SM coordinates
+        drow = -(skew(w[:, :, j]) @ s[:, j, None])[..., 0, :]
+        obs.append(x_sign * row)
+        dobs.append(x_sign * drow)
+    return (
+        np.stack(obs, 1),
+        np.stack(dobs, 1),
+        np.stack(sin_phi, 1),
+        np.stack(cos_phi, 1),
+        np.abs(s[:, :, 0, 1]),
+    )
+
+
+def _solve_block(
+    csm: FloatArray,
+    lm: FloatArray,
+    g: FloatArray | None,
+    x_axes: tuple[int, ...],
+    err: float,
+) -> dict[str, FloatArray]:
+    """The method on batch-first readings ``(n, k, 3)`` and option ``g`` ``(n or 1, 3, 3)``."""
+    pairs = csm.shape[1] - 1
+    u, du, sin_c, cos_c, mga_c = _observations(csm, x_axes, -1.0)
+    v, dv, sin_l, cos_l, mga_l = _observations(lm, x_axes, 1.0)
+    # Predicted variance of each observation's CSM-minus-LM mismatch, per unit sigma^2.
+    var = np.sum(du**2, axis=(-2, -1)) + np.sum(dv**2, axis=(-2, -1))
+    weights = 1.0 / np.maximum(var, 1e-300)
+    # A refused (degenerate) eigen axis would otherwise dominate with a huge weight or a 0/0.
+    sin_pair = np.minimum(sin_c, sin_l)
+    usable = np.ones_like(weights, dtype=bool)
+    usable[:, :pairs] = sin_pair >= DEGENERATE_SIN
+    weights = np.where(usable, weights, 0.0)
+    weights /= np.maximum(weights.sum(-1, keepdims=True), 1e-300)
+    # Weighted Wahba: B = sum w u v^T, A = U diag(1, 1, det U det V) V^T.
+    b = np.einsum("nm,nmi,nmj->nij", weights, u, v)
+    uu, _, vt = np.linalg.svd(b)
+    d = np.linalg.det(uu) * np.linalg.det(vt)
+    a = uu @ (np.stack([np.ones_like(d), np.ones_like(d), d], -1)[..., None] * vt)
+    a1 = a if g is None else g @ a  # section 4: A1 = REFSMMAT_LM,des REFSMMAT_CSM^T A
+    torquing, cos_z = torquing_from_a1(np.ascontiguousarray(np.moveaxis(a1, 0, -1)))
+    # Spread of the observations: the two largest eigenvalues of the weighted scatter.
+    scatter = np.einsum("nm,nmi,nmj->nij", weights, u, u)
+    lam = np.linalg.eigvalsh(scatter)  # ascending
+    theta = 2.0 * np.arctan(np.sqrt(np.maximum(lam[:, 1], 0.0) / np.maximum(lam[:, 2], 1e-300)))
+    # Linearized fit: delta = P^-1 sum w u x r, r = du - A dv; columns CSM readings then LM's.
+    r = np.concatenate([du, -np.einsum("nij,nmqj->nmqi", a, dv)], axis=2)  # (n, m, 6k, 3)
+    info = np.eye(3) * weights.sum(-1)[:, None, None] - scatter  # sum w (I - u u^T)
+    rhs = np.einsum("nm,nmqi->nqi", weights, np.cross(u[:, :, None], r))  # (n, 6k, 3)
+    ok_info = np.abs(np.linalg.det(info)) > 1e-12
+    safe_info = np.where(ok_info[:, None, None], info, np.eye(3))
+    delta = np.linalg.solve(safe_info[:, None], rhs[..., None])[..., 0]  # (n, 6k, 3)
+    jac = np.swapaxes(delta, -1, -2)  # (n, 3, 6k)
+    if g is not None:
+        jac = g @ jac
+    cov = jac @ np.swapaxes(jac, -1, -2)
+    # Fit residuals against what reading errors can explain (consistency of the vehicles).
+    res = u - np.einsum("nij,nmj->nmi", a, v)
+    bound = np.empty_like(weights)  # per-vehicle bound on each observation's error
+    half = np.sqrt(np.maximum(0.5 * (1.0 - cos_c), 1e-24))
+    bound[:, :pairs] = 3.0 * err / half
+    bound[:, pairs:] = 3.0 * err
+    res_w = np.sum(weights * np.sum(res**2, -1), -1)
+    # ||(I - H) r||_W <= ||r||_W <= ||2 bound||_W; doubled against the linearization.
+    tol_w = np.sum(weights * (4.0 * bound) ** 2, -1) + ROUNDING_FLOOR**2
+    phi_c = np.arccos(cos_c)
+    phi_l = np.arccos(cos_l)
+    phi_tol = 12.0 * err + ROUNDING_FLOOR
+    return {
+        "torquing": np.moveaxis(torquing, 0, -1),
+        "cos_z": cos_z,
+        "cov": cov,
+        "jac": jac,
+        "phi": phi_c,
+        "phi_lm": phi_l,
+        "phi_disagree": np.abs(phi_c - phi_l) > phi_tol,
+        "sin_phi": sin_pair,
+        "theta": theta,
+        "sin_theta": np.sin(theta),
+        "res_w": res_w,
+        "tol_w": tol_w,
+        "weights": weights,
+        "sin_mga_max": np.maximum(mga_c.max(-1), mga_l.max(-1)),
+        "info_ok": ok_info,
+    }
+
+
+def _block(rows: FloatArray | None, start: int, stop: int, sanitize: bool) -> FloatArray:
+    """Cases ``start:stop`` of batch-first rows (a batch of one broadcasts)."""
+    assert rows is not None
+    part = (
+        np.broadcast_to(rows, (stop - start, *rows.shape[1:]))
+        if rows.shape[0] == 1
+        else (rows[start:stop])
+    )
+    if sanitize:  # refused cases' NaN and inf become 0, so that no formula warns about them
+        part = np.where(np.isfinite(part), part, 0.0)
+    return np.ascontiguousarray(part, dtype=np.float64)
+
+
+def _check_x_axes(value: object, k: int) -> tuple[int, ...]:
+    form = f"a sequence of distinct attitude numbers 1 to {k} (1-based)"
+    if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
+        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {value!r}")
+    out: list[int] = []
+    for item in value:
+        if isinstance(item, bool) or not isinstance(item, int | np.integer) or not 1 <= item <= k:
+            raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {list(value)!r}")
+        out.append(int(item))
+    if len(set(out)) != len(out):
+        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {list(value)!r}")
+    return tuple(out)
+
+
+def docked_least_squares(
+    csm_gimbals: npt.ArrayLike,
+    lm_gimbals: npt.ArrayLike,
+    *,
+    x_axis_attitudes: Sequence[int] = (),
+    refsmmat_csm: npt.ArrayLike | None = None,
+    refsmmat_lm_desired: npt.ArrayLike | None = None,
+    noise: float | str = "cdu",
+    on_invalid: str = "raise",
+) -> LeastSquaresSolution:
+    """LM gyro torquing angles from docked readings at any number of attitudes (weighted Wahba).
+
+    Parameters
+    ----------
+    csm_gimbals, lm_gimbals : array_like, shape (..., k, 3)
+        Gimbal angles (IGA, MGA, OGA) in radians, read at the same moment from
+        both IMUs at k attitudes, attitude 1 first; k >= 3, or k >= 2 with
+        ``x_axis_attitudes``.  Leading dimensions are a batch and broadcast.
+    x_axis_attitudes : sequence of int
+        1-based attitudes whose docked X axis is also an observation, as in mode
+        2 (assumes the LM and CSM X axes antiparallel: no navigation-base tilt).
+    refsmmat_csm, refsmmat_lm_desired : array_like, shape (..., 3, 3), optional
+        Both or neither: the REFSMMAT option, as in :func:`solver.docked_torquing_angles`.
+    noise : "cdu" or float
+        Reading noise of the prediction: CDU quantization (sigma = count /
+        sqrt(12)) or a Gaussian sigma in radians.  The weights are relative and
+        do not depend on it.
+    on_invalid : {"raise", "nan"}
+        As in :func:`solver.docked_torquing_angles`.
+
+    Returns
+    -------
+    LeastSquaresSolution
+
+    Raises
+    ------
+    ValueError
+        Malformed input (shape, NaN or inf, a REFSMMAT that is not a rotation,
+        too few attitudes, bad ``x_axis_attitudes``).
+    solver.DegenerateGeometryError
+        A rotation within sin(phi) < 1e-3 of 0 or 180 deg, observations that do
+        not fix the attitude (spread with sin(theta) < 1e-3), or theta_Z at +-90 deg.
+    """
+    on_inv = check_on_invalid(on_invalid)
+    sigma = _sigma(noise)
+    form = "k attitudes x (IGA, MGA, OGA) in radians"
+    csm = as_float_array("csm_gimbals", csm_gimbals, (None, 3), form)
+    lm = as_float_array("lm_gimbals", lm_gimbals, (None, 3), form)
+    k = csm.shape[-2]
+    if lm.shape[-2] != k:
+        raise ValueError(
+            f"Expected `lm_gimbals` to have as many attitudes as `csm_gimbals` ({k}), "
+            f"got {lm.shape[-2]}"
+        )
+    x_axes = _check_x_axes(x_axis_attitudes, k)
+    need = 2 if x_axes else 3
+    if k < need:
+        raise ValueError(
+            f"Expected at least {need} attitudes in `csm_gimbals` and `lm_gimbals`"
+            f"{' with x_axis_attitudes' if x_axes else ' (or 2 with x_axis_attitudes)'}, got {k}"
+        )
+    err = CDU_COUNT / 2  # the consistency bound of one reading, as in mode 1
+
+    cases = Cases(on_inv)
+    cases.add("csm_gimbals", csm)
+    cases.add("lm_gimbals", lm)
+    g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
+    cases.freeze()
+    rows = [cases.rows(csm), cases.rows(lm), cases.rows(g)]
+    parts: list[dict[str, FloatArray]] = []
+    for start in range(0, max(cases.n, 1), BLOCK):
+        stop = min(start + BLOCK, cases.n)
+        csm_b, lm_b = (_block(x, start, stop, cases.sanitize) for x in rows[:2])
+        g_b = None if rows[2] is None else _block(rows[2], start, stop, cases.sanitize)
+        parts.append(_solve_block(csm_b, lm_b, g_b, x_axes, err))
+    res = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+
+    pairs = k - 1
+    degenerate = res["sin_phi"] < DEGENERATE_SIN
+    reason = np.where(degenerate[:, 0], int(Reason.PHI1_DEGENERATE), 0)
+    if pairs > 1:
+        reason |= np.where(degenerate[:, 1:].any(-1), int(Reason.PHI2_DEGENERATE), 0)
+    spread_bad = (res["sin_theta"] < DEGENERATE_SIN) | ~res["info_ok"]
+    reason |= np.where(spread_bad, int(Reason.AXES_PARALLEL), 0)
+    reason |= np.where(res["cos_z"] < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
+    cases.merge(reason.astype(np.int64))
+    cases.raise_first(lambda why, i: _degenerate_message(why, i, res))
+
+    flags = _warnings(res, pairs)
+    msgs = cases.describe_warnings(flags, lambda w, i: _warning_message(w, i, res))
+    bad = cases.reasons().reshape(-1) != 0
+
+    def shaped(key: str, scale: float = 1.0) -> FloatArray:
+        val = res[key] * scale
+        if bad.any():
+            val[bad] = np.nan
+        out = val.reshape((*cases.shape, *val.shape[1:]))
+        return out if out.ndim else out[()]
+
+    cov = shaped("cov", sigma**2)
+    return LeastSquaresSolution(
+        torquing=shaped("torquing"),
+        predicted_error=np.sqrt(np.trace(cov, axis1=-2, axis2=-1))[()],
+        covariance=cov,
+        phi=shaped("phi"),
+        theta=shaped("theta"),
+        warnings=msgs,
+        warning_flags=cases.shaped(flags),
+        valid=cases.valid(),
+        reason=cases.reasons(),
+        weights=shaped("weights"),
+        x_axis_attitudes=x_axes,
+    )
+
+
+def _warnings(res: dict[str, FloatArray], pairs: int) -> npt.NDArray[np.int64]:
+    small = res["phi"] < POOR_PHI - EDGE
+    flags = small[:, 0] * int(Warn.PHI1_SMALL)
+    if pairs > 1:
+        flags |= small[:, 1:].any(-1) * int(Warn.PHI2_SMALL)
+    flags |= (res["theta"] < POOR_THETA - EDGE) * int(Warn.THETA_POOR)
+    flags |= (res["sin_mga_max"] > SIN_GIMBAL_LOCK_WARN) * int(Warn.MGA_HIGH)
+    flags |= res["phi_disagree"].any(-1) * int(Warn.PHI_DISAGREE)
+    flags |= (res["res_w"] > res["tol_w"]) * int(Warn.THETA_DISAGREE)
+    return np.asarray(flags, dtype=np.int64)
+
+
+def _first(mask: npt.NDArray[np.bool_], offset: int) -> int:
+    """1-based number of the first True of a per-rotation mask row."""
+    return int(np.argmax(mask)) + offset
+
+
+def _warning_message(w: Warn, i: int, res: dict[str, FloatArray]) -> str:
+    phi = res["phi"][i]
+    if w in (Warn.PHI1_SMALL, Warn.PHI2_SMALL):
+        j = 1 if w is Warn.PHI1_SMALL else _first(phi[1:] < POOR_PHI - EDGE, 2)
+        return (
+            f"phi{j} = {phi[j - 1] / DEG:.4f} deg is below 30 deg: eigen axis {j} is sensitive "
+            f"to reading noise and weighs little; rotate the stack further between attitudes "
+            f"{j} and {j + 1}"
+        )
+    if w is Warn.THETA_POOR:
+        return (
+            f"theta = {res['theta'][i] / DEG:.4f} deg (the spread of the weighted observations) "
+            "is below 30 deg: the axes are nearly parallel, so the rotation about them is "
+            "poorly defined; rotate about axes further apart"
+        )
+    if w is Warn.MGA_HIGH:
+        return mga_message(res["sin_mga_max"], i)
+    if w is Warn.PHI_DISAGREE:
+        j = _first(res["phi_disagree"][i], 1)
+        return (
+            f"CSM and LM disagree on phi{j}: {phi[j - 1] / DEG:.4f} deg vs "
+            f"{res['phi_lm'][i, j - 1] / DEG:.4f} deg, more than reading errors explain "
+            f"({(12.0 * CDU_COUNT / 2 + ROUNDING_FLOOR) / DEG:.4f} deg); the readings were not "
+            "simultaneous or the tunnel flexed"
+        )
+    rms = math.sqrt(float(res["res_w"][i]))
+    tol = math.sqrt(float(res["tol_w"][i]))
+    return (
+        f"the fitted CSM and LM observations disagree by {rms / DEG:.4f} deg (weighted RMS), "
+        f"more than reading errors explain ({tol / DEG:.4f} deg); the readings were not "
+        "simultaneous, the tunnel flexed, or (with X axes) the X axes are not antiparallel"
+    )
+
+
+def _degenerate_message(
+    reason: Reason, i: int, res: dict[str, FloatArray]
+) -> tuple[str, str, float]:
+    if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
+        bad = res["sin_phi"][i] < DEGENERATE_SIN
+        j = _first(bad, 1)
+        phi = float(res["phi"][i, j - 1]) / DEG
+        s = float(res["sin_phi"][i, j - 1])
+        return (
+            f"phi{j} = {phi:.4f} deg (sin phi{j} = {s:.2e} < {DEGENERATE_SIN:g}): the stack "
+            f"{'barely turned' if phi < 90 else 'turned nearly 180 deg'} between attitudes "
+            f"{j} and {j + 1}, so R^T - R vanishes and eigen axis {j} is 0/0; maneuver "
+            "between 30 and 150 deg",
+            f"phi{j}",
+            phi,
+        )
+    if reason is Reason.AXES_PARALLEL:
+        theta = float(res["theta"][i]) / DEG
+        return (
+            f"theta = {theta:.4f} deg (sin theta = {float(res['sin_theta'][i]):.2e} < "
+            f"{DEGENERATE_SIN:g}): the observations are all parallel, so the rotation about "
+            "them is undetermined; rotate about axes at least 30 deg apart",
+            "theta",
+            theta,
+        )
+    return theta_z_message({"torquing": res["torquing"].T, "cos_z": res["cos_z"]}, i)
