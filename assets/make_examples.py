@@ -99,6 +99,27 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
         {"torquing_deg": (r3.true_torquing / DEG).tolist(), "phi1_deg": 55.0, "phi2_deg": 50.0},
     )
 
+    # Least squares: the mode-1 case flown on through two more attitudes (five in all).
+    axes5 = np.array([[0.0, 0.0, 1.0], [0.6, 0.8, 0.0], [0.8, -0.6, 0.0], [0.0, 0.6, 0.8]])
+    attitudes5 = sim.maneuver(start, axes5, np.array([55.0, 50.0, 60.0, 45.0]) * DEG)
+    r5 = sim.simulate_docked(
+        attitudes5,
+        refsmmat_csm=refsmmat_csm,
+        refsmmat_lm=refsmmat_lm,
+        misalignment=mis,
+        docking_index=0.0,
+        quantize_readings=True,
+    )
+    lsq_doc = _rounded(docked_input(r5.csm_gimbals, r5.lm_gimbals, mode=1))
+    lsq_doc["mode"] = "lsq"
+    out["docked_lsq.json"] = (
+        lsq_doc,
+        {
+            "torquing_deg": (r5.true_torquing / DEG).tolist(),
+            "phi_deg": [55.0, 50.0, 60.0, 45.0],
+        },
+    )
+
     # Two stars of the Apollo catalog: 01 Alpheratz and 41 (decimal 33) Dabih, 70 deg apart.
     catalog = np.loadtxt(
         Path(__file__).resolve().parent / "apollo_stars.csv",

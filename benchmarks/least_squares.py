@@ -8,8 +8,9 @@ quantized to whole CDU counts.  Reported, on the same cases:
 - RMS residual platform error of mode 1 on the first three attitudes, of least
   squares on the same three, and of least squares on all five (targets: lsq 5
   at most 0.6x mode 1; lsq 3 no worse than mode 1);
-- predicted (RMS of ``predicted_error``) over observed RMS, for k = 3 to 6 and
-  on a small phi grid (target within 20%);
+- predicted (RMS of ``predicted_error``) over observed RMS, and the RMS of each
+  case's residual over its own prediction, for k = 3 to 6 and on a small grid
+  (target within 20%);
 - solutions per second of both, measured side by side.
 
 ``uv run python benchmarks/least_squares.py [--cases N] [--smoke]``.
@@ -31,13 +32,18 @@ from solver.rotations import random_rotations, random_unit_vectors
 
 
 def draw(
-    rng: np.random.Generator, n: int, k: int, phi_deg: tuple[float, float]
+    rng: np.random.Generator,
+    n: int,
+    k: int,
+    phi_deg: tuple[float, float],
+    theta_deg: float | None = None,
 ) -> sim.DockedReadings:
-    att = sim.maneuver(
-        random_rotations(rng, (n,)),
-        random_unit_vectors(rng, (n, k - 1)),
-        rng.uniform(*phi_deg, (n, k - 1)) * DEG,
-    )
+    """n random cases of k attitudes; ``theta_deg`` (k = 3 only) fixes the angle of the axes."""
+    if theta_deg is None:
+        axes = random_unit_vectors(rng, (n, k - 1))
+    else:
+        axes = sim.axes_at_angle(rng, theta_deg * DEG, (n,))
+    att = sim.maneuver(random_rotations(rng, (n,)), axes, rng.uniform(*phi_deg, (n, k - 1)) * DEG)
     return sim.simulate_docked(
         att,
         refsmmat_csm=random_rotations(rng, (n,)),
@@ -95,27 +101,35 @@ def main() -> None:
     print(f"lsq5 / mode1 = {rms(e_s5) / rms(e_m1):.3f} (target <= 0.6)")
     print(f"lsq3 / mode1 = {rms(e_s3) / rms(e_m1):.3f} (target <= 1)")
     worst = 1.0
-    print("\npredicted / observed RMS (observed arcsec):")
-    for k, sol, e in ((3, s3, e_s3), (5, s5, e_s5)):
-        ratio = rms(sol.predicted_error[ok]) / rms(e)
-        worst = max(worst, ratio, 1 / ratio)
-        print(f"  k = {k}, phi 30-150 random: {ratio:5.3f}  ({rms(e):6.1f})")
+    print(
+        "\npredicted / observed: pooled RMS ratio, and the RMS of each case's residual over its"
+        "\nown prediction (observed RMS arcsec in brackets):"
+    )
+
+    def report(label: str, sol: solver.LeastSquaresSolution, e: np.ndarray) -> None:
+        nonlocal worst
+        ok = np.isfinite(e)
+        pooled = rms(sol.predicted_error[ok]) / rms(e[ok])
+        normalized = float(np.sqrt(np.mean((e[ok] / sol.predicted_error[ok]) ** 2)))
+        worst = max(worst, pooled, 1 / pooled, normalized, 1 / normalized)
+        print(f"  {label:34s} {pooled:5.3f}  {normalized:5.3f}  ({rms(e):6.1f})")
+
+    report("k = 3, phi 30-150, random axes", s3, e_s3)
+    report("k = 5, phi 30-150, random axes", s5, e_s5)
     per = max(n // 8, 500)
     for k in (4, 6):
         rk = draw(rng, per, k, (30.0, 150.0))
         sol = solver.docked_least_squares(rk.csm_gimbals, rk.lm_gimbals, on_invalid="nan")
-        e = residual(sol.torquing, rk)
-        ratio = rms(sol.predicted_error) / rms(e)
-        worst = max(worst, ratio, 1 / ratio)
-        print(f"  k = {k}, phi 30-150 random: {ratio:5.3f}  ({rms(e):6.1f})")
-    for k in (3, 5):
+        report(f"k = {k}, phi 30-150, random axes", sol, residual(sol.torquing, rk))
+    # Three attitudes about uniformly random axes have a heavy tail (the error grows as
+    # 1/sin theta, and E[1/sin^2 theta] diverges for random axes), so the fixed-phi cells of
+    # k = 3 fix theta too, as the accuracy study does; k = 5 keeps random axes.
+    for k, theta in ((3, 60.0), (3, 90.0), (5, None)):
         for phi in (30.0, 60.0, 90.0, 150.0):
-            rk = draw(rng, per, k, (phi, phi))
+            rk = draw(rng, per, k, (phi, phi), theta_deg=theta)
             sol = solver.docked_least_squares(rk.csm_gimbals, rk.lm_gimbals, on_invalid="nan")
-            e = residual(sol.torquing, rk)
-            ratio = rms(sol.predicted_error) / rms(e)
-            worst = max(worst, ratio, 1 / ratio)
-            print(f"  k = {k}, phi {phi:5g}:           {ratio:5.3f}  ({rms(e):6.1f})")
+            axes = "random axes" if theta is None else f"theta {theta:g}"
+            report(f"k = {k}, phi {phi:g}, {axes}", sol, residual(sol.torquing, rk))
     print(f"worst predicted/observed ratio: {worst:.3f} (target <= 1.2)")
     print("\nsolutions per second (same batch, one call each):")
     print(f"  mode 1 (3 attitudes)          {n / t_m1:12,.0f}")

@@ -21,15 +21,17 @@ from .errors import DegenerateGeometryError
 from .jsonio import (
     docked_output,
     loads,
+    lsq_output,
     read_docked,
     read_stars,
     read_transfer,
     stars_output,
     transfer_output,
 )
+from .least_squares import LeastSquaresSolution, docked_least_squares
 from .stars import star_torquing_angles
 from .transfer import transfer_lm_gimbals
-from .units import ARCSEC
+from .units import ARCSEC, DEG
 
 EXIT_INPUT = 1
 EXIT_USAGE = 2
@@ -139,8 +141,42 @@ def show_transfer(out: dict[str, Any]) -> str:
     )
 
 
+def show_docked_lsq(out: dict[str, Any], sol: LeastSquaresSolution) -> str:
+    """The RTCC-style display of a least-squares docked solution: each observation with its
+    rotation angle and the weight it got."""
+    phis = out["phi_deg"]
+    weights = [float(w) for w in sol.weights]
+    lines = [
+        f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  LEAST SQUARES  "
+        f"{len(phis) + 1} ATTITUDES",
+        *_torquing_lines(out["torquing_deg"]),
+        "  OBSERVATION          PHI (DEG)   WEIGHT",
+        *(
+            f"  EIGEN AXIS {j + 1}  {j + 1}-{j + 2}  {phi:9.4f}   {w:6.3f}"
+            for j, (phi, w) in enumerate(zip(phis, weights, strict=False))
+        ),
+        *(
+            f"  X AXIS  ATT {a}       {'----':>9s}   {w:6.3f}"
+            for a, w in zip(sol.x_axis_attitudes, weights[len(phis) :], strict=True)
+        ),
+        f"  SPREAD THETA {float(sol.theta) / DEG:9.4f} (DEG)",
+        f"  PREDICTED 1-SIGMA PLATFORM ERROR {out['predicted_error_arcsec']:7.1f} ARCSEC "
+        "(CDU-QUANTIZED READINGS)",
+        *_warning_lines(out["warnings"]),
+    ]
+    return "\n".join(lines)
+
+
+def _docked_lsq(kwargs: dict[str, Any]) -> tuple[dict[str, Any], str]:
+    sol = docked_least_squares(**kwargs)
+    out = lsq_output(sol)
+    return out, show_docked_lsq(out, sol)
+
+
 def _docked(doc: Any) -> tuple[dict[str, Any], str]:
     kwargs = read_docked(doc)
+    if kwargs["mode"] == "lsq":
+        return _docked_lsq({key: v for key, v in kwargs.items() if key != "mode"})
     out = docked_output(docked_torquing_angles(**kwargs))
     predicted = predicted_docked_error(
         kwargs["csm_gimbals"],

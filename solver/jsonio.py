@@ -17,8 +17,9 @@ import numpy as np
 import numpy.typing as npt
 
 from .eigen import DockedSolution
+from .least_squares import LeastSquaresSolution
 from .stars import StarSolution
-from .units import DEG
+from .units import ARCSEC, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -30,6 +31,15 @@ DOCKED_KEYS = (
     "refsmmat_csm",
     "refsmmat_lm_desired",
 )
+LSQ_KEYS = (
+    "mode",
+    "csm_gimbals_deg",
+    "lm_gimbals_deg",
+    "x_axis_attitudes",
+    "refsmmat_csm",
+    "refsmmat_lm_desired",
+)
+"""The docked input with ``"mode": "lsq"`` (least squares over any number of attitudes)."""
 STARS_KEYS = ("stars_present", "stars_reference", "m_r_ds")
 TRANSFER_KEYS = (
     "csm_gimbals_deg",
@@ -124,10 +134,14 @@ def _refsmmat_pair(doc: dict[str, Any], a: str, b: str) -> dict[str, FloatArray]
 
 def read_docked(doc: object) -> dict[str, Any]:
     """Keyword arguments for :func:`solver.docked_torquing_angles` from the docked JSON form."""
+    if isinstance(doc, dict) and doc.get("mode") == "lsq":
+        return {"mode": "lsq", **read_docked_lsq(doc)}
     d = _object(doc, DOCKED_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked")
     mode = d.get("mode", 1)
     if mode not in (1, 2) or isinstance(mode, bool) or not isinstance(mode, int):
-        raise ValueError(f"Expected `mode` to be 1 or 2, got {json.dumps(mode)}")
+        raise ValueError(
+            f'Expected `mode` to be 1 or 2, got {json.dumps(mode)} ("lsq": least squares)'
+        )
     k = 3 if mode == 1 else 2
     out: dict[str, Any] = {"mode": mode}
     for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
@@ -140,6 +154,48 @@ def read_docked(doc: object) -> dict[str, Any]:
         if xa not in (1, 2) or isinstance(xa, bool) or not isinstance(xa, int):
             raise ValueError(f"Expected `x_axis_attitude` to be 1 or 2, got {json.dumps(xa)}")
         out["x_axis_attitude"] = xa
+    out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm_desired"))
+    return out
+
+
+def _list_of_lists(key: str, value: object, what: str) -> FloatArray:
+    """A list of [IGA, MGA, OGA] triples of any length (the length is checked by the solver)."""
+    form = f"a list of {what} [IGA, MGA, OGA] in degrees"
+    if not isinstance(value, list) or not value:
+        raise ValueError(f"Expected `{key}` to be {form}, got {_shape_of(value)}")
+    return numbers(key, value, (len(value), 3), form)
+
+
+def read_docked_lsq(doc: object) -> dict[str, Any]:
+    """Keyword arguments for :func:`solver.docked_least_squares` from the docked JSON form
+    with ``"mode": "lsq"``: any k >= 3 attitudes (k >= 2 with ``x_axis_attitudes``)."""
+    d = _object(doc, LSQ_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked least-squares")
+    out: dict[str, Any] = {}
+    for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
+        out[key.removesuffix("_deg")] = _list_of_lists(key, d[key], "k >= 3 attitudes") * DEG
+    k_csm, k_lm = len(out["csm_gimbals"]), len(out["lm_gimbals"])
+    if k_csm != k_lm:
+        raise ValueError(
+            f"Expected `lm_gimbals_deg` to have as many attitudes as `csm_gimbals_deg` "
+            f"({k_csm}), got {k_lm}"
+        )
+    if "x_axis_attitudes" in d:
+        xa = d["x_axis_attitudes"]
+        ok = isinstance(xa, list) and all(
+            isinstance(a, int) and not isinstance(a, bool) and 1 <= a <= k_csm for a in xa
+        )
+        if not ok or len(set(xa)) != len(xa):
+            raise ValueError(
+                f"Expected `x_axis_attitudes` to be a list of distinct attitude numbers 1 to "
+                f"{k_csm}, got {json.dumps(xa)}"
+            )
+        out["x_axis_attitudes"] = tuple(xa)
+    need = 2 if out.get("x_axis_attitudes") else 3
+    if k_csm < need:
+        raise ValueError(
+            f"Expected at least {need} attitudes in `csm_gimbals_deg` for mode lsq"
+            f"{'' if need == 2 else ' (2 with x_axis_attitudes)'}, got {k_csm}"
+        )
     out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm_desired"))
     return out
 
@@ -187,6 +243,16 @@ def docked_output(sol: DockedSolution) -> dict[str, Any]:
         "phi1_deg": _deg(sol.phi1),
         "phi2_deg": None if sol.phi2 is None else _deg(sol.phi2),
         "theta_deg": _deg(sol.theta),
+        "warnings": list(sol.warnings),
+    }
+
+
+def lsq_output(sol: LeastSquaresSolution) -> dict[str, Any]:
+    """The docked least-squares output object of a single-case solution."""
+    return {
+        "torquing_deg": _xyz_deg(sol.torquing),
+        "predicted_error_arcsec": float(sol.predicted_error) / ARCSEC,
+        "phi_deg": [_deg(p) for p in sol.phi],
         "warnings": list(sol.warnings),
     }
 

@@ -128,9 +128,12 @@ def test_prediction_matches_monte_carlo(k, phi):
     r = draw(rng, 1500, k, phi_deg=(phi, phi), quantize_readings=True)
     sol = docked_least_squares(r.csm_gimbals, r.lm_gimbals, on_invalid="nan")
     ok = sol.valid
-    observed = rms(residual(sol.torquing[ok], _take(r, ok)))
-    predicted = float(np.sqrt(np.mean(sol.predicted_error[ok] ** 2)))
-    assert predicted == pytest.approx(observed, rel=0.20)
+    e = residual(sol.torquing[ok], _take(r, ok))
+    # Each case against its own prediction: random axes have a heavy tail (1/sin theta),
+    # which would make a pooled RMS a lottery over a few nearly parallel cases.
+    assert rms(e / sol.predicted_error[ok]) == pytest.approx(1.0, rel=0.15)
+    if k >= 5:  # four or more axes: no heavy tail, the pooled RMS agrees too
+        assert rms(sol.predicted_error[ok]) == pytest.approx(rms(e), rel=0.15)
 
 
 def test_prediction_scales_with_gaussian_sigma(rng):
