@@ -4,6 +4,8 @@
   torquing angles while docked to the CSM), modes 1 and 2 and the REFSMMAT option.
 - :func:`docked_least_squares`: the same observations at any number of attitudes,
   weighted and solved as a Wahba problem, with its predicted error.
+- :func:`plan_docked_maneuvers`: the attitudes to fly for the smallest predicted
+  error, with |MGA| of both IMUs within a limit all along the maneuvers.
 - :func:`star_torquing_angles`: the 1972 Shuttle two-star fine alignment.
 - :func:`transfer_lm_gimbals`, :func:`transfer_torquing_angles`: the conventional
   docked transfer that assumes nominal docking.
@@ -19,6 +21,7 @@ from .errors import DegenerateGeometryError
 from .flags import Reason, Warn
 from .gimbals import arctrig, gimbals_from_smnb, q1, q2, q3, smnb
 from .least_squares import LeastSquaresSolution, docked_least_squares
+from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
 from .platform import platform_error, torque_platform, torquing_matrix
 from .stars import StarSolution, star_torquing_angles
 from .transfer import (
@@ -39,6 +42,8 @@ __all__ = [
     "DegenerateGeometryError",
     "DockedSolution",
     "LeastSquaresSolution",
+    "ManeuverPlan",
+    "PlanMode",
     "PredictedError",
     "Reason",
     "StarSolution",
@@ -50,6 +55,7 @@ __all__ = [
     "docked_torquing_angles",
     "gimbals_from_smnb",
     "nominal_docking_matrix",
+    "plan_docked_maneuvers",
     "platform_error",
     "predicted_docked_error",
     "predicted_star_error",

@@ -17,6 +17,8 @@ ROOT = Path(__file__).resolve().parents[1]
         ("throughput.py", ["batch API", "scipy per case", "trig floor", "batch / trig floor"]),
         ("accuracy.py", ["worst predicted/observed ratio", "mode1:", "conventional:"]),
         ("explorer_latency.py", ["in-process", "websocket", "predicted error and map"]),
+        ("least_squares.py", ["lsq5 / mode1", "lsq3 / mode1", "worst predicted/observed"]),
+        ("planner.py", ["MC RMS mean / max", "path |MGA| max", "targets (mode 1)"]),
     ],
 )
 def test_benchmark_smoke(script, expect):
