@@ -143,6 +143,18 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
         {"csm_gimbals_deg": [12.0, 8.0, 35.0], "docking_index_deg": 0.0},
         {"lm_gimbals_deg": [192.0, -8.0, 265.0]},  # Tindall: IGA + 180, -MGA, 300 - OGA
     )
+    # The maneuver planner, from the same start as the transfer example: the truth is the
+    # start itself and the LM's angles there by the Tindall relations.
+    out["plan.json"] = (
+        {
+            "csm_gimbals_deg": [12.0, 8.0, 35.0],
+            "attitudes": 3,
+            "mode": 1,
+            "max_mga_deg": 70.0,
+            "docking_index_deg": 0.0,
+        },
+        {"csm_gimbals_deg_start": [12.0, 8.0, 35.0], "lm_gimbals_deg_start": [192.0, -8.0, 265.0]},
+    )
     return out
 
 

@@ -22,13 +22,16 @@ from .jsonio import (
     docked_output,
     loads,
     lsq_output,
+    plan_output,
     read_docked,
+    read_plan,
     read_stars,
     read_transfer,
     stars_output,
     transfer_output,
 )
 from .least_squares import LeastSquaresSolution, docked_least_squares
+from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
 from .stars import star_torquing_angles
 from .transfer import transfer_lm_gimbals
 from .units import ARCSEC, DEG
@@ -199,6 +202,47 @@ def _transfer(doc: Any) -> tuple[dict[str, Any], str]:
     return out, show_transfer(out)
 
 
+def show_plan(out: dict[str, Any], plan: ManeuverPlan) -> str:
+    """The RTCC-style display of a maneuver plan: the attitudes to fly (CSM gimbal angles),
+    the LM angles to expect there, and each maneuver's single-axis rotation."""
+    method = "LEAST SQUARES" if plan.mode is PlanMode.LSQ else f"MODE {plan.mode.value}"
+    k = len(out["csm_gimbals_deg"])
+    lines = [
+        f"DOCKED ALIGNMENT MANEUVER PLAN  EIGEN VECTOR METHOD  {method}  {k} ATTITUDES",
+        "  ATT   CSM IGA   CSM MGA   CSM OGA     LM IGA    LM MGA    LM OGA   (DEG)",
+    ]
+    for j, (c, m) in enumerate(zip(out["csm_gimbals_deg"], out["lm_gimbals_deg"], strict=True)):
+        lines.append(
+            f"  {j + 1:3d}  {c[0]:8.2f}  {c[1]:+8.2f}  {c[2]:8.2f}   {m[0]:8.2f}  {m[1]:+8.2f}  "
+            f"{m[2]:8.2f}"
+        )
+    lines.append("  MANEUVER   ROTATION (DEG)   AXIS IN CSM PLATFORM (X, Y, Z)")
+    for j, (phi, axis) in enumerate(zip(out["phi_deg"], plan.axes, strict=True)):
+        x, y, z = (round(float(a), 4) + 0.0 for a in axis)
+        lines.append(f"  {j + 1} TO {j + 2}     {phi:9.2f}        {x:+7.4f} {y:+7.4f} {z:+7.4f}")
+    theta_note = {
+        PlanMode.MODE_1: "BETWEEN THE EIGEN AXES",
+        PlanMode.MODE_2: "ROTATION AXIS TO DOCKED X AXIS",
+        PlanMode.LSQ: "SPREAD OF THE AXES",
+    }[plan.mode]
+    lines += [
+        f"  THETA {out['theta_deg']:7.2f} (DEG, {theta_note})",
+        f"  MAX |MGA| ALONG THE MANEUVERS {out['max_mga_deg']:6.2f} (DEG, LIMIT "
+        f"{plan.max_mga_limit / DEG:.2f}, BOTH IMUS)",
+        f"  PREDICTED 1-SIGMA PLATFORM ERROR {out['predicted_error_arcsec']:7.1f} ARCSEC "
+        "(CDU-QUANTIZED READINGS)",
+        "  MANEUVER EACH STEP ABOUT ONE AXIS; READ BOTH IMUS AT EVERY ATTITUDE, 1 FIRST"
+        + ("; X AXIS AT ATT 1" if plan.mode is PlanMode.MODE_2 else ""),
+    ]
+    return "\n".join(lines)
+
+
+def _plan(doc: Any) -> tuple[dict[str, Any], str]:
+    plan = plan_docked_maneuvers(**read_plan(doc))
+    out = plan_output(plan)
+    return out, show_plan(out, plan)
+
+
 COMMANDS: dict[str, tuple[Callable[[Any], tuple[dict[str, Any], str]], str]] = {
     "docked": (
         _docked,
@@ -206,6 +250,10 @@ COMMANDS: dict[str, tuple[Callable[[Any], tuple[dict[str, Any], str]], str]] = {
     ),
     "stars": (_stars, "torquing angles from two star sightings (1972 Shuttle fine alignment)"),
     "transfer": (_transfer, "LM gimbal angles predicted from CSM gimbal angles (nominal docking)"),
+    "plan": (
+        _plan,
+        "the docked attitudes to fly for the smallest predicted error, |MGA| within a limit",
+    ),
 }
 
 

@@ -18,6 +18,7 @@ import numpy.typing as npt
 
 from .eigen import DockedSolution
 from .least_squares import LeastSquaresSolution
+from .planner import ManeuverPlan
 from .stars import StarSolution
 from .units import ARCSEC, DEG
 
@@ -40,6 +41,15 @@ LSQ_KEYS = (
     "refsmmat_lm_desired",
 )
 """The docked input with ``"mode": "lsq"`` (least squares over any number of attitudes)."""
+PLAN_KEYS = (
+    "csm_gimbals_deg",
+    "attitudes",
+    "mode",
+    "max_mga_deg",
+    "docking_index_deg",
+    "refsmmat_csm",
+    "refsmmat_lm",
+)
 STARS_KEYS = ("stars_present", "stars_reference", "m_r_ds")
 TRANSFER_KEYS = (
     "csm_gimbals_deg",
@@ -198,6 +208,47 @@ def read_docked_lsq(doc: object) -> dict[str, Any]:
         )
     out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm_desired"))
     return out
+
+
+def read_plan(doc: object) -> dict[str, Any]:
+    """Keyword arguments for :func:`solver.plan_docked_maneuvers` from the plan JSON form."""
+    d = _object(doc, PLAN_KEYS, ("csm_gimbals_deg",), "plan")
+    out: dict[str, Any] = {
+        "csm_gimbals_start": numbers(
+            "csm_gimbals_deg", d["csm_gimbals_deg"], (3,), "[IGA, MGA, OGA] in degrees"
+        )
+        * DEG
+    }
+    mode = d.get("mode", 1)
+    if mode not in (1, 2, "lsq") or isinstance(mode, bool) or isinstance(mode, float):
+        raise ValueError(f'Expected `mode` to be 1, 2 or "lsq", got {json.dumps(mode)}')
+    out["mode"] = mode
+    if "attitudes" in d:
+        k = d["attitudes"]
+        if isinstance(k, bool) or not isinstance(k, int):
+            raise ValueError(
+                f"Expected `attitudes` to be a whole number of attitudes, got {json.dumps(k)}"
+            )
+        out["attitudes"] = k
+    for key, name in (("max_mga_deg", "max_mga"), ("docking_index_deg", "docking_index")):
+        if key in d:
+            out[name] = float(numbers(key, d[key], (), "a number of degrees")) * DEG
+    for key in ("refsmmat_csm", "refsmmat_lm"):
+        if key in d:
+            out[key] = numbers(key, d[key], (3, 3), MATRIX_FORM)
+    return out
+
+
+def plan_output(plan: ManeuverPlan) -> dict[str, Any]:
+    """The plan output object."""
+    return {
+        "csm_gimbals_deg": (np.asarray(plan.csm_gimbals) / DEG).tolist(),
+        "lm_gimbals_deg": (np.asarray(plan.lm_gimbals) / DEG).tolist(),
+        "phi_deg": (np.asarray(plan.phi) / DEG).tolist(),
+        "theta_deg": plan.theta / DEG,
+        "predicted_error_arcsec": plan.predicted_error / ARCSEC,
+        "max_mga_deg": plan.max_mga / DEG,
+    }
 
 
 def read_stars(doc: object) -> dict[str, Any]:
