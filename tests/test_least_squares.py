@@ -248,3 +248,32 @@ def test_two_attitudes_need_an_x_axis(rng):
         docked_least_squares(r.csm_gimbals[0], r.lm_gimbals[0])
     sol = docked_least_squares(r.csm_gimbals[0], r.lm_gimbals[0], x_axis_attitudes=[2])
     assert sol.phi.shape == (1,) and sol.torquing.shape == (3,)
+
+
+def test_a_tilted_x_axis_is_flagged(rng):
+    # X-axis observations assume the X axes antiparallel; a degree of misalignment is caught
+    # (unless it is nearly a roll about X, which tilts nothing).
+    r = draw(rng, 200, 3, misalignment_deg=0.0, quantize_readings=True)
+    ok = docked_least_squares(r.csm_gimbals, r.lm_gimbals, x_axis_attitudes=(1,))
+    assert not (ok.warning_flags & Warn.THETA_DISAGREE).any()
+    r = draw(rng, 200, 3, misalignment_deg=1.0, quantize_readings=True)
+    bad = docked_least_squares(r.csm_gimbals, r.lm_gimbals, x_axis_attitudes=(1,))
+    assert ((bad.warning_flags & Warn.THETA_DISAGREE) != 0).mean() > 0.9
+
+
+def test_inputs_broadcast_and_nan_cases_stay_apart(rng):
+    r = draw(rng, 6, 4, quantize_readings=True)
+    lm = np.broadcast_to(r.lm_gimbals[0], (6, 4, 3))
+    csm = np.broadcast_to(r.csm_gimbals[0], (2, 3, 4, 3))  # a (2, 3) batch
+    sol = docked_least_squares(csm, lm.reshape(2, 3, 4, 3))
+    one = docked_least_squares(r.csm_gimbals[0], r.lm_gimbals[0])
+    assert sol.torquing.shape == (2, 3, 3) and sol.covariance.shape == (2, 3, 3, 3)
+    np.testing.assert_array_equal(sol.torquing[1, 2], one.torquing)
+    bad = r.lm_gimbals.copy()
+    bad[4, 2, 0] = np.inf
+    nan = docked_least_squares(r.csm_gimbals, bad, on_invalid="nan")
+    assert nan.valid.tolist() == [True, True, True, True, False, True]
+    assert nan.reason[4] == Reason.NONFINITE_INPUT and np.isnan(nan.predicted_error[4])
+    np.testing.assert_array_equal(
+        nan.torquing[5], docked_least_squares(r.csm_gimbals[5], r.lm_gimbals[5]).torquing
+    )
