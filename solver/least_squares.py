@@ -221,7 +221,6 @@ def _solve_block(
         "torquing": np.moveaxis(torquing, 0, -1),
         "cos_z": cos_z,
         "cov": cov,
-        "jac": jac,
         "phi": phi_c,
         "phi_lm": phi_l,
         "phi_disagree": np.abs(phi_c - phi_l) > phi_tol,

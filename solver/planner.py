@@ -80,8 +80,14 @@ class PlanMode(enum.Enum):
     def parse(cls, value: object) -> PlanMode:
         if isinstance(value, cls):
             return value
+        if isinstance(value, int | np.integer) and not isinstance(value, bool):
+            key: object = int(value)  # 1 and 2, not 1.0 or True
+        elif isinstance(value, str):
+            key = value
+        else:
+            key = None
         for m in cls:
-            if type(value) is type(m.value) and value == m.value:
+            if type(key) is type(m.value) and key == m.value:
                 return m
         raise ValueError(f'Expected `mode` to be 1, 2, "lsq" or a PlanMode, got {value!r}')
 

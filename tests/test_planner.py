@@ -146,6 +146,9 @@ def test_plans_are_reproducible(rng):
     a, b = plan(start, mode=2), plan(start, mode=2)
     np.testing.assert_array_equal(a.csm_gimbals, b.csm_gimbals)
     assert a.mode is PlanMode.MODE_2 and a.phi.shape == (1,)
+    exact = solver.docked_torquing_angles(a.csm_gimbals, a.lm_gimbals, mode=2)
+    assert exact.theta == pytest.approx(a.theta, abs=1e-9)
+    assert PlanMode.parse(np.int64(2)) is PlanMode.MODE_2 and PlanMode.parse("lsq") is PlanMode.LSQ
 
 
 def test_path_max_is_exact_against_dense_samples(rng):
