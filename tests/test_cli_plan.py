@@ -90,3 +90,18 @@ def test_platforms_and_index_are_used(capsys, tmp_path):
 def test_bad_input_is_one_line(capsys, tmp_path, change, text):
     status, out, err = run(capsys, "plan", write(tmp_path, dict(DOC, **change)))
     assert status == 1 and out == "" and text in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(
+    ("section", "argv"),
+    [
+        ("## Maneuver planner", ["plan", str(EXAMPLE)]),
+        ("## Least squares", ["docked", str(ROOT / "assets" / "examples" / "docked_lsq.json")]),
+    ],
+)
+def test_readme_displays_are_what_the_cli_prints(capsys, section, argv):
+    readme = (ROOT / "README.md").read_text()
+    block = readme.split(section, 1)[1].split("\n## ", 1)[0]
+    shown = block.split("```sh\n", 1)[1].split("```\n\n```\n", 1)[1].split("```", 1)[0]
+    status, out, _ = run(capsys, *argv)
+    assert status == 0 and out == shown
