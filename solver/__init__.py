@@ -2,6 +2,10 @@
 
 - :func:`docked_torquing_angles`: the 1969 RTCC eigen vector method (LM IMU
   torquing angles while docked to the CSM), modes 1 and 2 and the REFSMMAT option.
+- :func:`docked_least_squares`: the same observations at any number of attitudes,
+  weighted and solved as a Wahba problem, with its predicted error.
+- :func:`plan_docked_maneuvers`: the attitudes to fly for the smallest predicted
+  error, with |MGA| of both IMUs within a limit all along the maneuvers.
 - :func:`star_torquing_angles`: the 1972 Shuttle two-star fine alignment.
 - :func:`transfer_lm_gimbals`, :func:`transfer_torquing_angles`: the conventional
   docked transfer that assumes nominal docking.
@@ -16,6 +20,8 @@ from .eigen import DockedSolution, docked_torquing_angles
 from .errors import DegenerateGeometryError
 from .flags import Reason, Warn
 from .gimbals import arctrig, gimbals_from_smnb, q1, q2, q3, smnb
+from .least_squares import LeastSquaresSolution, docked_least_squares
+from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
 from .platform import platform_error, torque_platform, torquing_matrix
 from .stars import StarSolution, star_torquing_angles
 from .transfer import (
@@ -35,6 +41,9 @@ __all__ = [
     "DEG",
     "DegenerateGeometryError",
     "DockedSolution",
+    "LeastSquaresSolution",
+    "ManeuverPlan",
+    "PlanMode",
     "PredictedError",
     "Reason",
     "StarSolution",
@@ -42,9 +51,11 @@ __all__ = [
     "Warn",
     "__version__",
     "arctrig",
+    "docked_least_squares",
     "docked_torquing_angles",
     "gimbals_from_smnb",
     "nominal_docking_matrix",
+    "plan_docked_maneuvers",
     "platform_error",
     "predicted_docked_error",
     "predicted_star_error",

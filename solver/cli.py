@@ -20,6 +20,7 @@ from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
 import numpy as np
+import numpy.typing as npt
 
 from . import __version__
 from .accuracy import predicted_docked_error
@@ -30,8 +31,11 @@ from .jsonio import (
     clip,
     docked_output,
     loads,
+    lsq_output,
+    plan_output,
     read_docked,
     read_options,
+    read_plan,
     read_stars,
     read_transfer,
     read_transfer_lm,
@@ -39,6 +43,8 @@ from .jsonio import (
     torquing_output,
     transfer_output,
 )
+from .least_squares import LeastSquaresSolution, docked_least_squares
+from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
 from .platform import platform_error, torquing_matrix
 from .stars import star_torquing_angles
 from .transfer import transfer_lm_gimbals, transfer_torquing_angles
@@ -235,29 +241,72 @@ def show_transfer(
     return "\n".join(lines)
 
 
+def show_docked_lsq(
+    out: dict[str, Any], sol: LeastSquaresSolution, docking_index_deg: float | None = None
+) -> str:
+    """The RTCC-style display of a least-squares docked solution: each observation with its
+    rotation angle and the weight it got."""
+    phis = out["phi_deg"]
+    weights = [float(w) for w in sol.weights]
+    lines = [
+        f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  LEAST SQUARES  "
+        f"{len(phis) + 1} ATTITUDES",
+        *_torquing_lines(out["torquing_deg"]),
+        "  OBSERVATION          PHI (DEG)   WEIGHT",
+        *(
+            f"  EIGEN AXIS {j + 1}  {j + 1}-{j + 2}  {phi:9.4f}   {w:6.3f}"
+            for j, (phi, w) in enumerate(zip(phis, weights, strict=False))
+        ),
+        *(
+            f"  X AXIS  ATT {a}       {'----':>9s}   {w:6.3f}"
+            for a, w in zip(sol.x_axis_attitudes, weights[len(phis) :], strict=True)
+        ),
+        f"  SPREAD THETA {float(sol.theta) / DEG:9.4f} (DEG)",
+        f"  PREDICTED 1-SIGMA PLATFORM ERROR {out['predicted_error_arcsec']:7.1f} ARCSEC "
+        "(CDU-QUANTIZED READINGS)",
+        *_warning_lines(out["warnings"]),
+    ]
+    if "conventional" in out and docking_index_deg is not None:
+        lines += _conventional_lines(out["conventional"], docking_index_deg)
+    return "\n".join(lines)
+
+
+def _conventional(
+    kwargs: dict[str, Any], docking_index: float, eigen: npt.ArrayLike
+) -> dict[str, Any]:
+    """The conventional transfer from attitude 1's pair, beside an eigen solution: the
+    comparison the explorer shows."""
+    conv = transfer_torquing_angles(
+        kwargs["csm_gimbals"][0],
+        kwargs["lm_gimbals"][0],
+        docking_index=docking_index,
+        refsmmat_csm=kwargs.get("refsmmat_csm"),
+        refsmmat_lm_desired=kwargs.get("refsmmat_lm_desired"),
+    )
+    # Both torque the same platform, so the angle between T_eigen and T_conv is theirs.
+    diff = platform_error(torquing_matrix(eigen), torquing_matrix(conv.torquing))
+    return {
+        "torquing_deg": torquing_output(conv.torquing),
+        "difference_arcsec": float(diff) / ARCSEC,
+        "warnings": list(conv.warnings),
+    }
+
+
 def _docked(doc: Any) -> tuple[dict[str, Any], str]:
     kwargs = read_docked(doc)
-    options = read_options(doc)
+    index = read_options(doc).docking_index
+    index_deg = None if index is None else index / DEG
+    if kwargs["mode"] == "lsq":
+        lsq_kwargs = {key: v for key, v in kwargs.items() if key != "mode"}
+        lsq = docked_least_squares(**lsq_kwargs)
+        out = lsq_output(lsq)
+        if index is not None:
+            out["conventional"] = _conventional(lsq_kwargs, index, lsq.torquing)
+        return out, show_docked_lsq(out, lsq, index_deg)
     sol = docked_torquing_angles(**kwargs)
     out = docked_output(sol)
-    index_deg = None
-    if options.docking_index is not None:
-        # The method the note replaces, from attitude 1's pair: the comparison the explorer shows.
-        conv = transfer_torquing_angles(
-            kwargs["csm_gimbals"][0],
-            kwargs["lm_gimbals"][0],
-            docking_index=options.docking_index,
-            refsmmat_csm=kwargs.get("refsmmat_csm"),
-            refsmmat_lm_desired=kwargs.get("refsmmat_lm_desired"),
-        )
-        # Both torque the same platform, so the angle between T_eigen and T_conv is theirs.
-        diff = platform_error(torquing_matrix(sol.torquing), torquing_matrix(conv.torquing))
-        out["conventional"] = {
-            "torquing_deg": torquing_output(conv.torquing),
-            "difference_arcsec": float(diff) / ARCSEC,
-            "warnings": list(conv.warnings),
-        }
-        index_deg = options.docking_index / DEG
+    if index is not None:
+        out["conventional"] = _conventional(kwargs, index, sol.torquing)
     predicted = predicted_docked_error(
         kwargs["csm_gimbals"],
         kwargs["lm_gimbals"],
@@ -296,6 +345,47 @@ def _transfer(doc: Any) -> tuple[dict[str, Any], str]:
     return out, show_transfer(out, kwargs["docking_index"] / DEG, order)
 
 
+def show_plan(out: dict[str, Any], plan: ManeuverPlan) -> str:
+    """The RTCC-style display of a maneuver plan: the attitudes to fly (CSM gimbal angles),
+    the LM angles to expect there, and each maneuver's single-axis rotation."""
+    method = "LEAST SQUARES" if plan.mode is PlanMode.LSQ else f"MODE {plan.mode.value}"
+    k = len(out["csm_gimbals_deg"])
+    lines = [
+        f"DOCKED ALIGNMENT MANEUVER PLAN  EIGEN VECTOR METHOD  {method}  {k} ATTITUDES",
+        "  ATT   CSM IGA   CSM MGA   CSM OGA     LM IGA    LM MGA    LM OGA   (DEG)",
+    ]
+    for j, (c, m) in enumerate(zip(out["csm_gimbals_deg"], out["lm_gimbals_deg"], strict=True)):
+        lines.append(
+            f"  {j + 1:3d}  {c[0]:8.2f}  {c[1]:+8.2f}  {c[2]:8.2f}   {m[0]:8.2f}  {m[1]:+8.2f}  "
+            f"{m[2]:8.2f}"
+        )
+    lines.append("  MANEUVER   ROTATION (DEG)   AXIS IN CSM PLATFORM (X, Y, Z)")
+    for j, (phi, axis) in enumerate(zip(out["phi_deg"], plan.axes, strict=True)):
+        x, y, z = (round(float(a), 4) + 0.0 for a in axis)
+        lines.append(f"  {j + 1} TO {j + 2}     {phi:9.2f}        {x:+7.4f} {y:+7.4f} {z:+7.4f}")
+    theta_note = {
+        PlanMode.MODE_1: "BETWEEN THE EIGEN AXES",
+        PlanMode.MODE_2: "ROTATION AXIS TO DOCKED X AXIS",
+        PlanMode.LSQ: "SPREAD OF THE AXES",
+    }[plan.mode]
+    lines += [
+        f"  THETA {out['theta_deg']:7.2f} (DEG, {theta_note})",
+        f"  MAX |MGA| ALONG THE MANEUVERS {out['max_mga_deg']:6.2f} (DEG, LIMIT "
+        f"{plan.max_mga_limit / DEG:.2f}, BOTH IMUS)",
+        f"  PREDICTED 1-SIGMA PLATFORM ERROR {out['predicted_error_arcsec']:7.1f} ARCSEC "
+        "(CDU-QUANTIZED READINGS)",
+        "  MANEUVER EACH STEP ABOUT ONE AXIS; READ BOTH IMUS AT EVERY ATTITUDE, 1 FIRST"
+        + ("; X AXIS AT ATT 1" if plan.mode is PlanMode.MODE_2 else ""),
+    ]
+    return "\n".join(lines)
+
+
+def _plan(doc: Any) -> tuple[dict[str, Any], str]:
+    plan = plan_docked_maneuvers(**read_plan(doc))
+    out = plan_output(plan)
+    return out, show_plan(out, plan)
+
+
 COMMANDS: dict[str, tuple[Callable[[Any], tuple[dict[str, Any], str]], str]] = {
     "docked": (
         _docked,
@@ -303,6 +393,10 @@ COMMANDS: dict[str, tuple[Callable[[Any], tuple[dict[str, Any], str]], str]] = {
     ),
     "stars": (_stars, "torquing angles from two star sightings (1972 Shuttle fine alignment)"),
     "transfer": (_transfer, "LM gimbal angles predicted from CSM gimbal angles (nominal docking)"),
+    "plan": (
+        _plan,
+        "the docked attitudes to fly for the smallest predicted error, |MGA| within a limit",
+    ),
 }
 
 

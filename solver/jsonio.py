@@ -21,8 +21,10 @@ import numpy as np
 import numpy.typing as npt
 
 from .eigen import DockedSolution
+from .least_squares import LeastSquaresSolution
+from .planner import ManeuverPlan
 from .stars import StarSolution
-from .units import DEG
+from .units import ARCSEC, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -36,6 +38,27 @@ DOCKED_KEYS = (
     "gimbal_order",
     "docking_index_deg",
     "about",
+)
+LSQ_KEYS = (
+    "mode",
+    "csm_gimbals_deg",
+    "lm_gimbals_deg",
+    "x_axis_attitudes",
+    "refsmmat_csm",
+    "refsmmat_lm_desired",
+    "gimbal_order",
+    "docking_index_deg",
+    "about",
+)
+"""The docked input with ``"mode": "lsq"`` (least squares over any number of attitudes)."""
+PLAN_KEYS = (
+    "csm_gimbals_deg",
+    "attitudes",
+    "mode",
+    "max_mga_deg",
+    "docking_index_deg",
+    "refsmmat_csm",
+    "refsmmat_lm",
 )
 STARS_KEYS = ("stars_present", "stars_reference", "m_r_ds")
 TRANSFER_KEYS = (
@@ -294,10 +317,12 @@ def _refsmmat_pair(doc: dict[str, Any], a: str, b: str) -> dict[str, FloatArray]
 
 def read_docked(doc: object) -> dict[str, Any]:
     """Keyword arguments for :func:`solver.docked_torquing_angles` from the docked JSON form."""
+    if isinstance(doc, dict) and doc.get("mode") == "lsq":
+        return {"mode": "lsq", **read_docked_lsq(doc)}
     d = _object(doc, DOCKED_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked")
     mode = d.get("mode", 1)
     if mode not in (1, 2) or isinstance(mode, bool) or not isinstance(mode, int):
-        raise ValueError(f"Expected `mode` to be 1 or 2, got {json.dumps(mode)}")
+        raise ValueError(f'Expected `mode` to be 1, 2 or "lsq", got {json.dumps(mode)}')
     k = 3 if mode == 1 else 2
     out: dict[str, Any] = {"mode": mode}
     order = gimbal_order(d)
@@ -325,6 +350,93 @@ def _scaled_down(v: FloatArray) -> FloatArray:
     big = np.max(np.abs(v), axis=-1, keepdims=True)
     exponent = np.where(big >= 1.0, np.frexp(big)[1], 0)
     return np.ldexp(v, -exponent)
+
+
+def _list_of_triples(d: dict[str, Any], key: str, what: str, order: GimbalOrder) -> FloatArray:
+    """A list of gimbal triples of any length (the length is checked by the caller), radians."""
+    value = d[key]
+    form = f"a list of {what} [IGA, MGA, OGA] in degrees"
+    if not isinstance(value, list) or not value:
+        form = form.replace("IGA, MGA, OGA", ", ".join(order.labels()))
+        raise ValueError(f"Expected `{key}` to be {form}, got {_shape_of(value)}")
+    return _triples(d, key, (len(value), 3), form, order)
+
+
+def read_docked_lsq(doc: object) -> dict[str, Any]:
+    """Keyword arguments for :func:`solver.docked_least_squares` from the docked JSON form
+    with ``"mode": "lsq"``: any k >= 3 attitudes (k >= 2 with ``x_axis_attitudes``)."""
+    d = _object(doc, LSQ_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked least-squares")
+    out: dict[str, Any] = {}
+    order = gimbal_order(d)
+    for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
+        out[key.removesuffix("_deg")] = _list_of_triples(d, key, "k >= 3 attitudes", order)
+    _degrees(d, "docking_index_deg", None)  # checked with the rest; see read_options
+    k_csm, k_lm = len(out["csm_gimbals"]), len(out["lm_gimbals"])
+    if k_csm != k_lm:
+        raise ValueError(
+            f"Expected `lm_gimbals_deg` to have as many attitudes as `csm_gimbals_deg` "
+            f"({k_csm}), got {k_lm}"
+        )
+    if "x_axis_attitudes" in d:
+        xa = d["x_axis_attitudes"]
+        ok = isinstance(xa, list) and all(
+            isinstance(a, int) and not isinstance(a, bool) and 1 <= a <= k_csm for a in xa
+        )
+        if not ok or len(set(xa)) != len(xa):
+            raise ValueError(
+                f"Expected `x_axis_attitudes` to be a list of distinct attitude numbers 1 to "
+                f"{k_csm}, got {json.dumps(xa)}"
+            )
+        out["x_axis_attitudes"] = tuple(xa)
+    need = 2 if out.get("x_axis_attitudes") else 3
+    if k_csm < need:
+        raise ValueError(
+            f"Expected at least {need} attitudes in `csm_gimbals_deg` for mode lsq"
+            f"{'' if need == 2 else ' (2 with x_axis_attitudes)'}, got {k_csm}"
+        )
+    out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm_desired"))
+    return out
+
+
+def read_plan(doc: object) -> dict[str, Any]:
+    """Keyword arguments for :func:`solver.plan_docked_maneuvers` from the plan JSON form."""
+    d = _object(doc, PLAN_KEYS, ("csm_gimbals_deg",), "plan")
+    out: dict[str, Any] = {
+        "csm_gimbals_start": numbers(
+            "csm_gimbals_deg", d["csm_gimbals_deg"], (3,), "[IGA, MGA, OGA] in degrees"
+        )
+        * DEG
+    }
+    mode = d.get("mode", 1)
+    if mode not in (1, 2, "lsq") or isinstance(mode, bool) or isinstance(mode, float):
+        raise ValueError(f'Expected `mode` to be 1, 2 or "lsq", got {json.dumps(mode)}')
+    out["mode"] = mode
+    if "attitudes" in d:
+        k = d["attitudes"]
+        if isinstance(k, bool) or not isinstance(k, int):
+            raise ValueError(
+                f"Expected `attitudes` to be a whole number of attitudes, got {json.dumps(k)}"
+            )
+        out["attitudes"] = k
+    for key, name in (("max_mga_deg", "max_mga"), ("docking_index_deg", "docking_index")):
+        if key in d:
+            out[name] = float(numbers(key, d[key], (), "a number of degrees")) * DEG
+    for key in ("refsmmat_csm", "refsmmat_lm"):
+        if key in d:
+            out[key] = numbers(key, d[key], (3, 3), MATRIX_FORM)
+    return out
+
+
+def plan_output(plan: ManeuverPlan) -> dict[str, Any]:
+    """The plan output object."""
+    return {
+        "csm_gimbals_deg": (np.asarray(plan.csm_gimbals) / DEG).tolist(),
+        "lm_gimbals_deg": (np.asarray(plan.lm_gimbals) / DEG).tolist(),
+        "phi_deg": (np.asarray(plan.phi) / DEG).tolist(),
+        "theta_deg": plan.theta / DEG,
+        "predicted_error_arcsec": plan.predicted_error / ARCSEC,
+        "max_mga_deg": plan.max_mga / DEG,
+    }
 
 
 def read_stars(doc: object) -> dict[str, Any]:
@@ -376,6 +488,16 @@ def docked_output(sol: DockedSolution) -> dict[str, Any]:
         "phi1_deg": _deg(sol.phi1),
         "phi2_deg": None if sol.phi2 is None else _deg(sol.phi2),
         "theta_deg": _deg(sol.theta),
+        "warnings": list(sol.warnings),
+    }
+
+
+def lsq_output(sol: LeastSquaresSolution) -> dict[str, Any]:
+    """The docked least-squares output object of a single-case solution."""
+    return {
+        "torquing_deg": _xyz_deg(sol.torquing),
+        "predicted_error_arcsec": float(sol.predicted_error) / ARCSEC,
+        "phi_deg": [_deg(p) for p in sol.phi],
         "warnings": list(sol.warnings),
     }
 

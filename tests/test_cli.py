@@ -181,9 +181,9 @@ def doc_with(**changes: object) -> dict:
         ([1, 2], "Expected the docked input to be a JSON object, got a list of 2"),
         (doc_with(foo=1), "Unknown key `foo` in the docked input"),
         (doc_with(csm_gimbals_deg=...), "Expected key `csm_gimbals_deg` in the docked input"),
-        (doc_with(mode=3), "Expected `mode` to be 1 or 2, got 3"),
-        (doc_with(mode=True), "Expected `mode` to be 1 or 2, got true"),
-        (doc_with(mode="1"), 'Expected `mode` to be 1 or 2, got "1"'),
+        (doc_with(mode=3), 'Expected `mode` to be 1, 2 or "lsq", got 3'),
+        (doc_with(mode=True), 'Expected `mode` to be 1, 2 or "lsq", got true'),
+        (doc_with(mode="1"), 'Expected `mode` to be 1, 2 or "lsq", got "1"'),
         (doc_with(x_axis_attitude=1), "Expected `x_axis_attitude` only with mode 2"),
         (
             doc_with(csm_gimbals_deg=[[0, 0, 0]] * 2),

@@ -120,7 +120,9 @@ def to_n20(triples) -> list:
     return [[t[2], t[0], t[1]] for t in triples]
 
 
-@pytest.mark.parametrize("name", ["docked_mode1.json", "docked_mode2.json", "docked_refsmmat.json"])
+@pytest.mark.parametrize(
+    "name", ["docked_mode1.json", "docked_mode2.json", "docked_refsmmat.json", "docked_lsq.json"]
+)
 def test_docked_input_in_n20_order_solves_the_same(capsys, tmp_path, name):
     doc = json.loads((EXAMPLES / name).read_text())
     n20 = {
@@ -196,7 +198,10 @@ def test_transfer_torquing_angles_against_the_simulators_truth(
     assert list(out) == ["lm_gimbals_deg", "torquing_deg", "warnings"]
 
 
-def test_docked_with_an_index_gives_the_conventional_solution_and_the_difference(capsys, tmp_path):
+@pytest.mark.parametrize("mode", [1, "lsq"])
+def test_docked_with_an_index_gives_the_conventional_solution_and_the_difference(
+    capsys, tmp_path, mode
+):
     """Exact readings: the conventional transfer is off by exactly the misalignment."""
     mis = np.array([0.2, -0.25, 0.1])
     s = single_case(misalignment_deg=tuple(mis), docking_index=-3.5 * DEG)
@@ -205,6 +210,7 @@ def test_docked_with_an_index_gives_the_conventional_solution_and_the_difference
         "csm_gimbals_deg": (r.csm_gimbals / DEG).tolist(),
         "lm_gimbals_deg": (r.lm_gimbals / DEG).tolist(),
         "docking_index_deg": -3.5,
+        "mode": mode,
     }
     out = solve(capsys, "docked", doc, tmp_path)
     conv = out["conventional"]
