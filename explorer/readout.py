@@ -31,6 +31,42 @@ def _row(name: str, t: FloatArray | None, residual: float | None, marker: str = 
     return f"| {marker}{name} | {_deg(t[0])} | {_deg(t[1])} | {_deg(t[2])} | {res} |"
 
 
+ECHO_CHARS = 40
+"""How much of a client's value the readout echoes back."""
+
+
+def clip(value: object, limit: int = ECHO_CHARS) -> str:
+    """A client's value as the readout may echo it: at most ``limit`` characters.
+
+    A string is quoted, its control (non-printable) characters escaped as in
+    ``repr``, and cut to a prefix with an ellipsis and its length: a 10 MB
+    string sent to a dropdown makes a one-line note, not a 10 MB readout.
+    Anything else is shown by its ``repr``, cut the same way.
+    """
+    if isinstance(value, str):
+        text, total = value[: limit + 1], len(value)
+    else:
+        try:
+            text = repr(value)
+        except Exception:  # e.g. an int too long to print
+            text = f"<{type(value).__name__}>"
+        total = len(text)
+    out: list[str] = []
+    used = 0
+    cut = total > limit
+    for ch in text[:limit]:
+        shown = ch if ch.isprintable() else repr(ch)[1:-1]
+        if used + len(shown) > limit:
+            cut = True
+            break
+        out.append(shown)
+        used += len(shown)
+    body = "".join(out) + ("…" if cut else "")
+    if not isinstance(value, str):
+        return body
+    return f"'{body}'" + (f" ({total} characters)" if cut else "")
+
+
 def _escape(text: str) -> str:
     return html.escape(text, quote=False)
 

@@ -258,13 +258,15 @@ class Session:
         clamped = spec.clamp(value)
         if clamped is None:
             good = self._values[spec.key]
-            self._note(f"{spec.label}: refused {value!r} (not a finite number); kept {good}")
+            self._note(
+                f"{spec.label}: refused {readout.clip(value)} (not a finite number); kept {good}"
+            )
             handle.value = good  # fires again with a good value, which is then a no-op
             self.request()
             return
         if clamped != value:
             self._note(
-                f"{spec.label}: {value!r} is outside {spec.lo:g}..{spec.hi:g}; clamped to {clamped:g}"
+                f"{spec.label}: {readout.clip(value)} is outside {spec.lo:g}..{spec.hi:g}; clamped to {clamped:g}"
             )
             handle.value = clamped
         self._set(spec.key, clamped)
@@ -275,7 +277,7 @@ class Session:
         value = handle.value
         if value not in options:
             good = self._values[key]
-            self._note(f"{key}: refused {value!r} (not one of the options)")
+            self._note(f"{key}: refused {readout.clip(value)} (not one of the options)")
             handle.value = self._option_of(key, good, options)
             self.request()
             return
@@ -304,7 +306,7 @@ class Session:
         name = self.preset.value
         if name not in PRESET_NAMES:
             if name != "(custom)":
-                self._note(f"preset: refused {name!r}")
+                self._note(f"preset: refused {readout.clip(name)}")
                 self.preset.value = "(custom)"
             self.preset_text.content = ""
             return
