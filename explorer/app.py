@@ -2,37 +2,199 @@
 
 Every tab gets its own :class:`~explorer.session.Session` (its own GUI, scene
 and scenario), built when it connects and dropped when it leaves.
+
+The server is hardened against the browser it serves and the pages the user
+visits (see the README's "Security"): a websocket handshake from a foreign
+page is refused, uploads aimed at controls that are not upload buttons are
+dropped, and no session outlives its connection.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import functools
+import http
+import ipaddress
 import socket
 import sys
 import threading
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
+from urllib.parse import urlsplit
 
 import viser
+import websockets.asyncio.server
+from viser import _messages
+from websockets.asyncio.server import ServerConnection
+from websockets.http11 import Request
 
 from . import accuracy_map, model
 from .session import Session
 
 DEFAULT_PORT = 8080
 
+_SERVE_PATCH = threading.Lock()
+"""Held while viser starts its websocket server with the handshake guard patched in."""
+
+
+def served_names(host: str) -> frozenset[str]:
+    """The host names (lower case) a browser may use to reach an explorer bound to ``host``.
+
+    Besides these, any IP address literal is accepted as a Host: a page cannot
+    rebind an address literal to itself, only a name it controls.
+    """
+    names = {"localhost", host.lower().strip("[]"), socket.gethostname().lower()}
+    with contextlib.suppress(OSError):
+        names.add(socket.getfqdn().lower())
+    return frozenset(names)
+
+
+def _host_and_port(netloc: str, default_port: int) -> tuple[str, int] | None:
+    try:
+        parts = urlsplit("//" + netloc)
+        name, port = parts.hostname, parts.port
+    except ValueError:
+        return None
+    if not name or parts.username is not None or parts.path:
+        return None
+    return name, default_port if port is None else port
+
+
+def handshake_refusal(request: Request, names: frozenset[str]) -> str | None:
+    """Why a websocket handshake must be refused, or None to accept it.
+
+    The Host header must name this machine (one of ``names``, or an IP address
+    literal, which defeats DNS rebinding), and a browser's Origin must be that
+    same host and port: a page the user opened elsewhere (``http://evil.example``,
+    a sandboxed ``null``) cannot drive the explorer.  A client that sends no
+    Origin is not a browser and could send any Origin it liked, so it is not
+    refused for that.
+    """
+    host = request.headers.get("Host")
+    origin = request.headers.get("Origin")
+    if origin is None:
+        scheme = "http"
+    else:
+        try:
+            parts = urlsplit(origin)
+        except ValueError:
+            return "the Origin is not a URL"
+        scheme = parts.scheme.lower()
+        if scheme not in ("http", "https"):
+            return "the Origin is not an http page of this server"
+    default = 443 if scheme == "https" else 80
+    served = _host_and_port(host or "", default)
+    if served is None:
+        return "no valid Host header"
+    name = served[0]
+    try:
+        ipaddress.ip_address(name)
+    except ValueError:
+        if name not in names:
+            return "the Host is not a name of this server"
+    if origin is not None and _host_and_port(parts.netloc, default) != served:
+        return "the Origin is not this server"
+    return None
+
+
+@contextlib.contextmanager
+def _guarded_handshakes(names: frozenset[str], installed: list[bool]) -> Iterator[None]:
+    """While viser starts its server, wrap the ``process_request`` it gives websockets.
+
+    viser 1.1 has no hook for the handshake, and builds its websockets server
+    in its constructor; this is the one place to put a check before a
+    connection opens (an HTTP 403, as RFC 6455 section 10.2 asks).  ``installed``
+    records that the patch was used, so that a viser that starts its server
+    some other way fails loudly instead of running unguarded.
+    """
+    real = websockets.asyncio.server.serve
+
+    def serve(*args: Any, process_request: Any = None, **kwargs: Any) -> Any:
+        def guarded(connection: ServerConnection, request: Request) -> Any:
+            if request.headers.get("Upgrade", "").lower() == "websocket":
+                refusal = handshake_refusal(request, names)
+                if refusal is not None:
+                    return connection.respond(http.HTTPStatus.FORBIDDEN, f"Refused: {refusal}.\n")
+            return None if process_request is None else process_request(connection, request)
+
+        installed.append(True)
+        return real(*args, process_request=guarded, **kwargs)
+
+    with _SERVE_PATCH:
+        websockets.asyncio.server.serve = serve  # type: ignore[assignment,misc]
+        try:
+            yield
+        finally:
+            websockets.asyncio.server.serve = real  # type: ignore[misc]
+
+
+def check_bindable(host: str) -> None:
+    """Raise OSError now if ``host`` cannot be bound (nothing is sent anywhere).
+
+    viser moves on to the next port when a bind fails, for a thousand ports, and
+    then waits forever; an address that is not this machine's would hang there.
+    """
+    for family, kind, proto, _, address in socket.getaddrinfo(
+        host, 0, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE
+    ):
+        with socket.socket(family, kind, proto) as probe:
+            probe.bind(address)
+
+
+def _start_upload(
+    gui: viser.GuiApi, start: Callable[..., Any], client_id: int, message: Any
+) -> Any:
+    handle = gui._gui_input_handle_from_uuid.get(message.source_component_uuid)
+    if isinstance(handle, viser.GuiUploadButtonHandle):
+        return start(client_id, message)
+    return None  # aimed at a slider or a dropdown: dropped before a byte is buffered
+
+
+def refuse_stray_uploads(interface: Any) -> int:
+    """Let only uploads aimed at an upload button through ``interface``'s handlers.
+
+    viser buffers the parts of an upload aimed at any input control (a slider
+    took 240 MB); the parts of a transfer whose start was dropped are dropped
+    too.  Returns how many handlers were guarded.
+    """
+    handlers = interface._incoming_handlers.get(_messages.FileTransferStartUpload, [])
+    guarded = 0
+    for i, cb in enumerate(handlers):
+        gui = getattr(cb, "__self__", None)
+        if isinstance(gui, viser.GuiApi):
+            handlers[i] = functools.partial(_start_upload, gui, cb)
+            guarded += 1
+    return guarded
+
 
 class App:
     """The server and its sessions, one per connected tab."""
 
     def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_PORT) -> None:
+        check_bindable(host)
         self.catalog = model.load_catalog()
-        self.server = viser.ViserServer(
-            host=host, port=port, label="IMU alignment explorer", verbose=False
-        )
-        self.server.gui.configure_theme(control_width="large", dark_mode=False)
         self.sessions: dict[int, Session] = {}
+        self._live: set[int] = set()
+        """Ids of the open websocket connections (kept on viser's event loop)."""
         self._lock = threading.Lock()
+        installed: list[bool] = []
+        with _guarded_handshakes(served_names(host), installed):
+            self.server = viser.ViserServer(
+                host=host, port=port, label="IMU alignment explorer", verbose=False
+            )
+        ws = self.server._websock_server
+        if not installed or not refuse_stray_uploads(ws):
+            self.server.stop()
+            raise RuntimeError("this viser cannot be guarded (handshake or uploads); pin viser 1.1")
+        # viser's own connect and disconnect callbacks run on its thread pool in no fixed
+        # order, and a tab that closes early can even be "connected" after it left.  The
+        # websocket server's own callbacks run on the event loop, in order, for every
+        # connection: they say which tabs are really there.
+        ws.on_client_connect(self._opened)
+        ws.on_client_disconnect(self._closed)
+        self.server.gui.configure_theme(control_width="large", dark_mode=False)
         self.server.on_client_connect(self._connect)
-        self.server.on_client_disconnect(self._disconnect)
         # The accuracy maps take a second to compute: do it now, not in the first tab.
         threading.Thread(target=self._warm, name="accuracy-maps", daemon=True).start()
 
@@ -41,17 +203,32 @@ class App:
         for mode in (1, 2):
             accuracy_map.base_image(mode)
 
+    async def _opened(self, conn: Any) -> None:
+        # Runs after viser built the client's GUI API and before any message is read.
+        refuse_stray_uploads(conn)
+        with self._lock:
+            self._live.add(conn.client_id)
+
+    async def _closed(self, conn: Any) -> None:
+        with self._lock:
+            self._live.discard(conn.client_id)
+            session = self.sessions.pop(conn.client_id, None)
+        if session is not None:
+            session.close()
+
     def _connect(self, client: viser.ClientHandle) -> None:
+        cid = client.client_id
+        with self._lock:
+            if cid not in self._live:
+                return  # the tab left before its turn came
         session = Session(client.gui, client.scene, client=client, catalog=self.catalog)
         session.reset_camera()
         with self._lock:
-            self.sessions[client.client_id] = session
-
-    def _disconnect(self, client: viser.ClientHandle) -> None:
-        with self._lock:
-            session = self.sessions.pop(client.client_id, None)
-        if session is not None:
-            session.close()
+            live = cid in self._live
+            if live:
+                self.sessions[cid] = session
+        if not live:
+            session.close()  # it left while its GUI was being built
 
     @property
     def port(self) -> int:

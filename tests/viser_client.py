@@ -28,12 +28,14 @@ CAMERA = {
 class Tab:
     """One fake browser tab: a websocket that has sent its camera and drains the server."""
 
-    def __init__(self, port: int) -> None:
+    def __init__(self, port: int, origin: str | None = "") -> None:
+        # A browser sends the page's own origin; None sends no Origin at all.
         self.ws: ClientConnection = connect(
             f"ws://127.0.0.1:{port}",
             subprotocols=[f"viser-v{viser.__version__}"],  # type: ignore[list-item]
             max_size=None,
             open_timeout=10,
+            origin=f"http://127.0.0.1:{port}" if origin == "" else origin,  # type: ignore[arg-type]
         )
         self.received = 0
         self.closed = False
