@@ -19,6 +19,7 @@ import ipaddress
 import socket
 import sys
 import threading
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 from urllib.parse import urlsplit
@@ -221,8 +222,19 @@ class App:
         with self._lock:
             if cid not in self._live:
                 return  # the tab left before its turn came
-        session = Session(client.gui, client.scene, client=client, catalog=self.catalog)
-        session.reset_camera()
+        session: Session | None = None
+        try:
+            session = Session(client.gui, client.scene, client=client, catalog=self.catalog)
+            session.reset_camera()
+        except Exception:
+            # A tab that leaves mid-build can make viser's queueing complain; that is
+            # expected.  A failure for a tab that is still there is a real error.
+            if session is not None:
+                session.close()
+            with self._lock:
+                if cid not in self._live:
+                    return
+            raise
         with self._lock:
             live = cid in self._live
             if live:
@@ -262,6 +274,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         help=f"port (default {DEFAULT_PORT}; the next free one is used if busy)",
     )
     args = parser.parse_args(argv)
+    # A tab that closes while its GUI is being built makes viser warn about every message
+    # queued after it left; its session is closed as soon as it is built (see App._connect).
+    warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     if not 0 <= args.port <= 65535:
         print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
         return 2

@@ -106,3 +106,22 @@ def test_help():
         [sys.executable, "-m", "explorer", "--help"], capture_output=True, text=True, timeout=60
     )
     assert p.returncode == 0 and "--host" in p.stdout and "classroom" in p.stdout
+
+
+def test_an_address_that_cannot_be_bound_fails_at_once():
+    # 10.255.255.1 is not this machine's: binding it fails (nothing is ever sent to it).
+    bad = "10.255.255.1"
+    with socket.socket() as probe:
+        try:
+            probe.bind((bad, 0))
+        except OSError:
+            pass
+        else:
+            pytest.skip(f"{bad} is an address of this machine")
+    p = subprocess.run(
+        [EXE, "--host", bad, "--port", "0"], capture_output=True, text=True, timeout=60
+    )
+    assert p.returncode == 1
+    lines = p.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"imu-explorer: error: cannot serve on {bad}:0")
+    assert p.stdout == ""
