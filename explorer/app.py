@@ -188,6 +188,9 @@ class App:
         if not installed or not refuse_stray_uploads(ws):
             self.server.stop()
             raise RuntimeError("this viser cannot be guarded (handshake or uploads); pin viser 1.1")
+        # Any tab could send viser's "share" request, which publishes the server on the
+        # internet through viser's relay; only the person who started the server decides that.
+        ws.unregister_handler(_messages.ShareUrlRequest)
         # viser's own connect and disconnect callbacks run on its thread pool in no fixed
         # order, and a tab that closes early can even be "connected" after it left.  The
         # websocket server's own callbacks run on the event loop, in order, for every

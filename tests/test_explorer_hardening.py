@@ -12,6 +12,7 @@ import threading
 import msgpack
 import pytest
 import viser
+from viser._messages import ShareUrlRequest
 from viser_client import CAMERA, Tab, wait_for
 from websockets.exceptions import InvalidStatus
 from websockets.sync.client import connect
@@ -206,4 +207,16 @@ def test_uploads_aimed_at_other_controls_are_dropped(app):
     assert got[0] == b"\x00" * 1000 + b"\x01" * 1000 + b"\x02" * 1000
     assert buffered(s.gui, app.server.gui) == 0
     assert s.params().iga1 == 20.0 and s.last_error is None
+    tab.close()
+
+
+def test_a_tab_cannot_publish_the_server(app):
+    # Checked first, so that a failure never sends anything beyond loopback.
+    assert ShareUrlRequest not in app.server._websock_server._incoming_handlers
+    tab = Tab(app.port)
+    s = session_of(app, tab)
+    tab.send({"type": "ShareUrlRequest"})
+    tab.set_value(uuid(s, "docking_index"), 1.5)
+    assert wait_for(lambda: s.params().docking_index == 1.5)
+    assert app.server._share_tunnel is None
     tab.close()
