@@ -113,7 +113,7 @@ def _guarded_handshakes(names: frozenset[str], installed: list[bool]) -> Iterato
 
     def serve(*args: Any, process_request: Any = None, **kwargs: Any) -> Any:
         def guarded(connection: ServerConnection, request: Request) -> Any:
-            if request.headers.get("Upgrade", "").lower() == "websocket":
+            if "Upgrade" in request.headers:  # a websocket, however spelled; pages pass
                 refusal = handshake_refusal(request, names)
                 if refusal is not None:
                     return connection.respond(http.HTTPStatus.FORBIDDEN, f"Refused: {refusal}.\n")
