@@ -49,11 +49,20 @@ def _chunk(
     """Rows ``start:stop`` of a batch-first input (a length-1 batch broadcasts), component-major.
 
     The transposition happens here, in the worker thread, so it runs in parallel too;
-    ``transpose=False`` hands the kernel the batch-first rows themselves.
+    ``transpose=False`` hands the kernel the batch-first rows themselves.  A length-1
+    input is spread over the chunk's ``stop - start`` cases (for a chunk of 0 too):
+    every input of a kernel then has the same length, so its outputs do, and each case
+    goes through the same operations as it would alone (a batch equals a loop over
+    singles).  The copy is one row per case, small beside the kernel's work.
     """
     if rows is None:
         return None
-    part = rows if rows.shape[0] == 1 else rows[start:stop]
+    if rows.shape[0] != 1:
+        part = rows[start:stop]
+    elif stop - start == 1:
+        part = rows
+    else:
+        part = np.broadcast_to(rows, (stop - start, *rows.shape[1:]))
     if transpose:
         part = np.ascontiguousarray(np.moveaxis(part, 0, -1), dtype=np.float64)
     if sanitize:  # refused cases' NaN and inf become 0, so no formula warns about them

@@ -19,6 +19,7 @@ from ._batch import Outputs
 from .checks import (
     OnInvalid,
     as_float_array,
+    check_both_or_neither,
     index_text,
     nonfinite_cases,
     not_rotation_cases,
@@ -51,6 +52,9 @@ class Cases:
 
         With ``kernel_checks`` the finiteness test is left to the kernel, which
         runs it chunk by chunk on every core and reports it to :meth:`nonfinite`.
+        For ``rotation`` the result has the identity in place of each refused matrix:
+        those cases come back NaN anyway, and a 1e308 or NaN stand-in would only make
+        the formulas overflow or warn on their way there.
         """
         self._inputs.append((name, arr))
         if kernel_checks:
@@ -59,9 +63,11 @@ class Cases:
         nonfinite = nonfinite_cases(name, arr, 2, self.on_invalid)
         self._bad.append((nonfinite, Reason.NONFINITE_INPUT))
         if rotation:
-            self._bad.append(
-                (not_rotation_cases(name, arr, self.on_invalid, ~nonfinite), Reason.NOT_ORTHONORMAL)
-            )
+            not_rotation = not_rotation_cases(name, arr, self.on_invalid, ~nonfinite)
+            self._bad.append((not_rotation, Reason.NOT_ORTHONORMAL))
+            refused = nonfinite | not_rotation
+            if refused.any():
+                arr = np.where(refused[..., None, None], np.eye(3), arr)
         return arr
 
     def mark(self, mask: BoolArray, reason: Reason) -> None:
@@ -194,13 +200,11 @@ def prepare_refsmmat_option(
 ) -> FloatArray | None:
     """Check the REFSMMAT option's two matrices (both or neither) and return
     ``G = REFSMMAT_LM,desired REFSMMAT_CSM,actual^T`` so that ``A1 = G A``."""
-    if (refsmmat_csm is None) != (refsmmat_lm_desired is None):
-        given = "refsmmat_csm" if refsmmat_csm is not None else "refsmmat_lm_desired"
-        raise ValueError(
-            "Expected `refsmmat_csm` and `refsmmat_lm_desired` both or neither (the REFSMMAT "
-            f"option needs the CSM actual and the LM desired REFSMMAT), got only `{given}`"
-        )
-    if refsmmat_csm is None:
+    if not check_both_or_neither(
+        ("refsmmat_csm", "refsmmat_lm_desired"),
+        (refsmmat_csm, refsmmat_lm_desired),
+        "the REFSMMAT option needs the CSM actual and the LM desired REFSMMAT",
+    ):
         return None
     form = "a rotation matrix, inertial to stable member"
     rc = cases.add(
@@ -211,5 +215,4 @@ def prepare_refsmmat_option(
         as_float_array("refsmmat_lm_desired", refsmmat_lm_desired, (3, 3), form),
         rotation=True,
     )
-    with np.errstate(invalid="ignore", over="ignore"):
-        return rd @ np.swapaxes(rc, -1, -2)
+    return rd @ np.swapaxes(rc, -1, -2)  # refused matrices are identities here: no overflow

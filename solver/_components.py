@@ -47,6 +47,19 @@ def unit(a: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a * (1.0 / np.maximum(norm, 1e-300)), norm
 
 
+def unit_any(a: FloatArray) -> FloatArray:
+    """``Unit[a]`` for ``(3, n)`` vectors of any finite length (1e-300 or 1e300).
+
+    Each vector is first scaled by the power of two that brings its largest
+    component into [0.5, 1), so that ``|a|^2`` neither overflows nor underflows.
+    The scaling is exact, and so the result has the same bits as :func:`unit`
+    wherever that one does not overflow.  Zero stays zero.
+    """
+    big = np.maximum(np.maximum(np.abs(a[0]), np.abs(a[1])), np.abs(a[2]))
+    _, exponent = np.frexp(big)
+    return unit(a * np.ldexp(1.0, -exponent))[0]
+
+
 def transpose_times(n: FloatArray, m: FloatArray) -> FloatArray:
     """``N^T M`` for ``(3, 3, n)`` matrices (1969 eq 12, 1972 eq 10).
 

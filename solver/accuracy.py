@@ -33,12 +33,28 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .checks import as_float_array
+from ._cases import Cases, prepare_refsmmat_option
+from .checks import (
+    as_float_array,
+    check_mode,
+    check_nonnegative,
+    first_index,
+    index_text,
+    vector_length,
+)
+from .eigen import DEGENERATE_SIN
+from .errors import DegenerateGeometryError
+from .flags import Reason
 from .gimbals import smnb
 from .rotations import skew
-from .units import CDU_SIGMA
+from .stars import _zero_stars
+from .units import CDU_SIGMA, DEG
 
 FloatArray = npt.NDArray[np.float64]
+
+SIGMA_MAX = 1.0
+"""Largest noise sigma accepted, radians: a linear propagation of errors says nothing
+about errors of a radian, and beyond it the covariance could overflow."""
 
 
 @dataclass(frozen=True)
@@ -71,29 +87,34 @@ def _vex(m: FloatArray) -> FloatArray:
     return np.stack([m[..., 2, 1], m[..., 0, 2], m[..., 1, 0]], axis=-1)
 
 
-def _unit_tangent(v: FloatArray, dv: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """``u = v/|v|`` of ``(..., 3)`` and its tangents for ``dv`` ``(..., P, 3)``."""
+def _unit_tangent(v: FloatArray, dv: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``u = v/|v|`` of ``(..., 3)``, its tangents for ``dv`` ``(..., P, 3)``, and ``|v|``.
+
+    Where ``|v| = 0`` the results are NaN without a warning: the callers refuse those
+    cases by the norm, as the solvers do.
+    """
     norm = np.linalg.norm(v, axis=-1, keepdims=True)
-    u = v / norm
-    du = (dv - u[..., None, :] * np.sum(u[..., None, :] * dv, -1, keepdims=True)) / norm[
-        ..., None, :
-    ]
-    return u, du
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = v / norm
+        du = (dv - u[..., None, :] * np.sum(u[..., None, :] * dv, -1, keepdims=True)) / norm[
+            ..., None, :
+        ]
+    return u, du, norm[..., 0]
 
 
 def _frame_tangent(
     v1: FloatArray, dv1: FloatArray, v2: FloatArray, dv2: FloatArray
-) -> tuple[FloatArray, FloatArray]:
-    """Eqs 8-11 (1972 eqs 6-7): the frame of rows UX, UY, UZ ``(..., 3, 3)`` and its tangents
-    ``(..., P, 3, 3)``."""
-    ux, dux = _unit_tangent(v1, dv1)
-    u2, du2 = _unit_tangent(v2, dv2)
-    uy, duy = _unit_tangent(
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Eqs 8-11 (1972 eqs 6-7): the frame of rows UX, UY, UZ ``(..., 3, 3)``, its tangents
+    ``(..., P, 3, 3)``, and sin of the angle between the vectors ``(...)`` (0: undefined)."""
+    ux, dux, _ = _unit_tangent(v1, dv1)
+    u2, du2, _ = _unit_tangent(v2, dv2)
+    uy, duy, sin_between = _unit_tangent(
         np.cross(ux, u2), np.cross(dux, u2[..., None, :]) + np.cross(ux[..., None, :], du2)
     )
     uz = np.cross(ux, uy)
     duz = np.cross(dux, uy[..., None, :]) + np.cross(ux[..., None, :], duy)
-    return np.stack([ux, uy, uz], -2), np.stack([dux, duy, duz], -2)
+    return np.stack([ux, uy, uz], -2), np.stack([dux, duy, duz], -2), sin_between
 
 
 def gimbal_axes(gimbals: FloatArray) -> FloatArray:
@@ -113,10 +134,14 @@ def gimbal_axes(gimbals: FloatArray) -> FloatArray:
 
 def _vehicle_frame(
     g: FloatArray, mode: int, x_axis_attitude: int, x_sign: FloatArray
-) -> tuple[FloatArray, FloatArray]:
+) -> tuple[FloatArray, FloatArray, list[tuple[str, Reason, FloatArray, FloatArray]]]:
     """Each vehicle's eigen-axis frame ``(..., 3, 3)`` and its tangents ``(..., 3k, 3, 3)`` for
     its 3k readings (eqs 1-11).  ``x_sign`` (broadcast against ``g[..., 0, 0]``) is the sign
-    of row 1 of SMNB in mode 2: -1 for the CSM, +1 for the LM."""
+    of row 1 of SMNB in mode 2: -1 for the CSM, +1 for the LM.
+
+    The third output lists the quantities the solver refuses on, as (name, reason,
+    sine, angle): sin(phi) of each rotation and sin(theta) of the frame, each ``(...)``.
+    """
     k = g.shape[-2]
     s = smnb(g)  # (..., k, 3, 3)
     axes = gimbal_axes(g)  # (..., k, 3, 3): [j, i] is reading (j, i)'s NB axis
@@ -126,12 +151,18 @@ def _vehicle_frame(
     for j in range(k):
         w[..., 3 * j : 3 * j + 3, j, :] = axes[..., j, :, :]
 
+    checks: list[tuple[str, Reason, FloatArray, FloatArray]] = []
+
     def eigen(a: int, b: int) -> tuple[FloatArray, FloatArray]:
         r = np.swapaxes(s[..., a, :, :], -1, -2) @ s[..., b, :, :]
         sv = _vex(np.swapaxes(r, -1, -2) - r)
         eps = np.einsum("...ji,...qj->...qi", s[..., a, :, :], w[..., a, :] - w[..., b, :])
         dr = skew(eps) @ r[..., None, :, :]
-        return _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
+        u, du, norm = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
+        cos_phi = 0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0)
+        reason = Reason.PHI1_DEGENERATE if a == 0 else Reason.PHI2_DEGENERATE
+        checks.append((f"phi{a + 1}", reason, 0.5 * norm, np.arctan2(0.5 * norm, cos_phi)))
+        return u, du
 
     rv1, d1 = eigen(0, 1)
     if mode == 1:
@@ -142,19 +173,50 @@ def _vehicle_frame(
         # Row 1 of (I - [w]x) SMNB changes by -([w]x SMNB)[0].
         drow = -(skew(w[..., j, :]) @ s[..., j, None, :, :])[..., 0, :]
         sign = x_sign[..., None]
-        rv2, d2 = _unit_tangent(sign * row, sign[..., None] * drow)
-    return _frame_tangent(rv1, d1, rv2, d2)
+        rv2, d2, _ = _unit_tangent(sign * row, sign[..., None] * drow)
+    frame, dframe, sin_theta = _frame_tangent(rv1, d1, rv2, d2)
+    with np.errstate(invalid="ignore"):  # NaN axes of a degenerate rotation: refused below
+        theta = np.arctan2(sin_theta, np.sum(rv1 * rv2, -1))
+    checks.append(("theta", Reason.AXES_PARALLEL, sin_theta, theta))
+    return frame, dframe, checks
 
 
-def _sigma(noise: float | str) -> float:
-    if isinstance(noise, str):
-        if noise != "cdu":
-            raise ValueError(f"Expected `noise` to be 'cdu' or a sigma in radians, got {noise!r}")
+def _refuse_degenerate(
+    checks: list[tuple[str, Reason, FloatArray, FloatArray]],
+    sources: tuple[str, str] = ("CSM readings", "LM readings"),
+) -> None:
+    """Raise DegenerateGeometryError where the solver would refuse the case for a 0/0 in a
+    unit vector (sin < 1e-3, CSM or LM): the prediction is of a solution that does not exist.
+
+    Each entry's arrays have the two sources (vehicles, or sighted and catalogued stars)
+    first.
+    """
+    for quantity, reason, sine, angle in checks:
+        with np.errstate(invalid="ignore"):
+            bad = ~(sine.min(axis=0) >= DEGENERATE_SIN)
+        if bad.any():
+            idx = first_index(bad)
+            pair = [float(x[idx]) for x in sine]
+            vehicle = int(np.argmin(pair))
+            value = float(angle[vehicle][idx]) / DEG
+            raise DegenerateGeometryError(
+                f"{quantity} = {value:.4f} deg (sin {quantity} = "
+                f"{pair[vehicle]:.2e} < {DEGENERATE_SIN:g}, "
+                f"{sources[vehicle]}): the solver refuses this geometry, so "
+                f"there is no solution to predict the error of{index_text(idx)}",
+                quantity=quantity,
+                value=value,
+                index=idx,
+                reason=int(reason),
+            )
+
+
+def _sigma(noise: object, name: str = "noise", cdu: bool = True) -> float:
+    """The noise sigma in radians: ``"cdu"`` (if ``cdu``) or a number in [0, SIGMA_MAX]."""
+    if cdu and isinstance(noise, str) and noise == "cdu":
         return CDU_SIGMA
-    sigma = float(noise)
-    if not (np.isfinite(sigma) and sigma >= 0.0):
-        raise ValueError(f"Expected `noise` to be 'cdu' or a sigma >= 0 in radians, got {noise!r}")
-    return sigma
+    what = f"a sigma >= 0 in radians (at most {SIGMA_MAX:g})"
+    return check_nonnegative(name, noise, f"'cdu' or {what}" if cdu else what, SIGMA_MAX)
 
 
 def _predicted(jac: FloatArray, sigma: float) -> PredictedError:
@@ -183,25 +245,31 @@ def docked_jacobian(
     refsmmat_lm_desired: npt.ArrayLike | None = None,
 ) -> FloatArray:
     """Analytic Jacobian ``(..., 3, 6k)`` of the platform error after torquing with respect to
-    every reading (radians per radian); readings as for :func:`solver.docked_torquing_angles`."""
+    every reading (radians per radian); readings as for :func:`solver.docked_torquing_angles`,
+    and refused as it refuses them (ValueError), or where it refuses the geometry for a
+    0/0 in an eigen axis or a frame (DegenerateGeometryError)."""
+    mode, x_axis_attitude = check_mode(mode, x_axis_attitude)
     k = 3 if mode == 1 else 2
     form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
     csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
     lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
+    cases = Cases("raise")
+    cases.add("csm_gimbals", csm)
+    cases.add("lm_gimbals", lm)
+    g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
+    cases.freeze()  # the batch dimensions broadcast, or a ValueError says which do not
     # Both vehicles through eqs 1-11 at once (the same formulas): N and M, eqs 8-9 and 10-11.
     both = np.stack(np.broadcast_arrays(csm, lm))
     signs = np.array([-1.0, 1.0]).reshape((2,) + (1,) * (both.ndim - 3))
-    frames, dframes = _vehicle_frame(both, mode, x_axis_attitude, signs)
+    frames, dframes, checks = _vehicle_frame(both, mode, x_axis_attitude, signs)
+    _refuse_degenerate(checks)
     n_frame, m_frame, dn, dm = frames[0], frames[1], dframes[0], dframes[1]
     n_t = np.swapaxes(n_frame, -1, -2)
     a = n_t @ m_frame  # eq 12
     da = np.concatenate(
         [np.swapaxes(dn, -1, -2) @ m_frame[..., None, :, :], n_t[..., None, :, :] @ dm], axis=-3
     )
-    if refsmmat_csm is not None and refsmmat_lm_desired is not None:
-        g = np.asarray(refsmmat_lm_desired, float) @ np.swapaxes(
-            np.asarray(refsmmat_csm, float), -1, -2
-        )
+    if g is not None:
         a, da = g @ a, g[..., None, :, :] @ da
     return _error_rotation(a, da)
 
@@ -247,18 +315,34 @@ def star_jacobian(
 ) -> FloatArray:
     """Analytic Jacobian ``(..., 3, 4)`` of the platform error after torquing with respect to
     the sighting errors: star 1 then star 2, along :func:`across` each line of sight."""
-    sp = as_float_array("stars_present", stars_present, (2, 3), "two star vectors")
-    sr = as_float_array("stars_reference", stars_reference, (2, 3), "two star vectors")
-    m = as_float_array("m_r_ds", m_r_ds, (3, 3), "a rotation matrix")
-    sp = sp / np.linalg.norm(sp, axis=-1, keepdims=True)
-    sr = sr / np.linalg.norm(sr, axis=-1, keepdims=True)
+    form = "two star unit vectors"
+    sp = as_float_array("stars_present", stars_present, (2, 3), form)
+    sr = as_float_array("stars_reference", stars_reference, (2, 3), form)
+    m = as_float_array("m_r_ds", m_r_ds, (3, 3), "a rotation matrix, reference to desired SM")
+    cases = Cases("raise")  # refused as star_torquing_angles refuses them
+    for name, arr in (("stars_present", sp), ("stars_reference", sr)):
+        cases.add(name, arr)
+        _zero_stars(name, arr, "raise")
+    cases.add("m_r_ds", m, rotation=True)
+    cases.freeze()
+    sp = sp / vector_length(sp)[..., None]  # any length, without overflow
+    sr = sr / vector_length(sr)[..., None]
     d = np.einsum("...ij,...kj->...ki", m, sr)  # eq 5
     dirs = across(sp)  # (..., 2, 2, 3)
     zero = np.zeros_like(dirs[..., 0, :, :])
     dv1 = np.concatenate([dirs[..., 0, :, :], zero], -2)  # (..., 4, 3)
     dv2 = np.concatenate([zero, dirs[..., 1, :, :]], -2)
-    u, du = _frame_tangent(sp[..., 0, :], dv1, sp[..., 1, :], dv2)  # eq 6
-    u_d, _ = _frame_tangent(d[..., 0, :], np.zeros_like(dv1), d[..., 1, :], np.zeros_like(dv1))
+    u, du, sin_s = _frame_tangent(sp[..., 0, :], dv1, sp[..., 1, :], dv2)  # eq 6
+    u_d, _, sin_d = _frame_tangent(
+        d[..., 0, :], np.zeros_like(dv1), d[..., 1, :], np.zeros_like(dv1)
+    )
+    sines = np.stack(np.broadcast_arrays(sin_s, sin_d))
+    with np.errstate(invalid="ignore"):  # NaN frames of parallel stars: refused here
+        apart = np.arctan2(sines, np.sum(sp[..., 0, :] * sp[..., 1, :], -1))
+    _refuse_degenerate(
+        [("star_separation", Reason.AXES_PARALLEL, sines, apart)],
+        ("sighted stars", "catalogued stars"),
+    )
     u_d_t = np.swapaxes(u_d, -1, -2)
     return _error_rotation(u_d_t @ u, u_d_t[..., None, :, :] @ du)  # eq 10
 
@@ -272,4 +356,5 @@ def predicted_star_error(
 ) -> PredictedError:
     """Predicted 1-sigma platform error of the two-star solution for sighting noise ``sigma``
     (radians per axis across each line of sight)."""
-    return _predicted(star_jacobian(stars_present, stars_reference, m_r_ds), _sigma(sigma))
+    s = _sigma(sigma, "sigma", cdu=False)
+    return _predicted(star_jacobian(stars_present, stars_reference, m_r_ds), s)

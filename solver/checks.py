@@ -6,6 +6,8 @@ argument, the expected form and what came, as scipy's do.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -19,8 +21,8 @@ ORTHONORMAL_TOL = 1e-6
 
 
 def shape_text(tail: tuple[int | None, ...]) -> str:
-    """``(3, None)`` -> ``"(..., 3, k)"``."""
-    return "(..., " + ", ".join("k" if t is None else str(t) for t in tail) + ")"
+    """``(3, None)`` -> ``"(..., 3, k)"``; ``()`` -> ``"(...)"``."""
+    return "(" + ", ".join(["...", *("k" if t is None else str(t) for t in tail)]) + ")"
 
 
 def as_float_array(name: str, value: object, tail: tuple[int | None, ...], form: str) -> FloatArray:
@@ -51,10 +53,79 @@ def as_float_array(name: str, value: object, tail: tuple[int | None, ...], form:
     return arr.astype(np.float64, copy=False)
 
 
+SHOWN_CHARS = 80
+"""Longest text of a refused value a message quotes (a 10 MB string is not echoed)."""
+
+
+def shown(value: object) -> str:
+    """``repr(value)``, cut to :data:`SHOWN_CHARS` characters."""
+    try:
+        text = repr(value)
+    except Exception:  # a hostile __repr__ must not replace the ValueError
+        text = f"<{type(value).__name__}>"
+    return text if len(text) <= SHOWN_CHARS else text[: SHOWN_CHARS - 3] + "..."
+
+
 def check_on_invalid(on_invalid: object) -> OnInvalid:
-    if on_invalid not in ("raise", "nan"):
-        raise ValueError(f"Expected `on_invalid` to be 'raise' or 'nan', got {on_invalid!r}")
-    return on_invalid
+    if not isinstance(on_invalid, str) or on_invalid not in ("raise", "nan"):
+        raise ValueError(f"Expected `on_invalid` to be 'raise' or 'nan', got {shown(on_invalid)}")
+    return on_invalid  # type: ignore[return-value]
+
+
+def check_choice(name: str, value: object, allowed: Sequence[int]) -> int:
+    """An integer option (``mode``, ``x_axis_attitude``): one of ``allowed``; not a bool,
+    a float or a string that looks like one."""
+    if isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_):
+        if int(value) in allowed:
+            return int(value)
+    raise ValueError(
+        f"Expected `{name}` to be one of {', '.join(map(str, allowed))}, got {shown(value)}"
+    )
+
+
+def check_mode(mode: object, x_axis_attitude: object) -> tuple[int, int]:
+    """``(mode, x_axis_attitude)`` checked: each 1 or 2, and the attitude only with mode 2."""
+    m = check_choice("mode", mode, (1, 2))
+    xatt = check_choice("x_axis_attitude", x_axis_attitude, (1, 2))
+    if m == 1 and xatt != 1:
+        raise ValueError(
+            f"Expected `x_axis_attitude` only with mode 2, got x_axis_attitude={xatt} with mode 1"
+        )
+    return m, xatt
+
+
+def check_nonnegative(
+    name: str,
+    value: object,
+    what: str = "a finite angle >= 0 in radians",
+    at_most: float = math.inf,
+) -> float:
+    """A finite real number in [0, ``at_most``] as a float: not a bool, a string, NaN, inf
+    or an integer too large for a float.  ``what`` describes it in the message."""
+    e = math.nan
+    real = isinstance(value, int | float | np.integer | np.floating) or (
+        isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf"
+    )
+    if real and not isinstance(value, bool | np.bool_):
+        try:
+            e = float(value)  # type: ignore[arg-type]
+        except OverflowError:  # an int beyond float range
+            e = math.nan
+    if not (math.isfinite(e) and 0.0 <= e <= at_most):
+        raise ValueError(f"Expected `{name}` to be {what}, got {shown(value)}")
+    return e
+
+
+def check_both_or_neither(names: tuple[str, str], values: tuple[object, object], why: str) -> bool:
+    """Two optional arguments that come together: True if both are given, False if neither;
+    one alone is refused (``why`` says what the pair is for)."""
+    given = [v is not None for v in values]
+    if given[0] != given[1]:
+        only = names[0] if given[0] else names[1]
+        raise ValueError(
+            f"Expected `{names[0]}` and `{names[1]}` both or neither ({why}), got only `{only}`"
+        )
+    return given[0]
 
 
 def index_text(index: tuple[int, ...]) -> str:
@@ -75,7 +146,9 @@ def nonfinite_cases(
     Raises at the first bad element when ``on_invalid == "raise"``.
     """
     bad_elem = ~np.isfinite(arr)
-    bad = np.asarray(bad_elem.reshape(*arr.shape[: arr.ndim - n_tail], -1).any(axis=-1))
+    lead = arr.shape[: arr.ndim - n_tail]
+    # The tail's size spelled out, not -1: an empty batch has no size to infer it from.
+    bad = np.asarray(bad_elem.reshape(*lead, math.prod(arr.shape[arr.ndim - n_tail :])).any(-1))
     if on_invalid == "raise" and bad.any():
         idx = first_index(bad_elem)
         raise ValueError(f"Expected `{name}` to be finite, got {arr[idx]} at element {idx}")
@@ -90,7 +163,8 @@ def not_rotation_cases(
     ``finite`` masks out cases already known to be non-finite.  Raises at the
     first bad case when ``on_invalid == "raise"``.
     """
-    with np.errstate(invalid="ignore"):
+    # Huge entries (1e308) overflow M M^T: inf is a fine verdict, the warning is not.
+    with np.errstate(invalid="ignore", over="ignore"):
         err = np.abs(m @ np.swapaxes(m, -1, -2) - np.eye(3)).max(axis=(-2, -1))
         det = np.linalg.det(m) if m.size else np.ones(m.shape[:-2])
     bad = ~(err <= ORTHONORMAL_TOL) | ~(det > 0.0)
@@ -104,3 +178,20 @@ def not_rotation_cases(
             f"{det[idx]:.6g}{index_text(idx)}"
         )
     return bad
+
+
+def rotation_input(name: str, value: object, form: str) -> FloatArray:
+    """``(..., 3, 3)`` rotation matrices; NaN or inf ones pass (their results are NaN),
+    finite ones that are not rotations to 1e-6 raise."""
+    m = as_float_array(name, value, (3, 3), form)
+    nonfinite = nonfinite_cases(name, m, 2, "nan")
+    not_rotation_cases(name, m, "raise", ~nonfinite)
+    return m
+
+
+def vector_length(v: FloatArray) -> FloatArray:
+    """``|v|`` of ``(..., 3)`` vectors without overflow or underflow (1e200 or 1e-200 long)."""
+    big = np.abs(v).max(axis=-1)
+    _, exponent = np.frexp(big)
+    scale = np.ldexp(1.0, -exponent)[..., None]  # exact: a power of two
+    return np.sqrt(np.sum((v * scale) ** 2, axis=-1)) / scale[..., 0]

@@ -34,7 +34,7 @@ import numpy.typing as npt
 from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
-from .checks import as_float_array, check_on_invalid
+from .checks import as_float_array, check_mode, check_nonnegative, check_on_invalid
 from .flags import Reason, Warn
 from .gimbals import extract_yzx, sin_cos, smnb_from_trig
 from .units import CDU_COUNT, DEG
@@ -56,6 +56,10 @@ ROUNDING_FLOOR = 1e-7
 EDGE = 1e-9
 """Radians of slack at the warning thresholds, so that a geometry set exactly at 30 deg
 is not flagged for the rounding of its own computation."""
+READING_ERROR_CAP = math.pi
+"""``reading_error`` is used up to this: from pi / 12 on, every consistency tolerance
+exceeds pi (no difference of angles in [0, pi] can exceed it, nothing is flagged), so
+capping changes no result and keeps 1e308 from overflowing the tolerances."""
 
 
 @dataclass(frozen=True)
@@ -251,26 +255,6 @@ def _refusals(res: Outputs, mode: int) -> npt.NDArray[np.int64]:
     return reason.astype(np.int64)
 
 
-def _check_int(name: str, value: object, allowed: tuple[int, ...]) -> int:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value not in allowed:
-        raise ValueError(
-            f"Expected `{name}` to be one of {', '.join(map(str, allowed))}, got {value!r}"
-        )
-    return int(value)
-
-
-def _check_reading_error(value: object) -> float:
-    try:
-        e = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError):
-        e = float("nan")
-    if not (np.isfinite(e) and e >= 0.0):
-        raise ValueError(
-            f"Expected `reading_error` to be a finite angle >= 0 in radians, got {value!r}"
-        )
-    return e
-
-
 def docked_torquing_angles(
     csm_gimbals: npt.ArrayLike,
     lm_gimbals: npt.ArrayLike,
@@ -324,13 +308,8 @@ def docked_torquing_angles(
         sin(theta) < 1e-3, or a required theta_Z within cos < 1e-3 of +-90 deg.
     """
     on_inv = check_on_invalid(on_invalid)
-    mode = _check_int("mode", mode, (1, 2))
-    xatt = _check_int("x_axis_attitude", x_axis_attitude, (1, 2))
-    if mode == 1 and xatt != 1:
-        raise ValueError(
-            f"Expected `x_axis_attitude` only with mode 2, got x_axis_attitude={xatt} with mode 1"
-        )
-    err = _check_reading_error(reading_error)
+    mode, xatt = check_mode(mode, x_axis_attitude)
+    err = min(check_nonnegative("reading_error", reading_error), READING_ERROR_CAP)
     k = 3 if mode == 1 else 2
     form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
     csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
@@ -425,7 +404,8 @@ def _phi_disagree(
 ) -> npt.NDArray[np.bool_]:
     """``|phi_LM - phi_CSM| > tol`` without ARCOS (phi in [0, pi], cos decreasing on it):
     phi_LM beyond phi_CSM + tol means cos phi_LM < cos(phi_CSM + tol), and so on."""
-    ct, st = math.cos(tol), math.sin(tol)
+    # Beyond pi the test is empty (and cos would wrap round and flag every case).
+    ct, st = math.cos(min(tol, math.pi)), math.sin(min(tol, math.pi))
     above = (cos_csm > -ct) & (cos_lm < cos_csm * ct - sin_csm * st)
     below = (cos_csm < ct) & (cos_lm > cos_csm * ct + sin_csm * st)
     return above | below

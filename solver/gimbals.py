@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .checks import as_float_array
+from .checks import as_float_array, rotation_input
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -24,9 +24,16 @@ ARCTRIG_SWITCH = 0.7072
 """|S| at which ARCTRIG switches from ARSIN to ARCOS (a shade above sqrt(2)/2)."""
 
 
+def _trig(name: str, angle: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """``cos``, ``sin`` of an angle array for Q1-Q3: NaN for NaN or inf, without a warning."""
+    a = as_float_array(name, angle, (), "an angle in radians")
+    with np.errstate(invalid="ignore"):
+        return np.cos(a), np.sin(a)
+
+
 def q1(iga: npt.ArrayLike) -> FloatArray:
     """Eq 1a: rotation of the inner gimbal about SM Y, shape ``(..., 3, 3)``."""
-    c, s = np.cos(iga), np.sin(iga)
+    c, s = _trig("iga", iga)
     z, o = np.zeros_like(c), np.ones_like(c)
     return np.stack(
         [np.stack([c, z, -s], -1), np.stack([z, o, z], -1), np.stack([s, z, c], -1)], -2
@@ -35,7 +42,7 @@ def q1(iga: npt.ArrayLike) -> FloatArray:
 
 def q2(mga: npt.ArrayLike) -> FloatArray:
     """Eq 1b: rotation of the middle gimbal about Z, shape ``(..., 3, 3)``."""
-    c, s = np.cos(mga), np.sin(mga)
+    c, s = _trig("mga", mga)
     z, o = np.zeros_like(c), np.ones_like(c)
     return np.stack(
         [np.stack([c, s, z], -1), np.stack([-s, c, z], -1), np.stack([z, z, o], -1)], -2
@@ -44,7 +51,7 @@ def q2(mga: npt.ArrayLike) -> FloatArray:
 
 def q3(oga: npt.ArrayLike) -> FloatArray:
     """Eq 1c: rotation of the outer gimbal about X, shape ``(..., 3, 3)``."""
-    c, s = np.cos(oga), np.sin(oga)
+    c, s = _trig("oga", oga)
     z, o = np.zeros_like(c), np.ones_like(c)
     return np.stack(
         [np.stack([o, z, z], -1), np.stack([z, c, s], -1), np.stack([z, -s, c], -1)], -2
@@ -141,11 +148,13 @@ def smnb(gimbals: npt.ArrayLike) -> FloatArray:
     -------
     ndarray, shape (..., 3, 3)
         ``Q3(OGA) Q2(MGA) Q1(IGA)``; equal to scipy's
-        ``Rotation.from_euler('YZX', [IGA, MGA, OGA]).as_matrix().T``.
+        ``Rotation.from_euler('YZX', [IGA, MGA, OGA]).as_matrix().T``.  NaN or inf
+        angles give NaN (no warning): a refused case's NaN carries through.
     """
     g = as_float_array("gimbals", gimbals, (3,), "(IGA, MGA, OGA) in radians")
     flat = g.reshape(-1, 3)
-    m = smnb_components(flat[:, 0], flat[:, 1], flat[:, 2])
+    with np.errstate(invalid="ignore", over="ignore"):  # NaN or inf in, NaN out
+        m = smnb_components(flat[:, 0], flat[:, 1], flat[:, 2])
     return np.moveaxis(m, -1, 0).reshape((*g.shape[:-1], 3, 3))
 
 
@@ -163,8 +172,8 @@ def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
     (Fortran's SIGN(1, -0.) is +1).  Output in [-pi, pi] radians (the ends by
     rounding only), broadcast shape of the inputs.
     """
-    s = np.asarray(s, dtype=np.float64)
-    c = np.asarray(c, dtype=np.float64)
+    s = as_float_array("s", s, (), "a sine")
+    c = as_float_array("c", c, (), "a cosine")
     # Branch choices as 0/1 factors: x * 1 and x * 0 are exact, and this is several
     # times faster than np.where on a batch.
     acos = (np.abs(s) >= ARCTRIG_SWITCH).astype(np.float64)  # IF (SP - 0.7072) 1, 2, 2
@@ -224,9 +233,10 @@ def gimbals_from_smnb(m: npt.ArrayLike) -> FloatArray:
     ndarray, shape (..., 3)
         (IGA, MGA, OGA) in radians, IGA and OGA in [0, 2 pi), MGA in
         [-pi/2, pi/2].  At MGA = +-90 deg (gimbal lock) only IGA -+ OGA is
-        determined; OGA is then reported as the whole of it.
+        determined; OGA is then reported as the whole of it.  A NaN matrix gives NaN;
+        a finite one that is not a rotation to 1e-6 is refused.
     """
-    a = as_float_array("m", m, (3, 3), "a rotation matrix")
+    a = rotation_input("m", m, "a rotation matrix")
     f = a.reshape(-1, 3, 3)
     i, mid, o, _ = extract_yzx(
         f[:, 0, 0], f[:, 0, 1], f[:, 0, 2], f[:, 1, 0], f[:, 1, 2], f[:, 2, 0], f[:, 2, 2]

@@ -3,6 +3,10 @@
 ``REFSMMAT_new = Q3(theta_X) Q2(theta_Z) Q1(theta_Y) REFSMMAT_old``: the platform
 turns Y first, then Z, then X, each a right-handed rotation about its own gyro
 axis (the 1969 note's order; the 1972 document's section 4.4).
+
+NaN (or inf) in an input gives NaN in the output, without a warning: the NaN
+torquing angles of a case refused with ``on_invalid="nan"`` carry through to a NaN
+platform and a NaN error.  A finite matrix that is not a rotation is refused.
 """
 
 from __future__ import annotations
@@ -10,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .checks import as_float_array
+from .checks import as_float_array, rotation_input
 from .gimbals import smnb
 from .rotations import rotation_angle
 
@@ -28,12 +32,15 @@ def torquing_matrix(torquing: npt.ArrayLike) -> FloatArray:
 
 def torque_platform(refsmmat: npt.ArrayLike, torquing: npt.ArrayLike) -> FloatArray:
     """The REFSMMAT after torquing: ``torquing_matrix(torquing) @ refsmmat``, ``(..., 3, 3)``."""
-    r = as_float_array("refsmmat", refsmmat, (3, 3), "a rotation matrix, inertial to SM")
-    return torquing_matrix(torquing) @ r
+    r = rotation_input("refsmmat", refsmmat, "a rotation matrix, inertial to SM")
+    t = torquing_matrix(torquing)
+    with np.errstate(invalid="ignore"):  # NaN of refused cases (inf * 0 is NaN too)
+        return t @ r
 
 
 def platform_error(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLike) -> FloatArray:
     """Angle in radians ``(...)`` of the rotation between two platform orientations."""
-    a = as_float_array("refsmmat", refsmmat, (3, 3), "a rotation matrix, inertial to SM")
-    b = as_float_array("refsmmat_desired", refsmmat_desired, (3, 3), "a rotation matrix")
-    return rotation_angle(a @ np.swapaxes(b, -1, -2))
+    a = rotation_input("refsmmat", refsmmat, "a rotation matrix, inertial to SM")
+    b = rotation_input("refsmmat_desired", refsmmat_desired, "a rotation matrix")
+    with np.errstate(invalid="ignore"):  # NaN of refused cases (inf * 0 is NaN too)
+        return rotation_angle(a @ np.swapaxes(b, -1, -2))

@@ -26,7 +26,7 @@ import numpy.typing as npt
 from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish
-from .checks import as_float_array, check_on_invalid
+from .checks import as_float_array, check_nonnegative, check_on_invalid, vector_length
 from .eigen import (
     DEGENERATE_SIN,
     EDGE,
@@ -81,11 +81,11 @@ def _kernel(
     present: FloatArray, reference: FloatArray, m: FloatArray, *, star_angle_tol: float
 ) -> Outputs:
     """Eqs 5-15 on component-major stars ``(2, 3, n)`` and ``M_R-DS`` ``(3, 3, n or 1)``,
-    with each case's refusal reasons and warning flags."""
-    s1, _ = c.unit(present[0])
-    s2, _ = c.unit(present[1])
-    r1, _ = c.unit(reference[0])
-    r2, _ = c.unit(reference[1])
+    with each case's refusal reasons and warning flags.  The stars may have any length."""
+    s1 = c.unit_any(present[0])
+    s2 = c.unit_any(present[1])
+    r1 = c.unit_any(reference[0])
+    r2 = c.unit_any(reference[1])
     d1, _ = c.unit(c.matvec(m, r1))  # eq 5a (M_R-DS is a rotation only to 1e-6: keep them unit)
     d2, _ = c.unit(c.matvec(m, r2))  # eq 5b
     u, sin_s = two_vector_frame(s1, s2)  # eq 6
@@ -146,15 +146,7 @@ def star_torquing_angles(
         required theta_Z is within cos < 1e-3 of +-90 deg.
     """
     on_inv = check_on_invalid(on_invalid)
-    try:
-        tol = float(star_angle_tol)
-    except (TypeError, ValueError):
-        tol = float("nan")
-    if not (np.isfinite(tol) and tol >= 0.0):
-        raise ValueError(
-            "Expected `star_angle_tol` to be a finite angle >= 0 in radians, "
-            f"got {star_angle_tol!r}"
-        )
+    tol = check_nonnegative("star_angle_tol", star_angle_tol)
     form = "two star unit vectors"
     present = as_float_array("stars_present", stars_present, (2, 3), form)
     reference = as_float_array("stars_reference", stars_reference, (2, 3), form)
@@ -163,7 +155,7 @@ def star_torquing_angles(
     for name, arr in (("stars_present", present), ("stars_reference", reference)):
         cases.add(name, arr)
         cases.mark(_zero_stars(name, arr, on_inv), Reason.ZERO_VECTOR)
-    cases.add("m_r_ds", m, rotation=True)
+    m = cases.add("m_r_ds", m, rotation=True)
     cases.freeze()
     res = run_chunked(
         _kernel,
@@ -204,13 +196,14 @@ def star_torquing_angles(
 
 def _zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.bool_]:
     """Per-case mask of star pairs with a zero vector; raises at the first one if asked."""
-    with np.errstate(invalid="ignore"):
-        zero = np.linalg.norm(arr, axis=-1) < ZERO_NORM
+    with np.errstate(invalid="ignore"):  # NaN stars are the finiteness check's business
+        length = vector_length(arr)
+    zero = length < ZERO_NORM
     if on_invalid == "raise" and zero.any():
         idx = tuple(int(i) for i in np.argwhere(zero)[0])
         raise ValueError(
-            f"Expected `{name}` to hold nonzero star direction vectors, got "
-            f"{arr[idx].tolist()} (length {float(np.linalg.norm(arr[idx])):.3g}) for star "
+            f"Expected `{name}` to hold nonzero star direction vectors (length >= "
+            f"{ZERO_NORM:g}), got {arr[idx].tolist()} (length {float(length[idx]):.3g}) for star "
             f"{idx[-1] + 1}" + (f" at index {idx[:-1]}" if idx[:-1] else "")
         )
     return np.asarray(zero.any(axis=-1))

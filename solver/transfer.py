@@ -23,7 +23,7 @@ import numpy.typing as npt
 from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
-from .checks import as_float_array, check_on_invalid
+from .checks import as_float_array, check_both_or_neither, check_on_invalid, nonfinite_cases
 from .eigen import (
     DEGENERATE_SIN,
     SIN_GIMBAL_LOCK_WARN,
@@ -60,29 +60,28 @@ class TransferSolution:
 
 def nominal_docking_matrix(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
     """``D = Q3(300 deg + docking_index) diag(-1, 1, -1)``, CSM NB to LM NB, ``(..., 3, 3)``."""
-    index = np.asarray(docking_index, dtype=np.float64)
+    return _docking(_index(docking_index, check_finite=True))
+
+
+def _docking(index: FloatArray) -> FloatArray:
     return q3(OGA_OFFSET + index) * np.array([-1.0, 1.0, -1.0])
 
 
-def _index(docking_index: object) -> FloatArray:
-    r = as_float_array(
-        "docking_index", np.asarray(docking_index)[..., None, None], (1, 1), "radians"
-    )
-    if not np.isfinite(r).all():
-        raise ValueError(f"Expected `docking_index` to be finite radians, got {docking_index!r}")
-    return r[..., 0, 0]
+def _index(docking_index: object, *, check_finite: bool) -> FloatArray:
+    """The docking index as a float array ``(...)``; NaN and inf raise if ``check_finite``."""
+    r = as_float_array("docking_index", docking_index, (), "the docking index in radians")
+    if check_finite:
+        nonfinite_cases("docking_index", r[..., None], 1, "raise")
+    return r
 
 
 def _platform_ratio(
     refsmmat_csm: npt.ArrayLike | None, refsmmat_lm: npt.ArrayLike | None, names: tuple[str, str]
 ) -> FloatArray | None:
     """``REFSMMAT_CSM REFSMMAT_LM^T`` (checked), or None when both are absent."""
-    if (refsmmat_csm is None) != (refsmmat_lm is None):
-        raise ValueError(
-            f"Expected `{names[0]}` and `{names[1]}` both or neither, got only "
-            f"`{names[0] if refsmmat_csm is not None else names[1]}`"
-        )
-    if refsmmat_csm is None:
+    if not check_both_or_neither(
+        names, (refsmmat_csm, refsmmat_lm), "neither means a common REFSMMAT"
+    ):
         return None
     form = "a rotation matrix, inertial to stable member"
     cases = Cases("raise")
@@ -95,7 +94,7 @@ def _kernel(csm: FloatArray, lm: FloatArray, index: FloatArray, g: FloatArray | 
     """Component-major readings ``(1, 3, n)``, docking index ``(1, 1, n or 1)``, option ``g``."""
     s_csm = smnb_components(*csm[0])  # (3, 3, n)
     s_lm = smnb_components(*lm[0])
-    d = np.moveaxis(nominal_docking_matrix(index[0, 0]), 0, -1)
+    d = np.moveaxis(_docking(index[0, 0]), 0, -1)
     a1 = c.transpose_times(s_csm, c.transpose_times(d, s_lm))  # SMNB_CSM^T D^T SMNB_LM
     if g is not None:
         a1 = c.times(g, a1)
@@ -138,9 +137,9 @@ def transfer_lm_gimbals(
     """
     g = as_float_array("csm_gimbals", csm_gimbals, (3,), "(IGA, MGA, OGA) in radians")
     Cases("raise").add("csm_gimbals", g[..., None, :])
-    index = _index(docking_index)
+    index = _index(docking_index, check_finite=True)
     ratio = _platform_ratio(refsmmat_csm, refsmmat_lm, ("refsmmat_csm", "refsmmat_lm"))
-    m = nominal_docking_matrix(index)[..., :, :] @ smnb(g)
+    m = _docking(index) @ smnb(g)
     if ratio is not None:
         m = m @ ratio
     return gimbals_from_smnb(m)
@@ -178,7 +177,7 @@ def transfer_torquing_angles(
     form = "(IGA, MGA, OGA) in radians"
     csm = as_float_array("csm_gimbals", csm_gimbals, (3,), form)[..., None, :]
     lm = as_float_array("lm_gimbals", lm_gimbals, (3,), form)[..., None, :]
-    index = _index(docking_index)
+    index = _index(docking_index, check_finite=False)  # the cases check it, as on_invalid says
     cases = Cases(on_inv)
     cases.add("csm_gimbals", csm)
     cases.add("lm_gimbals", lm)

@@ -289,7 +289,7 @@ def test_bad_refsmmat_in_a_batch_names_the_index():
     [
         (
             ([[0, 0, 0], [0, 1, 0]], [[1, 0, 0], [0, 1, 0]], np.eye(3)),
-            r"Expected `stars_present` to hold nonzero star direction vectors, got \[0.0, 0.0, 0.0\] \(length 0\) for star 1",
+            r"Expected `stars_present` to hold nonzero star direction vectors \(length >= 1e-09\), got \[0.0, 0.0, 0.0\] \(length 0\) for star 1",
         ),
         (
             ([[1, 0, 0], [0, 1, 0]], [[1, 0, 0], [0, 0, 0]], np.eye(3)),
