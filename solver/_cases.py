@@ -19,6 +19,7 @@ from ._batch import Outputs
 from .checks import (
     OnInvalid,
     as_float_array,
+    batch_shape,
     check_both_or_neither,
     index_text,
     nonfinite_cases,
@@ -76,13 +77,7 @@ class Cases:
 
     def freeze(self) -> None:
         """Fix the batch shape: the broadcast of every input's leading dimensions."""
-        try:
-            self.shape = tuple(np.broadcast_shapes(*(a.shape[:-2] for _, a in self._inputs)))
-        except ValueError:
-            shapes = ", ".join(f"`{name}` {a.shape[:-2]}" for name, a in self._inputs)
-            raise ValueError(
-                f"Expected the batch (leading) dimensions of the inputs to broadcast, got {shapes}"
-            ) from None
+        self.shape = batch_shape([(name, a, 2) for name, a in self._inputs])
         self.n = math.prod(self.shape)
         reason = np.zeros(self.shape, dtype=np.int64)
         for mask, r in self._bad:
@@ -215,4 +210,5 @@ def prepare_refsmmat_option(
         as_float_array("refsmmat_lm_desired", refsmmat_lm_desired, (3, 3), form),
         rotation=True,
     )
+    batch_shape([("refsmmat_csm", rc, 2), ("refsmmat_lm_desired", rd, 2)])
     return rd @ np.swapaxes(rc, -1, -2)  # refused matrices are identities here: no overflow

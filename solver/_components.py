@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from .checks import power_of_two_scale
+
 FloatArray = npt.NDArray[np.float64]
 
 
@@ -41,10 +43,13 @@ def unit(a: FloatArray) -> tuple[FloatArray, FloatArray]:
     """The documents' ``Unit[a]`` and ``|a|``.
 
     Where ``|a| = 0`` the result is 0 instead of 0/0; callers test the returned
-    norm against their threshold and refuse those cases.
+    norm against their threshold and refuse those cases.  Below a norm of 1e-150
+    (always a refused case: every caller refuses 1e-3) the result is ``a * 1e150``,
+    shorter than 1, so that the refused case's garbage cannot overflow the formulas
+    after it (a 1e-200 vector, whose square underflows, would otherwise become 1e100).
     """
     norm = np.sqrt(dot(a, a))
-    return a * (1.0 / np.maximum(norm, 1e-300)), norm
+    return a * (1.0 / np.maximum(norm, 1e-150)), norm
 
 
 def unit_any(a: FloatArray) -> FloatArray:
@@ -56,8 +61,7 @@ def unit_any(a: FloatArray) -> FloatArray:
     wherever that one does not overflow.  Zero stays zero.
     """
     big = np.maximum(np.maximum(np.abs(a[0]), np.abs(a[1])), np.abs(a[2]))
-    _, exponent = np.frexp(big)
-    return unit(a * np.ldexp(1.0, -exponent))[0]
+    return unit(a * power_of_two_scale(big))[0]
 
 
 def transpose_times(n: FloatArray, m: FloatArray) -> FloatArray:

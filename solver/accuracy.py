@@ -40,7 +40,7 @@ from .checks import (
     check_nonnegative,
     first_index,
     index_text,
-    vector_length,
+    unit_vectors,
 )
 from .eigen import DEGENERATE_SIN
 from .errors import DegenerateGeometryError
@@ -325,8 +325,7 @@ def star_jacobian(
         _zero_stars(name, arr, "raise")
     cases.add("m_r_ds", m, rotation=True)
     cases.freeze()
-    sp = sp / vector_length(sp)[..., None]  # any length, without overflow
-    sr = sr / vector_length(sr)[..., None]
+    sp, sr = unit_vectors(sp), unit_vectors(sr)  # any length, without overflow
     d = np.einsum("...ij,...kj->...ki", m, sr)  # eq 5
     dirs = across(sp)  # (..., 2, 2, 3)
     zero = np.zeros_like(dirs[..., 0, :, :])

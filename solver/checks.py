@@ -50,7 +50,19 @@ def as_float_array(name: str, value: object, tail: tuple[int | None, ...], form:
         raise ValueError(
             f"Expected `{name}` to have shape {shape_text(tail)} ({form}), got {arr.shape}"
         )
-    return arr.astype(np.float64, copy=False)
+    with np.errstate(over="ignore"):  # a long double beyond float64 is inf: refused later
+        return arr.astype(np.float64, copy=False)
+
+
+def batch_shape(inputs: Sequence[tuple[str, FloatArray, int]]) -> tuple[int, ...]:
+    """The broadcast of the batch (leading) dimensions of ``(name, array, n_tail)`` inputs."""
+    try:
+        return tuple(np.broadcast_shapes(*(a.shape[: a.ndim - t] for _, a, t in inputs)))
+    except ValueError:
+        shapes = ", ".join(f"`{name}` {a.shape[: a.ndim - t]}" for name, a, t in inputs)
+        raise ValueError(
+            f"Expected the batch (leading) dimensions of the inputs to broadcast, got {shapes}"
+        ) from None
 
 
 SHOWN_CHARS = 80
@@ -164,7 +176,7 @@ def not_rotation_cases(
     first bad case when ``on_invalid == "raise"``.
     """
     # Huge entries (1e308) overflow M M^T: inf is a fine verdict, the warning is not.
-    with np.errstate(invalid="ignore", over="ignore"):
+    with np.errstate(all="ignore"):
         err = np.abs(m @ np.swapaxes(m, -1, -2) - np.eye(3)).max(axis=(-2, -1))
         det = np.linalg.det(m) if m.size else np.ones(m.shape[:-2])
     bad = ~(err <= ORTHONORMAL_TOL) | ~(det > 0.0)
@@ -181,17 +193,33 @@ def not_rotation_cases(
 
 
 def rotation_input(name: str, value: object, form: str) -> FloatArray:
-    """``(..., 3, 3)`` rotation matrices; NaN or inf ones pass (their results are NaN),
-    finite ones that are not rotations to 1e-6 raise."""
+    """``(..., 3, 3)`` rotation matrices; one holding NaN or inf becomes all NaN (its
+    results are NaN, and its finite entries cannot overflow anything), a finite one that
+    is not a rotation to 1e-6 raises."""
     m = as_float_array(name, value, (3, 3), form)
     nonfinite = nonfinite_cases(name, m, 2, "nan")
     not_rotation_cases(name, m, "raise", ~nonfinite)
+    if nonfinite.any():
+        m = np.where(nonfinite[..., None, None], np.nan, m)
     return m
+
+
+def power_of_two_scale(big: FloatArray) -> FloatArray:
+    """The power of two that brings ``big`` (>= 0) into [0.5, 1): multiplying by it is
+    exact.  Clamped to 2^+-1020 so that it is itself a normal float (a subnormal ``big``
+    then comes only up to about 1e-17, which squares without underflow)."""
+    _, exponent = np.frexp(big)
+    return np.ldexp(1.0, np.clip(-exponent, -1020, 1020))
 
 
 def vector_length(v: FloatArray) -> FloatArray:
     """``|v|`` of ``(..., 3)`` vectors without overflow or underflow (1e200 or 1e-200 long)."""
-    big = np.abs(v).max(axis=-1)
-    _, exponent = np.frexp(big)
-    scale = np.ldexp(1.0, -exponent)[..., None]  # exact: a power of two
-    return np.sqrt(np.sum((v * scale) ** 2, axis=-1)) / scale[..., 0]
+    scale = power_of_two_scale(np.abs(v).max(axis=-1))[..., None]
+    with np.errstate(over="ignore"):  # longer than the largest float: inf, as it should be
+        return np.sqrt(np.sum((v * scale) ** 2, axis=-1)) / scale[..., 0]
+
+
+def unit_vectors(v: FloatArray) -> FloatArray:
+    """``v / |v|`` of ``(..., 3)`` nonzero finite vectors of any length, without overflow."""
+    scaled = v * power_of_two_scale(np.abs(v).max(axis=-1))[..., None]
+    return scaled / np.sqrt(np.sum(scaled * scaled, axis=-1, keepdims=True))

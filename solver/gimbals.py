@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .checks import as_float_array, rotation_input
+from .checks import as_float_array, batch_shape, rotation_input
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -159,6 +159,15 @@ def smnb(gimbals: npt.ArrayLike) -> FloatArray:
 
 
 def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
+    """:func:`_arctrig` for any input: NaN or inf give NaN without a warning."""
+    s_arr = as_float_array("s", s, (), "a sine")
+    c_arr = as_float_array("c", c, (), "a cosine")
+    batch_shape([("s", s_arr, 0), ("c", c_arr, 0)])
+    with np.errstate(invalid="ignore"):
+        return _arctrig(s_arr, c_arr)
+
+
+def _arctrig(s: FloatArray, c: FloatArray) -> FloatArray:
     """The 1969 note's FUNCTION ARCTRIG [S, C], branch for branch.
 
     For ``|S| >= 0.7072`` it returns ``SIGN(1, S) * ARCOS(C)``; otherwise
@@ -172,8 +181,6 @@ def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
     (Fortran's SIGN(1, -0.) is +1).  Output in [-pi, pi] radians (the ends by
     rounding only), broadcast shape of the inputs.
     """
-    s = as_float_array("s", s, (), "a sine")
-    c = as_float_array("c", c, (), "a cosine")
     # Branch choices as 0/1 factors: x * 1 and x * 0 are exact, and this is several
     # times faster than np.where on a batch.
     acos = (np.abs(s) >= ARCTRIG_SWITCH).astype(np.float64)  # IF (SP - 0.7072) 1, 2, 2
@@ -216,7 +223,7 @@ def extract_yzx(
     np.subtract(zd3 * a11, zd1 * a13, out=sc[1, 1])
     np.add(zd1 * a21, zd3 * a23, out=sc[0, 2])  # eq 16
     np.add(zd1 * a31, zd3 * a33, out=sc[1, 2])
-    y, z, x = arctrig(sc[0], sc[1])
+    y, z, x = _arctrig(sc[0], sc[1])
     return y, z, x, cos_z
 
 
@@ -238,8 +245,9 @@ def gimbals_from_smnb(m: npt.ArrayLike) -> FloatArray:
     """
     a = rotation_input("m", m, "a rotation matrix")
     f = a.reshape(-1, 3, 3)
-    i, mid, o, _ = extract_yzx(
-        f[:, 0, 0], f[:, 0, 1], f[:, 0, 2], f[:, 1, 0], f[:, 1, 2], f[:, 2, 0], f[:, 2, 2]
-    )
+    with np.errstate(invalid="ignore", over="ignore"):  # NaN or inf in, NaN out
+        i, mid, o, _ = extract_yzx(
+            f[:, 0, 0], f[:, 0, 1], f[:, 0, 2], f[:, 1, 0], f[:, 1, 2], f[:, 2, 0], f[:, 2, 2]
+        )
     out = np.stack([np.mod(i, 2 * np.pi), mid, np.mod(o, 2 * np.pi)], axis=-1)
     return out.reshape((*a.shape[:-2], 3))

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .checks import as_float_array, rotation_input
+from .checks import as_float_array, batch_shape, rotation_input
 from .gimbals import smnb
 from .rotations import rotation_angle
 
@@ -34,6 +34,7 @@ def torque_platform(refsmmat: npt.ArrayLike, torquing: npt.ArrayLike) -> FloatAr
     """The REFSMMAT after torquing: ``torquing_matrix(torquing) @ refsmmat``, ``(..., 3, 3)``."""
     r = rotation_input("refsmmat", refsmmat, "a rotation matrix, inertial to SM")
     t = torquing_matrix(torquing)
+    batch_shape([("refsmmat", r, 2), ("torquing", t, 2)])
     with np.errstate(invalid="ignore"):  # NaN of refused cases (inf * 0 is NaN too)
         return t @ r
 
@@ -42,5 +43,6 @@ def platform_error(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLike) -> 
     """Angle in radians ``(...)`` of the rotation between two platform orientations."""
     a = rotation_input("refsmmat", refsmmat, "a rotation matrix, inertial to SM")
     b = rotation_input("refsmmat_desired", refsmmat_desired, "a rotation matrix")
+    batch_shape([("refsmmat", a, 2), ("refsmmat_desired", b, 2)])
     with np.errstate(invalid="ignore"):  # NaN of refused cases (inf * 0 is NaN too)
         return rotation_angle(a @ np.swapaxes(b, -1, -2))

@@ -23,7 +23,13 @@ import numpy.typing as npt
 from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
-from .checks import as_float_array, check_both_or_neither, check_on_invalid, nonfinite_cases
+from .checks import (
+    as_float_array,
+    batch_shape,
+    check_both_or_neither,
+    check_on_invalid,
+    nonfinite_cases,
+)
 from .eigen import (
     DEGENERATE_SIN,
     SIN_GIMBAL_LOCK_WARN,
@@ -87,6 +93,7 @@ def _platform_ratio(
     cases = Cases("raise")
     rc = cases.add(names[0], as_float_array(names[0], refsmmat_csm, (3, 3), form), rotation=True)
     rl = cases.add(names[1], as_float_array(names[1], refsmmat_lm, (3, 3), form), rotation=True)
+    cases.freeze()  # the two broadcast, or a ValueError says they do not
     return rc @ np.swapaxes(rl, -1, -2)
 
 
@@ -139,6 +146,8 @@ def transfer_lm_gimbals(
     Cases("raise").add("csm_gimbals", g[..., None, :])
     index = _index(docking_index, check_finite=True)
     ratio = _platform_ratio(refsmmat_csm, refsmmat_lm, ("refsmmat_csm", "refsmmat_lm"))
+    batch = [("csm_gimbals", g, 1), ("docking_index", index, 0)]
+    batch_shape(batch + ([] if ratio is None else [("refsmmat_csm, refsmmat_lm", ratio, 2)]))
     m = _docking(index) @ smnb(g)
     if ratio is not None:
         m = m @ ratio
