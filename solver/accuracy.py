@@ -288,7 +288,19 @@ def predicted_docked_error(
 
     ``noise`` is ``"cdu"`` (quantization to whole CDU counts, sigma =
     count/sqrt(12)) or the standard deviation of Gaussian reading noise in
-    radians.  Other arguments as for :func:`solver.docked_torquing_angles`.
+    radians, at most :data:`SIGMA_MAX`.  Other arguments as for
+    :func:`solver.docked_torquing_angles`, refused as it refuses them.
+
+    Raises
+    ------
+    ValueError
+        Malformed input, as :func:`solver.docked_torquing_angles` says it.
+    solver.DegenerateGeometryError
+        Where the solver refuses the geometry for a 0/0 in an eigen axis or in
+        a frame (sin phi or sin theta below 1e-3): there is no solution whose
+        error could be predicted.  A required theta_Z near 90 deg is not
+        refused here: the error of the platform does not depend on how the
+        angles are read off.
     """
     sigma = _sigma(noise)
     jac = docked_jacobian(

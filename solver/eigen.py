@@ -287,6 +287,7 @@ def docked_torquing_angles(
     reading_error : float
         Largest error of one gimbal reading, radians (default half a CDU
         count, the quantization bound).  It sets the CSM/LM consistency test.
+        Any finite value >= 0: from pi / 12 on nothing can be flagged.
     on_invalid : {"raise", "nan"}
         "raise" (default): the first refused case raises.  "nan": refused cases
         come back as NaN with ``valid`` False and their ``reason`` bits.
