@@ -143,7 +143,7 @@ def _observations(
         # phi exactly 0 or 180 deg: the axis is 0/0; any unit vector stands in (the case is
         # refused, and a near-degenerate axis gets no weight).
         sv = np.where(norm[:, None] > 1e-150, sv, [1.0, 0.0, 0.0])
-        u, du = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
+        u, du, _ = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
         obs.append(u)
         dobs.append(du)
         sin_phi.append(0.5 * norm)
