@@ -106,14 +106,15 @@ def check_mode(mode: object, x_axis_attitude: object) -> tuple[int, int]:
     return m, xatt
 
 
-def check_nonnegative(
+def check_real(
     name: str,
     value: object,
-    what: str = "a finite angle >= 0 in radians",
+    what: str = "finite radians",
+    at_least: float = -math.inf,
     at_most: float = math.inf,
 ) -> float:
-    """A finite real number in [0, ``at_most``] as a float: not a bool, a string, NaN, inf
-    or an integer too large for a float.  ``what`` describes it in the message."""
+    """A finite real number in [``at_least``, ``at_most``] as a float: not a bool, a string,
+    NaN, inf or an integer too large for a float.  ``what`` describes it in the message."""
     e = math.nan
     real = isinstance(value, int | float | np.integer | np.floating) or (
         isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf"
@@ -123,9 +124,19 @@ def check_nonnegative(
             e = float(value)  # type: ignore[arg-type]
         except OverflowError:  # an int beyond float range
             e = math.nan
-    if not (math.isfinite(e) and 0.0 <= e <= at_most):
+    if not (math.isfinite(e) and at_least <= e <= at_most):
         raise ValueError(f"Expected `{name}` to be {what}, got {shown(value)}")
     return e
+
+
+def check_nonnegative(
+    name: str,
+    value: object,
+    what: str = "a finite angle >= 0 in radians",
+    at_most: float = math.inf,
+) -> float:
+    """A finite real number in [0, ``at_most``] as a float (see :func:`check_real`)."""
+    return check_real(name, value, what, 0.0, at_most)
 
 
 def check_both_or_neither(names: tuple[str, str], values: tuple[object, object], why: str) -> bool:

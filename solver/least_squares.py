@@ -41,7 +41,7 @@ import numpy.typing as npt
 
 from ._cases import Cases, prepare_refsmmat_option
 from .accuracy import _sigma, _unit_tangent, _vex, gimbal_axes
-from .checks import as_float_array, check_on_invalid
+from .checks import as_float_array, check_on_invalid, shown
 from .eigen import (
     DEGENERATE_SIN,
     EDGE,
@@ -251,14 +251,14 @@ def _block(rows: FloatArray | None, start: int, stop: int, sanitize: bool) -> Fl
 def _check_x_axes(value: object, k: int) -> tuple[int, ...]:
     form = f"a sequence of distinct attitude numbers 1 to {k} (1-based)"
     if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
-        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {value!r}")
+        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(value)}")
     out: list[int] = []
     for item in value:
         if isinstance(item, bool) or not isinstance(item, int | np.integer) or not 1 <= item <= k:
-            raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {list(value)!r}")
+            raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(list(value))}")
         out.append(int(item))
     if len(set(out)) != len(out):
-        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {list(value)!r}")
+        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(list(value))}")
     return tuple(out)
 
 

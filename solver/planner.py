@@ -36,7 +36,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .accuracy import predicted_docked_error
-from .checks import as_float_array
+from .checks import as_float_array, check_real, shown
 from .gimbals import gimbals_from_smnb, smnb
 from .least_squares import docked_least_squares
 from .rotations import random_unit_vectors, rotation_about
@@ -89,7 +89,7 @@ class PlanMode(enum.Enum):
         for m in cls:
             if type(key) is type(m.value) and key == m.value:
                 return m
-        raise ValueError(f'Expected `mode` to be 1, 2, "lsq" or a PlanMode, got {value!r}')
+        raise ValueError(f'Expected `mode` to be 1, 2, "lsq" or a PlanMode, got {shown(value)}')
 
 
 ATTITUDES = {PlanMode.MODE_1: (3, 3), PlanMode.MODE_2: (2, 2), PlanMode.LSQ: (3, 6)}
@@ -225,7 +225,7 @@ def _check_count(value: object, mode: PlanMode) -> int:
         want = f"{lo}" if lo == hi else f"{lo} to {hi}"
         raise ValueError(
             f"Expected `attitudes` to be {want} for mode {mode.value} (attitude 1 included), "
-            f"got {value!r}"
+            f"got {shown(value)}"
         )
     return int(value)
 
@@ -295,20 +295,11 @@ def plan_docked_maneuvers(
             f"Expected `csm_gimbals_start` to be one finite (IGA, MGA, OGA) triple in radians, "
             f"got {g0.tolist()}"
         )
-    try:
-        limit = float(max_mga)
-    except (TypeError, ValueError):
-        limit = float("nan")
+    what = "an angle in (0, 90) deg, in radians"
+    limit = check_real("max_mga", max_mga, what, 0.0, 90.0 * DEG)
     if not 0.0 < limit < 90.0 * DEG:
-        raise ValueError(
-            f"Expected `max_mga` to be an angle in (0, 90) deg, in radians, got {max_mga!r}"
-        )
-    try:
-        index = float(docking_index)
-    except (TypeError, ValueError):
-        index = float("nan")
-    if not np.isfinite(index):
-        raise ValueError(f"Expected `docking_index` to be finite radians, got {docking_index!r}")
+        raise ValueError(f"Expected `max_mga` to be {what}, got {shown(max_mga)}")
+    index = check_real("docking_index", docking_index)
     rc = _check_rotation("refsmmat_csm", refsmmat_csm, np.eye(3))
     rl = _check_rotation("refsmmat_lm", refsmmat_lm, rc)
     setup = _Setup(

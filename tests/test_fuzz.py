@@ -221,3 +221,44 @@ def test_building_blocks(data):
     for q in (solver.q1, solver.q2, solver.q3):
         call(q, s)
     call(solver.nominal_docking_matrix, s)
+
+
+@FUZZ
+@given(
+    st.data(),
+    st.sampled_from([(), (1,), (2,), (1, 3), (0,), (1, 1), "1", (True,)]),
+    scalars("cdu", 1e-5),
+    on_invalid,
+)
+def test_docked_least_squares(data, x_axes, noise, oi):
+    k = data.draw(st.sampled_from([2, 3, 4, 5]))
+    kw = {"x_axis_attitudes": x_axes, "noise": noise, "on_invalid": oi}
+    if data.draw(st.booleans()):
+        kw |= {
+            "refsmmat_csm": data.draw(rotations()),
+            "refsmmat_lm_desired": data.draw(rotations()),
+        }
+    csm, lm = data.draw(gimbals((k, 3))), data.draw(gimbals((k, 3)))
+    sol = call(solver.docked_least_squares, csm, lm, **kw)
+    if sol is not None:
+        finite_where_valid(sol, "torquing", "predicted_error")
+
+
+@settings(
+    max_examples=int(os.environ.get("FUZZ_PLANS", "12")), deadline=None
+)  # a plan is a search: a few cases suffice here
+@given(
+    st.data(),
+    st.sampled_from([None, 2, 3, 4, 7, 0, True, 3.0]),
+    st.sampled_from([1, 2, "lsq", 3, "mode1", None]),
+    scalars(1.2, 0.5),
+    scalars(0.0, 0.03),
+)
+def test_plan_docked_maneuvers(data, attitudes, mode, max_mga, index):
+    start = data.draw(gimbals((3,)))
+    kw = {"attitudes": attitudes, "mode": mode, "max_mga": max_mga, "docking_index": index}
+    if data.draw(st.booleans()):
+        kw |= {"refsmmat_csm": data.draw(rotations()), "refsmmat_lm": data.draw(rotations())}
+    plan = call(solver.plan_docked_maneuvers, start, **kw)
+    if plan is not None:
+        assert np.isfinite(plan.predicted_error) and plan.max_mga <= plan.max_mga_limit + 1e-9
