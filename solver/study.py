@@ -10,12 +10,15 @@ after torquing is measured against the truth and compared with
 :mod:`solver.accuracy`'s prediction.  The conventional transfer is run against
 navigation-base misalignment.
 
-Cases are simulated and solved in blocks, so memory stays bounded whatever the
-number of cases.
+Cases are drawn in blocks of :data:`BLOCK` (the draws of :func:`geometry_cases`, in its
+order), and each block is simulated, solved and measured by :mod:`solver._pipeline`,
+component-major, in cache-sized chunks, on every core, while the next blocks are drawn;
+memory stays bounded whatever the number of cases.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -23,12 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from . import accuracy
+from . import _pipeline, accuracy
 from . import simulate as sim
-from .eigen import docked_torquing_angles
-from .platform import platform_error, torque_platform
 from .rotations import random_rotations, random_unit_vectors, rotation_from_vector
-from .transfer import transfer_torquing_angles
 from .units import ARCSEC, CDU_SIGMA, DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -37,7 +37,7 @@ PHI_DEG = (10.0, 30.0, 60.0, 90.0, 150.0)
 THETA_DEG = (10.0, 30.0, 60.0, 90.0)
 MISALIGNMENT_DEG = (0.0, 0.01, 0.1, 0.3, 1.0, 3.0, 10.0)
 BLOCK = 20_000
-"""Cases simulated and solved at a time."""
+"""Cases drawn at a time (it fixes the order of the random numbers, so a seed's cases)."""
 PREDICTED_SAMPLE = 2_000
 """Cases per cell whose predicted error is computed (it is smooth across a cell)."""
 
@@ -118,11 +118,11 @@ class _Tally:
         self.max = 0.0
         self.n = 0
 
-    def add(self, residual: FloatArray) -> None:
-        r = residual[np.isfinite(residual)]
-        self.sq += float(np.sum(r * r))
-        self.max = max(self.max, float(r.max(initial=0.0)))
-        self.n += r.size
+    def merge(self, block: _pipeline.BlockResult) -> None:
+        """Add a block's tally (:func:`solver._pipeline.tally` of its residuals)."""
+        self.sq += block.sq
+        self.max = max(self.max, block.max)
+        self.n += block.n
 
     def rms(self) -> float:
         return math.sqrt(self.sq / self.n) if self.n else math.nan
@@ -184,28 +184,95 @@ def _rotate_onto(pair: FloatArray, target: FloatArray) -> FloatArray:
     return np.einsum("nij,nkj->nki", rot, pair)
 
 
+def _sigma(noise: Noise) -> float:
+    return noise.sigma if noise.kind == "gauss" else 0.0
+
+
+def _submit_docked(
+    pipe: _pipeline.Pipeline,
+    rng: np.random.Generator,
+    cases: int,
+    phi_deg: float,
+    theta_deg: float,
+    mode: int,
+    noise: Noise,
+) -> Callable[[], Cell]:
+    """Draw a cell's blocks here and hand them to the pipeline; returns the cell's finisher."""
+    k = 3 if mode == 1 else 2
+
+    def predict(csm: FloatArray, lm: FloatArray) -> FloatArray:
+        pred = accuracy.predicted_docked_error(csm, lm, mode=mode, noise=noise.prediction())
+        return pred.total**2
+
+    futures = []
+    have = 0
+    for n in _blocks(cases):
+        draws = _pipeline.draw_docked(rng, n, mode, _sigma(noise))
+        chunk = functools.partial(
+            _pipeline.docked_chunk,
+            draws,
+            mode=mode,
+            phi=phi_deg * DEG,
+            theta=theta_deg * DEG,
+            quantize=noise.kind == "cdu",
+        )
+        keep = max(0, min(n, PREDICTED_SAMPLE - have))  # the first cases give the prediction
+        have += keep
+        futures.append(pipe.submit(_pipeline.run_block, chunk, n, keep, k, predict))
+
+    def finish() -> Cell:
+        tally = _Tally()
+        pred_sq: list[FloatArray] = []
+        for f in futures:
+            block = f.result()
+            tally.merge(block)
+            if block.predicted_sq is not None:
+                pred_sq.append(block.predicted_sq)
+        predicted = math.sqrt(float(np.mean(np.concatenate(pred_sq)))) / ARCSEC
+        return Cell(phi_deg, theta_deg, tally.rms(), tally.max, predicted, tally.n)
+
+    return finish
+
+
+def _submit_conventional(
+    pipe: _pipeline.Pipeline,
+    rng: np.random.Generator,
+    cases: int,
+    misalignment_deg: float,
+    noise: Noise,
+) -> Callable[[], Row]:
+    futures = []
+    for n in _blocks(cases):
+        draws = _pipeline.draw_conventional(rng, n, _sigma(noise))
+        chunk = functools.partial(
+            _pipeline.conventional_chunk,
+            draws,
+            misalignment_deg=misalignment_deg,
+            quantize=noise.kind == "cdu",
+        )
+        futures.append(pipe.submit(_pipeline.run_block, chunk, n))
+
+    def finish() -> Row:
+        tally = _Tally()
+        for f in futures:
+            tally.merge(f.result())
+        predicted = math.hypot(misalignment_deg * 3600.0, math.sqrt(6.0) * noise.sigma / ARCSEC)
+        return Row(misalignment_deg, tally.rms(), tally.max, predicted, tally.n)
+
+    return finish
+
+
 def docked_cell(
     rng: np.random.Generator, cases: int, phi_deg: float, theta_deg: float, mode: int, noise: Noise
 ) -> Cell:
-    """Monte Carlo of one geometry cell, with the predicted error on a sample of it."""
-    tally = _Tally()
-    pred_sq: list[FloatArray] = []
-    for n in _blocks(cases):
-        r = geometry_cases(rng, n, phi_deg * DEG, theta_deg * DEG, mode, noise)
-        sol = docked_torquing_angles(r.csm_gimbals, r.lm_gimbals, mode=mode, on_invalid="nan")
-        tally.add(
-            platform_error(torque_platform(r.refsmmat_lm, sol.torquing), r.refsmmat_lm_desired)
-            / ARCSEC
-        )
-        have = sum(p.size for p in pred_sq)
-        if have < PREDICTED_SAMPLE:
-            m = min(n, PREDICTED_SAMPLE - have)
-            pred = accuracy.predicted_docked_error(
-                r.csm_gimbals[:m], r.lm_gimbals[:m], mode=mode, noise=noise.prediction()
-            )
-            pred_sq.append(pred.total**2)
-    predicted = math.sqrt(float(np.mean(np.concatenate(pred_sq)))) / ARCSEC
-    return Cell(phi_deg, theta_deg, tally.rms(), tally.max, predicted, tally.n)
+    """Monte Carlo of one geometry cell, with the predicted error on a sample of it.
+
+    The cases are those of :func:`geometry_cases` block by block (the same draws), solved
+    with :func:`solver.docked_torquing_angles`'s kernel and measured as
+    :func:`solver.platform_error` measures, all in :mod:`solver._pipeline`.
+    """
+    with _pipeline.Pipeline() as pipe:
+        return _submit_docked(pipe, rng, cases, phi_deg, theta_deg, mode, noise)()
 
 
 def conventional_row(
@@ -218,28 +285,8 @@ def conventional_row(
     errors; every gimbal axis is a unit vector, so the noise part has RMS
     ``sigma sqrt(6)`` and the two add in quadrature.
     """
-    tally = _Tally()
-    for n in _blocks(cases):
-        mis = random_unit_vectors(rng, (n,)) * misalignment_deg * DEG
-        index = rng.uniform(-np.pi, np.pi, n)
-        r = sim.simulate_docked(
-            random_rotations(rng, (n, 1)),
-            refsmmat_csm=random_rotations(rng, (n,)),
-            refsmmat_lm=random_rotations(rng, (n,)),
-            misalignment=mis,
-            docking_index=index,
-            rng=rng,
-            **noise.options(),  # type: ignore[arg-type]
-        )
-        sol = transfer_torquing_angles(
-            r.csm_gimbals[:, 0], r.lm_gimbals[:, 0], docking_index=index, on_invalid="nan"
-        )
-        tally.add(
-            platform_error(torque_platform(r.refsmmat_lm, sol.torquing), r.refsmmat_lm_desired)
-            / ARCSEC
-        )
-    predicted = math.hypot(misalignment_deg * 3600.0, math.sqrt(6.0) * noise.sigma / ARCSEC)
-    return Row(misalignment_deg, tally.rms(), tally.max, predicted, tally.n)
+    with _pipeline.Pipeline() as pipe:
+        return _submit_conventional(pipe, rng, cases, misalignment_deg, noise)()
 
 
 def run(
@@ -249,30 +296,49 @@ def run(
     seed: int = 1969,
     progress: Callable[[int, int, str], None] | None = None,
 ) -> Study:
-    """The whole study: ``cases`` Monte Carlo cases spread evenly over every cell."""
+    """The whole study: ``cases`` Monte Carlo cases spread evenly over every cell.
+
+    One pipeline serves every cell: this thread draws each cell's random numbers in turn
+    (the order fixes the cases a seed gives) while the pool simulates, solves and measures
+    the blocks drawn before.
+    """
     rng = np.random.default_rng(seed)
     grid = [(p, t) for p in PHI_DEG for t in THETA_DEG]
     jobs = len(grid) * 2 + len(MISALIGNMENT_DEG)
     per = max(1, cases // jobs)
+    pending: list[tuple[Callable[[], Cell | Row], list[Cell | Row], str]] = []
     done = 0
 
-    def tick(what: str) -> None:
+    def settle(keep: int) -> None:
+        """Finish every pending job but the last ``keep``, in order, ticking the progress."""
         nonlocal done
-        done += 1
-        if progress is not None:
-            progress(done, jobs, what)
+        while len(pending) > keep:
+            finish, out, what = pending.pop(0)
+            out.append(finish())
+            done += 1
+            if progress is not None:
+                progress(done, jobs, what)
 
-    mode1: list[Cell] = []
-    mode2: list[Cell] = []
-    for mode, out in ((1, mode1), (2, mode2)):
-        for p, t in grid:
-            out.append(docked_cell(rng, per, p, t, mode, noise))
-            tick(f"mode {mode}, phi {p:g}, theta {t:g}")
-    rows = []
-    for m in MISALIGNMENT_DEG:
-        rows.append(conventional_row(rng, per, m, noise))
-        tick(f"conventional, misalignment {m:g} deg")
-    return Study(noise, tuple(mode1), tuple(mode2), tuple(rows))
+    mode1: list[Cell | Row] = []
+    mode2: list[Cell | Row] = []
+    rows: list[Cell | Row] = []
+    with _pipeline.Pipeline() as pipe:
+        for mode, out in ((1, mode1), (2, mode2)):
+            for p, t in grid:
+                finish = _submit_docked(pipe, rng, per, p, t, mode, noise)
+                pending.append((finish, out, f"mode {mode}, phi {p:g}, theta {t:g}"))
+                settle(1)
+        for m in MISALIGNMENT_DEG:
+            row = _submit_conventional(pipe, rng, per, m, noise)
+            pending.append((row, rows, f"conventional, misalignment {m:g} deg"))
+            settle(1)
+        settle(0)
+    return Study(
+        noise,
+        tuple(x for x in mode1 if isinstance(x, Cell)),
+        tuple(x for x in mode2 if isinstance(x, Cell)),
+        tuple(x for x in rows if isinstance(x, Row)),
+    )
 
 
 def to_json(study: Study) -> dict[str, list[dict[str, float]]]:

@@ -1,0 +1,524 @@
+"""Simulate, solve and measure in one pass over a batch: the Monte Carlo pipeline.
+
+The accuracy study and large batches of :func:`solver.simulate.simulate_docked`
+run through here.  Like the solvers' kernels (:mod:`solver._components`,
+:mod:`solver._batch`) everything is component-major: a batch of 3-vectors is
+``(3, m)``, of 3x3 matrices ``(3, 3, m)``, so each formula is one numpy pass
+over a chunk of a few thousand cases, and chunks run on every core.
+
+The simulation here is the ground-truth simulator's (``solver.simulate``), the
+same formulas written component-major: random rotations from normalized
+Gaussian quaternions, rotations by Rodrigues' formula, the nominal docking
+``Q_X(-(300 deg + index)) diag(-1, 1, -1)`` turned by the misalignment, and
+gimbal readings read back with atan2 of other matrix elements than the 1969
+note's eqs 13-16.  It shares nothing with the method under test but eq 1.
+
+Random numbers are drawn on the calling thread in exactly the order, shapes and
+calls of the plain code (``study.geometry_cases`` and ``simulate_docked``), so
+a seed gives the same cases; only the arithmetic moved into the workers.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _components as c
+from . import eigen, transfer
+from ._batch import Outputs, workers
+from .gimbals import sin_cos, smnb_from_trig
+from .units import ARCSEC, CDU_COUNT, DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+TWO_PI = 2.0 * np.pi
+CHUNK = 4096
+"""Cases per kernel call: a chunk's temporaries stay in the cache."""
+OGA_OFFSET = 300.0 * DEG
+
+
+# --- component-major building blocks ---------------------------------------------------------
+
+
+def quaternion_rotations(q: FloatArray) -> FloatArray:
+    """Rotation matrices ``(3, 3, m)`` of Gaussian quaternions ``(4, m)`` (w, x, y, z), as
+    :func:`solver.rotations.random_rotations` builds them (normalized first)."""
+    norm = np.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    w, x, y, z = q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm
+    out = np.empty((3, 3, q.shape[-1]))
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    out[0, 0] = 1.0 - 2.0 * (yy + zz)
+    out[0, 1] = 2.0 * (xy - wz)
+    out[0, 2] = 2.0 * (xz + wy)
+    out[1, 0] = 2.0 * (xy + wz)
+    out[1, 1] = 1.0 - 2.0 * (xx + zz)
+    out[1, 2] = 2.0 * (yz - wx)
+    out[2, 0] = 2.0 * (xz - wy)
+    out[2, 1] = 2.0 * (yz + wx)
+    out[2, 2] = 1.0 - 2.0 * (xx + yy)
+    return out
+
+
+def unit_rows(v: FloatArray) -> FloatArray:
+    """``v / |v|`` for ``(3, m)`` vectors."""
+    return v * (1.0 / np.sqrt(c.dot(v, v)))
+
+
+def turn(v: FloatArray, u: FloatArray, cos: FloatArray | float, sin: FloatArray | float) -> FloatArray:
+    """Vectors ``v`` (3, m) turned about unit axes ``u`` (3, m) by the angle of (cos, sin),
+    right-handed (Rodrigues): ``cos v + sin u x v + (1 - cos)(u . v) u``."""
+    k = (1.0 - cos) * c.dot(u, v)
+    out = c.cross(u, v)
+    out *= sin
+    out += cos * v
+    out += k * u
+    return out
+
+
+def rotation_matrices(v: FloatArray) -> FloatArray:
+    """Active rotation matrices ``(3, 3, m)`` of rotation vectors ``(3, m)`` (Rodrigues, with
+    the series of :func:`solver.rotations.rotation_from_vector` for tiny angles)."""
+    sq = c.dot(v, v)
+    angle = np.sqrt(sq)
+    small = angle < 1e-8
+    safe = np.where(small, 1.0, angle)
+    a = np.where(small, 1.0 - sq / 6.0, np.sin(angle) / safe)
+    b = np.where(small, 0.5 - sq / 24.0, (1.0 - np.cos(angle)) / (safe * safe))
+    x, y, z = v
+    out = np.empty((3, 3, v.shape[-1]))
+    out[0, 0] = 1.0 - b * (y * y + z * z)
+    out[1, 1] = 1.0 - b * (x * x + z * z)
+    out[2, 2] = 1.0 - b * (x * x + y * y)
+    bxy, bxz, byz = b * x * y, b * x * z, b * y * z
+    ax, ay, az = a * x, a * y, a * z
+    out[0, 1], out[1, 0] = bxy - az, bxy + az
+    out[0, 2], out[2, 0] = bxz + ay, bxz - ay
+    out[1, 2], out[2, 1] = byz - ax, byz + ax
+    return out
+
+
+def docking_matrices(mis: FloatArray | None, index: FloatArray) -> FloatArray:
+    """CSM NB to LM NB, ``Mis^T N`` ``(3, 3, m)``: the nominal docking
+    ``N = Q_X(roll) diag(-1, 1, -1)``, ``roll = -(300 deg + index)``, turned by the
+    misalignment rotation vector ``mis`` (3, m) in LM NB axes (None: no misalignment)."""
+    roll = -(OGA_OFFSET + index)
+    cr, sr = np.cos(roll), np.sin(roll)
+    # N = [[-1, 0, 0], [0, cr, sr], [0, sr, -cr]].
+    m = index.shape[-1]
+    out = np.empty((3, 3, m))
+    if mis is None:
+        out[0] = 0.0
+        out[0, 0] = -1.0
+        out[1, 0] = out[2, 0] = 0.0
+        out[1, 1], out[1, 2], out[2, 1], out[2, 2] = cr, sr, sr, -cr
+        return out
+    t = rotation_matrices(mis)  # D[i, j] = sum_k Mis[k, i] N[k, j]
+    for i in range(3):
+        out[i, 0] = -t[0, i]
+        out[i, 1] = cr * t[1, i] + sr * t[2, i]
+        out[i, 2] = sr * t[1, i] - cr * t[2, i]
+    return out
+
+
+def wrap_turn(x: FloatArray) -> None:
+    """``x = np.mod(x, 2 pi)`` in place, the same numbers: for |x| < 2 pi that is ``x + 2 pi``
+    below 0 and ``x`` (with -0 made +0) above, without np.mod's cost."""
+    if x.size and -TWO_PI < x.min() and x.max() < TWO_PI:
+        x += (x < 0.0) * TWO_PI
+    else:
+        np.mod(x, TWO_PI, out=x)
+
+
+def read_gimbals(
+    pairs: list[tuple[FloatArray, FloatArray]],
+    noise: FloatArray | None,
+    quantize: bool,
+) -> FloatArray:
+    """Gimbal readings ``(3, L, m)`` (IGA, MGA, OGA) of L (attitude, REFSMMAT) pairs, each
+    ``(3, 3, m)``: ``SMNB = B REFSMMAT^T``, read back as the simulator does,
+    ``MGA = atan2(S12, |(S11, S13)|)``, ``IGA = atan2(-S13, S11)``, ``OGA = atan2(-S32, S22)``;
+    then the noise ``(3, L, m)`` added, rounding to whole CDU counts, and IGA, OGA in [0, 2 pi).
+    """
+    m = pairs[0][0].shape[-1]
+    e = np.empty((5, len(pairs), m))
+    for j, (b, r) in enumerate(pairs):
+        # S[i, l] = B[i] . R[l]: row 1 (three elements), S22 and S32.
+        for slot, (i, l) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (2, 1))):
+            o = e[slot, j]
+            np.multiply(b[i, 0], r[l, 0], out=o)
+            o += b[i, 1] * r[l, 1]
+            o += b[i, 2] * r[l, 2]
+    g = np.empty((3, len(pairs), m))
+    h = np.multiply(e[0], e[0])
+    h += e[2] * e[2]
+    np.sqrt(h, out=h)
+    np.arctan2(e[1], h, out=g[1])
+    np.negative(e[2], out=e[2])
+    np.arctan2(e[2], e[0], out=g[0])
+    np.negative(e[4], out=e[4])
+    np.arctan2(e[4], e[3], out=g[2])
+    if noise is not None:
+        g += noise
+    if quantize:
+        g /= CDU_COUNT
+        np.round(g, out=g)
+        g *= CDU_COUNT
+    wrap_turn(g[0])
+    wrap_turn(g[2])
+    return g
+
+
+def _attitudes(start: FloatArray, turns: list[tuple[FloatArray, float, float]]) -> list[FloatArray]:
+    """Attitudes of the maneuver ``B_{j+1} = B_j Rot(u_j, phi_j)^T``: each row of B (a body
+    axis in inertial space) turned actively about the inertial axis."""
+    out = [start]
+    for u, cos, sin in turns:
+        b = out[-1]
+        nxt = np.empty_like(b)
+        for i in range(3):
+            nxt[i] = turn(b[i], u, cos, sin)
+        out.append(nxt)
+    return out
+
+
+# --- simulate_docked on a chunk -------------------------------------------------------------
+
+
+def simulate_kernel(
+    b_csm: FloatArray,
+    r_csm: FloatArray,
+    r_lm: FloatArray,
+    mis: FloatArray,
+    index: FloatArray,
+    flex: FloatArray | None,
+    noise_csm: FloatArray | None,
+    noise_lm: FloatArray | None,
+    *,
+    vehicles: str,
+    quantize: bool,
+) -> Outputs:
+    """:func:`solver.simulate.simulate_docked` on a component-major chunk.
+
+    ``b_csm`` (k, 3, 3, m), ``r_*`` (3, 3, m), ``mis`` (3, m), ``index`` (m,), ``flex``
+    (k, 3, m), noises (k, 3, m); a batch of 1 broadcasts.  ``vehicles`` is "both", "csm"
+    or "lm": which readings to produce.  Outputs ``csm`` and ``lm`` (k, 3, m) readings and
+    ``lm_attitudes`` (k, 3, 3, m).
+    """
+    m = max(x.shape[-1] for x in (b_csm, r_csm, r_lm, mis, index))
+    k = b_csm.shape[0]
+    b_csm = np.broadcast_to(b_csm, (*b_csm.shape[:-1], m))
+    pairs: list[tuple[FloatArray, FloatArray]] = []
+    noises: list[FloatArray] = []
+    out: Outputs = {}
+    if vehicles in ("both", "csm"):
+        r = np.broadcast_to(r_csm, (3, 3, m))
+        pairs += [(b_csm[j], r) for j in range(k)]
+        if noise_csm is not None:
+            noises.append(np.broadcast_to(noise_csm, (k, 3, m)))
+    if vehicles in ("both", "lm"):
+        d = docking_matrices(np.broadcast_to(mis, (3, m)), np.broadcast_to(index, (m,)))
+        b_lm = np.empty((k, 3, 3, m))
+        for j in range(k):
+            b_lm[j] = c.times(d, b_csm[j])
+            if flex is not None:
+                f = rotation_matrices(np.broadcast_to(flex[j], (3, m)))
+                b_lm[j] = c.transpose_times(f, b_lm[j])
+        r = np.broadcast_to(r_lm, (3, 3, m))
+        pairs += [(b_lm[j], r) for j in range(k)]
+        out["lm_attitudes"] = b_lm
+        if noise_lm is not None:
+            noises.append(np.broadcast_to(noise_lm, (k, 3, m)))
+    noise = None
+    if noises:
+        noise = np.concatenate(noises, axis=0).transpose(1, 0, 2)
+    g = read_gimbals(pairs, noise, quantize).transpose(1, 0, 2)  # (L, 3, m)
+    if vehicles == "both":
+        out["csm"], out["lm"] = g[:k], g[k:]
+    else:
+        out[vehicles] = g
+    return out
+
+
+# --- the study's cases on a chunk -----------------------------------------------------------
+
+
+@dataclass
+class DockedDraws:
+    """The random numbers of a block of study cases, batch-first, drawn as
+    ``study.geometry_cases`` draws them."""
+
+    q_start: FloatArray
+    a: FloatArray
+    p: FloatArray
+    mis_dir: FloatArray | None
+    mis_mag: FloatArray | None
+    q_csm: FloatArray
+    q_lm: FloatArray
+    index: FloatArray
+    noise_csm: FloatArray | None
+    noise_lm: FloatArray | None
+
+    @property
+    def n(self) -> int:
+        return int(self.index.shape[0])
+
+
+def draw_docked(rng: np.random.Generator, n: int, mode: int, sigma: float) -> DockedDraws:
+    """The draws of ``study.geometry_cases(rng, n, ..., mode, noise)``, call for call:
+    the start rotation, the axis pair, (mode 1) the misalignment's direction and size, the two
+    platforms, the docking index, then (Gaussian noise) the CSM and the LM reading noise."""
+    q_start = rng.standard_normal((n, 4))  # random_rotations
+    a = rng.standard_normal((n, 3))  # axes_at_angle
+    p = rng.standard_normal((n, 3))
+    mis_dir = mis_mag = None
+    if mode == 1:
+        mis_dir = rng.standard_normal((n, 3))  # random_unit_vectors
+        mis_mag = rng.uniform(0, 10 * DEG, (n, 1))
+    q_csm = rng.standard_normal((n, 4))
+    q_lm = rng.standard_normal((n, 4))
+    index = rng.uniform(-np.pi, np.pi, n)
+    noise_csm = noise_lm = None
+    if sigma > 0.0:
+        k = 3 if mode == 1 else 2
+        noise_csm = rng.normal(0.0, sigma, (n, k, 3))
+        noise_lm = rng.normal(0.0, sigma, (n, k, 3))
+    return DockedDraws(q_start, a, p, mis_dir, mis_mag, q_csm, q_lm, index, noise_csm, noise_lm)
+
+
+def _cm(x: FloatArray | None, lo: int, hi: int) -> FloatArray | None:
+    """Rows lo:hi of a batch-first array, component-major."""
+    return None if x is None else np.ascontiguousarray(np.moveaxis(x[lo:hi], 0, -1))
+
+
+def _noise_cm(x: FloatArray | None, lo: int, hi: int) -> FloatArray | None:
+    """Rows lo:hi of batch-first noise (n, k, 3) as (3, k, m)."""
+    return None if x is None else np.ascontiguousarray(x[lo:hi].transpose(2, 1, 0))
+
+
+def _residual(
+    torquing: FloatArray, r_lm: FloatArray, r_des: FloatArray, refused: npt.NDArray[np.bool_]
+) -> FloatArray:
+    """Angle (arcsec) between the torqued LM platform ``Q3(x) Q2(z) Q1(y) REFSMMAT_LM`` and the
+    desired one, as :func:`solver.platform_error` measures it (atan2 of the skew part and the
+    trace of ``E = T REFSMMAT_LM REFSMMAT_des^T``); NaN where the solver refused the case."""
+    t = smnb_from_trig(*sin_cos(torquing[[1, 2, 0]]))  # the gimbal order: inner Y, middle Z, X
+    u = c.times(t, r_lm)
+    e = np.empty((3, 3, u.shape[-1]))
+    for i in range(3):
+        for j in range(3):
+            o = e[i, j]
+            np.multiply(u[i, 0], r_des[j, 0], out=o)
+            o += u[i, 1] * r_des[j, 1]
+            o += u[i, 2] * r_des[j, 2]
+    sx = e[2, 1] - e[1, 2]
+    sy = e[0, 2] - e[2, 0]
+    sz = e[1, 0] - e[0, 1]
+    sin2 = np.sqrt(sx * sx + sy * sy + sz * sz)
+    cos2 = e[0, 0] + e[1, 1] + e[2, 2] - 1.0
+    out = np.arctan2(sin2, cos2)
+    out /= ARCSEC
+    out[refused] = np.nan
+    return out
+
+
+def docked_chunk(
+    d: DockedDraws,
+    lo: int,
+    hi: int,
+    *,
+    mode: int,
+    phi: float,
+    theta: float,
+    quantize: bool,
+) -> tuple[FloatArray, FloatArray]:
+    """Cases lo:hi of a block: simulate, solve (the eigen vector method's kernel), and the
+    residual platform error.  Returns (residual arcsec (m,), readings (3, 2k, m))."""
+    start = quaternion_rotations(_cm(d.q_start, lo, hi))  # type: ignore[arg-type]
+    a = unit_rows(_cm(d.a, lo, hi))  # type: ignore[arg-type]
+    p = _cm(d.p, lo, hi)
+    assert p is not None
+    p -= c.dot(p, a) * a
+    p = unit_rows(p)
+    cos_t, sin_t = np.cos(theta), np.sin(theta)
+    b = cos_t * a + sin_t * p  # the second axis, theta from the first
+    cos_p, sin_p = float(np.cos(phi)), float(np.sin(phi))
+    if mode == 1:
+        # Unit again, as simulate.maneuver's rotation_about makes its axes.
+        atts = _attitudes(start, [(unit_rows(a), cos_p, sin_p), (unit_rows(b), cos_p, sin_p)])
+        mis = _cm(d.mis_dir, lo, hi)
+        assert mis is not None and d.mis_mag is not None
+        mis = unit_rows(mis) * d.mis_mag[lo:hi, 0]
+    else:
+        # The rotation axis is theta from the docked X axis (LM +X = CSM -X, row 1 of B):
+        # the pair turned rigidly (about a x X) so that its first axis is X.
+        x = -start[0]
+        v = c.cross(a, x)
+        s = np.sqrt(c.dot(v, v))
+        k = v * (1.0 / np.where(s > 0, s, 1.0))
+        axis = unit_rows(turn(b, k, c.dot(a, x), s))
+        atts = _attitudes(start, [(axis, cos_p, sin_p)])
+        mis = None
+    r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))  # type: ignore[arg-type]
+    r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))  # type: ignore[arg-type]
+    dock = docking_matrices(mis, d.index[lo:hi])
+    pairs = [(att, r_csm) for att in atts] + [(c.times(dock, att), r_lm) for att in atts]
+    noise = None
+    if d.noise_csm is not None:
+        noise = np.concatenate(
+            [_noise_cm(d.noise_csm, lo, hi), _noise_cm(d.noise_lm, lo, hi)],  # type: ignore[list-item]
+            axis=1,
+        )
+    g = read_gimbals(pairs, noise, quantize)
+    kk = len(atts)
+    res = eigen._kernel(  # batch-first views; the kernel copies them component-major
+        g[:, :kk].transpose(2, 1, 0),
+        g[:, kk:].transpose(2, 1, 0),
+        None,
+        mode=mode,
+        x_axis_attitude=1,
+        reading_error=CDU_COUNT / 2,
+    )
+    refused = (res["reason"] != 0) | res["nonfinite"]
+    return _residual(res["torquing"], r_lm, r_csm, refused), g
+
+
+@dataclass
+class ConventionalDraws:
+    """The random numbers of a block of the conventional rows, drawn as
+    ``study.conventional_row`` draws them."""
+
+    mis_dir: FloatArray
+    index: FloatArray
+    q_att: FloatArray
+    q_csm: FloatArray
+    q_lm: FloatArray
+    noise_csm: FloatArray | None
+    noise_lm: FloatArray | None
+
+    @property
+    def n(self) -> int:
+        return int(self.index.shape[0])
+
+
+def draw_conventional(rng: np.random.Generator, n: int, sigma: float) -> ConventionalDraws:
+    """The draws of ``study.conventional_row`` for a block, call for call."""
+    mis_dir = rng.standard_normal((n, 3))
+    index = rng.uniform(-np.pi, np.pi, n)
+    q_att = rng.standard_normal((n, 1, 4))
+    q_csm = rng.standard_normal((n, 4))
+    q_lm = rng.standard_normal((n, 4))
+    noise_csm = noise_lm = None
+    if sigma > 0.0:
+        noise_csm = rng.normal(0.0, sigma, (n, 1, 3))
+        noise_lm = rng.normal(0.0, sigma, (n, 1, 3))
+    return ConventionalDraws(mis_dir, index, q_att, q_csm, q_lm, noise_csm, noise_lm)
+
+
+def conventional_chunk(
+    d: ConventionalDraws, lo: int, hi: int, *, misalignment_deg: float, quantize: bool
+) -> tuple[FloatArray, None]:
+    """Cases lo:hi of a conventional block: one attitude simulated, the conventional
+    transfer's kernel, the residual (arcsec)."""
+    att = quaternion_rotations(_cm(d.q_att[:, 0], lo, hi))  # type: ignore[arg-type]
+    r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))  # type: ignore[arg-type]
+    r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))  # type: ignore[arg-type]
+    mis = _cm(d.mis_dir, lo, hi)
+    assert mis is not None
+    mis = unit_rows(mis) * misalignment_deg * DEG  # in the plain code's order
+    index = d.index[lo:hi]
+    pairs = [(att, r_csm), (c.times(docking_matrices(mis, index), att), r_lm)]
+    noise = None
+    if d.noise_csm is not None:
+        noise = np.concatenate(
+            [_noise_cm(d.noise_csm, lo, hi), _noise_cm(d.noise_lm, lo, hi)],  # type: ignore[list-item]
+            axis=1,
+        )
+    g = read_gimbals(pairs, noise, quantize)
+    res = transfer._kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
+    return _residual(res["torquing"], r_lm, r_csm, res["reason"] != 0), None
+
+
+# --- running blocks on every core -----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BlockResult:
+    """A block's residual tally (the plain study's ``_Tally.add`` on the whole block) and,
+    if asked, the batch-first readings of its first cases."""
+
+    sq: float
+    max: float
+    n: int
+    predicted_sq: FloatArray | None
+
+
+def tally(residual: FloatArray) -> tuple[float, float, int]:
+    """Sum of squares, maximum and count of the finite residuals of a block."""
+    r = residual[np.isfinite(residual)]
+    return float(np.sum(r * r)), float(r.max(initial=0.0)), int(r.size)
+
+
+def run_block(
+    chunk: Callable[[int, int], tuple[FloatArray, FloatArray | None]],
+    n: int,
+    keep: int = 0,
+    k: int = 0,
+    predict: Callable[[FloatArray, FloatArray], FloatArray] | None = None,
+) -> BlockResult:
+    """A block of ``n`` cases through ``chunk(lo, hi)`` in chunks of :data:`CHUNK`; the block's
+    residuals are tallied at once, as the plain study tallies a block, so the sums agree.
+    ``predict(csm, lm)`` gets the batch-first readings of the first ``keep`` cases (k
+    attitudes each)."""
+    residual = np.empty(n)
+    kept: list[FloatArray] = []
+    for lo in range(0, n, CHUNK):
+        hi = min(lo + CHUNK, n)
+        r, g = chunk(lo, hi)
+        residual[lo:hi] = r
+        if g is not None and lo < keep:
+            kept.append(g[..., : keep - lo])
+    predicted = None
+    if kept and predict is not None:
+        g = np.concatenate(kept, axis=-1)
+        predicted = predict(
+            np.ascontiguousarray(g[:, :k].transpose(2, 1, 0)),
+            np.ascontiguousarray(g[:, k:].transpose(2, 1, 0)),
+        )
+    return BlockResult(*tally(residual), predicted)
+
+
+class Pipeline:
+    """A pool of one thread per core running blocks, fed by the calling thread, which draws
+    the random numbers meanwhile (numpy's generators release the GIL while they fill).  At most
+    ``depth`` blocks are in flight, so memory stays bounded whatever the number of cases."""
+
+    def __init__(self, depth: int | None = None) -> None:
+        w = workers()
+        self._pool = ThreadPoolExecutor(max_workers=w, thread_name_prefix="study")
+        self._slots = threading.BoundedSemaphore(depth or 2 * w + 1)
+
+    def submit(self, fn: Callable[..., object], *args: object, **kw: object) -> Future[object]:
+        self._slots.acquire()
+        try:
+            fut = self._pool.submit(fn, *args, **kw)
+        except BaseException:
+            self._slots.release()
+            raise
+        fut.add_done_callback(lambda _: self._slots.release())
+        return fut
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+    def __enter__(self) -> Pipeline:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
