@@ -71,7 +71,9 @@ def unit_rows(v: FloatArray) -> FloatArray:
     return v * (1.0 / np.sqrt(c.dot(v, v)))
 
 
-def turn(v: FloatArray, u: FloatArray, cos: FloatArray | float, sin: FloatArray | float) -> FloatArray:
+def turn(
+    v: FloatArray, u: FloatArray, cos: FloatArray | float, sin: FloatArray | float
+) -> FloatArray:
     """Vectors ``v`` (3, m) turned about unit axes ``u`` (3, m) by the angle of (cos, sin),
     right-handed (Rodrigues): ``cos v + sin u x v + (1 - cos)(u . v) u``."""
     k = (1.0 - cos) * c.dot(u, v)
@@ -149,12 +151,12 @@ def read_gimbals(
     m = pairs[0][0].shape[-1]
     e = np.empty((5, len(pairs), m))
     for j, (b, r) in enumerate(pairs):
-        # S[i, l] = B[i] . R[l]: row 1 (three elements), S22 and S32.
-        for slot, (i, l) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (2, 1))):
+        # S[i, q] = B[i] . R[q]: row 1 (three elements), S22 and S32.
+        for slot, (i, q) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (2, 1))):
             o = e[slot, j]
-            np.multiply(b[i, 0], r[l, 0], out=o)
-            o += b[i, 1] * r[l, 1]
-            o += b[i, 2] * r[l, 2]
+            np.multiply(b[i, 0], r[q, 0], out=o)
+            o += b[i, 1] * r[q, 1]
+            o += b[i, 2] * r[q, 2]
     g = np.empty((3, len(pairs), m))
     h = np.multiply(e[0], e[0])
     h += e[2] * e[2]
@@ -211,7 +213,8 @@ def simulate_kernel(
     or "lm": which readings to produce.  Outputs ``csm`` and ``lm`` (k, 3, m) readings and
     ``lm_attitudes`` (k, 3, 3, m).
     """
-    m = max(x.shape[-1] for x in (b_csm, r_csm, r_lm, mis, index))
+    given = (b_csm, r_csm, r_lm, mis, index, flex, noise_csm, noise_lm)
+    m = max(x.shape[-1] for x in given if x is not None)
     k = b_csm.shape[0]
     b_csm = np.broadcast_to(b_csm, (*b_csm.shape[:-1], m))
     pairs: list[tuple[FloatArray, FloatArray]] = []
@@ -292,14 +295,16 @@ def draw_docked(rng: np.random.Generator, n: int, mode: int, sigma: float) -> Do
     return DockedDraws(q_start, a, p, mis_dir, mis_mag, q_csm, q_lm, index, noise_csm, noise_lm)
 
 
-def _cm(x: FloatArray | None, lo: int, hi: int) -> FloatArray | None:
+def _cm(x: FloatArray, lo: int, hi: int) -> FloatArray:
     """Rows lo:hi of a batch-first array, component-major."""
-    return None if x is None else np.ascontiguousarray(np.moveaxis(x[lo:hi], 0, -1))
+    return np.ascontiguousarray(np.moveaxis(x[lo:hi], 0, -1))
 
 
-def _noise_cm(x: FloatArray | None, lo: int, hi: int) -> FloatArray | None:
-    """Rows lo:hi of batch-first noise (n, k, 3) as (3, k, m)."""
-    return None if x is None else np.ascontiguousarray(x[lo:hi].transpose(2, 1, 0))
+def _noise_cm(csm: FloatArray | None, lm: FloatArray | None, lo: int, hi: int) -> FloatArray | None:
+    """Rows lo:hi of the batch-first CSM and LM noise (n, k, 3) as one (3, 2k, m)."""
+    if csm is None or lm is None:
+        return None
+    return np.concatenate([csm[lo:hi].transpose(2, 1, 0), lm[lo:hi].transpose(2, 1, 0)], axis=1)
 
 
 def _residual(
@@ -340,10 +345,9 @@ def docked_chunk(
 ) -> tuple[FloatArray, FloatArray]:
     """Cases lo:hi of a block: simulate, solve (the eigen vector method's kernel), and the
     residual platform error.  Returns (residual arcsec (m,), readings (3, 2k, m))."""
-    start = quaternion_rotations(_cm(d.q_start, lo, hi))  # type: ignore[arg-type]
-    a = unit_rows(_cm(d.a, lo, hi))  # type: ignore[arg-type]
+    start = quaternion_rotations(_cm(d.q_start, lo, hi))
+    a = unit_rows(_cm(d.a, lo, hi))
     p = _cm(d.p, lo, hi)
-    assert p is not None
     p -= c.dot(p, a) * a
     p = unit_rows(p)
     cos_t, sin_t = np.cos(theta), np.sin(theta)
@@ -352,9 +356,8 @@ def docked_chunk(
     if mode == 1:
         # Unit again, as simulate.maneuver's rotation_about makes its axes.
         atts = _attitudes(start, [(unit_rows(a), cos_p, sin_p), (unit_rows(b), cos_p, sin_p)])
-        mis = _cm(d.mis_dir, lo, hi)
-        assert mis is not None and d.mis_mag is not None
-        mis = unit_rows(mis) * d.mis_mag[lo:hi, 0]
+        assert d.mis_dir is not None and d.mis_mag is not None
+        mis = unit_rows(_cm(d.mis_dir, lo, hi)) * d.mis_mag[lo:hi, 0]
     else:
         # The rotation axis is theta from the docked X axis (LM +X = CSM -X, row 1 of B):
         # the pair turned rigidly (about a x X) so that its first axis is X.
@@ -365,16 +368,11 @@ def docked_chunk(
         axis = unit_rows(turn(b, k, c.dot(a, x), s))
         atts = _attitudes(start, [(axis, cos_p, sin_p)])
         mis = None
-    r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))  # type: ignore[arg-type]
-    r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))  # type: ignore[arg-type]
+    r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))
+    r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))
     dock = docking_matrices(mis, d.index[lo:hi])
     pairs = [(att, r_csm) for att in atts] + [(c.times(dock, att), r_lm) for att in atts]
-    noise = None
-    if d.noise_csm is not None:
-        noise = np.concatenate(
-            [_noise_cm(d.noise_csm, lo, hi), _noise_cm(d.noise_lm, lo, hi)],  # type: ignore[list-item]
-            axis=1,
-        )
+    noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
     g = read_gimbals(pairs, noise, quantize)
     kk = len(atts)
     res = eigen._kernel(  # batch-first views; the kernel copies them component-major
@@ -426,23 +424,120 @@ def conventional_chunk(
 ) -> tuple[FloatArray, None]:
     """Cases lo:hi of a conventional block: one attitude simulated, the conventional
     transfer's kernel, the residual (arcsec)."""
-    att = quaternion_rotations(_cm(d.q_att[:, 0], lo, hi))  # type: ignore[arg-type]
-    r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))  # type: ignore[arg-type]
-    r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))  # type: ignore[arg-type]
-    mis = _cm(d.mis_dir, lo, hi)
-    assert mis is not None
-    mis = unit_rows(mis) * misalignment_deg * DEG  # in the plain code's order
+    att = quaternion_rotations(_cm(d.q_att[:, 0], lo, hi))
+    r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))
+    r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))
+    mis = unit_rows(_cm(d.mis_dir, lo, hi)) * misalignment_deg * DEG  # in the plain code's order
     index = d.index[lo:hi]
     pairs = [(att, r_csm), (c.times(docking_matrices(mis, index), att), r_lm)]
-    noise = None
-    if d.noise_csm is not None:
-        noise = np.concatenate(
-            [_noise_cm(d.noise_csm, lo, hi), _noise_cm(d.noise_lm, lo, hi)],  # type: ignore[list-item]
-            axis=1,
-        )
+    noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
     g = read_gimbals(pairs, noise, quantize)
     res = transfer._kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
     return _residual(res["torquing"], r_lm, r_csm, res["reason"] != 0), None
+
+
+# --- the predicted error on a chunk ---------------------------------------------------------
+
+
+def _unit_tangent(v: FloatArray, norm: FloatArray, dv: FloatArray) -> FloatArray:
+    """Tangents ``(P, 3, m)`` of ``Unit[v]`` for tangents ``dv`` (P, 3, m) of ``v`` (3, m)
+    (unit ``v`` already divided out: ``v`` is the unit vector, ``norm`` its old length)."""
+    along = dv[:, 0] * v[0] + dv[:, 1] * v[1] + dv[:, 2] * v[2]
+    return (dv - along[:, None] * v) / norm
+
+
+def _frame_sq(dux: FloatArray, du2: FloatArray, ux: FloatArray, u2: FloatArray) -> FloatArray:
+    """Sum over the P tangents of ``|omega|^2``, omega the infinitesimal rotation of the
+    two-vector frame (eqs 8-11: ``UX = ux``, ``UY = Unit[ux x u2]``, ``UZ = UX x UY``) for
+    tangents ``dux``, ``du2`` (P, 3, m) of its unit vectors ``ux``, ``u2`` (3, m).
+
+    ``d UX = omega x UX`` fixes omega across UX, ``|omega_perp| = |d UX|``; along UX,
+    ``omega . UX = d UY . UZ = (d ux x u2 + ux x d u2) . UZ / |ux x u2|``.
+    """
+    p = c.cross(ux, u2)
+    sin_t = np.sqrt(c.dot(p, p))
+    uy = p / sin_t
+    uz = c.cross(ux, uy)
+    w = c.cross(u2, uz)  # d ux . (u2 x UZ) + d u2 . (UZ x ux), and UZ x ux = UY
+    along = (
+        dux[:, 0] * w[0]
+        + dux[:, 1] * w[1]
+        + dux[:, 2] * w[2]
+        + du2[:, 0] * uy[0]
+        + du2[:, 1] * uy[1]
+        + du2[:, 2] * uy[2]
+    ) / sin_t
+    across = dux[:, 0] ** 2 + dux[:, 1] ** 2 + dux[:, 2] ** 2
+    return (across + along * along).sum(axis=0)
+
+
+def _vehicle_sq(g: FloatArray, mode: int, x_sign: float) -> FloatArray:
+    """Sum over one vehicle's 3k readings of ``|omega|^2`` per radian of reading error,
+    omega the turn of its eigen-axis frame (N or M); readings ``g`` (3, k, m)."""
+    sin, cos = sin_cos(g)
+    s = smnb_from_trig(sin, cos)  # (3, 3, k, m)
+    sm, cm, so, co = sin[1], cos[1], sin[2], cos[2]
+    # The gimbal axes (IGA, MGA, OGA) in SM coordinates at each attitude: SMNB^T of their NB
+    # axes (sm, co cm, -so cm), (0, so, co), (1, 0, 0).  t[i, :, j] for reading i at j.
+    t = np.empty((3, 3, *g.shape[1:]))
+    t[0] = sm * s[0] + (co * cm) * s[1] - (so * cm) * s[2]
+    t[1] = so * s[1] + co * s[2]
+    t[2] = s[0]
+
+    def eigen_tangents(a: int, b: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """RV of ``R = SMNB_a^T SMNB_b`` and its tangents for the readings at a and at b.
+
+        An error turning NB by w gives ``R -> (I + [eps]x) R``, ``eps = SMNB_a^T (w_a - w_b)``,
+        and the skew vector of ``R^T - R`` moves by ``(R - tr(R) I) eps``; at b,
+        ``SMNB_a^T w_b = R SMNB_b^T w_b``.
+        """
+        sa, sb = s[..., a, :], s[..., b, :]
+        r = c.transpose_times(sa, sb)
+        sv = np.stack([r[1, 2] - r[2, 1], r[2, 0] - r[0, 2], r[0, 1] - r[1, 0]])
+        u, norm = c.unit(sv)
+        lm = r.copy()
+        tr = r[0, 0] + r[1, 1] + r[2, 2]
+        for i in range(3):
+            lm[i, i] -= tr
+        kb = -c.times(lm, r)
+        da = np.stack([c.matvec(lm, t[i, :, a]) for i in range(3)])
+        db = np.stack([c.matvec(kb, t[i, :, b]) for i in range(3)])
+        return u, _unit_tangent(u, norm, da), _unit_tangent(u, norm, db)
+
+    zero = np.zeros((3, 3, g.shape[-1]))
+    u1, d1a, d1b = eigen_tangents(0, 1)
+    if mode == 1:
+        u2, d2a, d2b = eigen_tangents(1, 2)
+        return (
+            _frame_sq(d1a, zero, u1, u2)
+            + _frame_sq(d1b, d2a, u1, u2)
+            + _frame_sq(zero, d2b, u1, u2)
+        )
+    # Mode 2: row 1 of SMNB at attitude 1 (times the vehicle's sign); an error w turns it by
+    # -([w]x SMNB)[0] = w_Z SMNB[1] - w_Y SMNB[2].
+    row = x_sign * s[0, :, 0]
+    u2, norm2 = c.unit(row)
+    s0 = s[..., 0, :]
+    wy = np.stack([(co * cm)[0], so[0], zero[0, 0]])  # Y and Z of each gimbal axis in NB
+    wz = np.stack([-(so * cm)[0], co[0], zero[0, 0]])
+    drow = wz[:, None] * s0[1] - wy[:, None] * s0[2]
+    d2 = _unit_tangent(u2, norm2, x_sign * drow)
+    return _frame_sq(d1a, d2, u1, u2) + _frame_sq(d1b, zero, u1, u2)
+
+
+def predicted_sq(g: FloatArray, mode: int, sigma: float) -> FloatArray:
+    """Squared predicted 1-sigma platform error (radians^2, (m,)) of the eigen vector method
+    for readings ``g`` (3, 2k, m), CSM then LM, with independent reading errors ``sigma``.
+
+    The same quantity as ``solver.accuracy.predicted_docked_error(...).total ** 2`` (the
+    trace of ``sigma^2 J J^T``), worked out per reading as the turn of each vehicle's
+    eigen-axis frame: the error of ``A = N^T M`` is the CSM frame's turn plus the LM's, so
+    the squared Jacobian column of a reading is the squared turn of its own vehicle's frame.
+    ``tests/test_study.py`` checks it against :mod:`solver.accuracy`.
+    """
+    k = g.shape[1] // 2
+    total = _vehicle_sq(g[:, :k], mode, -1.0) + _vehicle_sq(g[:, k:], mode, 1.0)
+    return sigma * sigma * total
 
 
 # --- running blocks on every core -----------------------------------------------------------
@@ -469,13 +564,11 @@ def run_block(
     chunk: Callable[[int, int], tuple[FloatArray, FloatArray | None]],
     n: int,
     keep: int = 0,
-    k: int = 0,
-    predict: Callable[[FloatArray, FloatArray], FloatArray] | None = None,
+    predict: Callable[[FloatArray], FloatArray] | None = None,
 ) -> BlockResult:
     """A block of ``n`` cases through ``chunk(lo, hi)`` in chunks of :data:`CHUNK`; the block's
     residuals are tallied at once, as the plain study tallies a block, so the sums agree.
-    ``predict(csm, lm)`` gets the batch-first readings of the first ``keep`` cases (k
-    attitudes each)."""
+    ``predict(g)`` gets the readings (3, 2k, keep) of the first ``keep`` cases."""
     residual = np.empty(n)
     kept: list[FloatArray] = []
     for lo in range(0, n, CHUNK):
@@ -486,11 +579,7 @@ def run_block(
             kept.append(g[..., : keep - lo])
     predicted = None
     if kept and predict is not None:
-        g = np.concatenate(kept, axis=-1)
-        predicted = predict(
-            np.ascontiguousarray(g[:, :k].transpose(2, 1, 0)),
-            np.ascontiguousarray(g[:, k:].transpose(2, 1, 0)),
-        )
+        predicted = predict(np.concatenate(kept, axis=-1))
     return BlockResult(*tally(residual), predicted)
 
 
@@ -504,10 +593,10 @@ class Pipeline:
         self._pool = ThreadPoolExecutor(max_workers=w, thread_name_prefix="study")
         self._slots = threading.BoundedSemaphore(depth or 2 * w + 1)
 
-    def submit(self, fn: Callable[..., object], *args: object, **kw: object) -> Future[object]:
+    def submit(self, fn: Callable[..., BlockResult], *args: object) -> Future[BlockResult]:
         self._slots.acquire()
         try:
-            fut = self._pool.submit(fn, *args, **kw)
+            fut = self._pool.submit(fn, *args)
         except BaseException:
             self._slots.release()
             raise

@@ -14,13 +14,14 @@ stable-member (SM) coordinates.  Angles are radians.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from .gimbals import smnb
-from .rotations import rotation_about, rotation_from_vector
+from .rotations import rotation_about
 from .units import CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -174,39 +175,106 @@ def simulate_docked(
         Round every reading to a whole CDU count (after the noise).
     rng : numpy Generator
         Needed when ``noise_sigma > 0``.
+
+    The batch runs through :mod:`solver._pipeline` (component-major, in chunks, on every
+    core); every case is computed by the same operations whatever the batch, so a batch
+    equals a loop over singles.
     """
     b_csm = np.asarray(csm_attitudes, dtype=np.float64)
     r_csm = np.asarray(refsmmat_csm, dtype=np.float64)
     r_lm = np.asarray(refsmmat_lm, dtype=np.float64)
     r_des = r_csm if refsmmat_lm_desired is None else np.asarray(refsmmat_lm_desired, float)
-    mis = rotation_from_vector(misalignment)
-    docking = np.swapaxes(mis, -1, -2) @ nominal_docking(docking_index)  # CSM NB -> LM NB
-    b_lm = docking[..., None, :, :] @ b_csm
-    if flex is not None:
-        b_lm = np.swapaxes(rotation_from_vector(flex), -1, -2) @ b_lm
-    readings = []
-    for b, r in ((b_csm, r_csm), (b_lm, r_lm)):
-        g = gimbal_angles(b @ np.swapaxes(r, -1, -2)[..., None, :, :])
-        if noise_sigma > 0.0:
-            if rng is None:
-                raise ValueError(
-                    "Expected `rng` (a numpy Generator) with noise_sigma > 0, got None"
-                )
-            g = g + rng.normal(0.0, noise_sigma, g.shape)
-        if quantize_readings:
-            g = quantize(g)
-        g[..., 0] = np.mod(g[..., 0], 2 * np.pi)
-        g[..., 2] = np.mod(g[..., 2], 2 * np.pi)
-        readings.append(g)
+    mis = np.asarray(misalignment, dtype=np.float64)
+    index = np.asarray(docking_index, dtype=np.float64)
+    fl = None if flex is None else np.asarray(flex, dtype=np.float64)
+    if noise_sigma > 0.0 and rng is None:
+        raise ValueError("Expected `rng` (a numpy Generator) with noise_sigma > 0, got None")
+    k = b_csm.shape[-3]
+    # The CSM readings have the batch of the attitudes and the CSM platform; the LM's that of
+    # everything (as the plain matrix products broadcast).
+    csm_batch = np.broadcast_shapes(b_csm.shape[:-3], r_csm.shape[:-2])
+    lm_batch = np.broadcast_shapes(
+        b_csm.shape[:-3],
+        r_lm.shape[:-2],
+        mis.shape[:-1],
+        index.shape,
+        *(() if fl is None else (fl.shape[:-2],)),
+    )
+    noise_csm = noise_lm = None
+    if noise_sigma > 0.0:
+        assert rng is not None
+        noise_csm = rng.normal(0.0, noise_sigma, (*csm_batch, k, 3))  # CSM first, then LM
+        noise_lm = rng.normal(0.0, noise_sigma, (*lm_batch, k, 3))
+    opts = quantize_readings
+    if csm_batch == lm_batch:
+        res = _simulate(
+            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, noise_csm, noise_lm, "both", opts
+        )
+        csm_g = res["csm"]
+    else:
+        csm_g = _simulate(
+            csm_batch, b_csm, r_csm, r_lm, mis, index, fl, noise_csm, None, "csm", opts
+        )["csm"]
+        res = _simulate(lm_batch, b_csm, r_csm, r_lm, mis, index, fl, None, noise_lm, "lm", opts)
     return DockedReadings(
-        csm_gimbals=readings[0],
-        lm_gimbals=readings[1],
+        csm_gimbals=_batch_first(csm_g, csm_batch),
+        lm_gimbals=_batch_first(res["lm"], lm_batch),
         csm_attitudes=b_csm,
-        lm_attitudes=b_lm,
+        lm_attitudes=_batch_first(res["lm_attitudes"], lm_batch),
         refsmmat_csm=r_csm,
         refsmmat_lm=r_lm,
         refsmmat_lm_desired=r_des,
         true_torquing=true_torquing_angles(r_lm, r_des),
+    )
+
+
+def _rows(x: FloatArray | None, batch: tuple[int, ...], tail: int) -> FloatArray | None:
+    """``x`` (..., *tail) batch-first as ``(n, *tail)`` over ``batch``, or ``(1, *tail)``
+    when it has no batch (it then broadcasts in the kernel)."""
+    if x is None:
+        return None
+    t = x.shape[x.ndim - tail :]
+    if math.prod(x.shape[: x.ndim - tail]) == 1:
+        return x.reshape(1, *t)
+    return np.broadcast_to(x, (*batch, *t)).reshape(-1, *t)
+
+
+def _batch_first(x: FloatArray, batch: tuple[int, ...]) -> FloatArray:
+    """A kernel output ``(*tail, n)`` as a C-ordered ``(*batch, *tail)``."""
+    out = np.ascontiguousarray(np.moveaxis(x, -1, 0))
+    return out.reshape(*batch, *x.shape[:-1])
+
+
+def _simulate(
+    batch: tuple[int, ...],
+    b_csm: FloatArray,
+    r_csm: FloatArray,
+    r_lm: FloatArray,
+    mis: FloatArray,
+    index: FloatArray,
+    flex: FloatArray | None,
+    noise_csm: FloatArray | None,
+    noise_lm: FloatArray | None,
+    vehicles: str,
+    quantize: bool,
+) -> dict[str, FloatArray]:
+    """The readings over ``batch`` by :func:`solver._pipeline.simulate_kernel`, chunk by chunk
+    on every core (component-major, like the solvers)."""
+    from . import _pipeline
+    from ._batch import run_chunked
+
+    inputs = [
+        _rows(b_csm, batch, 3),
+        _rows(r_csm, batch, 2),
+        _rows(r_lm, batch, 2),
+        _rows(mis, batch, 1),
+        _rows(index, batch, 0),
+        _rows(flex, batch, 2),
+        _rows(noise_csm, batch, 2),
+        _rows(noise_lm, batch, 2),
+    ]
+    return run_chunked(
+        _pipeline.simulate_kernel, inputs, math.prod(batch), vehicles=vehicles, quantize=quantize
     )
 
 

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from . import _pipeline, accuracy
+from . import _pipeline
 from . import simulate as sim
 from .rotations import random_rotations, random_unit_vectors, rotation_from_vector
 from .units import ARCSEC, CDU_SIGMA, DEG
@@ -198,11 +198,9 @@ def _submit_docked(
     noise: Noise,
 ) -> Callable[[], Cell]:
     """Draw a cell's blocks here and hand them to the pipeline; returns the cell's finisher."""
-    k = 3 if mode == 1 else 2
 
-    def predict(csm: FloatArray, lm: FloatArray) -> FloatArray:
-        pred = accuracy.predicted_docked_error(csm, lm, mode=mode, noise=noise.prediction())
-        return pred.total**2
+    def predict(g: FloatArray) -> FloatArray:
+        return _pipeline.predicted_sq(g, mode, noise.sigma)
 
     futures = []
     have = 0
@@ -218,7 +216,7 @@ def _submit_docked(
         )
         keep = max(0, min(n, PREDICTED_SAMPLE - have))  # the first cases give the prediction
         have += keep
-        futures.append(pipe.submit(_pipeline.run_block, chunk, n, keep, k, predict))
+        futures.append(pipe.submit(_pipeline.run_block, chunk, n, keep, predict))
 
     def finish() -> Cell:
         tally = _Tally()
