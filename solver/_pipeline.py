@@ -146,7 +146,8 @@ def read_gimbals(
     """Gimbal readings ``(3, L, m)`` (IGA, MGA, OGA) of L (attitude, REFSMMAT) pairs, each
     ``(3, 3, m)``: ``SMNB = B REFSMMAT^T``, read back as the simulator does,
     ``MGA = atan2(S12, |(S11, S13)|)``, ``IGA = atan2(-S13, S11)``, ``OGA = atan2(-S32, S22)``;
-    then the noise ``(3, L, m)`` added, rounding to whole CDU counts, and IGA, OGA in [0, 2 pi).
+    IGA, OGA in [0, 2 pi); then the noise ``(3, L, m)`` added, rounding to whole CDU counts,
+    and IGA, OGA in [0, 2 pi) again.
     """
     m = pairs[0][0].shape[-1]
     e = np.empty((5, len(pairs), m))
@@ -166,6 +167,10 @@ def read_gimbals(
     np.arctan2(e[2], e[0], out=g[0])
     np.negative(e[4], out=e[4])
     np.arctan2(e[4], e[3], out=g[2])
+    # IGA and OGA in [0, 2 pi) before the noise and the rounding too, as the simulator's
+    # gimbal_angles reads them: a count is rounded from the same number.
+    wrap_turn(g[0])
+    wrap_turn(g[2])
     if noise is not None:
         g += noise
     if quantize:

@@ -1,0 +1,226 @@
+"""The accuracy study end to end against the batch solver, side by side in one run.
+
+Timed in this one process, interleaved, best of ``--repeats``:
+
+- **batch solver**: ``solver.docked_torquing_angles`` on a batch of CDU-quantized
+  mode-1 cases (the same batch as ``benchmarks/throughput.py``), solutions/s;
+- **study**: ``solver.study.run(N)`` end to end (draws, simulation, solve, residual,
+  predicted error; every cell), cases/s.  Target: at least 0.4x the batch solver;
+- **plain study**: the same cases done the plain way (``study.geometry_cases``-style
+  draws through the plain simulator, ``docked_torquing_angles``, ``torque_platform``,
+  ``platform_error``, ``accuracy.predicted_docked_error``) on one mode-1 and one mode-2
+  cell, cases/s: what the pipeline replaced;
+- **simulate_docked**: a large batch through ``solver.simulate.simulate_docked`` against
+  the plain matrix-product simulator it replaced (``plain_simulate_docked`` below).
+
+Then, in a child process, the 10^7-case study (``imu-solve accuracy --cases 10000000
+--json``): its peak resident memory (``getrusage`` of the child; target under 500 MB)
+and its wall time.
+
+Machines shared with other work make absolute timings noisy; compare the ratios, which
+are measured side by side.  ``--smoke`` runs tiny sizes, to check that it works.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import throughput
+
+import solver
+from solver import DEG, accuracy, study
+from solver import simulate as sim
+from solver.rotations import random_rotations, rotation_from_vector
+
+
+def plain_simulate_docked(
+    b_csm: np.ndarray,
+    *,
+    refsmmat_csm: np.ndarray,
+    refsmmat_lm: np.ndarray,
+    misalignment: np.ndarray,
+    docking_index: np.ndarray,
+    quantize_readings: bool,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The simulator as matrix products over batch-first arrays (the code the pipeline
+    replaced): CSM and LM readings ``(n, k, 3)``."""
+    docking = np.swapaxes(rotation_from_vector(misalignment), -1, -2) @ sim.nominal_docking(
+        docking_index
+    )
+    b_lm = docking[..., None, :, :] @ b_csm
+    out = []
+    for b, r in ((b_csm, refsmmat_csm), (b_lm, refsmmat_lm)):
+        g = sim.gimbal_angles(b @ np.swapaxes(r, -1, -2)[..., None, :, :])
+        if quantize_readings:
+            g = sim.quantize(g)
+        g[..., 0] = np.mod(g[..., 0], 2 * np.pi)
+        g[..., 2] = np.mod(g[..., 2], 2 * np.pi)
+        out.append(g)
+    return out[0], out[1]
+
+
+def plain_cell(rng: np.random.Generator, cases: int, phi: float, theta: float, mode: int) -> float:
+    """One study cell the plain way, block by block; returns the RMS residual (arcsec)."""
+    noise = study.Noise.parse("cdu")
+    sq, count = 0.0, 0
+    for n in study._blocks(cases):
+        start = random_rotations(rng, (n,))
+        axes = sim.axes_at_angle(rng, theta, (n,))
+        if mode == 1:
+            mis = rng.standard_normal((n, 3))
+            mis = mis / np.linalg.norm(mis, axis=-1, keepdims=True)
+            mis = mis * rng.uniform(0, 10 * DEG, (n, 1))
+            angles = np.full((n, 2), phi)
+        else:
+            axes = study._rotate_onto(axes, -start[:, 0])[:, 1:2]
+            mis = np.zeros((n, 3))
+            angles = np.full((n, 1), phi)
+        att = sim.maneuver(start, axes, angles)
+        r_csm, r_lm = random_rotations(rng, (n,)), random_rotations(rng, (n,))
+        index = rng.uniform(-np.pi, np.pi, n)
+        csm, lm = plain_simulate_docked(
+            att,
+            refsmmat_csm=r_csm,
+            refsmmat_lm=r_lm,
+            misalignment=mis,
+            docking_index=index,
+            quantize_readings=True,
+        )
+        sol = solver.docked_torquing_angles(csm, lm, mode=mode, on_invalid="nan")
+        err = solver.platform_error(solver.torque_platform(r_lm, sol.torquing), r_csm)
+        if count == 0:
+            m = min(n, study.PREDICTED_SAMPLE)
+            accuracy.predicted_docked_error(csm[:m], lm[:m], mode=mode, noise=noise.prediction())
+        ok = np.isfinite(err)
+        sq += float(np.sum(err[ok] ** 2))
+        count += int(ok.sum())
+    return math.sqrt(sq / count) / solver.ARCSEC
+
+
+def best(times: list[float]) -> float:
+    return min(times)
+
+
+def timed(fn: Callable[[], object]) -> float:
+    t = time.perf_counter()
+    fn()
+    return time.perf_counter() - t
+
+
+def memory_run(cases: int) -> tuple[float, float]:
+    """Peak resident MB and wall seconds of ``imu-solve accuracy --cases N --json`` in a child
+    (a wrapper process waits for it, so its getrusage of children is that run alone)."""
+    wrapper = (
+        "import resource, subprocess, sys, time\n"
+        "t = time.perf_counter()\n"
+        "p = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL)\n"
+        "w = time.perf_counter() - t\n"
+        "print(p.returncode, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, w)\n"
+    )
+    cmd = [sys.executable, "-c", wrapper, sys.executable, "-m", "solver", "accuracy"]
+    out = subprocess.run(
+        [*cmd, "--cases", str(cases), "--json"], capture_output=True, text=True, check=True
+    ).stdout.split()
+    if out[0] != "0":
+        sys.exit(f"the {cases}-case study failed with exit status {out[0]}")
+    return int(out[1]) / 1024, float(out[2])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=2_000_000, help="study cases per run")
+    parser.add_argument("--solver-cases", type=int, default=400_000)
+    parser.add_argument("--plain-cases", type=int, default=100_000, help="per plain cell")
+    parser.add_argument("--sim-cases", type=int, default=400_000)
+    parser.add_argument("--memory-cases", type=int, default=10_000_000)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--smoke", action="store_true", help="tiny sizes, to check it works")
+    args = parser.parse_args()
+    if args.smoke:
+        args.cases, args.solver_cases, args.plain_cases = 9_400, 4_000, 2_000
+        args.sim_cases, args.memory_cases, args.repeats = 4_000, 9_400, 1
+
+    r = throughput.cases(args.solver_cases)
+    csm, lm = r.csm_gimbals, r.lm_gimbals
+    noise = study.Noise.parse("cdu")
+
+    rng = np.random.default_rng(7)
+    n_sim = args.sim_cases
+    att = sim.maneuver(
+        random_rotations(rng, (n_sim,)),
+        sim.axes_at_angle(rng, 1.0, (n_sim,)),
+        np.full((n_sim, 2), 1.2),
+    )
+    sim_kw = {
+        "refsmmat_csm": random_rotations(rng, (n_sim,)),
+        "refsmmat_lm": random_rotations(rng, (n_sim,)),
+        "misalignment": rng.normal(0, 2 * DEG, (n_sim, 3)),
+        "docking_index": rng.uniform(-np.pi, np.pi, n_sim),
+        "quantize_readings": True,
+    }
+    new = sim.simulate_docked(att, **sim_kw)
+    old_csm, old_lm = plain_simulate_docked(att, **sim_kw)
+    # Quantized readings agree exactly, but for a reading within rounding of a count boundary.
+    agree = np.mean(np.concatenate([new.csm_gimbals == old_csm, new.lm_gimbals == old_lm]))
+
+    t_solver: list[float] = []
+    t_study: list[float] = []
+    t_plain: list[float] = []
+    t_sim: list[float] = []
+    t_sim_plain: list[float] = []
+    for _ in range(args.repeats):  # interleaved: drifts of a shared machine hit all alike
+        t_solver.append(timed(lambda: solver.docked_torquing_angles(csm, lm)))
+        t_study.append(timed(lambda: study.run(args.cases, noise)))
+        t_plain.append(
+            timed(
+                lambda: [
+                    plain_cell(np.random.default_rng(1), args.plain_cases, 60 * DEG, 90 * DEG, m)
+                    for m in (1, 2)
+                ]
+            )
+        )
+        t_sim.append(timed(lambda: sim.simulate_docked(att, **sim_kw)))
+        t_sim_plain.append(timed(lambda: plain_simulate_docked(att, **sim_kw)))
+    rate_solver = args.solver_cases / best(t_solver)
+    rate_study = args.cases / best(t_study)
+    rate_plain = 2 * args.plain_cases / best(t_plain)
+    rate_sim = n_sim / best(t_sim)
+    rate_sim_plain = n_sim / best(t_sim_plain)
+
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.processor() or '?'}, "
+        f"Python {platform.python_version()}, numpy {np.__version__}; best of {args.repeats}, "
+        "interleaved"
+    )
+    print(
+        f"  batch solver           {rate_solver:12,.0f} solutions/s ({args.solver_cases:,} cases)"
+    )
+    print(f"  study end to end       {rate_study:12,.0f} cases/s ({args.cases:,} cases)")
+    print(f"  plain study            {rate_plain:12,.0f} cases/s (two cells)")
+    print(f"  simulate_docked        {rate_sim:12,.0f} cases/s ({n_sim:,} cases, mode 1)")
+    print(f"  plain simulator        {rate_sim_plain:12,.0f} cases/s")
+    print(f"  study / batch solver       {rate_study / rate_solver:8.2f}  (target >= 0.4)")
+    print(f"  study / plain study        {rate_study / rate_plain:8.2f}")
+    print(f"  simulate_docked / plain    {rate_sim / rate_sim_plain:8.2f}")
+    print(f"  quantized readings equal to the plain simulator's: {agree:.8f}")
+    mb, wall = memory_run(args.memory_cases)
+    print(
+        f"  {args.memory_cases:,}-case study in a child: peak resident {mb:.0f} MB "
+        f"(target < 500 MB), {wall:.1f} s wall, {args.memory_cases / wall:,.0f} cases/s"
+    )
+
+
+if __name__ == "__main__":
+    main()
