@@ -212,9 +212,9 @@ def simulate_docked(
         )
         csm_g = res["csm"]
     else:
-        csm_g = _simulate(
-            csm_batch, b_csm, r_csm, r_lm, mis, index, fl, noise_csm, None, "csm", opts
-        )["csm"]
+        # The CSM readings over their own batch: the LM's inputs do not enter them.
+        no_lm = (r_csm, np.zeros(3), np.zeros(()), None)
+        csm_g = _simulate(csm_batch, b_csm, r_csm, *no_lm, noise_csm, None, "csm", opts)["csm"]
         res = _simulate(lm_batch, b_csm, r_csm, r_lm, mis, index, fl, None, noise_lm, "lm", opts)
     return DockedReadings(
         csm_gimbals=_batch_first(csm_g, csm_batch),

@@ -1,0 +1,226 @@
+"""The study pipeline against the same computation done the plain way.
+
+The plain way is the code the pipeline replaced: the simulator as batch-first matrix
+products (``plain_simulate_docked`` below, Rodrigues and ``gimbal_angles``), the public
+solvers, ``torque_platform`` and ``platform_error``, and ``solver.accuracy``'s predicted
+error, on the same seeded draws (``study.geometry_cases`` with the plain simulator).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import solver
+from solver import ARCSEC, DEG, _pipeline, accuracy, study
+from solver import simulate as sim
+from solver.rotations import random_rotations, random_unit_vectors, rotation_from_vector
+
+
+def plain_simulate_docked(
+    csm_attitudes,
+    *,
+    refsmmat_csm,
+    refsmmat_lm,
+    refsmmat_lm_desired=None,
+    misalignment=(0.0, 0.0, 0.0),
+    docking_index=0.0,
+    flex=None,
+    noise_sigma=0.0,
+    quantize_readings=False,
+    rng=None,
+):
+    """The simulator as matrix products over batch-first arrays."""
+    b_csm = np.asarray(csm_attitudes, dtype=np.float64)
+    r_csm = np.asarray(refsmmat_csm, dtype=np.float64)
+    r_lm = np.asarray(refsmmat_lm, dtype=np.float64)
+    r_des = r_csm if refsmmat_lm_desired is None else np.asarray(refsmmat_lm_desired, float)
+    mis = rotation_from_vector(misalignment)
+    docking = np.swapaxes(mis, -1, -2) @ sim.nominal_docking(docking_index)
+    b_lm = docking[..., None, :, :] @ b_csm
+    if flex is not None:
+        b_lm = np.swapaxes(rotation_from_vector(flex), -1, -2) @ b_lm
+    readings = []
+    for b, r in ((b_csm, r_csm), (b_lm, r_lm)):
+        g = sim.gimbal_angles(b @ np.swapaxes(r, -1, -2)[..., None, :, :])
+        if noise_sigma > 0.0:
+            g = g + rng.normal(0.0, noise_sigma, g.shape)
+        if quantize_readings:
+            g = sim.quantize(g)
+        g[..., 0] = np.mod(g[..., 0], 2 * np.pi)
+        g[..., 2] = np.mod(g[..., 2], 2 * np.pi)
+        readings.append(g)
+    return sim.DockedReadings(
+        readings[0],
+        readings[1],
+        b_csm,
+        b_lm,
+        r_csm,
+        r_lm,
+        r_des,
+        sim.true_torquing_angles(r_lm, r_des),
+    )
+
+
+def plain_cell(rng, cases, phi_deg, theta_deg, mode, noise):
+    """One study cell the plain way: (rms, max, count, predicted), arcsec."""
+    sq, top, count, pred = 0.0, 0.0, 0, []
+    for n in study._blocks(cases):
+        r = study.geometry_cases(rng, n, phi_deg * DEG, theta_deg * DEG, mode, noise)
+        sol = solver.docked_torquing_angles(
+            r.csm_gimbals, r.lm_gimbals, mode=mode, on_invalid="nan"
+        )
+        err = solver.platform_error(
+            solver.torque_platform(r.refsmmat_lm, sol.torquing), r.refsmmat_lm_desired
+        )
+        err = err[np.isfinite(err)] / ARCSEC
+        sq, top, count = sq + float(np.sum(err**2)), max(top, float(err.max())), count + err.size
+        have = sum(p.size for p in pred)
+        if have < study.PREDICTED_SAMPLE:
+            m = min(n, study.PREDICTED_SAMPLE - have)
+            p = accuracy.predicted_docked_error(
+                r.csm_gimbals[:m], r.lm_gimbals[:m], mode=mode, noise=noise.prediction()
+            )
+            pred.append(p.total**2)
+    return math.sqrt(sq / count), top, count, math.sqrt(np.mean(np.concatenate(pred))) / ARCSEC
+
+
+@pytest.fixture
+def small_blocks(monkeypatch):
+    """Blocks and chunks small enough that a few thousand cases cross both boundaries, and the
+    plain simulator behind study.geometry_cases."""
+    monkeypatch.setattr(study, "BLOCK", 1500)
+    monkeypatch.setattr(study, "PREDICTED_SAMPLE", 1700)  # the sample spans two blocks
+    monkeypatch.setattr(_pipeline, "CHUNK", 512)
+    monkeypatch.setattr(sim, "simulate_docked", plain_simulate_docked)
+
+
+@pytest.mark.parametrize(
+    ("mode", "phi", "theta", "noise"),
+    [(1, 60, 90, "cdu"), (1, 10, 30, "gauss:30"), (2, 30, 60, "cdu"), (2, 90, 10, "gauss:100")],
+)
+def test_cell_equals_the_plain_computation(small_blocks, mode, phi, theta, noise):
+    n = study.Noise.parse(noise)
+    cell = study.docked_cell(np.random.default_rng(11), 4000, phi, theta, mode, n)
+    rms, top, count, predicted = plain_cell(np.random.default_rng(11), 4000, phi, theta, mode, n)
+    assert cell.cases == count
+    assert cell.rms_arcsec == pytest.approx(rms, rel=1e-9)
+    assert cell.max_arcsec == pytest.approx(top, rel=1e-9)
+    assert cell.predicted_arcsec == pytest.approx(predicted, rel=1e-9)
+
+
+@pytest.mark.parametrize("noise", ["cdu", "gauss:50"])
+def test_conventional_row_equals_the_plain_computation(small_blocks, noise):
+    n = study.Noise.parse(noise)
+    row = study.conventional_row(np.random.default_rng(5), 3000, 0.3, n)
+    rng = np.random.default_rng(5)
+    sq, top, count = 0.0, 0.0, 0
+    for b in study._blocks(3000):
+        mis = random_unit_vectors(rng, (b,)) * 0.3 * DEG
+        index = rng.uniform(-np.pi, np.pi, b)
+        r = plain_simulate_docked(
+            random_rotations(rng, (b, 1)),
+            refsmmat_csm=random_rotations(rng, (b,)),
+            refsmmat_lm=random_rotations(rng, (b,)),
+            misalignment=mis,
+            docking_index=index,
+            rng=rng,
+            **n.options(),
+        )
+        sol = solver.transfer_torquing_angles(
+            r.csm_gimbals[:, 0], r.lm_gimbals[:, 0], docking_index=index
+        )
+        err = solver.platform_error(
+            solver.torque_platform(r.refsmmat_lm, sol.torquing), r.refsmmat_csm
+        )
+        err = err / ARCSEC
+        sq, top, count = sq + float(np.sum(err**2)), max(top, float(err.max())), count + b
+    assert row.cases == count
+    assert row.rms_arcsec == pytest.approx(math.sqrt(sq / count), rel=1e-9)
+    assert row.max_arcsec == pytest.approx(top, rel=1e-9)
+
+
+def test_study_tables_repeat_for_a_seed():
+    a = study.table(study.run(47 * 30, study.Noise.parse("cdu"), seed=4))
+    b = study.table(study.run(47 * 30, study.Noise.parse("cdu"), seed=4))
+    c = study.table(study.run(47 * 30, study.Noise.parse("cdu"), seed=5))
+    assert a == b != c
+
+
+@pytest.mark.parametrize("mode", [1, 2])
+def test_predicted_error_equals_the_jacobian_of_solver_accuracy(mode):
+    k = 3 if mode == 1 else 2
+    d = _pipeline.draw_docked(np.random.default_rng(mode), 300, mode, 0.0)
+    _, g = _pipeline.docked_chunk(d, 0, 300, mode=mode, phi=0.8, theta=1.2, quantize=True)
+    csm, lm = g[:, :k].transpose(2, 1, 0), g[:, k:].transpose(2, 1, 0)
+    expected = accuracy.predicted_docked_error(csm, lm, mode=mode, noise=7 * ARCSEC).total ** 2
+    np.testing.assert_allclose(_pipeline.predicted_sq(g, mode, 7 * ARCSEC), expected, rtol=1e-12)
+
+
+def _scenario(rng, n, k):
+    att = sim.maneuver(
+        random_rotations(rng, (n,)),
+        random_unit_vectors(rng, (n, k - 1)),
+        rng.uniform(0.3, 2.5, (n, k - 1)),
+    )
+    return att, {
+        "refsmmat_csm": random_rotations(rng, (n,)),
+        "refsmmat_lm": random_rotations(rng, (n,)),
+        "refsmmat_lm_desired": random_rotations(rng, (n,)),
+        "misalignment": rng.normal(0, 0.1, (n, 3)),
+        "docking_index": rng.uniform(-np.pi, np.pi, n),
+        "flex": rng.normal(0, 1e-3, (n, k, 3)),
+    }
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_simulate_docked_equals_the_plain_simulator(rng, k):
+    att, kw = _scenario(rng, 5000, k)
+    new = sim.simulate_docked(att, **kw)
+    old = plain_simulate_docked(att, **kw)
+    for name in ("csm_gimbals", "lm_gimbals", "lm_attitudes", "true_torquing"):
+        a, b = getattr(new, name), getattr(old, name)
+        assert a.shape == b.shape
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-13, err_msg=name)
+    # Quantized, every reading is the same whole count (none lies within rounding of a boundary).
+    qn = sim.simulate_docked(att, quantize_readings=True, **kw)
+    qo = plain_simulate_docked(att, quantize_readings=True, **kw)
+    assert np.array_equal(qn.csm_gimbals, qo.csm_gimbals)
+    assert np.array_equal(qn.lm_gimbals, qo.lm_gimbals)
+    # Noise: the same draws, in the same order (CSM, then LM).
+    nn = sim.simulate_docked(att, noise_sigma=1e-4, rng=np.random.default_rng(3), **kw)
+    no = plain_simulate_docked(att, noise_sigma=1e-4, rng=np.random.default_rng(3), **kw)
+    np.testing.assert_allclose(nn.lm_gimbals, no.lm_gimbals, rtol=0, atol=1e-13)
+
+
+def test_simulate_docked_broadcasts_as_the_plain_simulator(rng):
+    att, _ = _scenario(rng, 40, 3)
+    # Shared CSM platform and one docking index; misalignment per case and LM platform per
+    # (4, 40): the LM readings take the larger batch, the CSM readings their own.
+    kw = {
+        "refsmmat_csm": np.eye(3),
+        "refsmmat_lm": random_rotations(rng, (4, 40)),
+        "misalignment": rng.normal(0, 0.1, (40, 3)),
+        "docking_index": 0.3,
+    }
+    new = sim.simulate_docked(att, noise_sigma=1e-5, rng=np.random.default_rng(1), **kw)
+    old = plain_simulate_docked(att, noise_sigma=1e-5, rng=np.random.default_rng(1), **kw)
+    assert new.csm_gimbals.shape == old.csm_gimbals.shape == (40, 3, 3)
+    assert new.lm_gimbals.shape == old.lm_gimbals.shape == (4, 40, 3, 3)
+    np.testing.assert_allclose(new.csm_gimbals, old.csm_gimbals, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(new.lm_gimbals, old.lm_gimbals, rtol=0, atol=1e-13)
+    one = sim.simulate_docked(att[0], refsmmat_csm=np.eye(3), refsmmat_lm=np.eye(3))
+    assert one.csm_gimbals.shape == (3, 3)
+
+
+def test_simulate_docked_batch_equals_a_loop_over_singles(rng):
+    n = 70_000  # more than one chunk on more than one thread
+    att, kw = _scenario(rng, n, 3)
+    batch = sim.simulate_docked(att, quantize_readings=False, **kw)
+    for i in (0, 1, 8191, 8192, 40_000, n - 1):
+        one = sim.simulate_docked(att[i], **{key: v[i] for key, v in kw.items()})
+        assert np.array_equal(one.csm_gimbals, batch.csm_gimbals[i])
+        assert np.array_equal(one.lm_gimbals, batch.lm_gimbals[i])
+        assert np.array_equal(one.lm_attitudes, batch.lm_attitudes[i])
