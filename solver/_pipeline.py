@@ -20,6 +20,8 @@ a seed gives the same cases; only the arithmetic moved into the workers.
 
 from __future__ import annotations
 
+import ctypes
+import platform
 import threading
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -129,13 +131,20 @@ def docking_matrices(mis: FloatArray | None, index: FloatArray) -> FloatArray:
     return out
 
 
-def wrap_turn(x: FloatArray) -> None:
-    """``x = np.mod(x, 2 pi)`` in place, the same numbers: for |x| < 2 pi that is ``x + 2 pi``
-    below 0 and ``x`` (with -0 made +0) above, without np.mod's cost."""
-    if x.size and -TWO_PI < x.min() and x.max() < TWO_PI:
-        x += (x < 0.0) * TWO_PI
-    else:
+def wrap_turn(x: FloatArray, checked: bool = True) -> None:
+    """``x = np.mod(x, 2 pi)`` in place, the same numbers, without np.mod's cost.
+
+    For -2 pi < x < 4 pi, np.mod gives ``x + 2 pi`` below 0 (fmod returns x, then the
+    divisor is added), ``x - 2 pi`` from 2 pi on (exact, by Sterbenz) and ``x`` between,
+    with -0 made +0; so does this.  ``checked=False`` asserts the range (atan2's output,
+    or that rounded to whole counts).
+    """
+    if checked and x.size and not (-TWO_PI < x.min() and x.max() < 2 * TWO_PI):
         np.mod(x, TWO_PI, out=x)
+        return
+    high = x >= TWO_PI  # before the low end moves: x + 2 pi may round to 2 pi itself
+    x += (x < 0.0) * TWO_PI
+    x -= high * TWO_PI
 
 
 def read_gimbals(
@@ -169,16 +178,16 @@ def read_gimbals(
     np.arctan2(e[4], e[3], out=g[2])
     # IGA and OGA in [0, 2 pi) before the noise and the rounding too, as the simulator's
     # gimbal_angles reads them: a count is rounded from the same number.
-    wrap_turn(g[0])
-    wrap_turn(g[2])
+    wrap_turn(g[0], checked=False)
+    wrap_turn(g[2], checked=False)
     if noise is not None:
         g += noise
     if quantize:
         g /= CDU_COUNT
         np.round(g, out=g)
         g *= CDU_COUNT
-    wrap_turn(g[0])
-    wrap_turn(g[2])
+    wrap_turn(g[0], checked=noise is not None)
+    wrap_turn(g[2], checked=noise is not None)
     return g
 
 
@@ -588,12 +597,41 @@ def run_block(
     return BlockResult(*tally(residual), predicted)
 
 
+_MALLOC_TUNED = False
+
+
+def keep_freed_memory() -> None:
+    """Ask glibc's malloc to keep freed memory for reuse instead of returning it at once.
+
+    A chunk's temporaries are arrays of 30 to 300 kB.  By default glibc serves the larger
+    ones by mmap and gives every freed one back to the kernel, so each new chunk pays page
+    faults to get zeroed pages again: measured, a third of the pipeline's CPU time went to
+    the kernel.  With the mmap threshold at 16 MB and the trim threshold at 64 MB they are
+    reused from the heap.  Process-wide, once, and only where the C library is glibc
+    (through ctypes: nothing to compile); elsewhere it does nothing.
+    """
+    global _MALLOC_TUNED
+    if _MALLOC_TUNED:
+        return
+    _MALLOC_TUNED = True
+    if platform.system() != "Linux" or platform.libc_ver()[0] != "glibc":
+        return
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    m_trim_threshold, m_mmap_threshold = -1, -3  # <malloc.h>
+    mallopt(m_mmap_threshold, 16 << 20)
+    mallopt(m_trim_threshold, 64 << 20)
+
+
 class Pipeline:
     """A pool of one thread per core running blocks, fed by the calling thread, which draws
     the random numbers meanwhile (numpy's generators release the GIL while they fill).  At most
     ``depth`` blocks are in flight, so memory stays bounded whatever the number of cases."""
 
     def __init__(self, depth: int | None = None) -> None:
+        keep_freed_memory()
         w = workers()
         self._pool = ThreadPoolExecutor(max_workers=w, thread_name_prefix="study")
         self._slots = threading.BoundedSemaphore(depth or 2 * w + 1)

@@ -224,3 +224,16 @@ def test_simulate_docked_batch_equals_a_loop_over_singles(rng):
         assert np.array_equal(one.csm_gimbals, batch.csm_gimbals[i])
         assert np.array_equal(one.lm_gimbals, batch.lm_gimbals[i])
         assert np.array_equal(one.lm_attitudes, batch.lm_attitudes[i])
+
+
+def test_wrap_turn_is_np_mod(rng):
+    edge = [-0.0, 0.0, 2 * np.pi, -1e-300, -1e-17, np.nextafter(2 * np.pi, 0), 4 * np.pi - 1e-15]
+    x = np.concatenate([rng.uniform(-2 * np.pi + 1e-12, 4 * np.pi - 1e-12, 100_000), edge])
+    for checked in (False, True):
+        y = x.copy()
+        _pipeline.wrap_turn(y, checked=checked)
+        assert np.array_equal(y, np.mod(x, 2 * np.pi))
+        assert not np.signbit(y).any()
+    far = np.array([-20.0, 30.0, 1e6])
+    _pipeline.wrap_turn(far)  # out of the fast range: np.mod itself
+    assert np.array_equal(far, np.mod([-20.0, 30.0, 1e6], 2 * np.pi))
