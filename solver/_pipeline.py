@@ -216,6 +216,7 @@ def simulate_kernel(
     flex: FloatArray | None,
     noise_csm: FloatArray | None,
     noise_lm: FloatArray | None,
+    r_des: FloatArray | None = None,
     *,
     vehicles: str,
     quantize: bool,
@@ -225,7 +226,8 @@ def simulate_kernel(
     ``b_csm`` (k, 3, 3, m), ``r_*`` (3, 3, m), ``mis`` (3, m), ``index`` (m,), ``flex``
     (k, 3, m), noises (k, 3, m); a batch of 1 broadcasts.  ``vehicles`` is "both", "csm"
     or "lm": which readings to produce.  Outputs ``csm`` and ``lm`` (k, 3, m) readings and
-    ``lm_attitudes`` (k, 3, 3, m).
+    ``lm_attitudes`` (k, 3, 3, m); with ``r_des`` (3, 3, m) also ``true_torquing`` (3, m), as
+    :func:`solver.simulate.true_torquing_angles` reads it.
     """
     given = (b_csm, r_csm, r_lm, mis, index, flex, noise_csm, noise_lm)
     m = max(x.shape[-1] for x in given if x is not None)
@@ -252,6 +254,10 @@ def simulate_kernel(
         out["lm_attitudes"] = b_lm
         if noise_lm is not None:
             noises.append(np.broadcast_to(noise_lm, (k, 3, m)))
+    if r_des is not None:
+        out["true_torquing"] = true_torquing(
+            np.broadcast_to(r_lm, (3, 3, m)), np.broadcast_to(r_des, (3, 3, m))
+        )
     noise = None
     if noises:
         noise = np.concatenate(noises, axis=0).transpose(1, 0, 2)
@@ -260,6 +266,31 @@ def simulate_kernel(
         out["csm"], out["lm"] = g[:k], g[k:]
     else:
         out[vehicles] = g
+    return out
+
+
+def true_torquing(r: FloatArray, r_des: FloatArray) -> FloatArray:
+    """Torquing angles (x, y, z) ``(3, m)`` taking platforms ``r`` onto ``r_des`` (3, 3, m):
+    ``T = r_des r^T = Q3(x) Q2(z) Q1(y)`` read like a gimbal triple (atan2, as the simulator
+    reads readings), x and y wrapped to [-pi, pi)."""
+    t = np.empty((5, r.shape[-1]))
+    for slot, (i, q) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (2, 1))):
+        o = t[slot]
+        np.multiply(r_des[i, 0], r[q, 0], out=o)
+        o += r_des[i, 1] * r[q, 1]
+        o += r_des[i, 2] * r[q, 2]
+    out = np.empty((3, r.shape[-1]))
+    h = np.sqrt(t[0] * t[0] + t[2] * t[2])
+    np.arctan2(-t[2], t[0], out=out[1])  # y, the inner angle
+    np.arctan2(t[1], h, out=out[2])  # z, the middle
+    np.arctan2(-t[4], t[3], out=out[0])  # x, the outer
+    for row in (out[0], out[1]):  # mod(mod(a, 2 pi) + pi, 2 pi) - pi, the same numbers
+        wrap_turn(row, checked=False)
+        row += np.pi
+        wrap_turn(row, checked=False)
+        row -= np.pi
+    out[2] += np.pi  # in [pi/2, 3 pi/2]: the mod leaves it
+    out[2] -= np.pi
     return out
 
 

@@ -206,16 +206,21 @@ def simulate_docked(
         noise_csm = rng.normal(0.0, noise_sigma, (*csm_batch, k, 3))  # CSM first, then LM
         noise_lm = rng.normal(0.0, noise_sigma, (*lm_batch, k, 3))
     opts = quantize_readings
+    # The truth in the kernel too when it has the LM readings' batch (else the plain way).
+    truth_here = np.broadcast_shapes(r_lm.shape[:-2], r_des.shape[:-2]) == lm_batch
+    des = r_des if truth_here else None
     if csm_batch == lm_batch:
         res = _simulate(
-            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, noise_csm, noise_lm, "both", opts
+            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, noise_csm, noise_lm, "both", opts, des
         )
         csm_g = res["csm"]
     else:
         # The CSM readings over their own batch: the LM's inputs do not enter them.
         no_lm = (r_csm, np.zeros(3), np.zeros(()), None)
         csm_g = _simulate(csm_batch, b_csm, r_csm, *no_lm, noise_csm, None, "csm", opts)["csm"]
-        res = _simulate(lm_batch, b_csm, r_csm, r_lm, mis, index, fl, None, noise_lm, "lm", opts)
+        res = _simulate(
+            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, None, noise_lm, "lm", opts, des
+        )
     return DockedReadings(
         csm_gimbals=_batch_first(csm_g, csm_batch),
         lm_gimbals=_batch_first(res["lm"], lm_batch),
@@ -224,7 +229,9 @@ def simulate_docked(
         refsmmat_csm=r_csm,
         refsmmat_lm=r_lm,
         refsmmat_lm_desired=r_des,
-        true_torquing=true_torquing_angles(r_lm, r_des),
+        true_torquing=_batch_first(res["true_torquing"], lm_batch)
+        if truth_here
+        else true_torquing_angles(r_lm, r_des),
     )
 
 
@@ -257,6 +264,7 @@ def _simulate(
     noise_lm: FloatArray | None,
     vehicles: str,
     quantize: bool,
+    r_des: FloatArray | None = None,
 ) -> dict[str, FloatArray]:
     """The readings over ``batch`` by :func:`solver._pipeline.simulate_kernel`, chunk by chunk
     on every core (component-major, like the solvers)."""
@@ -272,6 +280,7 @@ def _simulate(
         _rows(flex, batch, 2),
         _rows(noise_csm, batch, 2),
         _rows(noise_lm, batch, 2),
+        _rows(r_des, batch, 2),
     ]
     return run_chunked(
         _pipeline.simulate_kernel, inputs, math.prod(batch), vehicles=vehicles, quantize=quantize

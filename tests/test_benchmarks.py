@@ -16,6 +16,10 @@ ROOT = Path(__file__).resolve().parents[1]
     [
         ("throughput.py", ["batch API", "scipy per case", "trig floor", "batch / trig floor"]),
         ("accuracy.py", ["worst predicted/observed ratio", "mode1:", "conventional:"]),
+        (
+            "study_pipeline.py",
+            ["batch solver", "study end to end", "study / batch solver", "peak resident"],
+        ),
         ("explorer_latency.py", ["in-process", "websocket", "predicted error and map"]),
     ],
 )
