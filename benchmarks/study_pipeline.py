@@ -138,6 +138,16 @@ def memory_run(cases: int) -> tuple[float, float]:
     return int(out[1]) / 1024, float(out[2])
 
 
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "?"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=2_000_000, help="study cases per run")
@@ -200,9 +210,9 @@ def main() -> None:
     rate_sim_plain = n_sim / best(t_sim_plain)
 
     print(
-        f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.processor() or '?'}, "
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, {cpu_name()}, "
         f"Python {platform.python_version()}, numpy {np.__version__}; best of {args.repeats}, "
-        "interleaved"
+        f"interleaved; load average {os.getloadavg()[0]:.1f}"
     )
     print(
         f"  batch solver           {rate_solver:12,.0f} solutions/s ({args.solver_cases:,} cases)"
