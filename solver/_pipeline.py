@@ -218,14 +218,15 @@ def simulate_kernel(
     noise_lm: FloatArray | None,
     r_des: FloatArray | None = None,
     *,
-    vehicles: str,
+    csm: bool = True,
+    lm: bool = True,
     quantize: bool,
 ) -> Outputs:
     """:func:`solver.simulate.simulate_docked` on a component-major chunk.
 
     ``b_csm`` (k, 3, 3, m), ``r_*`` (3, 3, m), ``mis`` (3, m), ``index`` (m,), ``flex``
-    (k, 3, m), noises (k, 3, m); a batch of 1 broadcasts.  ``vehicles`` is "both", "csm"
-    or "lm": which readings to produce.  Outputs ``csm`` and ``lm`` (k, 3, m) readings and
+    (k, 3, m), noises (k, 3, m); a batch of 1 broadcasts.  ``csm`` and ``lm``: which
+    vehicles' readings to produce.  Outputs ``csm`` and ``lm`` (k, 3, m) readings and
     ``lm_attitudes`` (k, 3, 3, m); with ``r_des`` (3, 3, m) also ``true_torquing`` (3, m), as
     :func:`solver.simulate.true_torquing_angles` reads it.
     """
@@ -236,12 +237,12 @@ def simulate_kernel(
     pairs: list[tuple[FloatArray, FloatArray]] = []
     noises: list[FloatArray] = []
     out: Outputs = {}
-    if vehicles in ("both", "csm"):
+    if csm:
         r = np.broadcast_to(r_csm, (3, 3, m))
         pairs += [(b_csm[j], r) for j in range(k)]
         if noise_csm is not None:
             noises.append(np.broadcast_to(noise_csm, (k, 3, m)))
-    if vehicles in ("both", "lm"):
+    if lm:
         d = docking_matrices(np.broadcast_to(mis, (3, m)), np.broadcast_to(index, (m,)))
         b_lm = np.empty((k, 3, 3, m))
         for j in range(k):
@@ -262,10 +263,10 @@ def simulate_kernel(
     if noises:
         noise = np.concatenate(noises, axis=0).transpose(1, 0, 2)
     g = read_gimbals(pairs, noise, quantize).transpose(1, 0, 2)  # (L, 3, m)
-    if vehicles == "both":
-        out["csm"], out["lm"] = g[:k], g[k:]
-    else:
-        out[vehicles] = g
+    if csm:
+        out["csm"] = g[:k]
+    if lm:
+        out["lm"] = g[-k:]
     return out
 
 

@@ -211,15 +211,28 @@ def simulate_docked(
     des = r_des if truth_here else None
     if csm_batch == lm_batch:
         res = _simulate(
-            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, noise_csm, noise_lm, "both", opts, des
+            lm_batch,
+            b_csm,
+            r_csm,
+            r_lm,
+            mis,
+            index,
+            fl,
+            noise_csm,
+            noise_lm,
+            (True, True),
+            opts,
+            des,
         )
         csm_g = res["csm"]
     else:
         # The CSM readings over their own batch: the LM's inputs do not enter them.
         no_lm = (r_csm, np.zeros(3), np.zeros(()), None)
-        csm_g = _simulate(csm_batch, b_csm, r_csm, *no_lm, noise_csm, None, "csm", opts)["csm"]
+        csm_g = _simulate(csm_batch, b_csm, r_csm, *no_lm, noise_csm, None, (True, False), opts)[
+            "csm"
+        ]
         res = _simulate(
-            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, None, noise_lm, "lm", opts, des
+            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, None, noise_lm, (False, True), opts, des
         )
     return DockedReadings(
         csm_gimbals=_batch_first(csm_g, csm_batch),
@@ -262,7 +275,7 @@ def _simulate(
     flex: FloatArray | None,
     noise_csm: FloatArray | None,
     noise_lm: FloatArray | None,
-    vehicles: str,
+    vehicles: tuple[bool, bool],
     quantize: bool,
     r_des: FloatArray | None = None,
 ) -> dict[str, FloatArray]:
@@ -283,7 +296,12 @@ def _simulate(
         _rows(r_des, batch, 2),
     ]
     return run_chunked(
-        _pipeline.simulate_kernel, inputs, math.prod(batch), vehicles=vehicles, quantize=quantize
+        _pipeline.simulate_kernel,
+        inputs,
+        math.prod(batch),
+        csm=vehicles[0],
+        lm=vehicles[1],
+        quantize=quantize,
     )
 
 
