@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from . import _pipeline
+from ._batch import run_chunked
 from .gimbals import smnb
 from .rotations import rotation_about
 from .units import CDU_COUNT, DEG
@@ -281,9 +283,6 @@ def _simulate(
 ) -> dict[str, FloatArray]:
     """The readings over ``batch`` by :func:`solver._pipeline.simulate_kernel`, chunk by chunk
     on every core (component-major, like the solvers)."""
-    from . import _pipeline
-    from ._batch import run_chunked
-
     inputs = [
         _rows(b_csm, batch, 3),
         _rows(r_csm, batch, 2),
