@@ -40,7 +40,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import throughput
 
 import solver
-from solver import DEG, accuracy, study
+from solver import DEG, _batch, _pipeline, accuracy, study
 from solver import simulate as sim
 from solver.rotations import random_rotations, rotation_from_vector
 
@@ -203,6 +203,18 @@ def main() -> None:
         )
         t_sim.append(timed(lambda: sim.simulate_docked(att, **sim_kw)))
         t_sim_plain.append(timed(lambda: plain_simulate_docked(att, **sim_kw)))
+    # The same two with one worker thread each (the study's calling thread still draws): the
+    # work per case, less exposed to whether the second core is free at the moment.
+    t_solver1: list[float] = []
+    t_study1: list[float] = []
+    saved = (_batch.workers, _pipeline.workers)
+    _batch.workers = _pipeline.workers = lambda: 1  # type: ignore[assignment]
+    try:
+        for _ in range(args.repeats):
+            t_solver1.append(timed(lambda: solver.docked_torquing_angles(csm, lm)))
+            t_study1.append(timed(lambda: study.run(args.cases, noise)))
+    finally:
+        _batch.workers, _pipeline.workers = saved  # type: ignore[assignment]
     rate_solver = args.solver_cases / best(t_solver)
     rate_study = args.cases / best(t_study)
     rate_plain = 2 * args.plain_cases / best(t_plain)
@@ -222,6 +234,8 @@ def main() -> None:
     print(f"  simulate_docked        {rate_sim:12,.0f} cases/s ({n_sim:,} cases, mode 1)")
     print(f"  plain simulator        {rate_sim_plain:12,.0f} cases/s")
     print(f"  study / batch solver       {rate_study / rate_solver:8.2f}  (target >= 0.4)")
+    one = (args.cases / best(t_study1)) / (args.solver_cases / best(t_solver1))
+    print(f"  study / batch solver, one worker thread each {one:8.2f}")
     print(f"  study / plain study        {rate_study / rate_plain:8.2f}")
     print(f"  simulate_docked / plain    {rate_sim / rate_sim_plain:8.2f}")
     print(f"  quantized readings equal to the plain simulator's: {agree:.8f}")

@@ -21,7 +21,9 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Iterator
+from concurrent.futures import Future
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -196,8 +198,9 @@ def _submit_docked(
     theta_deg: float,
     mode: int,
     noise: Noise,
-) -> Callable[[], Cell]:
-    """Draw a cell's blocks here and hand them to the pipeline; returns the cell's finisher."""
+) -> tuple[Callable[[], Cell], list[Future[_pipeline.BlockResult]]]:
+    """Draw a cell's blocks here and hand them to the pipeline; returns the cell's finisher
+    and the blocks' futures."""
 
     def predict(g: FloatArray) -> FloatArray:
         return _pipeline.predicted_sq(g, mode, noise.sigma)
@@ -229,7 +232,7 @@ def _submit_docked(
         predicted = math.sqrt(float(np.mean(np.concatenate(pred_sq)))) / ARCSEC
         return Cell(phi_deg, theta_deg, tally.rms(), tally.max, predicted, tally.n)
 
-    return finish
+    return finish, futures
 
 
 def _submit_conventional(
@@ -238,7 +241,7 @@ def _submit_conventional(
     cases: int,
     misalignment_deg: float,
     noise: Noise,
-) -> Callable[[], Row]:
+) -> tuple[Callable[[], Row], list[Future[_pipeline.BlockResult]]]:
     futures = []
     for n in _blocks(cases):
         draws = _pipeline.draw_conventional(rng, n, _sigma(noise))
@@ -257,7 +260,7 @@ def _submit_conventional(
         predicted = math.hypot(misalignment_deg * 3600.0, math.sqrt(6.0) * noise.sigma / ARCSEC)
         return Row(misalignment_deg, tally.rms(), tally.max, predicted, tally.n)
 
-    return finish
+    return finish, futures
 
 
 def docked_cell(
@@ -270,7 +273,7 @@ def docked_cell(
     :func:`solver.platform_error` measures, all in :mod:`solver._pipeline`.
     """
     with _pipeline.Pipeline() as pipe:
-        return _submit_docked(pipe, rng, cases, phi_deg, theta_deg, mode, noise)()
+        return _submit_docked(pipe, rng, cases, phi_deg, theta_deg, mode, noise)[0]()
 
 
 def conventional_row(
@@ -284,7 +287,7 @@ def conventional_row(
     ``sigma sqrt(6)`` and the two add in quadrature.
     """
     with _pipeline.Pipeline() as pipe:
-        return _submit_conventional(pipe, rng, cases, misalignment_deg, noise)()
+        return _submit_conventional(pipe, rng, cases, misalignment_deg, noise)[0]()
 
 
 def run(
@@ -304,14 +307,17 @@ def run(
     grid = [(p, t) for p in PHI_DEG for t in THETA_DEG]
     jobs = len(grid) * 2 + len(MISALIGNMENT_DEG)
     per = max(1, cases // jobs)
-    pending: list[tuple[Callable[[], Cell | Row], list[Cell | Row], str]] = []
+    pending: list[tuple[tuple[Callable[[], Cell | Row], list[Future[Any]]], list[Cell | Row], str]]
+    pending = []
     done = 0
 
-    def settle(keep: int) -> None:
-        """Finish every pending job but the last ``keep``, in order, ticking the progress."""
+    def settle(wait: bool = False) -> None:
+        """Finish the pending jobs whose blocks are all done, in order, ticking the progress
+        (all of them with ``wait``).  This thread goes on drawing meanwhile: the pool's bound
+        on blocks in flight is what holds it back, so both cores stay busy across cells."""
         nonlocal done
-        while len(pending) > keep:
-            finish, out, what = pending.pop(0)
+        while pending and (wait or all(f.done() for f in pending[0][0][1])):
+            (finish, _), out, what = pending.pop(0)
             out.append(finish())
             done += 1
             if progress is not None:
@@ -325,12 +331,12 @@ def run(
             for p, t in grid:
                 finish = _submit_docked(pipe, rng, per, p, t, mode, noise)
                 pending.append((finish, out, f"mode {mode}, phi {p:g}, theta {t:g}"))
-                settle(1)
+                settle()
         for m in MISALIGNMENT_DEG:
             row = _submit_conventional(pipe, rng, per, m, noise)
             pending.append((row, rows, f"conventional, misalignment {m:g} deg"))
-            settle(1)
-        settle(0)
+            settle()
+        settle(wait=True)
     return Study(
         noise,
         tuple(x for x in mode1 if isinstance(x, Cell)),
