@@ -160,13 +160,21 @@ def read_gimbals(
     """
     m = pairs[0][0].shape[-1]
     e = np.empty((5, len(pairs), m))
+    # S[i, q] = B[i] . R[q] for (i, q) = (1, 1), (1, 2), (1, 3), (2, 2), (3, 2): row 1 and
+    # S22, S32.  The five of a reading in one pass each (long passes share two cores
+    # better: every numpy call holds the GIL for its overhead).
+    rows_b, rows_r = [0, 0, 0, 1, 2], [0, 1, 2, 1, 1]
+    picked: dict[int, FloatArray] = {}
+    tmp = np.empty((5, m))
     for j, (b, r) in enumerate(pairs):
-        # S[i, q] = B[i] . R[q]: row 1 (three elements), S22 and S32.
-        for slot, (i, q) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (2, 1))):
-            o = e[slot, j]
-            np.multiply(b[i, 0], r[q, 0], out=o)
-            o += b[i, 1] * r[q, 1]
-            o += b[i, 2] * r[q, 2]
+        bs = b[rows_b]
+        rs = picked.get(id(r))
+        if rs is None:
+            rs = picked[id(r)] = r[rows_r]
+        o = e[:, j]
+        np.multiply(bs[:, 0], rs[:, 0], out=o)
+        o += np.multiply(bs[:, 1], rs[:, 1], out=tmp)
+        o += np.multiply(bs[:, 2], rs[:, 2], out=tmp)
     g = np.empty((3, len(pairs), m))
     h = np.multiply(e[0], e[0])
     h += e[2] * e[2]
