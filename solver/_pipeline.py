@@ -1,0 +1,696 @@
+"""Simulate, solve and measure in one pass over a batch: the Monte Carlo pipeline.
+
+The accuracy study and large batches of :func:`solver.simulate.simulate_docked`
+run through here.  Like the solvers' kernels (:mod:`solver._components`,
+:mod:`solver._batch`) everything is component-major: a batch of 3-vectors is
+``(3, m)``, of 3x3 matrices ``(3, 3, m)``, so each formula is one numpy pass
+over a chunk of a few thousand cases, and chunks run on every core.
+
+The simulation here is the ground-truth simulator's (``solver.simulate``), the
+same formulas written component-major: random rotations from normalized
+Gaussian quaternions, rotations by Rodrigues' formula, the nominal docking
+``Q_X(-(300 deg + index)) diag(-1, 1, -1)`` turned by the misalignment, and
+gimbal readings read back with atan2 of other matrix elements than the 1969
+note's eqs 13-16.  It shares nothing with the method under test but eq 1.
+
+Random numbers are drawn on the calling thread in exactly the order, shapes and
+calls of the plain code (``study.geometry_cases`` and ``simulate_docked``), so
+a seed gives the same cases; only the arithmetic moved into the workers.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import platform
+import threading
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _components as c
+from . import eigen, transfer
+from ._batch import Outputs, workers
+from .gimbals import sin_cos, smnb_from_trig
+from .units import ARCSEC, CDU_COUNT, DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+TWO_PI = 2.0 * np.pi
+CHUNK = 4096
+"""Cases per kernel call: a chunk's temporaries stay in the cache."""
+OGA_OFFSET = 300.0 * DEG
+
+
+# --- component-major building blocks ---------------------------------------------------------
+
+
+def quaternion_rotations(q: FloatArray) -> FloatArray:
+    """Rotation matrices ``(3, 3, m)`` of Gaussian quaternions ``(4, m)`` (w, x, y, z), as
+    :func:`solver.rotations.random_rotations` builds them (normalized first)."""
+    norm = np.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    w, x, y, z = q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm
+    out = np.empty((3, 3, q.shape[-1]))
+    xx, yy, zz = x * x, y * y, z * z
+    xy, xz, yz = x * y, x * z, y * z
+    wx, wy, wz = w * x, w * y, w * z
+    out[0, 0] = 1.0 - 2.0 * (yy + zz)
+    out[0, 1] = 2.0 * (xy - wz)
+    out[0, 2] = 2.0 * (xz + wy)
+    out[1, 0] = 2.0 * (xy + wz)
+    out[1, 1] = 1.0 - 2.0 * (xx + zz)
+    out[1, 2] = 2.0 * (yz - wx)
+    out[2, 0] = 2.0 * (xz - wy)
+    out[2, 1] = 2.0 * (yz + wx)
+    out[2, 2] = 1.0 - 2.0 * (xx + yy)
+    return out
+
+
+def unit_rows(v: FloatArray) -> FloatArray:
+    """``v / |v|`` for ``(3, m)`` vectors."""
+    return v * (1.0 / np.sqrt(c.dot(v, v)))
+
+
+def turn(
+    v: FloatArray, u: FloatArray, cos: FloatArray | float, sin: FloatArray | float
+) -> FloatArray:
+    """Vectors ``v`` (3, m) turned about unit axes ``u`` (3, m) by the angle of (cos, sin),
+    right-handed (Rodrigues): ``cos v + sin u x v + (1 - cos)(u . v) u``."""
+    k = (1.0 - cos) * c.dot(u, v)
+    out = c.cross(u, v)
+    out *= sin
+    out += cos * v
+    out += k * u
+    return out
+
+
+def rotation_matrices(v: FloatArray) -> FloatArray:
+    """Active rotation matrices ``(3, 3, m)`` of rotation vectors ``(3, m)`` (Rodrigues, with
+    the series of :func:`solver.rotations.rotation_from_vector` for tiny angles)."""
+    sq = c.dot(v, v)
+    angle = np.sqrt(sq)
+    small = angle < 1e-8
+    safe = np.where(small, 1.0, angle)
+    a = np.where(small, 1.0 - sq / 6.0, np.sin(angle) / safe)
+    b = np.where(small, 0.5 - sq / 24.0, (1.0 - np.cos(angle)) / (safe * safe))
+    x, y, z = v
+    out = np.empty((3, 3, v.shape[-1]))
+    out[0, 0] = 1.0 - b * (y * y + z * z)
+    out[1, 1] = 1.0 - b * (x * x + z * z)
+    out[2, 2] = 1.0 - b * (x * x + y * y)
+    bxy, bxz, byz = b * x * y, b * x * z, b * y * z
+    ax, ay, az = a * x, a * y, a * z
+    out[0, 1], out[1, 0] = bxy - az, bxy + az
+    out[0, 2], out[2, 0] = bxz + ay, bxz - ay
+    out[1, 2], out[2, 1] = byz - ax, byz + ax
+    return out
+
+
+def docking_matrices(mis: FloatArray | None, index: FloatArray) -> FloatArray:
+    """CSM NB to LM NB, ``Mis^T N`` ``(3, 3, m)``: the nominal docking
+    ``N = Q_X(roll) diag(-1, 1, -1)``, ``roll = -(300 deg + index)``, turned by the
+    misalignment rotation vector ``mis`` (3, m) in LM NB axes (None: no misalignment)."""
+    roll = -(OGA_OFFSET + index)
+    cr, sr = np.cos(roll), np.sin(roll)
+    # N = [[-1, 0, 0], [0, cr, sr], [0, sr, -cr]].
+    m = index.shape[-1]
+    out = np.empty((3, 3, m))
+    if mis is None:
+        out[0] = 0.0
+        out[0, 0] = -1.0
+        out[1, 0] = out[2, 0] = 0.0
+        out[1, 1], out[1, 2], out[2, 1], out[2, 2] = cr, sr, sr, -cr
+        return out
+    t = rotation_matrices(mis)  # D[i, j] = sum_k Mis[k, i] N[k, j]
+    for i in range(3):
+        out[i, 0] = -t[0, i]
+        out[i, 1] = cr * t[1, i] + sr * t[2, i]
+        out[i, 2] = sr * t[1, i] - cr * t[2, i]
+    return out
+
+
+def wrap_turn(x: FloatArray, checked: bool = True) -> None:
+    """``x = np.mod(x, 2 pi)`` in place, the same numbers, without np.mod's cost.
+
+    For -2 pi < x < 4 pi, np.mod gives ``x + 2 pi`` below 0 (fmod returns x, then the
+    divisor is added), ``x - 2 pi`` from 2 pi on (exact, by Sterbenz) and ``x`` between,
+    with -0 made +0; so does this.  ``checked=False`` asserts the range (atan2's output,
+    or that rounded to whole counts).
+    """
+    if checked and x.size and not (-TWO_PI < x.min() and x.max() < 2 * TWO_PI):
+        np.mod(x, TWO_PI, out=x)
+        return
+    high = x >= TWO_PI  # before the low end moves: x + 2 pi may round to 2 pi itself
+    x += (x < 0.0) * TWO_PI
+    x -= high * TWO_PI
+
+
+def read_gimbals(
+    pairs: list[tuple[FloatArray, FloatArray]],
+    noise: FloatArray | None,
+    quantize: bool,
+) -> FloatArray:
+    """Gimbal readings ``(3, L, m)`` (IGA, MGA, OGA) of L (attitude, REFSMMAT) pairs, each
+    ``(3, 3, m)``: ``SMNB = B REFSMMAT^T``, read back as the simulator does,
+    ``MGA = atan2(S12, |(S11, S13)|)``, ``IGA = atan2(-S13, S11)``, ``OGA = atan2(-S32, S22)``;
+    IGA, OGA in [0, 2 pi); then the noise ``(3, L, m)`` added, rounding to whole CDU counts,
+    and IGA, OGA in [0, 2 pi) again.
+    """
+    m = pairs[0][0].shape[-1]
+    e = np.empty((5, len(pairs), m))
+    # S[i, q] = B[i] . R[q] for (i, q) = (1, 1), (1, 2), (1, 3), (2, 2), (3, 2): row 1 and
+    # S22, S32.  The five of a reading in one pass each (long passes share two cores
+    # better: every numpy call holds the GIL for its overhead).
+    rows_b, rows_r = [0, 0, 0, 1, 2], [0, 1, 2, 1, 1]
+    picked: dict[int, FloatArray] = {}
+    tmp = np.empty((5, m))
+    for j, (b, r) in enumerate(pairs):
+        bs = b[rows_b]
+        rs = picked.get(id(r))
+        if rs is None:
+            rs = picked[id(r)] = r[rows_r]
+        o = e[:, j]
+        np.multiply(bs[:, 0], rs[:, 0], out=o)
+        o += np.multiply(bs[:, 1], rs[:, 1], out=tmp)
+        o += np.multiply(bs[:, 2], rs[:, 2], out=tmp)
+    g = np.empty((3, len(pairs), m))
+    h = np.multiply(e[0], e[0])
+    h += e[2] * e[2]
+    np.sqrt(h, out=h)
+    np.arctan2(e[1], h, out=g[1])
+    np.negative(e[2], out=e[2])
+    np.arctan2(e[2], e[0], out=g[0])
+    np.negative(e[4], out=e[4])
+    np.arctan2(e[4], e[3], out=g[2])
+    # IGA and OGA in [0, 2 pi) before the noise and the rounding too, as the simulator's
+    # gimbal_angles reads them: a count is rounded from the same number.
+    wrap_turn(g[0], checked=False)
+    wrap_turn(g[2], checked=False)
+    if noise is not None:
+        g += noise
+    if quantize:
+        g /= CDU_COUNT
+        np.round(g, out=g)
+        g *= CDU_COUNT
+    wrap_turn(g[0], checked=noise is not None)
+    wrap_turn(g[2], checked=noise is not None)
+    return g
+
+
+def _attitudes(start: FloatArray, turns: list[tuple[FloatArray, float, float]]) -> list[FloatArray]:
+    """Attitudes of the maneuver ``B_{j+1} = B_j Rot(u_j, phi_j)^T``: each row of B (a body
+    axis in inertial space) turned actively about the inertial axis."""
+    out = [start]
+    for u, cos, sin in turns:
+        b = out[-1]
+        nxt = np.empty_like(b)
+        for i in range(3):
+            nxt[i] = turn(b[i], u, cos, sin)
+        out.append(nxt)
+    return out
+
+
+# --- simulate_docked on a chunk -------------------------------------------------------------
+
+
+def simulate_kernel(
+    b_csm: FloatArray,
+    r_csm: FloatArray,
+    r_lm: FloatArray,
+    mis: FloatArray,
+    index: FloatArray,
+    flex: FloatArray | None,
+    noise_csm: FloatArray | None,
+    noise_lm: FloatArray | None,
+    r_des: FloatArray | None = None,
+    *,
+    csm: bool = True,
+    lm: bool = True,
+    quantize: bool,
+) -> Outputs:
+    """:func:`solver.simulate.simulate_docked` on a component-major chunk.
+
+    ``b_csm`` (k, 3, 3, m), ``r_*`` (3, 3, m), ``mis`` (3, m), ``index`` (m,), ``flex``
+    (k, 3, m), noises (k, 3, m); a batch of 1 broadcasts.  ``csm`` and ``lm``: which
+    vehicles' readings to produce.  Outputs ``csm`` and ``lm`` (k, 3, m) readings and
+    ``lm_attitudes`` (k, 3, 3, m); with ``r_des`` (3, 3, m) also ``true_torquing`` (3, m), as
+    :func:`solver.simulate.true_torquing_angles` reads it.
+    """
+    given = (b_csm, r_csm, r_lm, mis, index, flex, noise_csm, noise_lm)
+    m = max(x.shape[-1] for x in given if x is not None)
+    k = b_csm.shape[0]
+    b_csm = np.broadcast_to(b_csm, (*b_csm.shape[:-1], m))
+    pairs: list[tuple[FloatArray, FloatArray]] = []
+    noises: list[FloatArray] = []
+    out: Outputs = {}
+    if csm:
+        r = np.broadcast_to(r_csm, (3, 3, m))
+        pairs += [(b_csm[j], r) for j in range(k)]
+        if noise_csm is not None:
+            noises.append(np.broadcast_to(noise_csm, (k, 3, m)))
+    if lm:
+        d = docking_matrices(np.broadcast_to(mis, (3, m)), np.broadcast_to(index, (m,)))
+        b_lm = np.empty((k, 3, 3, m))
+        for j in range(k):
+            b_lm[j] = c.times(d, b_csm[j])
+            if flex is not None:
+                f = rotation_matrices(np.broadcast_to(flex[j], (3, m)))
+                b_lm[j] = c.transpose_times(f, b_lm[j])
+        r = np.broadcast_to(r_lm, (3, 3, m))
+        pairs += [(b_lm[j], r) for j in range(k)]
+        out["lm_attitudes"] = b_lm
+        if noise_lm is not None:
+            noises.append(np.broadcast_to(noise_lm, (k, 3, m)))
+    if r_des is not None:
+        out["true_torquing"] = true_torquing(
+            np.broadcast_to(r_lm, (3, 3, m)), np.broadcast_to(r_des, (3, 3, m))
+        )
+    noise = None
+    if noises:
+        noise = np.concatenate(noises, axis=0).transpose(1, 0, 2)
+    g = read_gimbals(pairs, noise, quantize).transpose(1, 0, 2)  # (L, 3, m)
+    if csm:
+        out["csm"] = g[:k]
+    if lm:
+        out["lm"] = g[-k:]
+    return out
+
+
+def true_torquing(r: FloatArray, r_des: FloatArray) -> FloatArray:
+    """Torquing angles (x, y, z) ``(3, m)`` taking platforms ``r`` onto ``r_des`` (3, 3, m):
+    ``T = r_des r^T = Q3(x) Q2(z) Q1(y)`` read like a gimbal triple (atan2, as the simulator
+    reads readings), x and y wrapped to [-pi, pi)."""
+    t = np.empty((5, r.shape[-1]))
+    for slot, (i, q) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (2, 1))):
+        o = t[slot]
+        np.multiply(r_des[i, 0], r[q, 0], out=o)
+        o += r_des[i, 1] * r[q, 1]
+        o += r_des[i, 2] * r[q, 2]
+    out = np.empty((3, r.shape[-1]))
+    h = np.sqrt(t[0] * t[0] + t[2] * t[2])
+    np.arctan2(-t[2], t[0], out=out[1])  # y, the inner angle
+    np.arctan2(t[1], h, out=out[2])  # z, the middle
+    np.arctan2(-t[4], t[3], out=out[0])  # x, the outer
+    for row in (out[0], out[1]):  # mod(mod(a, 2 pi) + pi, 2 pi) - pi, the same numbers
+        wrap_turn(row, checked=False)
+        row += np.pi
+        wrap_turn(row, checked=False)
+        row -= np.pi
+    out[2] += np.pi  # in [pi/2, 3 pi/2]: the mod leaves it
+    out[2] -= np.pi
+    return out
+
+
+# --- the study's cases on a chunk -----------------------------------------------------------
+
+
+@dataclass
+class DockedDraws:
+    """The random numbers of a block of study cases, batch-first, drawn as
+    ``study.geometry_cases`` draws them."""
+
+    q_start: FloatArray
+    a: FloatArray
+    p: FloatArray
+    mis_dir: FloatArray | None
+    mis_mag: FloatArray | None
+    q_csm: FloatArray
+    q_lm: FloatArray
+    index: FloatArray
+    noise_csm: FloatArray | None
+    noise_lm: FloatArray | None
+
+    @property
+    def n(self) -> int:
+        return int(self.index.shape[0])
+
+
+def draw_docked(rng: np.random.Generator, n: int, mode: int, sigma: float) -> DockedDraws:
+    """The draws of ``study.geometry_cases(rng, n, ..., mode, noise)``, call for call:
+    the start rotation, the axis pair, (mode 1) the misalignment's direction and size, the two
+    platforms, the docking index, then (Gaussian noise) the CSM and the LM reading noise."""
+    q_start = rng.standard_normal((n, 4))  # random_rotations
+    a = rng.standard_normal((n, 3))  # axes_at_angle
+    p = rng.standard_normal((n, 3))
+    mis_dir = mis_mag = None
+    if mode == 1:
+        mis_dir = rng.standard_normal((n, 3))  # random_unit_vectors
+        mis_mag = rng.uniform(0, 10 * DEG, (n, 1))
+    q_csm = rng.standard_normal((n, 4))
+    q_lm = rng.standard_normal((n, 4))
+    index = rng.uniform(-np.pi, np.pi, n)
+    noise_csm = noise_lm = None
+    if sigma > 0.0:
+        k = 3 if mode == 1 else 2
+        noise_csm = rng.normal(0.0, sigma, (n, k, 3))
+        noise_lm = rng.normal(0.0, sigma, (n, k, 3))
+    return DockedDraws(q_start, a, p, mis_dir, mis_mag, q_csm, q_lm, index, noise_csm, noise_lm)
+
+
+def _cm(x: FloatArray, lo: int, hi: int) -> FloatArray:
+    """Rows lo:hi of a batch-first array, component-major."""
+    return np.ascontiguousarray(np.moveaxis(x[lo:hi], 0, -1))
+
+
+def _noise_cm(csm: FloatArray | None, lm: FloatArray | None, lo: int, hi: int) -> FloatArray | None:
+    """Rows lo:hi of the batch-first CSM and LM noise (n, k, 3) as one (3, 2k, m)."""
+    if csm is None or lm is None:
+        return None
+    return np.concatenate([csm[lo:hi].transpose(2, 1, 0), lm[lo:hi].transpose(2, 1, 0)], axis=1)
+
+
+def _residual(
+    torquing: FloatArray, r_lm: FloatArray, r_des: FloatArray, refused: npt.NDArray[np.bool_]
+) -> FloatArray:
+    """Angle (arcsec) between the torqued LM platform ``Q3(x) Q2(z) Q1(y) REFSMMAT_LM`` and the
+    desired one, as :func:`solver.platform_error` measures it (atan2 of the skew part and the
+    trace of ``E = T REFSMMAT_LM REFSMMAT_des^T``); NaN where the solver refused the case."""
+    t = smnb_from_trig(*sin_cos(torquing[[1, 2, 0]]))  # the gimbal order: inner Y, middle Z, X
+    u = c.times(t, r_lm)
+    e = np.empty((3, 3, u.shape[-1]))
+    for i in range(3):
+        for j in range(3):
+            o = e[i, j]
+            np.multiply(u[i, 0], r_des[j, 0], out=o)
+            o += u[i, 1] * r_des[j, 1]
+            o += u[i, 2] * r_des[j, 2]
+    sx = e[2, 1] - e[1, 2]
+    sy = e[0, 2] - e[2, 0]
+    sz = e[1, 0] - e[0, 1]
+    sin2 = np.sqrt(sx * sx + sy * sy + sz * sz)
+    cos2 = e[0, 0] + e[1, 1] + e[2, 2] - 1.0
+    out = np.arctan2(sin2, cos2)
+    out /= ARCSEC
+    out[refused] = np.nan
+    return out
+
+
+def docked_chunk(
+    d: DockedDraws,
+    lo: int,
+    hi: int,
+    *,
+    mode: int,
+    phi: float,
+    theta: float,
+    quantize: bool,
+) -> tuple[FloatArray, FloatArray]:
+    """Cases lo:hi of a block: simulate, solve (the eigen vector method's kernel), and the
+    residual platform error.  Returns (residual arcsec (m,), readings (3, 2k, m))."""
+    start = quaternion_rotations(_cm(d.q_start, lo, hi))
+    a = unit_rows(_cm(d.a, lo, hi))
+    p = _cm(d.p, lo, hi)
+    p -= c.dot(p, a) * a
+    p = unit_rows(p)
+    cos_t, sin_t = np.cos(theta), np.sin(theta)
+    b = cos_t * a + sin_t * p  # the second axis, theta from the first
+    cos_p, sin_p = float(np.cos(phi)), float(np.sin(phi))
+    if mode == 1:
+        # Unit again, as simulate.maneuver's rotation_about makes its axes.
+        atts = _attitudes(start, [(unit_rows(a), cos_p, sin_p), (unit_rows(b), cos_p, sin_p)])
+        assert d.mis_dir is not None and d.mis_mag is not None
+        mis = unit_rows(_cm(d.mis_dir, lo, hi)) * d.mis_mag[lo:hi, 0]
+    else:
+        # The rotation axis is theta from the docked X axis (LM +X = CSM -X, row 1 of B):
+        # the pair turned rigidly (about a x X) so that its first axis is X.
+        x = -start[0]
+        v = c.cross(a, x)
+        s = np.sqrt(c.dot(v, v))
+        k = v * (1.0 / np.where(s > 0, s, 1.0))
+        axis = unit_rows(turn(b, k, c.dot(a, x), s))
+        atts = _attitudes(start, [(axis, cos_p, sin_p)])
+        mis = None
+    r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))
+    r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))
+    dock = docking_matrices(mis, d.index[lo:hi])
+    pairs = [(att, r_csm) for att in atts] + [(c.times(dock, att), r_lm) for att in atts]
+    noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
+    g = read_gimbals(pairs, noise, quantize)
+    kk = len(atts)
+    res = eigen._kernel(  # batch-first views; the kernel copies them component-major
+        g[:, :kk].transpose(2, 1, 0),
+        g[:, kk:].transpose(2, 1, 0),
+        None,
+        mode=mode,
+        x_axis_attitude=1,
+        reading_error=CDU_COUNT / 2,
+    )
+    refused = (res["reason"] != 0) | res["nonfinite"]
+    return _residual(res["torquing"], r_lm, r_csm, refused), g
+
+
+@dataclass
+class ConventionalDraws:
+    """The random numbers of a block of the conventional rows, drawn as
+    ``study.conventional_row`` draws them."""
+
+    mis_dir: FloatArray
+    index: FloatArray
+    q_att: FloatArray
+    q_csm: FloatArray
+    q_lm: FloatArray
+    noise_csm: FloatArray | None
+    noise_lm: FloatArray | None
+
+    @property
+    def n(self) -> int:
+        return int(self.index.shape[0])
+
+
+def draw_conventional(rng: np.random.Generator, n: int, sigma: float) -> ConventionalDraws:
+    """The draws of ``study.conventional_row`` for a block, call for call."""
+    mis_dir = rng.standard_normal((n, 3))
+    index = rng.uniform(-np.pi, np.pi, n)
+    q_att = rng.standard_normal((n, 1, 4))
+    q_csm = rng.standard_normal((n, 4))
+    q_lm = rng.standard_normal((n, 4))
+    noise_csm = noise_lm = None
+    if sigma > 0.0:
+        noise_csm = rng.normal(0.0, sigma, (n, 1, 3))
+        noise_lm = rng.normal(0.0, sigma, (n, 1, 3))
+    return ConventionalDraws(mis_dir, index, q_att, q_csm, q_lm, noise_csm, noise_lm)
+
+
+def conventional_chunk(
+    d: ConventionalDraws, lo: int, hi: int, *, misalignment_deg: float, quantize: bool
+) -> tuple[FloatArray, None]:
+    """Cases lo:hi of a conventional block: one attitude simulated, the conventional
+    transfer's kernel, the residual (arcsec)."""
+    att = quaternion_rotations(_cm(d.q_att[:, 0], lo, hi))
+    r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))
+    r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))
+    mis = unit_rows(_cm(d.mis_dir, lo, hi)) * misalignment_deg * DEG  # in the plain code's order
+    index = d.index[lo:hi]
+    pairs = [(att, r_csm), (c.times(docking_matrices(mis, index), att), r_lm)]
+    noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
+    g = read_gimbals(pairs, noise, quantize)
+    res = transfer._kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
+    return _residual(res["torquing"], r_lm, r_csm, res["reason"] != 0), None
+
+
+# --- the predicted error on a chunk ---------------------------------------------------------
+
+
+def _unit_tangent(v: FloatArray, norm: FloatArray, dv: FloatArray) -> FloatArray:
+    """Tangents ``(P, 3, m)`` of ``Unit[v]`` for tangents ``dv`` (P, 3, m) of ``v`` (3, m)
+    (unit ``v`` already divided out: ``v`` is the unit vector, ``norm`` its old length)."""
+    along = dv[:, 0] * v[0] + dv[:, 1] * v[1] + dv[:, 2] * v[2]
+    return (dv - along[:, None] * v) / norm
+
+
+def _frame_sq(dux: FloatArray, du2: FloatArray, ux: FloatArray, u2: FloatArray) -> FloatArray:
+    """Sum over the P tangents of ``|omega|^2``, omega the infinitesimal rotation of the
+    two-vector frame (eqs 8-11: ``UX = ux``, ``UY = Unit[ux x u2]``, ``UZ = UX x UY``) for
+    tangents ``dux``, ``du2`` (P, 3, m) of its unit vectors ``ux``, ``u2`` (3, m).
+
+    ``d UX = omega x UX`` fixes omega across UX, ``|omega_perp| = |d UX|``; along UX,
+    ``omega . UX = d UY . UZ = (d ux x u2 + ux x d u2) . UZ / |ux x u2|``.
+    """
+    p = c.cross(ux, u2)
+    sin_t = np.sqrt(c.dot(p, p))
+    uy = p / sin_t
+    uz = c.cross(ux, uy)
+    w = c.cross(u2, uz)  # d ux . (u2 x UZ) + d u2 . (UZ x ux), and UZ x ux = UY
+    along = (
+        dux[:, 0] * w[0]
+        + dux[:, 1] * w[1]
+        + dux[:, 2] * w[2]
+        + du2[:, 0] * uy[0]
+        + du2[:, 1] * uy[1]
+        + du2[:, 2] * uy[2]
+    ) / sin_t
+    across = dux[:, 0] ** 2 + dux[:, 1] ** 2 + dux[:, 2] ** 2
+    return (across + along * along).sum(axis=0)
+
+
+def _vehicle_sq(g: FloatArray, mode: int, x_sign: float) -> FloatArray:
+    """Sum over one vehicle's 3k readings of ``|omega|^2`` per radian of reading error,
+    omega the turn of its eigen-axis frame (N or M); readings ``g`` (3, k, m)."""
+    sin, cos = sin_cos(g)
+    s = smnb_from_trig(sin, cos)  # (3, 3, k, m)
+    sm, cm, so, co = sin[1], cos[1], sin[2], cos[2]
+    # The gimbal axes (IGA, MGA, OGA) in SM coordinates at each attitude: SMNB^T of their NB
+    # axes (sm, co cm, -so cm), (0, so, co), (1, 0, 0).  t[i, :, j] for reading i at j.
+    t = np.empty((3, 3, *g.shape[1:]))
+    t[0] = sm * s[0] + (co * cm) * s[1] - (so * cm) * s[2]
+    t[1] = so * s[1] + co * s[2]
+    t[2] = s[0]
+
+    def eigen_tangents(a: int, b: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """RV of ``R = SMNB_a^T SMNB_b`` and its tangents for the readings at a and at b.
+
+        An error turning NB by w gives ``R -> (I + [eps]x) R``, ``eps = SMNB_a^T (w_a - w_b)``,
+        and the skew vector of ``R^T - R`` moves by ``(R - tr(R) I) eps``; at b,
+        ``SMNB_a^T w_b = R SMNB_b^T w_b``.
+        """
+        sa, sb = s[..., a, :], s[..., b, :]
+        r = c.transpose_times(sa, sb)
+        sv = np.stack([r[1, 2] - r[2, 1], r[2, 0] - r[0, 2], r[0, 1] - r[1, 0]])
+        u, norm = c.unit(sv)
+        lm = r.copy()
+        tr = r[0, 0] + r[1, 1] + r[2, 2]
+        for i in range(3):
+            lm[i, i] -= tr
+        kb = -c.times(lm, r)
+        da = np.stack([c.matvec(lm, t[i, :, a]) for i in range(3)])
+        db = np.stack([c.matvec(kb, t[i, :, b]) for i in range(3)])
+        return u, _unit_tangent(u, norm, da), _unit_tangent(u, norm, db)
+
+    zero = np.zeros((3, 3, g.shape[-1]))
+    u1, d1a, d1b = eigen_tangents(0, 1)
+    if mode == 1:
+        u2, d2a, d2b = eigen_tangents(1, 2)
+        return (
+            _frame_sq(d1a, zero, u1, u2)
+            + _frame_sq(d1b, d2a, u1, u2)
+            + _frame_sq(zero, d2b, u1, u2)
+        )
+    # Mode 2: row 1 of SMNB at attitude 1 (times the vehicle's sign); an error w turns it by
+    # -([w]x SMNB)[0] = w_Z SMNB[1] - w_Y SMNB[2].
+    row = x_sign * s[0, :, 0]
+    u2, norm2 = c.unit(row)
+    s0 = s[..., 0, :]
+    wy = np.stack([(co * cm)[0], so[0], zero[0, 0]])  # Y and Z of each gimbal axis in NB
+    wz = np.stack([-(so * cm)[0], co[0], zero[0, 0]])
+    drow = wz[:, None] * s0[1] - wy[:, None] * s0[2]
+    d2 = _unit_tangent(u2, norm2, x_sign * drow)
+    return _frame_sq(d1a, d2, u1, u2) + _frame_sq(d1b, zero, u1, u2)
+
+
+def predicted_sq(g: FloatArray, mode: int, sigma: float) -> FloatArray:
+    """Squared predicted 1-sigma platform error (radians^2, (m,)) of the eigen vector method
+    for readings ``g`` (3, 2k, m), CSM then LM, with independent reading errors ``sigma``.
+
+    The same quantity as ``solver.accuracy.predicted_docked_error(...).total ** 2`` (the
+    trace of ``sigma^2 J J^T``), worked out per reading as the turn of each vehicle's
+    eigen-axis frame: the error of ``A = N^T M`` is the CSM frame's turn plus the LM's, so
+    the squared Jacobian column of a reading is the squared turn of its own vehicle's frame.
+    ``tests/test_study.py`` checks it against :mod:`solver.accuracy`.
+    """
+    k = g.shape[1] // 2
+    total = _vehicle_sq(g[:, :k], mode, -1.0) + _vehicle_sq(g[:, k:], mode, 1.0)
+    return sigma * sigma * total
+
+
+# --- running blocks on every core -----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class BlockResult:
+    """A block's residual tally (the plain study's ``_Tally.add`` on the whole block) and,
+    if asked, the batch-first readings of its first cases."""
+
+    sq: float
+    max: float
+    n: int
+    predicted_sq: FloatArray | None
+
+
+def tally(residual: FloatArray) -> tuple[float, float, int]:
+    """Sum of squares, maximum and count of the finite residuals of a block."""
+    r = residual[np.isfinite(residual)]
+    return float(np.sum(r * r)), float(r.max(initial=0.0)), int(r.size)
+
+
+def run_block(
+    chunk: Callable[[int, int], tuple[FloatArray, FloatArray | None]],
+    n: int,
+    keep: int = 0,
+    predict: Callable[[FloatArray], FloatArray] | None = None,
+) -> BlockResult:
+    """A block of ``n`` cases through ``chunk(lo, hi)`` in chunks of :data:`CHUNK`; the block's
+    residuals are tallied at once, as the plain study tallies a block, so the sums agree.
+    ``predict(g)`` gets the readings (3, 2k, keep) of the first ``keep`` cases."""
+    residual = np.empty(n)
+    kept: list[FloatArray] = []
+    for lo in range(0, n, CHUNK):
+        hi = min(lo + CHUNK, n)
+        r, g = chunk(lo, hi)
+        residual[lo:hi] = r
+        if g is not None and lo < keep:
+            kept.append(g[..., : keep - lo])
+    predicted = None
+    if kept and predict is not None:
+        predicted = predict(np.concatenate(kept, axis=-1))
+    return BlockResult(*tally(residual), predicted)
+
+
+_MALLOC_TUNED = False
+
+
+def keep_freed_memory() -> None:
+    """Ask glibc's malloc to keep freed memory for reuse instead of returning it at once.
+
+    A chunk's temporaries are arrays of 30 to 300 kB.  By default glibc serves the larger
+    ones by mmap and gives every freed one back to the kernel, so each new chunk pays page
+    faults to get zeroed pages again: measured, a third of the pipeline's CPU time went to
+    the kernel.  With the mmap threshold at 16 MB and the trim threshold at 64 MB they are
+    reused from the heap.  Process-wide, once, and only where the C library is glibc
+    (through ctypes: nothing to compile); elsewhere it does nothing.
+    """
+    global _MALLOC_TUNED
+    if _MALLOC_TUNED:
+        return
+    _MALLOC_TUNED = True
+    if platform.system() != "Linux" or platform.libc_ver()[0] != "glibc":
+        return
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    m_trim_threshold, m_mmap_threshold = -1, -3  # <malloc.h>
+    mallopt(m_mmap_threshold, 16 << 20)
+    mallopt(m_trim_threshold, 64 << 20)
+
+
+class Pipeline:
+    """A pool of one thread per core running blocks, fed by the calling thread, which draws
+    the random numbers meanwhile (numpy's generators release the GIL while they fill).  At most
+    ``depth`` blocks are in flight, so memory stays bounded whatever the number of cases."""
+
+    def __init__(self, depth: int | None = None) -> None:
+        keep_freed_memory()
+        w = workers()
+        self._pool = ThreadPoolExecutor(max_workers=w, thread_name_prefix="study")
+        self._slots = threading.BoundedSemaphore(depth or 2 * w + 1)
+
+    def submit(self, fn: Callable[..., BlockResult], *args: object) -> Future[BlockResult]:
+        self._slots.acquire()
+        try:
+            fut = self._pool.submit(fn, *args)
+        except BaseException:
+            self._slots.release()
+            raise
+        fut.add_done_callback(lambda _: self._slots.release())
+        return fut
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
+
+    def __enter__(self) -> Pipeline:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
