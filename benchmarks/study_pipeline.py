@@ -14,7 +14,8 @@ Timed in this one process, interleaved, best of ``--repeats``:
   the plain matrix-product simulator it replaced (``plain_simulate_docked`` below).
 
 Then, in a child process, the 10^7-case study (``imu-solve accuracy --cases 10000000
---json``): its peak resident memory (``getrusage`` of the child; target under 500 MB)
+--json``): its peak resident memory (the process and its workers together, sampled from
+/proc; target under 500 MB)
 and its wall time.
 
 Machines shared with other work make absolute timings noisy; compare the ratios, which
@@ -27,6 +28,7 @@ import argparse
 import math
 import os
 import platform
+import re
 import subprocess
 import sys
 import time
@@ -119,23 +121,44 @@ def timed(fn: Callable[[], object]) -> float:
     return time.perf_counter() - t
 
 
+def _tree_rss_kb(root: int) -> int:
+    """Resident kB of ``root`` and all its descendants now (the study's worker processes
+    count too), from /proc."""
+    parent: dict[int, int] = {}
+    rss: dict[int, int] = {}
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            stat = (d / "stat").read_text()
+            status = (d / "status").read_text()
+        except OSError:
+            continue
+        parent[int(d.name)] = int(stat.rsplit(")", 1)[1].split()[1])
+        found = re.search(r"^VmRSS:\s+(\d+) kB", status, re.M)
+        rss[int(d.name)] = int(found.group(1)) if found else 0
+    tree, frontier = {root}, [root]
+    while frontier:
+        kids = [pid for pid, pp in parent.items() if pp in frontier and pid not in tree]
+        tree.update(kids)
+        frontier = kids
+    return sum(rss.get(pid, 0) for pid in tree)
+
+
 def memory_run(cases: int) -> tuple[float, float]:
-    """Peak resident MB and wall seconds of ``imu-solve accuracy --cases N --json`` in a child
-    (a wrapper process waits for it, so its getrusage of children is that run alone)."""
-    wrapper = (
-        "import resource, subprocess, sys, time\n"
-        "t = time.perf_counter()\n"
-        "p = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL)\n"
-        "w = time.perf_counter() - t\n"
-        "print(p.returncode, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, w)\n"
-    )
-    cmd = [sys.executable, "-c", wrapper, sys.executable, "-m", "solver", "accuracy"]
-    out = subprocess.run(
-        [*cmd, "--cases", str(cases), "--json"], capture_output=True, text=True, check=True
-    ).stdout.split()
-    if out[0] != "0":
-        sys.exit(f"the {cases}-case study failed with exit status {out[0]}")
-    return int(out[1]) / 1024, float(out[2])
+    """Peak resident MB (the process and its worker processes together, sampled every 20 ms)
+    and wall seconds of ``imu-solve accuracy --cases N --json`` in a child."""
+    cmd = [sys.executable, "-m", "solver", "accuracy", "--cases", str(cases), "--json"]
+    t = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL)
+    peak = 0
+    while proc.poll() is None:
+        peak = max(peak, _tree_rss_kb(proc.pid))
+        time.sleep(0.02)
+    wall = time.perf_counter() - t
+    if proc.returncode != 0:
+        sys.exit(f"the {cases}-case study failed with exit status {proc.returncode}")
+    return peak / 1024, wall
 
 
 def cpu_name() -> str:

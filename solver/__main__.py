@@ -4,4 +4,6 @@ import sys
 
 from .cli import main
 
-sys.exit(main())
+# Guarded: the study's worker processes import this module again (multiprocessing's spawn).
+if __name__ == "__main__":
+    sys.exit(main())

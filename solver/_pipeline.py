@@ -24,7 +24,7 @@ import ctypes
 import platform
 import threading
 from collections.abc import Callable
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import Executor, Future, ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,6 +33,7 @@ import numpy.typing as npt
 from . import _components as c
 from . import eigen, transfer
 from ._batch import Outputs, workers
+from ._workers import ProcessPool
 from .gimbals import sin_cos, smnb_from_trig
 from .units import ARCSEC, CDU_COUNT, DEG
 
@@ -666,14 +667,20 @@ def keep_freed_memory() -> None:
 
 
 class Pipeline:
-    """A pool of one thread per core running blocks, fed by the calling thread, which draws
+    """A pool of one thread (or with ``processes``, one worker process) per core running blocks, fed by the calling thread, which draws
     the random numbers meanwhile (numpy's generators release the GIL while they fill).  At most
     ``depth`` blocks are in flight, so memory stays bounded whatever the number of cases."""
 
-    def __init__(self, depth: int | None = None) -> None:
+    def __init__(self, depth: int | None = None, processes: bool = False) -> None:
         keep_freed_memory()
         w = workers()
-        self._pool = ThreadPoolExecutor(max_workers=w, thread_name_prefix="study")
+        self._pool: Executor
+        if processes and w > 1:
+            # Threads share one interpreter lock, which the pipeline's many short numpy
+            # passes hold for their overhead: two threads ran no faster than one.
+            self._pool = ProcessPool(w)
+        else:
+            self._pool = ThreadPoolExecutor(max_workers=w, thread_name_prefix="study")
         self._slots = threading.BoundedSemaphore(depth or 2 * w + 1)
 
     def submit(self, fn: Callable[..., BlockResult], *args: object) -> Future[BlockResult]:

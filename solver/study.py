@@ -187,6 +187,12 @@ def _rotate_onto(pair: FloatArray, target: FloatArray) -> FloatArray:
     return np.einsum("nij,nkj->nki", rot, pair)
 
 
+PROCESS_CASES = 400_000
+"""From this many cases on, the study runs its blocks in worker processes (one per core)
+instead of threads: starting them costs about half a second, which a study this large
+repays (see benchmarks/study_pipeline.py)."""
+
+
 def _sigma(noise: Noise) -> float:
     return noise.sigma if noise.kind == "gauss" else 0.0
 
@@ -203,9 +209,7 @@ def _submit_docked(
     """Draw a cell's blocks here and hand them to the pipeline; returns the cell's finisher
     and the blocks' futures."""
 
-    def predict(g: FloatArray) -> FloatArray:
-        return _pipeline.predicted_sq(g, mode, noise.sigma)
-
+    predict = functools.partial(_pipeline.predicted_sq, mode=mode, sigma=noise.sigma)
     futures = []
     have = 0
     for n in _blocks(cases):
@@ -327,7 +331,7 @@ def run(
     mode1: list[Cell | Row] = []
     mode2: list[Cell | Row] = []
     rows: list[Cell | Row] = []
-    with _pipeline.Pipeline() as pipe:
+    with _pipeline.Pipeline(processes=cases >= PROCESS_CASES) as pipe:
         for mode, out in ((1, mode1), (2, mode2)):
             for p, t in grid:
                 finish = _submit_docked(pipe, rng, per, p, t, mode, noise)

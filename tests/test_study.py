@@ -237,3 +237,48 @@ def test_wrap_turn_is_np_mod(rng):
     far = np.array([-20.0, 30.0, 1e6])
     _pipeline.wrap_turn(far)  # out of the fast range: np.mod itself
     assert np.array_equal(far, np.mod([-20.0, 30.0, 1e6], 2 * np.pi))
+
+
+def test_worker_processes_give_the_threads_numbers_to_the_last_bit(monkeypatch):
+    """Large studies run their blocks in worker processes; the table and the JSON are the
+    same as with threads, bit for bit."""
+    import json
+
+    noise = study.Noise.parse("cdu")
+    out = {}
+    for name, threshold in (("processes", 0), ("threads", 10**12)):
+        monkeypatch.setattr(study, "PROCESS_CASES", threshold)
+        out[name] = json.dumps(study.to_json(study.run(3000, noise, seed=11)))
+    assert out["processes"] == out["threads"]
+
+
+def _local_function(x: int) -> int:
+    return x  # a test module's function: the workers cannot import it
+
+
+def test_the_process_pool_returns_results_raises_errors_and_leaves_no_process():
+    import os
+
+    from solver._workers import ProcessPool
+
+    pool = ProcessPool(2)
+    try:
+        assert [f.result(timeout=60) for f in [pool.submit(pow, 3, k) for k in range(5)]] == [
+            1,
+            3,
+            9,
+            27,
+            81,
+        ]
+        with pytest.raises(ValueError, match="math domain error"):
+            pool.submit(math.sqrt, -1.0).result(timeout=60)
+        # A task the worker cannot even import fails alone, as that task's error.
+        with pytest.raises(ModuleNotFoundError):
+            pool.submit(_local_function, 1).result(timeout=60)
+        assert pool.submit(abs, -2).result(timeout=60) == 2  # the worker lives on
+        pids = [p.pid for p in pool._procs]
+    finally:
+        pool.shutdown()
+    for pid in pids:
+        with pytest.raises(ChildProcessError):
+            os.waitpid(pid, os.WNOHANG)  # reaped: no zombie, no orphan

@@ -1,0 +1,151 @@
+"""Worker processes for the Monte Carlo pipeline's blocks.
+
+The pipeline's passes are many short numpy calls, each holding the interpreter lock for
+its overhead, so two threads run a block no faster than one; two processes do run twice
+as many.  multiprocessing's spawn and forkserver re-import the caller's main script in
+every worker (a script without an ``if __name__ == "__main__"`` guard would start the
+study again there), and fork copies the locks of the caller's threads.  So each worker
+here is a fresh ``python -c`` that imports only :mod:`solver`, and reads pickled
+``(function, args)`` tasks from its stdin and writes pickled results to its stdout; one
+feeder thread per worker in the calling process moves the tasks (it waits on pipes, with
+the lock released).
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+import queue
+import subprocess
+import sys
+import threading
+from collections.abc import Callable
+from concurrent.futures import Executor, Future
+from pathlib import Path
+from typing import IO, Any
+
+_ROOT = str(Path(__file__).resolve().parents[1])  # where `solver` is importable from
+_SERVE = "from solver._workers import serve; serve()"
+
+
+def _send(stream: IO[bytes], obj: object) -> None:
+    """One message: its length in 8 bytes, then its pickle (so a reader that cannot unpickle
+    one still knows where the next begins)."""
+    data = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+    stream.write(len(data).to_bytes(8, "little") + data)
+    stream.flush()
+
+
+def _receive(stream: IO[bytes]) -> bytes:
+    """One message's pickle; EOFError at the end of the stream."""
+    head = stream.read(8)
+    if len(head) < 8:
+        raise EOFError("the stream ended")
+    size = int.from_bytes(head, "little")
+    data = stream.read(size)
+    if len(data) < size:
+        raise EOFError("the stream ended inside a message")
+    return data
+
+
+def serve() -> None:
+    """A worker's loop: run each task read from stdin, write its outcome to stdout."""
+    from ._pipeline import keep_freed_memory
+
+    keep_freed_memory()
+    tasks = os.fdopen(os.dup(0), "rb")
+    results = os.fdopen(os.dup(1), "wb")
+    os.dup2(2, 1)  # a stray print must not corrupt the results stream
+    while True:
+        try:
+            data = _receive(tasks)
+        except EOFError:
+            return
+        try:
+            fn, args = pickle.loads(data)
+            outcome: tuple[bool, Any] = (True, fn(*args))
+        except Exception as exc:
+            outcome = (False, exc)
+        try:
+            _send(results, outcome)
+        except pickle.PicklingError as exc:
+            _send(results, (False, RuntimeError(f"a result could not be sent back: {exc}")))
+
+
+class ProcessPool(Executor):
+    """``count`` worker processes behind the :class:`concurrent.futures.Executor` interface."""
+
+    def __init__(self, count: int) -> None:
+        self._tasks: queue.SimpleQueue[tuple[Future[Any], Callable[..., Any], tuple] | None]
+        self._tasks = queue.SimpleQueue()
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (_ROOT, env.get("PYTHONPATH")) if p)
+        self._procs = [
+            subprocess.Popen(
+                [sys.executable, "-c", _SERVE],
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                env=env,
+            )
+            for _ in range(count)
+        ]
+        self._feeders = [
+            threading.Thread(target=self._feed, args=(p,), name="study-feeder", daemon=True)
+            for p in self._procs
+        ]
+        for t in self._feeders:
+            t.start()
+
+    def _feed(self, proc: subprocess.Popen[bytes]) -> None:
+        send: IO[bytes] = proc.stdin  # type: ignore[assignment]
+        receive: IO[bytes] = proc.stdout  # type: ignore[assignment]
+        broken: BaseException | None = None
+        while (item := self._tasks.get()) is not None:
+            fut, fn, args = item
+            if not fut.set_running_or_notify_cancel():
+                continue
+            if broken is None:
+                try:
+                    _send(send, (fn, args))
+                    ok, value = pickle.loads(_receive(receive))
+                except (OSError, EOFError, pickle.UnpicklingError) as exc:
+                    broken = RuntimeError(f"a study worker process stopped: {exc!r}")
+            if broken is not None:
+                fut.set_exception(broken)
+            elif ok:
+                fut.set_result(value)
+            else:
+                fut.set_exception(value)
+
+    def submit(self, fn: Callable[..., Any], /, *args: Any, **kwargs: Any) -> Future[Any]:
+        if kwargs:
+            raise TypeError("ProcessPool.submit takes positional arguments only")
+        fut: Future[Any] = Future()
+        self._tasks.put((fut, fn, args))
+        return fut
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        if cancel_futures:
+            pending = []
+            while True:
+                try:
+                    item = self._tasks.get_nowait()
+                except queue.Empty:
+                    break
+                if item is not None:
+                    pending.append(item[0])
+            for fut in pending:
+                fut.cancel()
+        for _ in self._feeders:
+            self._tasks.put(None)
+        if not wait:
+            for p in self._procs:
+                p.kill()
+        for t in self._feeders:
+            t.join()
+        for p in self._procs:
+            if p.stdin is not None:
+                p.stdin.close()
+            p.wait()
+            if p.stdout is not None:
+                p.stdout.close()
