@@ -97,3 +97,94 @@ def image(mode: int, marks: list[tuple[float, float]]) -> npt.NDArray[np.uint8]:
                     if 0 <= r_ < size and 0 <= c_ < size:
                         img[r_, c_] = (255, 40, 40) if abs(d) > 1 else (255, 255, 255)
     return img
+
+
+# Axes, ticks and a colour scale, drawn into the image (no plotting library at run time) ----
+
+_FONT = {  # 3 x 5 pixel glyphs, rows top to bottom
+    "0": ("111", "101", "101", "101", "111"),
+    "1": ("010", "110", "010", "010", "111"),
+    "2": ("111", "001", "111", "100", "111"),
+    "3": ("111", "001", "111", "001", "111"),
+    "4": ("101", "101", "111", "001", "001"),
+    "5": ("111", "100", "111", "001", "111"),
+    "6": ("111", "100", "111", "101", "111"),
+    "7": ("111", "001", "010", "010", "010"),
+    "8": ("111", "101", "111", "101", "111"),
+    "9": ("111", "101", "111", "001", "111"),
+    "a": ("000", "011", "101", "101", "011"),
+    "c": ("000", "011", "100", "100", "011"),
+    "e": ("010", "101", "111", "100", "011"),
+    "h": ("100", "100", "110", "101", "101"),
+    "i": ("010", "000", "010", "010", "010"),
+    "p": ("110", "101", "110", "100", "100"),
+    "r": ("000", "101", "110", "100", "100"),
+    "s": ("011", "100", "010", "001", "110"),
+    "t": ("010", "111", "010", "010", "001"),
+    "d": ("001", "001", "011", "101", "011"),
+    "g": ("011", "101", "011", "001", "110"),
+    "(": ("010", "100", "100", "100", "010"),
+    ")": ("010", "001", "001", "001", "010"),
+    " ": ("000", "000", "000", "000", "000"),
+}
+SCALE = 2  # font pixels per glyph pixel
+TICKS_DEG = (30, 60, 90, 120, 150)
+BAR_TICKS_ARCSEC = (15, 30, 100, 300, 1000, 3000)
+INK = np.array([30, 30, 30], np.uint8)
+LEFT, BOTTOM, TOP, RIGHT = 46, 30, 8, 84  # margins, px
+
+
+def _text(img: npt.NDArray[np.uint8], text: str, x: int, y: int, vertical: bool = False) -> None:
+    """Draw ``text`` with its top-left corner at (x, y); ``vertical`` reads bottom to top."""
+    for k, ch in enumerate(text):
+        glyph = _FONT[ch]
+        for gy, row in enumerate(glyph):
+            for gx, bit in enumerate(row):
+                if bit != "1":
+                    continue
+                if vertical:  # rotate the glyph a quarter turn anticlockwise
+                    px, py = x + gy * SCALE, y - (k * 4 + gx) * SCALE
+                else:
+                    px, py = x + (k * 4 + gx) * SCALE, y + gy * SCALE
+                img[py : py + SCALE, px : px + SCALE] = INK
+
+
+def _width(text: str) -> int:
+    return (len(text) * 4 - 1) * SCALE
+
+
+def framed(mode: int, marks: list[tuple[float, float]]) -> npt.NDArray[np.uint8]:
+    """The map with its axes (phi up, theta right, deg), ticks and a log colour scale."""
+    inner = image(mode, marks)
+    size = inner.shape[0]
+    h, w = TOP + size + BOTTOM, LEFT + size + RIGHT
+    img = np.full((h, w, 3), 255, np.uint8)
+    img[TOP : TOP + size, LEFT : LEFT + size] = inner
+    span = ANGLES_DEG[-1] + STEP_DEG / 2 - (ANGLES_DEG[0] - STEP_DEG / 2)
+
+    def pos(deg: float) -> int:
+        return round(float((deg - (ANGLES_DEG[0] - STEP_DEG / 2)) / span * size))
+
+    img[TOP + size, LEFT - 1 : LEFT + size] = INK  # theta axis
+    img[TOP : TOP + size + 1, LEFT - 1] = INK  # phi axis
+    for t in TICKS_DEG:
+        x = LEFT + pos(t)
+        img[TOP + size : TOP + size + 5, x] = INK
+        _text(img, str(t), x - _width(str(t)) // 2, TOP + size + 7)
+        y = TOP + size - pos(t)
+        img[y, LEFT - 5 : LEFT] = INK
+        _text(img, str(t), LEFT - 7 - _width(str(t)), y - 5)
+    label = "theta (deg)"
+    _text(img, label, LEFT + (size - _width(label)) // 2, TOP + size + 19)
+    _text(img, "phi (deg)", 2, TOP + (size + _width("phi (deg)")) // 2, vertical=True)
+    # The colour scale: a vertical bar, log from LO to HI arcsec, bad (dark) at the top.
+    bx = LEFT + size + 12
+    levels = np.geomspace(HI_ARCSEC, LO_ARCSEC, size)
+    img[TOP : TOP + size, bx : bx + 12] = _colours(levels)[:, None, :]
+    for v in BAR_TICKS_ARCSEC:
+        f = np.log(HI_ARCSEC / v) / np.log(HI_ARCSEC / LO_ARCSEC)
+        y = TOP + round(float(f * (size - 1)))
+        img[y, bx + 12 : bx + 16] = INK
+        _text(img, str(v), bx + 18, y - 5)
+    _text(img, "arcsec", bx - 4, TOP + size + 7)
+    return img

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 import viser
 
-from . import accuracy_map, model
+from . import accuracy_map, model, page, readout
 from .session import Session
 
 DEFAULT_PORT = 8080
@@ -25,9 +25,10 @@ class App:
 
     def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_PORT) -> None:
         self.catalog = model.load_catalog()
-        self.server = viser.ViserServer(
-            host=host, port=port, label="IMU alignment explorer", verbose=False
-        )
+        with page.titled(readout.APP_NAME):  # the browser tab's title
+            self.server = viser.ViserServer(
+                host=host, port=port, label=readout.APP_NAME, verbose=False
+            )
         self.server.gui.configure_theme(control_width="large", dark_mode=False)
         self.sessions: dict[int, Session] = {}
         self._lock = threading.Lock()

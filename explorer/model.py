@@ -13,6 +13,7 @@ are the CSM's attitude in inertial space.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +26,7 @@ from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, accuracy
 from solver import simulate as sim
 from solver.rotations import rotation_from_vector
 
-from .params import NOISE_MODES, Params
+from .params import Method, Noise, Params
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -52,14 +53,27 @@ class DockedView:
     axes_lm: FloatArray | None  # (2, 3) the same from the LM readings
 
     @property
-    def selected(self) -> str:
-        """'eigen' or 'conventional': the method the Torque button applies."""
-        return "conventional" if self.params.method.startswith("Conventional") else "eigen"
+    def conventional_selected(self) -> bool:
+        """Whether the Torque button applies the conventional transfer (else the eigen one)."""
+        return self.params.method is Method.CONVENTIONAL
 
     @property
     def selected_torquing(self) -> FloatArray | None:
-        sol = self.conventional if self.selected == "conventional" else self.eigen
+        sol = self.conventional if self.conventional_selected else self.eigen
         return None if sol is None else sol.torquing
+
+    def torqued(self, conventional: bool) -> FloatArray | None:
+        """REFSMMAT of the LM platform after torquing by one method's angles (None: refused)."""
+        sol = self.conventional if conventional else self.eigen
+        if sol is None:
+            return None
+        return solver.torque_platform(self.readings.refsmmat_lm, sol.torquing)
+
+    @property
+    def misalignment_arcsec(self) -> float:
+        """Size of the scenario's navigation-base misalignment, arcsec."""
+        p = self.params
+        return math.sqrt(p.mis_x**2 + p.mis_y**2 + p.mis_z**2) * 3600.0
 
 
 def _platforms(p: Params) -> tuple[FloatArray, FloatArray]:
@@ -75,7 +89,6 @@ def simulate(p: Params) -> sim.DockedReadings:
     """The readings both IMUs would show for scenario ``p``."""
     r_lm, r_des = _platforms(p)
     attitudes = sim.nav_base_attitudes(np.array(p.csm_gimbals_deg()) * DEG, REFSMMAT_CSM)
-    noise = p.noise if p.noise in NOISE_MODES else "none"
     return sim.simulate_docked(
         attitudes,
         refsmmat_csm=REFSMMAT_CSM,
@@ -84,8 +97,8 @@ def simulate(p: Params) -> sim.DockedReadings:
         misalignment=np.array([p.mis_x, p.mis_y, p.mis_z]) * DEG,
         docking_index=p.docking_index * DEG,
         flex=FLEX_AXES * p.flex * DEG if p.flex else None,
-        noise_sigma=p.sigma * ARCSEC if noise == "Gaussian" else 0.0,
-        quantize_readings=noise == "CDU quantization",
+        noise_sigma=p.sigma * ARCSEC if p.noise is Noise.GAUSSIAN else 0.0,
+        quantize_readings=p.noise is Noise.CDU,
         rng=np.random.default_rng(p.seed),
     )
 
@@ -115,28 +128,78 @@ def _eigen_args(p: Params, r: sim.DockedReadings) -> dict[str, Any]:
 
 def reading_error(p: Params) -> float:
     """Largest plausible reading error for the consistency warnings, radians."""
-    if p.noise == "Gaussian":
+    if p.noise is Noise.GAUSSIAN:
         return max(4.0 * p.sigma * ARCSEC, CDU_COUNT / 2)
     return CDU_COUNT / 2
 
 
-def predicted_error(view: DockedView) -> tuple[accuracy.PredictedError | None, str]:
-    """The eigen solution's predicted 1-sigma error for the scenario's noise, and its label.
+@dataclass(frozen=True)
+class Prediction:
+    """The predicted 1-sigma platform error after torquing, for both methods.
 
-    Exact readings have no error; the prediction is then shown for CDU quantization.
+    ``noise`` is the reading noise the prediction is for: the scenario's, or CDU
+    quantization when the scenario's readings are exact (they then have no error
+    to propagate).  ``broken`` names the model assumptions this scenario violates
+    (a prediction assumes they hold).
+    """
+
+    noise: Noise
+    sigma_arcsec: float  # 1-sigma error of one gimbal reading
+    eigen: accuracy.PredictedError
+    conventional_arcsec: float
+    misalignment_arcsec: float
+    broken: tuple[str, ...]
+
+
+def reading_sigma(noise: Noise, sigma_arcsec: float) -> float:
+    """1-sigma error of one reading, arcsec: a CDU count over sqrt(12), or the Gaussian sigma."""
+    if noise is Noise.GAUSSIAN:
+        return sigma_arcsec
+    return CDU_COUNT / math.sqrt(12.0) / ARCSEC
+
+
+def broken_assumptions(p: Params) -> tuple[str, ...]:
+    """The eigen vector method's assumptions this scenario violates, as phrases."""
+    out = []
+    tilt = math.hypot(p.mis_y, p.mis_z)
+    if p.mode() == 2 and tilt > 0:
+        out.append(
+            f"mode 2 takes the LM and CSM X axes as antiparallel, and here the LM navigation "
+            f"base is tilted {tilt:.2f} deg off the docking axis"
+        )
+    if p.flex > 0:
+        out.append(f"the method takes the tunnel as rigid, and here it flexes {p.flex:g} deg")
+    return tuple(out)
+
+
+def predicted_error(view: DockedView) -> Prediction | None:
+    """Both methods' predicted 1-sigma error for the scenario's reading noise.
+
+    The eigen solution's by linear propagation (:mod:`solver.accuracy`); the
+    conventional transfer's is its misalignment and its reading error in
+    quadrature, ``hypot(misalignment, sqrt(6) sigma)`` (:func:`solver.study.conventional_row`).
+    Exact readings have no error: the prediction is then for CDU quantization.
     """
     p = view.params
     if view.eigen is None:
-        return None, ""
+        return None
     r = view.readings
-    gauss = p.noise == "Gaussian" and p.sigma > 0
+    noise = Noise.GAUSSIAN if p.noise is Noise.GAUSSIAN and p.sigma > 0 else Noise.CDU
+    sigma = reading_sigma(noise, p.sigma)
     pred = accuracy.predicted_docked_error(
         *eigen_readings(p, r),
         **_eigen_args(p, r),
-        noise=p.sigma * ARCSEC if gauss else "cdu",
+        noise=p.sigma * ARCSEC if noise is Noise.GAUSSIAN else "cdu",
     )
-    label = f"Gaussian readings, sigma {p.sigma:g} arcsec" if gauss else "CDU-quantized readings"
-    return pred, label
+    mis = view.misalignment_arcsec
+    return Prediction(
+        noise=noise,
+        sigma_arcsec=sigma,
+        eigen=pred,
+        conventional_arcsec=math.hypot(mis, math.sqrt(6.0) * sigma),
+        misalignment_arcsec=mis,
+        broken=broken_assumptions(p),
+    )
 
 
 def residual_arcsec(r: sim.DockedReadings, torquing: FloatArray) -> float:

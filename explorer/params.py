@@ -9,14 +9,28 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, fields, replace
+from enum import Enum
 from typing import Any
 
-NOISE_MODES = ("none", "CDU quantization", "Gaussian")
-METHODS = (
-    "Mode 1 (three attitudes)",
-    "Mode 2 (two attitudes + X axis)",
-    "Conventional (one attitude)",
-)
+
+class Noise(Enum):
+    """What is done to every gimbal reading.  The value is the GUI label."""
+
+    NONE = "none"
+    CDU = "CDU quantization"
+    GAUSSIAN = "Gaussian"
+
+
+class Method(Enum):
+    """The solution the Torque button applies.  The value is the GUI label."""
+
+    MODE1 = "Mode 1 (three attitudes)"
+    MODE2 = "Mode 2 (two attitudes + X axis)"
+    CONVENTIONAL = "Conventional (one attitude)"
+
+
+NOISE_MODES = tuple(Noise)
+METHODS = tuple(Method)
 
 
 @dataclass(frozen=True)
@@ -110,6 +124,15 @@ SPECS: dict[str, Spec] = {
             0.01,
             "present platform = desired platform turned by this rotation vector, deg",
         ),
+        Spec(
+            "exaggeration",
+            "Error exaggeration",
+            1.0,
+            200.0,
+            1.0,
+            "the platform errors and the eigen-axis split are drawn this many times larger "
+            "(1 = true size); the numbers are never exaggerated",
+        ),
         Spec("ssigma", "Sighting noise", 0.0, 120.0, 0.5, "star sighting noise per axis, arcsec"),
     ]
 }
@@ -129,9 +152,11 @@ class Params:
     iga3: float = 56.5
     mga3: float = -3.5
     oga3: float = 102.5
-    mis_x: float = 0.0
-    mis_y: float = 0.0
-    mis_z: float = 0.0
+    # A realistic docking: the LM navigation base a few tenths of a degree from nominal
+    # (0.30 deg in all), which the conventional transfer cannot know about.
+    mis_x: float = 0.25
+    mis_y: float = 0.12
+    mis_z: float = -0.10
     docking_index: float = 0.0
     lmp_x: float = 1.5
     lmp_y: float = -2.0
@@ -141,13 +166,14 @@ class Params:
     des_y: float = 0.0
     des_z: float = 0.0
     flex: float = 0.0
-    noise: str = "CDU quantization"
+    noise: Noise = Noise.CDU
     sigma: float = 20.0
     seed: int = 1
-    method: str = METHODS[0]
+    method: Method = Method.MODE1
     x_axis_attitude: int = 1
     attitude: int = 1
     show_nb: bool = False
+    exaggeration: float = 40.0
     star1: int = 0
     star2: int = 32
     smis_x: float = 0.15
@@ -161,7 +187,7 @@ class Params:
 
     def mode(self) -> int:
         """The eigen vector method's mode: 2 for the mode-2 choice, else 1."""
-        return 2 if self.method == METHODS[1] else 1
+        return 2 if self.method is Method.MODE2 else 1
 
     def with_(self, **changes: Any) -> Params:
         return replace(self, **changes)

@@ -16,7 +16,7 @@ import numpy.typing as npt
 from solver import DEG
 from solver import simulate as sim
 
-from .params import METHODS, Params
+from .params import Method, Noise, Params
 
 AXES_90 = ((0.11, 0.957, -0.269), (0.274, -0.289, -0.917))
 """Two inertial axes 90 deg apart, chosen so the default readings stay far from gimbal lock."""
@@ -50,40 +50,52 @@ class Preset:
 
 
 _NOMINAL = attitudes((20.0, 10.0, 30.0), AXES_90, (60.0, 60.0))
+_NO_MISALIGNMENT = {"mis_x": 0.0, "mis_y": 0.0, "mis_z": 0.0}
+_ROLL_ONLY = {"mis_x": 0.3, "mis_y": 0.0, "mis_z": 0.0}
+"""Mode 2 needs the X axes antiparallel: a misalignment about the docking axis keeps them so."""
+APOLLO13_CSM = (167.78, -8.13, 355.57)
+"""Apollo 13, 058:02 GET: CSM gimbals (IGA, MGA, OGA), deg, from the crew's Noun 20 roll,
+pitch, yaw 355.57, 167.78, 351.87 (OGA, IGA, MGA; MGA 351.87 = -8.13)."""
+APOLLO13_LM = (347.78, 8.13, 302.43)
+"""The LM gimbals Houston computed for them with docking index -2.0 deg (Noun 20: 302.43,
+347.78, 008.13)."""
 
 PRESETS: tuple[Preset, ...] = (
     Preset(
         "Nominal docked alignment",
-        "The LM platform starts 2.6 deg off the CSM's, the vehicles are docked exactly as "
-        "designed and the readings are exact. Three attitudes 60 deg apart about axes 90 deg "
-        "apart: both methods bring the LM platform onto the CSM's to a tiny fraction of an arcsec.",
-        {**_NOMINAL, "noise": "none"},
+        "The LM platform starts 2.6 deg off the CSM's and the readings are exact. The vehicles "
+        "are docked exactly as designed, which is the one thing the conventional transfer "
+        "assumes, so here it does as well as the eigen vector method: both bring the LM platform "
+        "onto the CSM's to a tiny fraction of an arcsec.",
+        {**_NOMINAL, **_NO_MISALIGNMENT, "noise": Noise.NONE},
     ),
     Preset(
         "Large navigation-base misalignment",
         "The LM navigation base is turned 7.1 deg from the nominal docked orientation. The "
         "conventional transfer assumes nominal docking and leaves the LM platform off by exactly "
         "those 7.1 deg; the eigen vector method never uses the docking geometry and is not moved.",
-        {**_NOMINAL, "mis_x": 3.0, "mis_y": -4.0, "mis_z": 5.0, "noise": "none"},
+        {**_NOMINAL, "mis_x": 3.0, "mis_y": -4.0, "mis_z": 5.0, "noise": Noise.NONE},
     ),
     Preset(
         "Poor geometry (small phi, small theta)",
         "The stack turns only about 10 deg between attitudes, about axes 20 deg apart. The eigen "
         "axes are then poorly determined: CDU quantization of the readings becomes a platform "
-        "error of arcminutes, and the warnings say why.",
+        "error of arcminutes, and the warnings say why. The conventional transfer needs no "
+        "maneuver and is not affected.",
         {
             **attitudes(
                 (20.0, 10.0, 30.0), ((0.11, 0.957, -0.269), (0.4, 0.9, -0.1)), (10.0, 12.0)
             ),
-            "noise": "CDU quantization",
+            "noise": Noise.CDU,
         },
     ),
     Preset(
         "Mode 2",
-        "Two attitudes and the docked X axis instead of a second eigen axis. Because the LM and "
-        "CSM X axes are exactly antiparallel here, mode 2 is as good as mode 1 with one maneuver "
-        "less.",
-        {**_NOMINAL, "method": METHODS[1], "noise": "CDU quantization"},
+        "Two attitudes and the docked X axis instead of a second eigen axis. The navigation "
+        "base is rolled 0.3 deg about the docking axis, so the LM and CSM X axes stay exactly "
+        "antiparallel: mode 2 is as good as mode 1 with one maneuver less, and the conventional "
+        "transfer is off by the 0.3 deg.",
+        {**_NOMINAL, **_ROLL_ONLY, "method": Method.MODE2, "noise": Noise.CDU},
     ),
     Preset(
         "Mode 2, X-axis assumption violated",
@@ -92,34 +104,61 @@ PRESETS: tuple[Preset, ...] = (
         "disagree on theta; mode 1 is not affected (switch the method to see).",
         {
             **_NOMINAL,
-            "method": METHODS[1],
+            "method": Method.MODE2,
             "mis_y": 1.5,
             "mis_z": -1.0,
-            "noise": "CDU quantization",
+            "noise": Noise.CDU,
         },
     ),
     Preset(
         "CDU-resolution noise",
         "Every reading is rounded to a whole CDU count, 2^-15 revolution = 39.55 arcsec, as the "
         "Apollo computers read them. With good geometry the platform comes out within a few tens "
-        "of arcsec: the accuracy of an optical (AOT) alignment, as the 1969 note claims.",
-        {**_NOMINAL, "noise": "CDU quantization", "lmp_x": 25.0, "lmp_y": -40.0, "lmp_z": 10.0},
+        "of arcsec: the accuracy of an optical (AOT) alignment, as the 1969 note claims. The "
+        "conventional transfer is off by the 0.30 deg navigation-base misalignment.",
+        {**_NOMINAL, "noise": Noise.CDU, "lmp_x": 25.0, "lmp_y": -40.0, "lmp_z": 10.0},
     ),
     Preset(
         "Tunnel flex",
         "The docking tunnel flexes 0.3 deg between attitudes, against the method's unstated "
         "assumption of a rigid stack. The CSM and the LM then measure different rotations, the "
-        "eigen axes split, and the consistency warnings fire.",
-        {**_NOMINAL, "flex": 0.3, "noise": "CDU quantization"},
+        "eigen axes split (drawn exaggerated), and the consistency warnings fire. The eigen "
+        "solution loses accuracy; the conventional transfer, one attitude only, does not see "
+        "the flex but is off by the misalignment.",
+        {**_NOMINAL, "flex": 0.3, "noise": Noise.CDU, "attitude": 2},
     ),
     Preset(
         "Gimbal lock danger",
-        "At attitude 2 the CSM's middle gimbal reads 75 deg. The Apollo computer lit GIMBAL "
+        "At attitude 2 (shown) the middle gimbals read 75 deg. The Apollo computer lit GIMBAL "
         "LOCK above 70 deg and forced a coarse align above 85: the formulas still work, but "
-        "such a reading is not one to trust, and the warning says so.",
+        "such a reading is not one to trust, and the warning names it.",
         {
             **attitudes((20.0, 45.0, 30.0), ((0, 0, 1.0), (1.0, 0, 0)), (38.0, 50.0)),
-            "noise": "CDU quantization",
+            "noise": Noise.CDU,
+            "attitude": 2,
+        },
+    ),
+    Preset(
+        "Apollo 13, 058:02",
+        "Two hours after the oxygen tank exploded, the crew powered up the LM as a lifeboat "
+        "and read the CSM's gimbal angles (roll, pitch, yaw 355.57, 167.78, 351.87) and the "
+        "docking index, -2.0 deg. Houston computed the LM gimbal angles 302.43, 347.78, 008.13 "
+        "from them by the conventional transfer, and the LM platform was coarse aligned there. "
+        "The explorer takes the docking as nominal (no one measured it), so the conventional "
+        "transfer is exact here; try a few tenths of a degree of misalignment.",
+        {
+            **attitudes(APOLLO13_CSM, AXES_90, (60.0, 60.0)),
+            # Attitude 1 as the crew read it, to the DSKY's 0.01 deg (not the sliders' 0.1).
+            "iga1": APOLLO13_CSM[0],
+            "mga1": APOLLO13_CSM[1],
+            "oga1": APOLLO13_CSM[2],
+            **_NO_MISALIGNMENT,
+            "docking_index": -2.0,
+            "lmp_x": 0.0,
+            "lmp_y": 0.0,
+            "lmp_z": 0.0,
+            "method": Method.CONVENTIONAL,
+            "noise": Noise.NONE,
         },
     ),
 )

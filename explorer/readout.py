@@ -1,4 +1,4 @@
-"""The "Torquing angles" readout and the two-star readout, as markdown.
+"""Every text the explorer shows, as markdown: readouts, headline, legend, hints, walk-through.
 
 The numbers are formatted here and nowhere else, so that the browser test and
 the headless tests can parse exactly what a student sees.
@@ -11,13 +11,93 @@ import html
 import numpy as np
 import numpy.typing as npt
 
+import solver
 from solver import ARCSEC, DEG
-from solver.accuracy import PredictedError
 from solver.jsonio import docked_input
 
-from .model import DockedView, StarView, eigen_readings, refsmmat_option
+from .model import (
+    DockedView,
+    Prediction,
+    StarView,
+    broken_assumptions,
+    eigen_readings,
+    refsmmat_option,
+)
+from .params import Noise
 
 FloatArray = npt.NDArray[np.float64]
+
+APP_NAME = "IMU alignment explorer"
+
+INTRO = (
+    "**Why the 1969 eigen vector method exists.** Docked to the CSM, the LM must align its "
+    "inertial platform to the CSM's. The *conventional* transfer copies the CSM's gimbal "
+    "angles through the nominal docking geometry, so it is off by however much the two "
+    "navigation bases are really misaligned. The *eigen vector method* (MSC note 69-FM-239) "
+    "reads both IMUs at two or three attitudes: the rotation between attitudes is the same "
+    "for both vehicles, and its axes tie the platforms together whatever the docking. "
+    "Compare the two residuals below, then press **Walk through the method**."
+)
+
+LEGEND = "\n".join(
+    [
+        "- **CSM platform**, **LM platform**: triads X red, Y green, Z blue at each IMU, "
+        "turned as the stable members are in inertial space",
+        "- **desired** (dark grey triad): where the LM platform should end up",
+        "- **eigen result** (teal triad): where the eigen vector solution torques the LM platform",
+        "- **conventional result** (crimson triad): where the conventional transfer torques it",
+        "- **RV1** magenta, **RV2** orange: the eigen axes through the stack as the CSM "
+        "measures them (thick) and as the LM does (thin, pale); they coincide unless the "
+        "tunnel flexes",
+        "- **CSM**: white cone and grey cylinder; **LM**: gold descent stage, tunnel at the "
+        "docking interface. +Z is up; the grid is 2 m",
+        "- *errors drawn xN*: the result triads and the LM's eigen axes are turned N times "
+        "further from where they should be than they really are (View > Error exaggeration), "
+        "so that arcminutes become visible; the numbers are never exaggerated",
+    ]
+)
+
+GLOSSARY = "\n".join(
+    [
+        "- **OT, IN, MI**: the outer, inner and middle gimbals; the torquing angles X (OT), "
+        "Y (IN), Z (MI) turn the platform about its gyro axes, Y first, then Z, then X",
+        "- **IGA, MGA, OGA**: inner, middle, outer gimbal angle, as the CDUs read them",
+        "- **CDU**: coupling data unit, which reads a gimbal angle in counts of 2^-15 "
+        "revolution (39.55 arcsec)",
+        "- **NB**: navigation base, the mount of the IMU (and optics) on each vehicle",
+        "- **REFSMMAT**: the matrix from inertial to stable-member (platform) coordinates",
+        "- **SMNB**: the matrix from stable member to navigation base, built from the three "
+        "gimbal angles (eq 1)",
+        "- **RV1, RV2**: eigen axes, the axes of the stack's rotations from attitude 1 to 2 and 2 "
+        "to 3, each measured in both platforms",
+        "- **phi**: how far the stack turns between two attitudes; **theta**: the angle between "
+        "RV1 and RV2 (mode 2: between RV1 and the docked X axis)",
+        "- **Mode 1** uses three attitudes; **mode 2** two, and the docked X axis (the LM's +X "
+        "antiparallel to the CSM's) as the second axis",
+    ]
+)
+
+STARS_INTRO = (
+    "**Two-star fine alignment (Shuttle, 1972).** The crew sights two stars; each sighting "
+    "gives a star's direction in the *present* platform's coordinates, the catalogue gives it "
+    "in inertial space. Two directions fix the platform: the method builds a frame from each "
+    "pair (like the eigen frames of the docked method) and torques the platform onto the "
+    "*desired* one. The star angle difference (sighted vs catalogue) checks the sightings."
+)
+
+STARS_LEGEND = "\n".join(
+    [
+        "- **present platform**: triad X red, Y green, Z blue, before torquing",
+        "- **desired platform**: dark grey triad",
+        "- **catalogue** line of sight: deep blue, labelled with the star",
+        "- **as sighted**: orange, the sighting read as if the platform were where it should "
+        "be, so it is off the catalogue line by the platform error (drawn x N, as in the docked "
+        "tab)",
+    ]
+)
+
+TAB_DOCKED = "Docked (1969)"
+TAB_STARS = "Two stars (1972)"
 
 
 def _deg(x: float) -> str:
@@ -35,79 +115,181 @@ def _escape(text: str) -> str:
     return html.escape(text, quote=False)
 
 
-def predicted_line(predicted: PredictedError | None, noise_label: str) -> str:
-    """One line for the predicted 1-sigma platform error of the eigen vector solution."""
-    if predicted is None:
-        return "Predicted 1-sigma error: computing ..."
-    t = float(predicted.total) / ARCSEC
-    x, y, z = (float(v) / ARCSEC for v in predicted.per_axis)
+def noise_label(noise: Noise, sigma_arcsec: float) -> str:
+    if noise is Noise.GAUSSIAN:
+        return f"Gaussian reading noise, sigma {sigma_arcsec:g} arcsec"
+    return f"CDU-quantized readings (sigma {sigma_arcsec:.1f} arcsec each)"
+
+
+def headline(view: DockedView) -> str:
+    """One plain sentence comparing the two methods, with this scenario's numbers."""
+    eig, conv = view.residual_eigen, view.residual_conventional
+    if eig is None or conv is None:
+        refused = "eigen vector method" if eig is None else "conventional transfer"
+        return f"**The {refused} refuses this case** (the reason is below)."
+    mis = view.misalignment_arcsec
+    broken = broken_assumptions(view.params)
+    if broken:
+        return (
+            f"**Here the eigen vector method is off by {eig:.0f} arcsec and the conventional "
+            f"transfer by {conv:.0f}:** this scenario breaks the eigen vector method's model ("
+            + "; ".join(broken)
+            + ")."
+        )
+    if mis == 0:
+        return (
+            f"**The vehicles are docked exactly as designed, so the conventional transfer's one "
+            f"assumption holds:** it is off by {conv:.0f} arcsec, the eigen vector method by "
+            f"{eig:.0f} arcsec."
+        )
+    if conv > eig:
+        return (
+            f"**The conventional transfer assumes nominal docking and is off by "
+            f"{conv / 3600:.2f} deg ({conv:.0f} arcsec); the eigen vector method is off by "
+            f"{eig:.0f} arcsec, whatever the docking.**"
+        )
     return (
-        f"Predicted 1-sigma error ({noise_label}): **{t:.1f} arcsec** "
-        f"(about X {x:.1f}, Y {y:.1f}, Z {z:.1f})"
+        f"**Here the eigen vector method is off by {eig:.0f} arcsec and the conventional "
+        f"transfer by {conv:.0f}:** this scenario breaks an assumption of the eigen vector "
+        "method (see the predicted error)."
+    )
+
+
+def predicted_markdown(pred: Prediction | None, mode: int, *, exact: bool) -> str:
+    """The predicted 1-sigma error of both methods, naming each method and the noise."""
+    if pred is None:
+        return "Predicted 1-sigma error: computing ..."
+    t = float(pred.eigen.total) / ARCSEC
+    x, y, z = (float(v) / ARCSEC for v in pred.eigen.per_axis)
+    noise = noise_label(pred.noise, pred.sigma_arcsec)
+    lines = [
+        f"**Predicted 1-sigma error after torquing**, for {noise}"
+        + (
+            " (this scenario's readings are exact, so it shows what CDU quantization costs)"
+            if exact
+            else ""
+        )
+        + ":",
+        "",
+        f"- eigen vector method, mode {mode}: **{t:.1f} arcsec** (about X {x:.1f}, Y {y:.1f}, "
+        f"Z {z:.1f}), by linear propagation of the reading errors through the note's equations",
+        f"- conventional transfer: **{pred.conventional_arcsec:.1f} arcsec**, the "
+        f"{pred.misalignment_arcsec:.0f} arcsec navigation-base misalignment and "
+        f"{np.sqrt(6.0) * pred.sigma_arcsec:.1f} arcsec from the readings, in quadrature",
+    ]
+    if pred.broken:
+        lines += [
+            "",
+            "The eigen prediction assumes the method's model holds, and this scenario breaks it: "
+            + "; ".join(pred.broken)
+            + ". The residual above shows what that costs.",
+        ]
+    return "\n".join(lines)
+
+
+def torque_line(view: DockedView, torqued: bool) -> str:
+    """Which LM platform the scene shows."""
+    if not torqued:
+        return "**LM platform shown:** as it is now, before torquing (press *Torque LM platform*)."
+    conventional = view.conventional_selected
+    name = (
+        "the conventional transfer"
+        if conventional
+        else f"the eigen vector method, mode {view.mode}"
+    )
+    residual = view.residual_conventional if conventional else view.residual_eigen
+    return (
+        f"**LM platform shown:** torqued by {name}; it is {residual:.1f} arcsec from the desired "
+        "platform (it stays torqued until the scenario changes)."
     )
 
 
 def docked_markdown(
     view: DockedView,
     *,
-    after_torque: float | None = None,
+    torqued: bool = False,
     notes: tuple[str, ...] = (),
     predicted: str | None = None,
 ) -> str:
-    """The readout of a docked scenario; ``predicted`` is the predicted-error line."""
+    """The readout of a docked scenario; ``predicted`` is the predicted-error paragraph."""
     eigen_name = f"Eigen vector, mode {view.mode}"
-    sel = view.selected
+    conv_sel = view.conventional_selected
     eig_t = None if view.eigen is None else view.eigen.torquing
     conv_t = None if view.conventional is None else view.conventional.torquing
     lines = [
-        "**Torquing angles** (deg; torque Y, then Z, then X)",
+        headline(view),
         "",
-        "| method | X (OT) | Y (IN) | Z (MI) | residual (arcsec) |",
+        "**Torquing angles** (torque Y, then Z, then X; ▶ the method *Torque* applies)",
+        "",
+        "| method | X (OT), deg | Y (IN), deg | Z (MI), deg | residual, arcsec |",
         "|:--|--:|--:|--:|--:|",
-        _row(eigen_name, eig_t, view.residual_eigen, "▶ " if sel == "eigen" else ""),
-        _row(
-            "Conventional",
-            conv_t,
-            view.residual_conventional,
-            "▶ " if sel == "conventional" else "",
-        ),
+        _row(eigen_name, eig_t, view.residual_eigen, "" if conv_sel else "▶ "),
+        _row("Conventional", conv_t, view.residual_conventional, "▶ " if conv_sel else ""),
         _row("True", view.truth, None),
+        "",
+        "The residual is the LM platform's error after torquing by that row's angles.",
         "",
     ]
     if view.eigen is not None:
         e = view.eigen
         phi2 = "—" if e.phi2 is None else f"{float(e.phi2) / DEG:.3f}"
+        theta_of = "RV1 and RV2" if view.mode == 1 else "RV1 and the docked X axis"
         lines.append(
-            f"phi1 = {float(e.phi1) / DEG:.3f}, phi2 = {phi2}, theta = {float(e.theta) / DEG:.3f} deg"
+            f"Geometry: phi1 = {float(e.phi1) / DEG:.3f} deg, phi2 = {phi2} deg, "
+            f"theta = {float(e.theta) / DEG:.3f} deg (between {theta_of})."
         )
-    if view.eigen is not None and predicted is not None:
         lines.append("")
+    if view.conventional is not None:
+        g = solver.transfer_lm_gimbals(
+            view.readings.csm_gimbals[0],
+            docking_index=view.params.docking_index * DEG,
+            **_transfer_platforms(view),
+        )
+        lines.append(
+            "Conventional transfer: the LM gimbals that would put the LM platform on the "
+            f"desired one, from the CSM's at attitude 1 and the docking index "
+            f"{view.params.docking_index:+.1f} deg (Noun 20 order OGA, IGA, MGA): "
+            f"{_n20(g)}."
+        )
+        lines.append("")
+    if view.eigen is not None and predicted is not None:
         lines.append(predicted)
+        lines.append("")
     if view.eigen_error:
         lines.append(f"**Eigen vector method refused:** {_escape(view.eigen_error)}")
+        lines.append("")
     if view.conventional_error:
         lines.append(f"**Conventional method refused:** {_escape(view.conventional_error)}")
-    if after_torque is not None:
-        lines.append(
-            f"**After torquing:** the LM platform is {after_torque:.1f} arcsec from the desired one."
-        )
+        lines.append("")
+    lines.append(torque_line(view, torqued))
     warnings = [] if view.eigen is None else list(view.eigen.warnings)
     if view.conventional is not None:
         warnings += [f"conventional: {w}" for w in view.conventional.warnings]
     lines.append("")
-    lines.append("**Warnings:** " + ("none" if not warnings else ""))
+    lines.append("**Warnings:** " + ("none" if not warnings and not notes else ""))
     lines += [f"- {_escape(w)}" for w in warnings]
     lines += [f"- {_escape(n)}" for n in notes]
     return "\n".join(lines)
 
 
-def star_markdown(view: StarView) -> str:
+def _transfer_platforms(view: DockedView) -> dict[str, FloatArray]:
+    r = view.readings
+    return {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm": r.refsmmat_lm_desired}
+
+
+def _n20(g: FloatArray) -> str:
+    """Gimbal angles (IGA, MGA, OGA) radians as a DSKY Noun 20 shows them: OGA, IGA, MGA."""
+    iga, mga, oga = (float(v) / DEG for v in g)
+    return f"{oga % 360:06.2f}, {iga % 360:06.2f}, {mga % 360:06.2f}"
+
+
+def star_markdown(view: StarView, *, torqued: bool = False) -> str:
     """The readout of the two-star tab."""
     s1, s2 = view.stars
     lines = [
-        f"**Two-star torquing angles** ({s1.code} {s1.name}, {s2.code} {s2.name}; deg)",
+        f"**Two-star torquing angles** ({s1.code} {s1.name}, {s2.code} {s2.name})",
         "",
-        "| | X (OT) | Y (IN) | Z (MI) |",
+        "| | X (OT), deg | Y (IN), deg | Z (MI), deg |",
         "|:--|--:|--:|--:|",
     ]
     if view.solution is not None:
@@ -123,10 +305,13 @@ def star_markdown(view: StarView) -> str:
     sol = view.solution
     diff = float(sol.star_angle_present - sol.star_angle_reference) / DEG
     lines += [
-        f"Star angle: sighted {float(sol.star_angle_present) / DEG:.4f}, catalog "
-        f"{float(sol.star_angle_reference) / DEG:.4f}, difference {diff:+.4f} deg",
+        f"Star angle: sighted {float(sol.star_angle_present) / DEG:.4f} deg, catalogue "
+        f"{float(sol.star_angle_reference) / DEG:.4f} deg, difference {diff:+.4f} deg.",
         "",
-        f"Residual after torquing: {view.residual:.2f} arcsec",
+        f"Residual after torquing: {view.residual:.2f} arcsec.",
+        "",
+        "**Present platform shown:** "
+        + ("torqued by the 1972 solution." if torqued else "before torquing (press *Torque*)."),
         "",
         "**Warnings:** " + ("none" if not sol.warnings else ""),
     ]
@@ -134,12 +319,173 @@ def star_markdown(view: StarView) -> str:
     return "\n".join(lines)
 
 
+CDU_READOUT_DEG = 0.01
+"""What the DSKY shows of a gimbal angle (Noun 20, degrees to 0.01)."""
+
+
 def export_document(view: DockedView) -> dict[str, object]:
-    """The scenario's readings as the JSON that ``imu-solve docked`` reads."""
+    """The scenario's readings as the JSON that ``imu-solve docked`` reads, the gimbal angles
+    rounded to the 0.01 deg the DSKY shows (the REFSMMATs to 1e-9)."""
     p, r = view.params, view.readings
-    return docked_input(
-        *eigen_readings(p, r),
+    csm, lm = eigen_readings(p, r)
+    step = CDU_READOUT_DEG * DEG
+    option = refsmmat_option(p, r)
+    doc = docked_input(
+        np.round(csm / step) * step,
+        np.round(lm / step) * step,
         mode=view.mode,
         x_axis_attitude=p.x_axis_attitude,
-        **refsmmat_option(p, r),
+        **option,
+    )
+    for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
+        doc[key] = [[round(v, 2) for v in row] for row in doc[key]]
+    for key in ("refsmmat_csm", "refsmmat_lm_desired"):
+        if key in doc:
+            doc[key] = [[round(v, 9) for v in row] for row in doc[key]]
+    return doc
+
+
+def map_caption(mode: int, at: float, this_case: float, label: str, two: bool) -> str:
+    theta_text = "the eigen axes" if mode == 1 else "the rotation axis and the docked X axis"
+    return (
+        f"Predicted RMS error of mode {mode} for CDU-quantized readings, by phi (the maneuver "
+        f"angle, up) and theta (the angle between {theta_text}, right). The crosses are this "
+        f"case's phi1{' and phi2' if two else ''} at its theta: the map gives {at:.0f} arcsec "
+        f"there{' (both rotations equal)' if two else ''}, this case {this_case:.0f} ({label})."
+    )
+
+
+# "Walk through the method" -----------------------------------------------------------------
+
+
+def _mat(m: FloatArray) -> str:
+    return "\n".join("  ".join(f"{v:+.5f}" for v in row) for row in m)
+
+
+def _vec(v: FloatArray) -> str:
+    return "(" + ", ".join(f"{x:+.5f}" for x in v) + ")"
+
+
+def _gimbals(g: FloatArray) -> str:
+    iga, mga, oga = (float(x) / DEG for x in g)
+    return f"IGA {iga:.3f}, MGA {mga:.3f}, OGA {oga:.3f} deg"
+
+
+def walk_markdown(view: DockedView, index: int) -> str:
+    """Step ``index`` (0-based) of the tour, with this scenario's numbers and the note's eqs."""
+    from .walkthrough import Kind, numbers, steps
+
+    tour = steps(view.mode)
+    step = tour[index]
+    n = numbers(view)
+    head = f"**Step {index + 1} of {len(tour)}, mode {view.mode}.** "
+    if n is None:
+        return head + "The eigen vector method refuses this scenario; fix the geometry first."
+    vehicles = ("CSM", "LM")
+    j = step.index - 1
+    if step.kind in (Kind.READ, Kind.MANEUVER):
+        verb = (
+            "Read both IMUs at attitude 1"
+            if step.kind is Kind.READ
+            else f"Maneuver the docked stack to attitude {step.index} and read both IMUs again"
+        )
+        body = [
+            head + verb + ", at the same moment. Each reading gives that IMU's SMNB "
+            "(eq 1, SMNB = Q3(OGA) Q2(MGA) Q1(IGA)): its navigation base seen from its platform.",
+            "",
+        ]
+        for v in (0, 1):
+            body += [
+                f"{vehicles[v]}: {_gimbals(n.gimbals[v, j])}",
+                "",
+                f"```\nSMNB{step.index} {vehicles[v]} =\n{_mat(n.smnb[v, j])}\n```",
+            ]
+        return "\n".join(body)
+    if step.kind is Kind.AXIS:
+        eq_r = ("2a", "5a") if j == 0 else ("2b", "5b")
+        body = [
+            head + f"The rotation from attitude {step.index} to {step.index + 1} in each "
+            f"platform: R{step.index} = SMNB{step.index}^T SMNB{step.index + 1} (eqs {eq_r[0]} "
+            f"CSM, {eq_r[1]} LM). Its axis RV{step.index} = Unit[S32, S13, S21] of S = R^T - R "
+            "(eqs 3-4 CSM, 6-7 LM) is the same inertial axis seen from each platform, whatever "
+            "the docking: that is the whole trick.",
+            "",
+        ]
+        for v in (0, 1):
+            body += [
+                f"```\nR{step.index} {vehicles[v]} =\n{_mat(n.r[v, j])}\n```",
+                f"RV{step.index} {vehicles[v]} = {_vec(n.rv[v, j])}",
+                "",
+            ]
+        body.append(f"phi{step.index} = {float(n.phi[j]) / DEG:.3f} deg (eq 17).")
+        return "\n".join(body)
+    if step.kind is Kind.XAXIS:
+        xa = view.params.x_axis_attitude
+        eqs = "20a and 22a" if xa == 1 else "20b and 22b"
+        return "\n".join(
+            [
+                head + "Mode 2 needs no third attitude: docked nose to nose, the LM's +X is the "
+                f"CSM's -X, so the docked X axis at attitude {xa} is the second axis: "
+                f"RV2 CSM = -(row 1 of SMNB{xa} CSM), RV2 LM = +(row 1 of SMNB{xa} LM) (eqs "
+                f"{eqs}). This assumes the X axes really are antiparallel.",
+                "",
+                f"RV2 CSM = {_vec(n.rv[0, 1])}",
+                "",
+                f"RV2 LM = {_vec(n.rv[1, 1])}",
+            ]
+        )
+    if step.kind is Kind.FRAMES:
+        return "\n".join(
+            [
+                head + "Each platform builds a frame from its two axes: UX = RV1, UY = "
+                "Unit(RV1 x RV2), UZ = UX x UY; N from the CSM's (eqs 8-9), M from the LM's "
+                "(eqs 10-11). Both are the same inertial frame (the dark triad), written in "
+                "two platforms' coordinates.",
+                "",
+                f"```\nN =\n{_mat(n.frames[0])}\nM =\n{_mat(n.frames[1])}\n```",
+                f"theta = {n.theta / DEG:.3f} deg (eq 18, the angle between the axes; near 0 or "
+                "180 the frame is poorly defined).",
+            ]
+        )
+    if step.kind is Kind.A:
+        body = [
+            head + "A = N^T M (eq 12): the CSM platform's axes in the LM platform's "
+            "coordinates, which is what the LM platform must be turned onto.",
+            "",
+            f"```\nA =\n{_mat(n.a)}\n```",
+        ]
+        if view.params.desired_on:
+            body += [
+                "With the desired-REFSMMAT option, A1 = REFSMMAT_LM,desired "
+                "REFSMMAT_CSM^T A (section 4) replaces A:",
+                "",
+                f"```\nA1 =\n{_mat(n.a1)}\n```",
+            ]
+        return "\n".join(body)
+    e = view.eigen
+    assert e is not None
+    x, y, z = (float(v) / DEG for v in e.torquing)
+    if step.kind is Kind.ANGLES:
+        return "\n".join(
+            [
+                head + "The torquing angles are the gimbal angles of A (eqs 13-16, the "
+                "inverse of eq 1): Y (IN) first, then Z (MI), then X (OT).",
+                "",
+                f"Y = {y:+.4f} deg, Z = {z:+.4f} deg, X = {x:+.4f} deg",
+                "",
+                f"The true angles are Y = {float(view.truth[1]) / DEG:+.4f}, Z = "
+                f"{float(view.truth[2]) / DEG:+.4f}, X = {float(view.truth[0]) / DEG:+.4f} deg: "
+                "the difference is the readings' error.",
+            ]
+        )
+    conv = view.residual_conventional
+    return "\n".join(
+        [
+            head + f"Torque the LM platform: Y {y:+.4f}, then Z {z:+.4f}, then X {x:+.4f} deg. "
+            f"It lands {view.residual_eigen:.1f} arcsec from the desired platform (teal triad "
+            "on the dark grey one).",
+            "",
+            f"The conventional transfer would have left it {conv:.1f} arcsec off (crimson "
+            "triad): it assumes the nominal docking, the eigen vector method never uses it.",
+        ]
     )

@@ -25,6 +25,8 @@ import numpy as np
 import numpy.typing as npt
 import viser
 
+from solver.rotations import rotation_from_vector, rotation_vector
+
 from .meshes import CSM_IMU, LM_IMU, Part, csm_parts, lm_parts
 from .model import DockedView, StarView
 
@@ -32,16 +34,49 @@ FloatArray = npt.NDArray[np.float64]
 
 AXIS_LENGTH = 14.0
 """Half-length of the eigen-axis arrows through the stack, m."""
-STARS_ORIGIN = np.array([4.0, -17.0, -6.0])
-"""Where the two-star tab's platform sits, beside the stack, m."""
 STAR_LINE = 7.0
+"""Length of a line of sight in the two-star tab, m (the two-star scene has its own tab)."""
+EXAGGERATION_CAP_DEG = 60.0
+"""An exaggerated error is never drawn larger than this (a larger turn would wrap around)."""
 
-RV1_CSM, RV1_LM = (200, 40, 200), (255, 150, 255)
-RV2_CSM, RV2_LM = (240, 130, 0), (255, 205, 120)
-GHOST = ((255, 170, 170), (170, 255, 170), (170, 190, 255))
+# Colours, named in the legend (readout.LEGEND).
+RV1_CSM, RV1_LM = (190, 30, 190), (240, 150, 240)  # magenta, pale magenta
+RV2_CSM, RV2_LM = (225, 110, 0), (255, 195, 110)  # orange, pale orange
+DESIRED = (70, 70, 70)  # dark grey
+EIGEN_RESULT = (0, 150, 160)  # teal
+CONVENTIONAL_RESULT = (200, 0, 70)  # crimson
+CATALOG_LINE = (20, 40, 200)  # deep blue
+SIGHTED_LINE = (230, 90, 0)  # orange
+DIM = (200, 200, 200)  # a walk-through step's objects that are not the point
+HIGHLIGHT_RADIUS = 2.2
+"""How much thicker the walk-through draws the objects of its step."""
 
 
-HULL_OPACITY = 0.55
+def exaggerated(m: FloatArray, reference: FloatArray, factor: float) -> tuple[FloatArray, float]:
+    """``m`` turned away from ``reference`` ``factor`` times as far (capped): the drawn matrix
+    and the factor actually used.  Both are inertial-to-frame matrices."""
+    v = rotation_vector(m @ reference.T)
+    angle = float(np.linalg.norm(v))
+    if angle < 1e-15:
+        return m, factor
+    used = min(factor, max(1.0, EXAGGERATION_CAP_DEG * math.pi / 180.0 / angle))
+    return rotation_from_vector(used * v) @ reference, used
+
+
+def exaggerated_axis(a: FloatArray, b: FloatArray, factor: float) -> FloatArray:
+    """Unit vector ``b`` turned away from ``a`` ``factor`` times as far (capped)."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    axis = np.cross(a, b)
+    s = float(np.linalg.norm(axis))
+    if s < 1e-15:
+        return b
+    angle = math.atan2(s, float(a @ b))
+    used = min(factor * angle, max(angle, EXAGGERATION_CAP_DEG * math.pi / 180.0))
+    return rotation_from_vector(axis / s * used) @ a
+
+
+HULL_OPACITY = 0.45
 """Translucent hulls: the stable members sit inside the vehicles."""
 
 
@@ -119,20 +154,6 @@ class _Poser:
             self.node.position = t
 
 
-def _ghost_triad(scene: viser.SceneApi, name: str, length: float, label: str) -> Any:
-    """A desired platform: pale X, Y, Z arrows from the origin, labelled at its X tip."""
-    node = scene.add_arrows(
-        name,
-        _triad_points(length),
-        np.array(GHOST, np.uint8),
-        shaft_radius=0.011 * length,
-        head_radius=0.032 * length,
-        head_length=0.1 * length,
-    )
-    scene.add_label(f"{name}/label", label, position=(length + 0.1, 0.0, 0.3))
-    return node
-
-
 def _triad_points(length: float) -> FloatArray:
     return np.array(
         [[[0, 0, 0], [length, 0, 0]], [[0, 0, 0], [0, length, 0]], [[0, 0, 0], [0, 0, length]]],
@@ -140,24 +161,82 @@ def _triad_points(length: float) -> FloatArray:
     )
 
 
+def _solid_triad(
+    scene: viser.SceneApi, name: str, length: float, colour: tuple[int, int, int], label: str
+) -> tuple[Any, Any]:
+    """A platform drawn in one colour (X, Y, Z arrows, the X tip labelled): (node, label)."""
+    node = scene.add_frame(name, show_axes=False)
+    scene.add_arrows(
+        f"{name}/arrows",
+        _triad_points(length),
+        np.array(colour, np.uint8),
+        shaft_radius=0.012 * length,
+        head_radius=0.035 * length,
+        head_length=0.1 * length,
+    )
+    for i, axis in enumerate("XYZ"):
+        tip = np.zeros(3)
+        tip[i] = length + 0.25
+        scene.add_label(f"{name}/{axis}", axis, position=tip)
+    text = scene.add_label(f"{name}/label", label, position=(length + 0.6, 0.0, -0.4))
+    return node, text
+
+
+# Names of the docked scene's objects a walk-through step can show (the others are hidden).
+OBJECTS = (
+    "csm_platform",
+    "lm_platform",
+    "lm_desired",
+    "eigen_result",
+    "conventional_result",
+    "rv1_csm",
+    "rv1_lm",
+    "rv2_csm",
+    "rv2_lm",
+    "frame",
+)
+
+
 class StackScene:
-    """Scene nodes of one tab and the pose updates that show a :class:`DockedView`."""
+    """Scene nodes of the docked tab and the pose updates that show a :class:`DockedView`.
+
+    Everything hangs under ``/docked``, so the tab switch hides the whole scene at once.
+    """
 
     def __init__(self, scene: viser.SceneApi) -> None:
         self.scene = scene
         scene.set_up_direction("+z")
-        scene.add_grid("/grid", width=40.0, height=40.0, cell_size=2.0, position=(0.0, 0.0, -12.0))
-        self.csm = _add_vehicle(scene, "csm", csm_parts())
-        self.lm = _add_vehicle(scene, "lm", lm_parts())
-        self.csm_platform = scene.add_frame("/platform/csm", axes_length=3.6, axes_radius=0.1)
-        scene.add_label("/platform/csm/label", "CSM platform", position=(0.0, 0.0, 3.9))
-        self.lm_platform = scene.add_frame("/platform/lm", axes_length=3.6, axes_radius=0.1)
-        scene.add_label("/platform/lm/label", "LM platform", position=(0.0, 0.0, 3.9))
-        self.lm_desired = _ghost_triad(scene, "/platform/lm_desired", 4.4, "LM desired")
-        self.csm_nb = scene.add_frame("/nb/csm", axes_length=1.6, axes_radius=0.035, visible=False)
-        scene.add_label("/nb/csm/label", "CSM NB", position=(1.7, 0.0, 0.0))
-        self.lm_nb = scene.add_frame("/nb/lm", axes_length=1.6, axes_radius=0.035, visible=False)
-        scene.add_label("/nb/lm/label", "LM NB", position=(1.7, 0.0, 0.0))
+        self.root = scene.add_frame("/docked", show_axes=False)
+        scene.add_grid(
+            "/docked/grid", width=40.0, height=40.0, cell_size=2.0, position=(0.0, 0.0, -12.0)
+        )
+        self.csm = _add_vehicle(scene, "docked/csm", csm_parts())
+        self.lm = _add_vehicle(scene, "docked/lm", lm_parts())
+        self.csm_platform = scene.add_frame(
+            "/docked/platform/csm", axes_length=3.6, axes_radius=0.1
+        )
+        scene.add_label("/docked/platform/csm/label", "CSM platform", position=(0.0, 0.0, 3.9))
+        self.lm_platform = scene.add_frame("/docked/platform/lm", axes_length=3.6, axes_radius=0.1)
+        self.lm_label = scene.add_label(
+            "/docked/platform/lm/label", "LM platform", position=(0.0, 0.0, 3.9)
+        )
+        self.lm_desired, _ = _solid_triad(
+            scene, "/docked/platform/lm_desired", 4.6, DESIRED, "desired"
+        )
+        self.eigen_result, self.eigen_label = _solid_triad(
+            scene, "/docked/platform/eigen_result", 5.2, EIGEN_RESULT, "eigen result"
+        )
+        self.conventional_result, self.conventional_label = _solid_triad(
+            scene, "/docked/platform/conventional_result", 5.2, CONVENTIONAL_RESULT, "conventional"
+        )
+        self.csm_nb = scene.add_frame(
+            "/docked/nb/csm", axes_length=1.6, axes_radius=0.035, visible=False
+        )
+        scene.add_label("/docked/nb/csm/label", "CSM NB", position=(1.7, 0.0, 0.0))
+        self.lm_nb = scene.add_frame(
+            "/docked/nb/lm", axes_length=1.6, axes_radius=0.035, visible=False
+        )
+        scene.add_label("/docked/nb/lm/label", "LM NB", position=(1.7, 0.0, 0.0))
         self.eigen: dict[str, Any] = {}
         for name, color, radius, label in (
             ("rv1_csm", RV1_CSM, 0.06, "RV1 (CSM)"),
@@ -165,49 +244,118 @@ class StackScene:
             ("rv1_lm", RV1_LM, 0.035, "RV1 (LM)"),
             ("rv2_lm", RV2_LM, 0.035, "RV2 (LM)"),
         ):
-            node = scene.add_frame(f"/eigen/{name}", show_axes=False)
+            node = scene.add_frame(f"/docked/eigen/{name}", show_axes=False)
             scene.add_arrows(
-                f"/eigen/{name}/arrow",
+                f"/docked/eigen/{name}/arrow",
                 np.array([[[-AXIS_LENGTH, 0, 0], [AXIS_LENGTH, 0, 0]]]),
                 np.array(color, np.uint8),
                 shaft_radius=radius,
                 head_radius=3 * radius,
                 head_length=0.8,
             )
-            offset = 0.6 if name.endswith("csm") else -0.6
-            scene.add_label(
-                f"/eigen/{name}/label", label, position=(AXIS_LENGTH + 0.5, 0.0, offset)
-            )
+            # CSM labels at the arrow's head, LM labels at its tail: never on top of each other.
+            x = AXIS_LENGTH + 0.5 if name.endswith("csm") else -AXIS_LENGTH - 0.5
+            scene.add_label(f"/docked/eigen/{name}/label", label, position=(x, 0.0, 0.0))
             self.eigen[name] = node
-        self.stars = StarsScene(scene)
-        nodes = {
-            "csm": self.csm,
-            "lm": self.lm,
+        # The eigen frame (eqs 8-11): X along RV1, Y along RV1 x RV2, at the tunnel.
+        self.frame, _ = _solid_triad(
+            scene, "/docked/eigen/frame", 3.0, (40, 40, 40), "frame N = M (eqs 8-11)"
+        )
+        self.exaggeration_label = scene.add_label(
+            "/docked/exaggeration", "", position=(0.0, 0.0, -11.0)
+        )
+        self.objects: dict[str, Any] = {
             "csm_platform": self.csm_platform,
             "lm_platform": self.lm_platform,
             "lm_desired": self.lm_desired,
-            "csm_nb": self.csm_nb,
-            "lm_nb": self.lm_nb,
+            "eigen_result": self.eigen_result,
+            "conventional_result": self.conventional_result,
             **self.eigen,
+            "frame": self.frame,
         }
-        self.poser = {name: _Poser(node) for name, node in nodes.items()}
+        nodes = {"csm": self.csm, "lm": self.lm, "csm_nb": self.csm_nb, "lm_nb": self.lm_nb}
+        self.poser = {name: _Poser(node) for name, node in {**nodes, **self.objects}.items()}
+        self._visible: dict[str, bool] = {}
+        self._texts: dict[int, str] = {}
 
-    def show(self, view: DockedView, attitude: int, *, show_nb: bool) -> None:
-        """Pose everything for ``view`` with the stack at ``attitude`` (1-3)."""
+    def _text(self, label: Any, text: str) -> None:
+        if self._texts.get(id(label)) != text:
+            self._texts[id(label)] = text
+            label.text = text
+
+    def _show_only(self, names: frozenset[str]) -> None:
+        for name, node in self.objects.items():
+            v = name in names
+            if self._visible.get(name) != v:
+                self._visible[name] = v
+                node.visible = v
+
+    def show(
+        self,
+        view: DockedView,
+        attitude: int,
+        *,
+        show_nb: bool,
+        exaggeration: float,
+        lm_platform: FloatArray | None = None,
+        lm_label: str = "LM platform",
+        only: frozenset[str] | None = None,
+    ) -> None:
+        """Pose everything for ``view`` with the stack at ``attitude`` (1-3).
+
+        ``lm_platform``: the LM platform's REFSMMAT as drawn (the torqued one after
+        Torque; default the actual one).  ``only``: the objects a walk-through step shows.
+        """
         r = view.readings
         j = attitude - 1
         self.csm_nb.visible = show_nb
         self.lm_nb.visible = show_nb
         self.pose_stack(r.csm_attitudes[j], r.lm_attitudes[j])
+        des = r.refsmmat_lm_desired
         self.poser["csm_platform"].wxyz(wxyz_of(r.refsmmat_csm.T))
-        self.poser["lm_platform"].wxyz(wxyz_of(r.refsmmat_lm.T))
-        self.poser["lm_desired"].wxyz(wxyz_of(r.refsmmat_lm_desired.T))
+        self.pose_lm_platform(r.refsmmat_lm if lm_platform is None else lm_platform)
+        self._text(self.lm_label, lm_label)
+        self.poser["lm_desired"].wxyz(wxyz_of(des.T))
+        shown = set(OBJECTS if only is None else only)
+        used = []
+        for name, conventional, label, title in (
+            ("eigen_result", False, self.eigen_label, "eigen result"),
+            ("conventional_result", True, self.conventional_label, "conventional result"),
+        ):
+            t = view.torqued(conventional)
+            if t is None:
+                shown.discard(name)
+                continue
+            m, k = exaggerated(t, des, exaggeration)
+            used.append(k)
+            self.poser[name].wxyz(wxyz_of(m.T))
+            self._text(label, title if k == 1 else f"{title} (error x{k:.0f})")
         axes = {"csm": view.axes_csm, "lm": view.axes_lm}
-        for name, node in self.eigen.items():
+        for name in self.eigen:
             vectors = axes[name.split("_")[1]]
-            node.visible = vectors is not None
-            if vectors is not None:
-                self.poser[name].wxyz(wxyz_along(vectors[int(name[2]) - 1]))
+            if vectors is None or (view.mode == 2 and name.startswith("rv2")):
+                shown.discard(name)  # mode 2's second axis is the docked X axis, not drawn
+                continue
+            u = vectors[int(name[2]) - 1]
+            if name.endswith("lm") and view.axes_csm is not None:
+                u = exaggerated_axis(view.axes_csm[int(name[2]) - 1], u, exaggeration)
+            self.poser[name].wxyz(wxyz_along(u))
+        if view.axes_csm is not None:
+            ux = view.axes_csm[0]
+            uy = np.cross(ux, view.axes_csm[1])
+            uy /= np.linalg.norm(uy)
+            self.poser["frame"].wxyz(wxyz_of(np.column_stack([ux, uy, np.cross(ux, uy)])))
+        else:
+            shown.discard("frame")
+        if only is None:
+            shown.discard("frame")
+        self._show_only(frozenset(shown))
+        self._text(
+            self.exaggeration_label,
+            f"result triads and the LM eigen axes: errors drawn x{exaggeration:g}"
+            if exaggeration != 1
+            else "errors drawn at true size",
+        )
 
     def pose_stack(self, b_csm: FloatArray, b_lm: FloatArray) -> None:
         """Put the vehicles (and the IMU-mounted triads) at attitudes ``b_csm``, ``b_lm``."""
@@ -215,8 +363,10 @@ class StackScene:
         p_csm, p_lm = b_csm.T @ CSM_IMU, b_lm.T @ LM_IMU
         self.poser["csm"].wxyz(q_csm)
         self.poser["lm"].wxyz(q_lm)
-        for name in ("csm_platform", "lm_platform", "lm_desired"):
-            self.poser[name].position(p_csm if name.startswith("csm") else p_lm)
+        self.poser["csm_platform"].position(p_csm)
+        for name in ("lm_platform", "lm_desired", "eigen_result", "conventional_result"):
+            self.poser[name].position(p_lm)
+        self.poser["frame"].position(0.5 * (p_csm + p_lm))
         if self.csm_nb.visible:  # hidden triads catch up when shown
             self.poser["csm_nb"].position(p_csm)
             self.poser["csm_nb"].wxyz(q_csm)
@@ -229,14 +379,18 @@ class StackScene:
 
 
 class StarsScene:
-    """The two-star tab's part of the scene: present and desired platform, stars' lines of sight."""
+    """The two-star tab's scene: present and desired platform, the stars' lines of sight.
+
+    Its own root (``/stars``) at the origin, hidden while the docked tab is shown.
+    """
 
     def __init__(self, scene: viser.SceneApi) -> None:
-        self.root = scene.add_frame("/stars", show_axes=False, position=STARS_ORIGIN)
-        scene.add_label("/stars/title", "Two-star fine alignment (1972)", position=(0.0, 0.0, -1.2))
-        self.present = scene.add_frame("/stars/present", axes_length=2.4, axes_radius=0.06)
-        scene.add_label("/stars/present/label", "present platform", position=(0.0, 0.0, 2.6))
-        self.desired = _ghost_triad(scene, "/stars/desired", 3.0, "desired")
+        self.root = scene.add_frame("/stars", show_axes=False, visible=False)
+        self.present = scene.add_frame("/stars/present", axes_length=3.0, axes_radius=0.08)
+        self.present_label = scene.add_label(
+            "/stars/present/label", "present platform", position=(0.0, 0.0, 3.3)
+        )
+        self.desired, _ = _solid_triad(scene, "/stars/desired", 3.8, DESIRED, "desired platform")
         self.lines = []
         self.labels = []
         for i in range(2):
@@ -244,32 +398,44 @@ class StarsScene:
             scene.add_arrows(
                 f"/stars/star{i + 1}/catalog",
                 np.array([[[0, 0, 0], [STAR_LINE, 0, 0]]]),
-                np.array((255, 240, 120), np.uint8),
-                shaft_radius=0.03,
-                head_radius=0.12,
-                head_length=0.5,
+                np.array(CATALOG_LINE, np.uint8),
+                shaft_radius=0.06,
+                head_radius=0.2,
+                head_length=0.6,
             )
             self.labels.append(
-                scene.add_label(f"/stars/star{i + 1}/label", "", position=(STAR_LINE + 0.4, 0, 0))
+                scene.add_label(f"/stars/star{i + 1}/label", "", position=(STAR_LINE + 0.5, 0, 0))
             )
             sighted = scene.add_frame(f"/stars/sighted{i + 1}", show_axes=False)
             scene.add_arrows(
                 f"/stars/sighted{i + 1}/arrow",
-                np.array([[[0, 0, 0], [STAR_LINE * 0.9, 0, 0]]]),
-                np.array((120, 220, 255), np.uint8),
-                shaft_radius=0.02,
-                head_radius=0.08,
-                head_length=0.4,
+                np.array([[[0, 0, 0], [STAR_LINE * 0.85, 0, 0]]]),
+                np.array(SIGHTED_LINE, np.uint8),
+                shaft_radius=0.05,
+                head_radius=0.17,
+                head_length=0.5,
+            )
+            scene.add_label(
+                f"/stars/sighted{i + 1}/label",
+                f"star {i + 1} as sighted",
+                position=(STAR_LINE * 0.85 + 0.4, 0, -0.5),
             )
             self.lines.append((node, sighted))
 
-    def show(self, view: StarView) -> None:
-        self.present.wxyz = wxyz_of(view.refsmmat_present.T)
-        self.desired.wxyz = wxyz_of(view.refsmmat_desired.T)
+    def show(self, view: StarView, exaggeration: float, platform: FloatArray | None = None) -> None:
+        """Pose the lines of sight; ``platform`` is the present platform as drawn (torqued)."""
+        des = view.refsmmat_desired
+        m = view.refsmmat_present if platform is None else platform
+        self.present.wxyz = wxyz_of(m.T)
+        self.desired.wxyz = wxyz_of(des.T)
         for i, ((catalog, sighted), label) in enumerate(zip(self.lines, self.labels, strict=True)):
             star = view.stars[i]
             catalog.wxyz = wxyz_along(star.vector)
             # The sighting, read as if the platform were where it should be: off by the
-            # platform error, which is what the torquing removes.
-            sighted.wxyz = wxyz_along(view.refsmmat_desired.T @ view.sighted[i])
-            label.text = f"{star.code} {star.name}"
+            # platform error (exaggerated, like the docked tab's), which the torquing removes.
+            seen = des.T @ view.sighted[i]
+            sighted.wxyz = wxyz_along(exaggerated_axis(star.vector, seen, exaggeration))
+            label.text = f"star {i + 1} catalogue: {star.code} {star.name}"
+
+    def pose_present(self, refsmmat: FloatArray) -> None:
+        self.present.wxyz = wxyz_of(refsmmat.T)

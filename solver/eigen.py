@@ -341,7 +341,9 @@ def docked_torquing_angles(
     cases.add("lm_gimbals", lm, kernel_checks=True)
     g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
     cases.freeze()
-    inputs = [cases.rows(csm), cases.rows(lm), cases.rows(g)]
+    csm_rows, lm_rows = cases.rows(csm), cases.rows(lm)
+    assert csm_rows is not None and lm_rows is not None
+    inputs = [csm_rows, lm_rows, cases.rows(g)]
     options = {"mode": mode, "x_axis_attitude": xatt, "reading_error": err}
     keep = None if details else RESULT_KEYS
     res = run_chunked(
@@ -365,8 +367,19 @@ def docked_torquing_angles(
     cases.raise_first(lambda reason, i: _degenerate_message(reason, *_swap(detail(i)), mode))
 
     flags = res["flags"]
+
+    def where(i: int) -> str:
+        """Which reading of flat case i has the largest |MGA|: "LM at attitude 2"."""
+        one = [x[i] if x.shape[0] > 1 else x[0] for x in (csm_rows, lm_rows)]
+        return mga_where(*one)
+
     msgs = cases.describe_warnings(
-        flags, lambda w, i: _warning_message(w, *_swap(detail(i)), mode, err)
+        flags,
+        lambda w, i: (
+            mga_message(detail(i)[0]["sin_mga_max"], detail(i)[1], where(i))
+            if w is Warn.MGA_HIGH
+            else _warning_message(w, *_swap(detail(i)), mode, err)
+        ),
     )
     f = finish(cases, res)
 
@@ -542,10 +555,21 @@ def theta_z_message(res: Outputs, i: int) -> tuple[str, str, float]:
     )
 
 
-def mga_message(sin_mga_max: FloatArray, i: int) -> str:
-    """The gimbal-lock warning for case ``i`` from the largest |sin MGA| of its readings."""
+def mga_where(csm_gimbals: FloatArray, lm_gimbals: FloatArray) -> str:
+    """The vehicle and attitude of the reading with the largest |sin MGA| of one case.
+
+    ``csm_gimbals``, ``lm_gimbals``: ``(k, 3)`` (IGA, MGA, OGA) in radians, attitude 1 first.
+    """
+    sin_mga = np.abs(np.sin(np.stack([csm_gimbals[:, 1], lm_gimbals[:, 1]])))  # (2, k)
+    vehicle, attitude = np.unravel_index(int(np.argmax(sin_mga)), sin_mga.shape)
+    return f"{('CSM', 'LM')[vehicle]} at attitude {attitude + 1}"
+
+
+def mga_message(sin_mga_max: FloatArray, i: int, where: str | None = None) -> str:
+    """The gimbal-lock warning for case ``i`` from the largest |sin MGA| of its readings;
+    ``where`` names that reading ("LM at attitude 2")."""
     mga = float(np.arcsin(min(float(sin_mga_max[i]), 1.0))) / DEG
     return (
-        f"a reading has |MGA| = {mga:.2f} deg, above 70 deg: the Apollo computer lit "
+        f"{where or 'a reading'}: |MGA| = {mga:.2f} deg, above 70 deg: the Apollo computer lit "
         "GIMBAL LOCK there, so the reading is not trustworthy"
     )

@@ -28,6 +28,7 @@ from .eigen import (
     DEGENERATE_SIN,
     SIN_GIMBAL_LOCK_WARN,
     mga_message,
+    mga_where,
     theta_z_message,
     torquing_from_a1,
 )
@@ -194,7 +195,13 @@ def transfer_torquing_angles(
     cases.merge(res["reason"])
     cases.raise_first(lambda reason, i: theta_z_message(res, i))
     flags = res["flags"]
-    msgs = cases.describe_warnings(flags, lambda w, i: mga_message(res["sin_mga"], i))
+
+    def where(i: int) -> str:
+        rows = (cases.rows(csm), cases.rows(lm))
+        one = [x[i] if x.shape[0] > 1 else x[0] for x in rows if x is not None]
+        return mga_where(*one).replace(" at attitude 1", "")  # one attitude: the vehicle
+
+    msgs = cases.describe_warnings(flags, lambda w, i: mga_message(res["sin_mga"], i, where(i)))
     f = finish(cases, res)
     return TransferSolution(
         torquing=f("torquing", 1),

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import solver
-from explorer.params import Params
+from explorer.params import Noise, Params
 from solver import ARCSEC, DEG
 from solver import simulate as sim
 
@@ -49,8 +49,8 @@ def expected(p: Params) -> Expected:
         misalignment=np.array([p.mis_x, p.mis_y, p.mis_z]) * DEG,
         docking_index=p.docking_index * DEG,
         flex=flex,
-        quantize_readings=p.noise == "CDU quantization",
-        noise_sigma=p.sigma * ARCSEC if p.noise == "Gaussian" else 0.0,
+        quantize_readings=p.noise is Noise.CDU,
+        noise_sigma=p.sigma * ARCSEC if p.noise is Noise.GAUSSIAN else 0.0,
         rng=np.random.default_rng(p.seed),
     )
     option = {"refsmmat_csm": r_csm, "refsmmat_lm_desired": r_des} if p.desired_on else {}
@@ -89,7 +89,7 @@ def parse_readout(text: str) -> dict[str, tuple[float, ...]]:
     out: dict[str, tuple[float, ...]] = {}
     for line in text.splitlines():
         m = ROW.match(line.strip())
-        if not m or m["x"].strip() in ("X (OT)", "--:", "—"):
+        if not m or m["x"].strip().startswith(("X (OT)", "--:", "—")):
             continue
         name = m["name"].lower()
         key = (

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import re
 import threading
+from enum import Enum
 
 import numpy as np
 import pytest
@@ -14,9 +15,9 @@ from explorer_oracle import expected, parse_readout, quat_matrix
 
 import solver
 import solver.cli
-from explorer import session as session_module
+from explorer import animations
 from explorer.meshes import CSM_IMU, LM_IMU, csm_parts, extent, lm_parts
-from explorer.params import METHODS, SPECS, Params
+from explorer.params import METHODS, SPECS, Noise, Params
 from explorer.presets import PRESET_NAMES, PRESETS
 from explorer.session import Session
 from solver import ARCSEC, DEG
@@ -44,6 +45,8 @@ def set_values(s: Session, **values: object) -> None:
         handle = s.handles[key]
         if key in ("attitude", "x_axis_attitude"):
             value = str(value)
+        if isinstance(value, Enum):
+            value = value.value  # the dropdown's label
         handle.value = value
     assert s.wait_idle()
 
@@ -118,6 +121,7 @@ def arrow_direction(node) -> np.ndarray:
 
 
 def test_eigen_arrows_lie_along_the_true_rotation_axes(session):
+    set_values(session, exaggeration=1.0)  # the LM's axes are drawn at their true place
     r = expected(session.params()).readings
     for j, name in ((0, "rv1"), (1, "rv2")):
         axis = inertial_axis(r.csm_attitudes[j], r.csm_attitudes[j + 1])
@@ -166,7 +170,8 @@ def test_navigation_base_misalignment_breaks_only_the_conventional_method(sessio
 
 def test_mode2_and_the_x_axis_attitude(session):
     for xa in (1, 2):
-        set_values(session, method=METHODS[1], x_axis_attitude=xa, noise="none")
+        # A roll about the docking axis only: mode 2's X axes stay antiparallel.
+        set_values(session, method=METHODS[1], x_axis_attitude=xa, noise="none", mis_y=0, mis_z=0)
         assert "Eigen vector, mode 2" in session.readout.content
         assert "phi2 = —" in session.readout.content
         exp = expected(session.params())
@@ -181,7 +186,9 @@ def test_mode2_and_the_x_axis_attitude(session):
 def test_degenerate_geometry_shows_a_message_and_keeps_the_last_good_scene(session):
     before = {name: np.array(node.wxyz) for name, node in session.stack.eigen.items()}
     csm_before = np.array(session.stack.csm.wxyz)
-    set_values(session, iga2=20.0, mga2=10.0, oga2=30.0)  # attitude 2 = attitude 1
+    # Attitude 2 = attitude 1, all at once (one by one, the steps between are good cases).
+    session.apply_params(session.params().with_(iga2=20.0, mga2=10.0, oga2=30.0))
+    assert session.wait_idle()
     text = session.readout.content
     assert "Eigen vector method refused" in text and re.search(r"phi1 = 0\.0000 deg", text)
     assert "maneuver between 30 and 150 deg" in text
@@ -194,7 +201,7 @@ def test_degenerate_geometry_shows_a_message_and_keeps_the_last_good_scene(sessi
 
 
 def test_torque_button_turns_the_lm_platform_onto_the_desired_one(session, monkeypatch):
-    monkeypatch.setattr(session_module, "TORQUE_SECONDS", 0.1)
+    monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
     set_values(
         session, noise="none", lmp_x=20.0, lmp_y=-35.0, lmp_z=15.0, desired_on=True, des_z=10.0
     )
@@ -202,22 +209,45 @@ def test_torque_button_turns_the_lm_platform_onto_the_desired_one(session, monke
     assert session.wait_idle()
     r = expected(session.params()).readings
     same_rotation(session.stack.lm_platform.wxyz, r.refsmmat_lm_desired.T, atol=1e-5)
-    assert session.after_torque is not None and session.after_torque < 0.01
-    assert "After torquing" in session.readout.content
+    assert "LM platform shown:** torqued by the eigen vector method" in session.readout.content
+    # The torque state survives every redraw: another attitude, NB triads, Play, Export.
+    set_values(session, attitude=3, show_nb=True)
+    for action in ("play", "export"):
+        session.request(action)
+        assert session.wait_idle()
+    same_rotation(session.stack.lm_platform.wxyz, r.refsmmat_lm_desired.T, atol=1e-5)
+    assert "torqued by" in session.readout.content
     set_values(session, lmp_x=21.0)  # a new scenario resets the platform
     same_rotation(session.stack.lm_platform.wxyz, expected(session.params()).readings.refsmmat_lm.T)
+    assert "before torquing" in session.readout.content
 
 
 def test_torque_with_the_conventional_method_leaves_the_misalignment(session, monkeypatch):
-    monkeypatch.setattr(session_module, "TORQUE_SECONDS", 0.1)
-    set_values(session, noise="none", mis_y=3.0, method=METHODS[2])
+    monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
+    set_values(session, noise="none", mis_x=0, mis_y=3.0, mis_z=0, method=METHODS[2])
+    set_values(session, exaggeration=1.0)
     session.request("torque")
     assert session.wait_idle()
-    assert session.after_torque == pytest.approx(3.0 * 3600, rel=1e-4)
+    r = expected(session.params()).readings
+    shown = quat_matrix(np.asarray(session.stack.lm_platform.wxyz)).T
+    error = solver.platform_error(shown, r.refsmmat_lm_desired) / ARCSEC
+    assert error == pytest.approx(3.0 * 3600, rel=1e-4)
+    assert re.search(
+        r"torqued by the conventional transfer; it is 10800\.0 arcsec", session.readout.content
+    )
+    # Drawn exaggerated, it sits on the crimson triad: turned 10 times as far.
+    set_values(session, exaggeration=10.0)
+    shown = quat_matrix(np.asarray(session.stack.lm_platform.wxyz)).T
+    assert solver.platform_error(shown, r.refsmmat_lm_desired) / DEG == pytest.approx(
+        30.0, rel=1e-4
+    )
+    np.testing.assert_allclose(
+        session.stack.lm_platform.wxyz, session.stack.conventional_result.wxyz, atol=1e-9
+    )
 
 
 def test_play_maneuver_turns_about_the_axes_and_returns(session, monkeypatch):
-    monkeypatch.setattr(session_module, "MANEUVER_SECONDS", 0.3)
+    monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.3)
     r = expected(session.params()).readings
     seen = []
     original = session.stack.pose_stack
@@ -244,12 +274,24 @@ def test_export_is_what_imu_solve_reads(session, tmp_path, capsys):
     assert session.wait_idle()
     text = session.export_text.content
     doc = json.loads(text.split("```json\n")[1].split("```")[0])
+    # The readings as the DSKY shows them: to 0.01 deg.
+    exp = expected(session.params())
+    want = np.round(exp.readings.csm_gimbals / DEG, 2)
+    np.testing.assert_array_equal(doc["csm_gimbals_deg"], want)
+    assert all(len(f"{v}".split(".")[-1]) <= 2 for row in doc["lm_gimbals_deg"] for v in row)
     path = tmp_path / "readings.json"
     path.write_text(json.dumps(doc))
     assert solver.cli.main(["docked", str(path), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    got = parse_readout(session.readout.content)["eigen"]
-    np.testing.assert_allclose([out["torquing_deg"][k] for k in "xyz"], got[:3], atol=ATOL_DEG)
+    ref = solver.docked_torquing_angles(
+        want * DEG,
+        np.round(exp.readings.lm_gimbals / DEG, 2) * DEG,
+        refsmmat_csm=np.eye(3),
+        refsmmat_lm_desired=exp.readings.refsmmat_lm_desired,
+    )
+    np.testing.assert_allclose(
+        [out["torquing_deg"][k] for k in "xyz"], ref.torquing / DEG, atol=1e-6
+    )
 
 
 @pytest.mark.parametrize("name", PRESET_NAMES)
@@ -259,7 +301,8 @@ def test_presets_apply_whole_scenarios_with_explanations(session, name):
     p = next(x for x in PRESETS if x.name == name).params()
     assert session.params() == p
     text = session.preset_text.content
-    assert 2 <= text.count(". ") + text.endswith(".") <= 4
+    assert text.startswith(f"*{name}:*")
+    assert 2 <= text.count(". ") + text.endswith(".") <= 5
     content = session.readout.content
     assert_readout_matches(session)
     if name.startswith("Poor"):
@@ -269,11 +312,18 @@ def test_presets_apply_whole_scenarios_with_explanations(session, name):
     if name == "Mode 2, X-axis assumption violated":
         assert "disagree on theta" in content
     if name == "Gimbal lock danger":
-        assert "|MGA| = 75" in content
+        assert "CSM at attitude 2: |MGA| = 75.10 deg" in content
+        assert session.params().attitude == 2  # the attitude in question is the one shown
     if name == "Tunnel flex":
         assert "disagree" in content
     if name.startswith("Large"):
         assert parse_readout(content)["conventional"][3] > 20000
+    if name.startswith("Apollo 13"):
+        # The flown numbers (Apollo 13 air-to-ground, 058:02 GET): LM 302.43, 347.78, 008.13.
+        assert "(Noun 20 order OGA, IGA, MGA): 302.43, 347.78, 008.13" in content
+    mis = np.hypot(np.hypot(p.mis_x, p.mis_y), p.mis_z)
+    if mis == 0:  # the text must say why the conventional method does well here
+        assert "docked exactly as designed" in content or "nominal" in text
     # Moving a control afterwards makes the scenario custom again.
     session.handles["iga1"].value = 21.0
     assert session.wait_idle()
@@ -338,7 +388,7 @@ def test_star_tab(session):
     truth = solver.simulate.true_torquing_angles(present, np.eye(3))
     np.testing.assert_allclose([float(g) for g in m.groups()], truth / DEG, atol=ATOL_DEG)
     catalog = session.catalog
-    direction = quat_matrix(np.asarray(session.stack.stars.lines[0][0].wxyz)) @ [1.0, 0, 0]
+    direction = quat_matrix(np.asarray(session.stars.lines[0][0].wxyz)) @ [1.0, 0, 0]
     np.testing.assert_allclose(
         direction, catalog[10].vector / np.linalg.norm(catalog[10].vector), atol=1e-6
     )
@@ -359,7 +409,7 @@ def test_params_round_trip_through_the_controls(session):
     p = Params().with_(
         iga1=33.3,
         mis_x=1.25,
-        noise="Gaussian",
+        noise=Noise.GAUSSIAN,
         sigma=42.0,
         method=METHODS[1],
         x_axis_attitude=2,
@@ -374,7 +424,7 @@ def test_params_round_trip_through_the_controls(session):
 
 
 def test_residuals_are_in_arcsec(session):
-    set_values(session, noise="none", mis_x=1.0, method=METHODS[2])
+    set_values(session, noise="none", mis_x=1.0, mis_y=0, mis_z=0, method=METHODS[2])
     got = parse_readout(session.readout.content)
     assert got["conventional"][3] == pytest.approx(3600.0, rel=1e-4)
     assert expected(session.params()).residual_conventional * ARCSEC == pytest.approx(
@@ -387,9 +437,19 @@ def test_predicted_error_is_shown_next_to_the_torquing_angles(session):
 
     exp = expected(session.params())
     pred = accuracy.predicted_docked_error(exp.readings.csm_gimbals, exp.readings.lm_gimbals)
+    content = session.readout.content
+    assert "for CDU-quantized readings (sigma 11.4 arcsec each)" in content
     m = re.search(
-        r"Predicted 1-sigma error \(CDU-quantized readings\): \*\*([\d.]+) arcsec\*\* \(about X ([\d.]+), Y ([\d.]+), Z ([\d.]+)\)",
-        session.readout.content,
+        r"eigen vector method, mode 1: \*\*([\d.]+) arcsec\*\* \(about X ([\d.]+), Y ([\d.]+), Z ([\d.]+)\)",
+        content,
+    )
+    # The conventional transfer's: the misalignment and sqrt(6) reading errors in quadrature.
+    p = session.params()
+    mis = np.sqrt(p.mis_x**2 + p.mis_y**2 + p.mis_z**2) * 3600
+    sigma = solver.CDU_COUNT / np.sqrt(12) / ARCSEC
+    m_conv = re.search(r"conventional transfer: \*\*([\d.]+) arcsec", content)
+    assert m_conv and float(m_conv.group(1)) == pytest.approx(
+        np.hypot(mis, np.sqrt(6) * sigma), abs=0.06
     )
     assert m, session.readout.content
     assert float(m.group(1)) == pytest.approx(float(pred.total) / ARCSEC, abs=0.06)
@@ -398,7 +458,7 @@ def test_predicted_error_is_shown_next_to_the_torquing_angles(session):
     )
     set_values(session, noise="Gaussian", sigma=60.0)
     m2 = re.search(
-        r"Predicted 1-sigma error \(Gaussian readings, sigma 60 arcsec\): \*\*([\d.]+) arcsec",
+        r"for Gaussian reading noise, sigma 60 arcsec:\n\n- eigen vector method, mode 1: \*\*([\d.]+) arcsec",
         session.readout.content,
     )
     exp2 = expected(session.params())
@@ -412,9 +472,15 @@ def test_accuracy_map_marks_the_current_geometry(session):
     from explorer import accuracy_map
     from solver import study
 
-    img = np.asarray(session.map_image.image)
+    framed = np.asarray(session.map_image.image)
     n = len(accuracy_map.ANGLES_DEG) * accuracy_map.PIXELS
-    assert img.shape == (n, n, 3)
+    top, left = accuracy_map.TOP, accuracy_map.LEFT
+    img = framed[top : top + n, left : left + n]
+    # Axes, ticks and a colour scale around the map: dark ink in the margins.
+    assert (framed[top + n + 1 :, left:] < 60).all(axis=-1).sum() > 50  # theta ticks, label
+    assert (framed[:, :left] < 60).all(axis=-1).sum() > 50  # phi ticks, label
+    bar = framed[top : top + n, left + n + 12 : left + n + 24]
+    np.testing.assert_array_equal(bar[0, 0], accuracy_map._colours(np.array([3000.0]))[0])
     # The marker: white at its centre, where the base map has no white.
     base = accuracy_map.base_image(1)
     assert not (base == 255).all(axis=-1).any()

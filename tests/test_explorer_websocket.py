@@ -11,7 +11,7 @@ from explorer_oracle import expected, parse_readout
 from viser_client import Tab, wait_for
 
 from explorer.app import App
-from explorer.params import METHODS, SPECS
+from explorer.params import METHODS, SPECS, Params
 from solver import DEG
 
 
@@ -45,7 +45,7 @@ def test_each_tab_has_its_own_scenario(app):
     tab1.set_value(uuid(s1, "mis_z"), 2.5)
     assert wait_for(lambda: s1.params().iga1 == 50.0 and s1.params().mis_z == 2.5)
     assert s1.wait_idle()
-    assert s2.params().iga1 == 20.0 and s2.params().mis_z == 0.0
+    assert s2.params().iga1 == 20.0 and s2.params().mis_z == Params().mis_z
     assert s2.readout.content == before
     got = parse_readout(s1.readout.content)
     np.testing.assert_allclose(

@@ -1,0 +1,158 @@
+"""The controls of one tab: widgets built from :data:`~explorer.params.SPECS`, and the checks
+on every value a client sends.
+
+Values from a client are not trusted: a number that is not finite is refused
+(the control goes back to its last good value), one out of range is clamped,
+and an unknown dropdown option is refused; each refusal becomes a note for the
+readout.  Choices are enums (or indices); the GUI's labels are only labels.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from enum import Enum
+from typing import Any
+
+import viser
+
+from .params import SPECS, Params, Spec
+
+VIEW_KEYS = frozenset({"attitude", "show_nb", "exaggeration"})
+"""Keys that change only what is drawn, not the scenario."""
+PHYSICS_KEYS = tuple(k for k in asdict(Params()) if k not in VIEW_KEYS | {"extra"})
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A dropdown's options and the value each stands for."""
+
+    labels: tuple[str, ...]
+    values: tuple[Any, ...]
+
+    @classmethod
+    def of_enum(cls, enum: type[Enum]) -> Choice:
+        return cls(tuple(str(e.value) for e in enum), tuple(enum))
+
+    @classmethod
+    def of_ints(cls, values: tuple[int, ...]) -> Choice:
+        return cls(tuple(str(v) for v in values), values)
+
+    def label(self, value: Any) -> str:
+        return self.labels[self.values.index(value)]
+
+
+class Controls:
+    """The checked values of one tab's widgets.  ``on_set(key)`` runs after a value changed
+    (not while :meth:`apply` sets many at once)."""
+
+    def __init__(self, gui: viser.GuiApi, on_set: Callable[[str], None]) -> None:
+        self.gui = gui
+        self._on_set = on_set
+        self._values: dict[str, Any] = asdict(Params())
+        self._values.pop("extra")
+        self._notes: list[str] = []
+        self._lock = threading.Lock()
+        self.suspended = 0
+        self.handles: dict[str, Any] = {}
+        self._choices: dict[str, Choice] = {}
+
+    # Building ---------------------------------------------------------------------------------
+
+    def slider(self, key: str, label: str | None = None) -> Any:
+        spec = SPECS[key]
+        handle = self.gui.add_slider(
+            label or spec.label,
+            min=spec.lo,
+            max=spec.hi,
+            step=spec.step,
+            initial_value=float(self._values[key]),
+            hint=spec.hint,
+        )
+        handle.on_update(lambda _event: self._on_number(spec, handle))
+        self.handles[key] = handle
+        return handle
+
+    def dropdown(self, key: str, label: str, choice: Choice, hint: str) -> Any:
+        handle = self.gui.add_dropdown(
+            label, choice.labels, initial_value=choice.label(self._values[key]), hint=hint
+        )
+        handle.on_update(lambda _event: self._on_choice(key, handle, choice))
+        self.handles[key] = handle
+        self._choices[key] = choice
+        return handle
+
+    def checkbox(self, key: str, label: str, hint: str) -> Any:
+        handle = self.gui.add_checkbox(label, initial_value=bool(self._values[key]), hint=hint)
+        handle.on_update(lambda _event: self.set(key, bool(handle.value)))
+        self.handles[key] = handle
+        return handle
+
+    # Values -------------------------------------------------------------------------------------
+
+    def params(self) -> Params:
+        with self._lock:
+            return Params(**self._values)
+
+    def notes(self) -> tuple[str, ...]:
+        with self._lock:
+            return tuple(self._notes)
+
+    def note(self, text: str) -> None:
+        with self._lock:
+            self._notes = [*self._notes[-4:], text]
+
+    def bump(self, key: str, step: int = 1) -> None:
+        """Add ``step`` to an integer value no widget shows (the noise seed)."""
+        with self._lock:
+            self._values[key] += step
+
+    def _on_number(self, spec: Spec, handle: Any) -> None:
+        value = handle.value
+        clamped = spec.clamp(value)
+        if clamped is None:
+            good = self._values[spec.key]
+            self.note(f"{spec.label}: refused {value!r} (not a finite number); kept {good}")
+            handle.value = good  # fires again with a good value, which is then a no-op
+            self._on_set("")
+            return
+        if clamped != value:
+            self.note(
+                f"{spec.label}: {value!r} is outside {spec.lo:g}..{spec.hi:g}; clamped to {clamped:g}"
+            )
+            handle.value = clamped
+        self.set(spec.key, clamped)
+
+    def _on_choice(self, key: str, handle: Any, choice: Choice) -> None:
+        value = handle.value
+        if value not in choice.labels:
+            self.note(f"{key}: refused {value!r} (not one of the options)")
+            handle.value = choice.label(self._values[key])
+            self._on_set("")
+            return
+        self.set(key, choice.values[choice.labels.index(value)])
+
+    def set(self, key: str, value: Any) -> None:
+        with self._lock:
+            if self._values.get(key) == value:
+                return
+            self._values[key] = value
+        if self.suspended == 0:
+            self._on_set(key)
+
+    def apply(self, params: Params) -> None:
+        """Set every control to ``params`` (no ``on_set`` for each)."""
+        values = asdict(params)
+        values.pop("extra")
+        self.suspended += 1
+        try:
+            with self._lock:
+                self._values.update(values)
+            for key, handle in self.handles.items():
+                if key.startswith("button:"):
+                    continue
+                choice = self._choices.get(key)
+                handle.value = values[key] if choice is None else choice.label(values[key])
+        finally:
+            self.suspended -= 1

@@ -1,0 +1,57 @@
+"""Where the camera goes so that a scene fills the part of the window the panel leaves free.
+
+Pure geometry, no viser: the session passes the browser's viewport size.
+viser's control panel floats over the right-hand side of the canvas; the
+scene is framed in the rest, by moving the camera sideways (a pure
+translation, so the view direction stays the same) and back far enough.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+FloatArray = npt.NDArray[np.float64]
+
+PANEL_PX = 420.0
+"""Width of viser's "large" floating control panel and its margin, CSS px (measured)."""
+NARROW_PX = 700.0
+"""Below this width the panel is collapsed to its title bar, so nothing is covered."""
+VIEW_DIRECTION = np.array([-17.0, 12.0, -10.0]) / math.sqrt(17.0**2 + 12.0**2 + 10.0**2)
+"""Direction the camera looks along (from above, in front and to one side of the stack)."""
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A scene to frame: the centre and radius of a sphere around it, m."""
+
+    center: tuple[float, float, float]
+    radius: float
+
+
+DOCKED = Frame((0.0, 0.0, -0.5), 10.5)
+STARS = Frame((0.0, 0.0, 0.0), 8.0)
+
+
+def camera_pose(
+    frame: Frame, width_px: float, height_px: float, fov_rad: float
+) -> tuple[FloatArray, FloatArray]:
+    """(position, look_at) for a camera of vertical field of view ``fov_rad`` showing the
+    whole of ``frame`` in the part of a ``width_px`` x ``height_px`` viewport left of the panel."""
+    panel = PANEL_PX if width_px >= NARROW_PX else 0.0
+    free = max(width_px - panel, 0.3 * width_px)
+    tan_v = math.tan(fov_rad / 2)
+    tan_h = tan_v * free / height_px  # half-width of the free area, as a tangent
+    half = math.atan(min(tan_v, tan_h))
+    distance = frame.radius / math.sin(half)
+    d = VIEW_DIRECTION
+    right = np.cross(d, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    # The free area's centre is panel/2 px left of the screen's: move the camera right.
+    shift = (panel / 2) / (height_px / 2) * tan_v * distance
+    center = np.array(frame.center)
+    look_at = center + right * shift
+    return look_at - d * distance, look_at

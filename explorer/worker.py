@@ -1,0 +1,115 @@
+"""A coalescing worker: one thread that serves the latest request, whatever the burst.
+
+viser runs GUI callbacks on a thread pool, many at once, and merges nothing.  A
+callback here only calls :meth:`Worker.request`; the worker thread wakes, takes
+the newest action, and calls ``serve`` once for however many requests came in
+meanwhile.  A burst of slider messages therefore costs one or two computations,
+and the last one always sees the final values.  No viser here: the tests drive
+it with plain functions.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import traceback
+from collections.abc import Callable
+from enum import Enum
+
+
+class Action(Enum):
+    """What a request asks for besides an update."""
+
+    TORQUE = "torque"
+    PLAY = "play"
+    EXPORT = "export"
+    RESEED = "reseed"
+    STEP = "step"
+    FRAME = "frame"
+
+
+class Worker:
+    """Calls ``serve(action)`` on its own thread until :meth:`close`.
+
+    ``serve`` gets the newest action requested since its last call (or None);
+    ``idle`` runs after it when no request arrived within ``rest`` seconds (the
+    work that may wait until the controls rest).  An exception in either goes to
+    ``on_error`` and the worker keeps running.
+    """
+
+    def __init__(
+        self,
+        serve: Callable[[Action | None], None],
+        *,
+        idle: Callable[[], None] | None = None,
+        rest: float = 0.05,
+        on_error: Callable[[BaseException], None] | None = None,
+        name: str = "explorer-worker",
+    ) -> None:
+        self._serve = serve
+        self._idle = idle
+        self._rest = rest
+        self._on_error = on_error
+        self._lock = threading.Lock()
+        self._wake = threading.Event()
+        self._done = threading.Condition()
+        self._requested = 0
+        self._finished = 0
+        self._action: Action | None = None
+        self._closed = False
+        self.served = 0
+        """How many times ``serve`` has run."""
+        self.idle_pending = False
+        """Set by the owner when there is work for ``idle``; cleared before it runs."""
+        self._thread = threading.Thread(target=self._loop, name=name, daemon=True)
+        self._thread.start()
+
+    def request(self, action: Action | None = None) -> None:
+        """Ask for an update (and an optional action); returns at once."""
+        with self._lock:
+            self._requested += 1
+            if action is not None:
+                self._action = action
+        self._wake.set()
+
+    def busy(self) -> bool:
+        """A newer request is waiting: an animation should stop and let it through."""
+        return self._wake.is_set() or self._closed
+
+    def wait_idle(self, timeout: float = 10.0) -> bool:
+        """Block until every request so far has been served."""
+        deadline = time.monotonic() + timeout
+        with self._done:
+            while self._finished < self._requested:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._done.wait(left)
+        return True
+
+    def close(self) -> None:
+        self._closed = True
+        self._wake.set()
+
+    def _loop(self) -> None:
+        while True:
+            self._wake.wait()
+            if self._closed:
+                return
+            with self._lock:
+                self._wake.clear()
+                served = self._requested
+                action, self._action = self._action, None
+            try:
+                self._serve(action)
+                self.served += 1
+                if self._idle is not None and self.idle_pending and not self._wake.wait(self._rest):
+                    self.idle_pending = False
+                    self._idle()
+            except Exception as exc:  # keep the worker alive, and say what happened
+                traceback.print_exc()
+                if self._on_error is not None:
+                    self._on_error(exc)
+            with self._done:
+                self._finished = max(self._finished, served)
+                self._done.notify_all()

@@ -1,0 +1,81 @@
+"""The coalescing worker on its own, without viser: bursts coalesce, the last request is
+always served, errors do not stop it, and the rest-time work waits for quiet."""
+
+from __future__ import annotations
+
+import threading
+import time
+
+from explorer.worker import Action, Worker
+
+
+def test_a_burst_from_many_threads_coalesces_and_the_last_value_is_served():
+    state = {"value": 0}
+    seen: list[int] = []
+
+    def serve(_action):
+        time.sleep(0.002)  # a computation takes a while; requests pile up meanwhile
+        seen.append(state["value"])
+
+    w = Worker(serve)
+    lock = threading.Lock()
+
+    def hammer(values):
+        for v in values:
+            with lock:
+                state["value"] = v
+            w.request()
+
+    threads = [threading.Thread(target=hammer, args=(range(i, 400, 8),)) for i in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert w.wait_idle()
+    assert seen[-1] == state["value"]  # the final value, whoever wrote it last
+    assert len(seen) < 200  # 400 requests, far fewer computations
+    w.close()
+
+
+def test_the_newest_action_wins_and_errors_keep_it_running():
+    actions: list[Action | None] = []
+    errors: list[BaseException] = []
+    gate = threading.Event()
+
+    def serve(action):
+        if action is Action.EXPORT:
+            raise RuntimeError("boom")
+        gate.wait(5)
+        actions.append(action)
+
+    w = Worker(serve, on_error=errors.append)
+    w.request(Action.PLAY)  # blocks in serve until the gate opens
+    time.sleep(0.05)
+    w.request(Action.TORQUE)
+    w.request(Action.STEP)
+    assert w.busy()  # a newer request waits: an animation would stop for it
+    gate.set()
+    assert w.wait_idle()
+    assert actions == [Action.PLAY, Action.STEP]
+    w.request(Action.EXPORT)
+    assert w.wait_idle()
+    assert len(errors) == 1 and "boom" in str(errors[0])
+    w.request()
+    assert w.wait_idle() and actions[-1] is None
+
+
+def test_the_rest_work_waits_for_quiet():
+    idle_runs: list[int] = []
+    served = {"n": 0}
+
+    def serve(_action):
+        served["n"] += 1
+        w.idle_pending = True
+
+    w = Worker(serve, idle=lambda: idle_runs.append(served["n"]), rest=0.2)
+    for _ in range(5):  # requests 50 ms apart: never quiet for 0.2 s
+        w.request()
+        time.sleep(0.05)
+    assert w.wait_idle()
+    assert idle_runs == [served["n"]]  # once, after the last one
+    w.close()
