@@ -30,13 +30,11 @@ FloatArray = npt.NDArray[np.float64]
 APP_NAME = "IMU alignment explorer"
 
 INTRO = (
-    "**Why the 1969 eigen vector method exists.** Docked to the CSM, the LM must align its "
-    "inertial platform to the CSM's. The *conventional* transfer copies the CSM's gimbal "
-    "angles through the nominal docking geometry, so it is off by however much the two "
-    "navigation bases are really misaligned. The *eigen vector method* (MSC note 69-FM-239) "
-    "reads both IMUs at two or three attitudes: the rotation between attitudes is the same "
-    "for both vehicles, and its axes tie the platforms together whatever the docking. "
-    "Compare the two residuals below, then press **Walk through the method**."
+    "**Why the 1969 eigen vector method exists.** The conventional transfer copies the CSM's "
+    "platform alignment to the docked LM through the nominal docking geometry, so it is off by "
+    "the real misalignment of the two navigation bases. The eigen vector method reads both "
+    "IMUs at two or three attitudes and does not depend on the docking. Compare the residuals "
+    "below, then open **Walk through the method**."
 )
 
 LEGEND = "\n".join(
@@ -46,7 +44,7 @@ LEGEND = "\n".join(
         "- **desired** (dark grey triad): where the LM platform should end up",
         "- **eigen result** (teal triad): where the eigen vector solution torques the LM platform",
         "- **conventional result** (crimson triad): where the conventional transfer torques it",
-        "- **RV1** magenta, **RV2** orange: the eigen axes through the stack as the CSM "
+        "- **RV1** violet, **RV2** orange: the eigen axes through the stack as the CSM "
         "measures them (thick) and as the LM does (thin, pale); they coincide unless the "
         "tunnel flexes",
         "- **CSM**: white cone and grey cylinder; **LM**: gold descent stage, tunnel at the "

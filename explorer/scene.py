@@ -40,7 +40,7 @@ EXAGGERATION_CAP_DEG = 60.0
 """An exaggerated error is never drawn larger than this (a larger turn would wrap around)."""
 
 # Colours, named in the legend (readout.LEGEND).
-RV1_CSM, RV1_LM = (190, 30, 190), (240, 150, 240)  # magenta, pale magenta
+RV1_CSM, RV1_LM = (110, 50, 220), (190, 170, 250)  # violet, pale violet
 RV2_CSM, RV2_LM = (225, 110, 0), (255, 195, 110)  # orange, pale orange
 DESIRED = (70, 70, 70)  # dark grey
 EIGEN_RESULT = (0, 150, 160)  # teal
@@ -162,9 +162,15 @@ def _triad_points(length: float) -> FloatArray:
 
 
 def _solid_triad(
-    scene: viser.SceneApi, name: str, length: float, colour: tuple[int, int, int], label: str
+    scene: viser.SceneApi,
+    name: str,
+    length: float,
+    colour: tuple[int, int, int],
+    label: str,
+    at: tuple[float, float, float] | None = None,
 ) -> tuple[Any, Any]:
-    """A platform drawn in one colour (X, Y, Z arrows, the X tip labelled): (node, label)."""
+    """A platform drawn in one colour (X, Y, Z arrows), labelled at ``at`` (default: just
+    past the X tip, which tells X from the others): (node, label)."""
     node = scene.add_frame(name, show_axes=False)
     scene.add_arrows(
         f"{name}/arrows",
@@ -174,11 +180,7 @@ def _solid_triad(
         head_radius=0.035 * length,
         head_length=0.1 * length,
     )
-    for i, axis in enumerate("XYZ"):
-        tip = np.zeros(3)
-        tip[i] = length + 0.25
-        scene.add_label(f"{name}/{axis}", axis, position=tip)
-    text = scene.add_label(f"{name}/label", label, position=(length + 0.6, 0.0, -0.4))
+    text = scene.add_label(f"{name}/label", label, position=at or (length + 0.4, 0.0, 0.0))
     return node, text
 
 
@@ -221,7 +223,7 @@ class StackScene:
             "/docked/platform/lm/label", "LM platform", position=(0.0, 0.0, 3.9)
         )
         self.lm_desired, _ = _solid_triad(
-            scene, "/docked/platform/lm_desired", 4.6, DESIRED, "desired"
+            scene, "/docked/platform/lm_desired", 4.6, DESIRED, "desired", (4.8, 0.0, -0.9)
         )
         self.eigen_result, self.eigen_label = _solid_triad(
             scene, "/docked/platform/eigen_result", 5.2, EIGEN_RESULT, "eigen result"
@@ -259,7 +261,7 @@ class StackScene:
             self.eigen[name] = node
         # The eigen frame (eqs 8-11): X along RV1, Y along RV1 x RV2, at the tunnel.
         self.frame, _ = _solid_triad(
-            scene, "/docked/eigen/frame", 3.0, (40, 40, 40), "frame N = M (eqs 8-11)"
+            scene, "/docked/eigen/frame", 8.0, (40, 40, 40), "eigen frame: N = M (eqs 8-11)"
         )
         self.exaggeration_label = scene.add_label(
             "/docked/exaggeration", "", position=(0.0, 0.0, -11.0)
@@ -352,7 +354,7 @@ class StackScene:
         self._show_only(frozenset(shown))
         self._text(
             self.exaggeration_label,
-            f"result triads and the LM eigen axes: errors drawn x{exaggeration:g}"
+            f"errors drawn x{exaggeration:g}"
             if exaggeration != 1
             else "errors drawn at true size",
         )

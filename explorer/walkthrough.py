@@ -50,15 +50,15 @@ def steps(mode: int) -> tuple[Step, ...]:
     out = [
         Step(Kind.READ, 1, _PLATFORMS, 1),
         Step(Kind.MANEUVER, 2, _PLATFORMS, 2),
-        Step(Kind.AXIS, 2, frozenset({"rv1_csm", "rv1_lm"}), 1),
+        Step(Kind.AXIS, 2, _PLATFORMS | {"rv1_csm", "rv1_lm"}, 1),
     ]
     if mode == 1:
         out += [
             Step(Kind.MANEUVER, 3, _PLATFORMS, 3),
-            Step(Kind.AXIS, 3, frozenset({"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"}), 2),
+            Step(Kind.AXIS, 3, _PLATFORMS | {"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"}, 2),
         ]
     else:
-        out.append(Step(Kind.XAXIS, 2, frozenset({"rv1_csm", "rv1_lm"}), 2))
+        out.append(Step(Kind.XAXIS, 2, _PLATFORMS | {"rv1_csm", "rv1_lm"}, 2))
     last = 3 if mode == 1 else 2
     axes = frozenset({"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"})
     out += [

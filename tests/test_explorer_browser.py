@@ -1,7 +1,10 @@
 """The explorer in a real browser: Debian's headless Chromium driven by playwright.
 
-The page loads, the readout appears, a slider moved with the keyboard changes the
-readout to what the solver gives, and a screenshot is saved to tests/artifacts/.
+The default page teaches its point (the conventional residual is at least 10 times the
+eigen residual, read from the page), the tab is titled with the app's name, the legend
+is there, the tabs switch what is drawn, the walk-through steps run, and the torqued
+platform survives Play.  Screenshots go to docs/ (the README shows them) at three
+window sizes and one per walk-through step.
 """
 
 from __future__ import annotations
@@ -13,10 +16,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from explorer_oracle import expected
+from explorer_oracle import expected, quat_matrix
 from playwright.sync_api import sync_playwright
 
+from explorer import readout
 from explorer.app import App
+from explorer.walkthrough import steps
 from solver import DEG
 
 CHROMIUM = "/usr/bin/chromium"
@@ -30,13 +35,26 @@ ARGS = [
     "--disable-component-update",
     "--disable-sync",
 ]
-ARTIFACTS = Path(__file__).resolve().parent / "artifacts"
-ROW = re.compile(r"Eigen vector, mode 1\s+([-+]\d+\.\d{4})\s+([-+]\d+\.\d{4})\s+([-+]\d+\.\d{4})")
+DOCS = Path(__file__).resolve().parents[1] / "docs"
+SIZES = ((1280, 800), (1024, 700), (800, 600))
+RENDER_SECONDS = 2.5  # software WebGL draws a few frames a second
+NUMBER = r"([-+]?\d+\.\d+)"
+ROW = re.compile(
+    rf"(Eigen vector, mode \d|Conventional)\s+{NUMBER}\s+{NUMBER}\s+{NUMBER}\s+{NUMBER}"
+)
 
 
-def eigen_row(text: str) -> np.ndarray | None:
-    m = ROW.search(text)
-    return None if m is None else np.array([float(g) for g in m.groups()])
+def residuals(text: str) -> dict[str, float]:
+    """{"eigen": arcsec, "conventional": arcsec} from the readout table as the page shows it."""
+    out = {}
+    for m in ROW.finditer(text):
+        out["conventional" if m[1] == "Conventional" else "eigen"] = float(m[5])
+    return out
+
+
+def eigen_angles(text: str) -> np.ndarray | None:
+    m = next((m for m in ROW.finditer(text) if m[1].startswith("Eigen")), None)
+    return None if m is None else np.array([float(m[i]) for i in (2, 3, 4)])
 
 
 @pytest.fixture
@@ -46,60 +64,122 @@ def app():
     a.stop()
 
 
+def wait_until(cond, timeout: float = 30.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if cond():
+            return True
+        time.sleep(0.1)
+    return False
+
+
 def test_explorer_in_headless_chromium(app):
     assert shutil.which(CHROMIUM) or Path(CHROMIUM).exists(), (
         "Debian's chromium is needed for this test: apt-get install -y chromium (.ci/run does it)"
     )
-    ARTIFACTS.mkdir(exist_ok=True)
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
         try:
-            page = browser.new_page(viewport={"width": 1400, "height": 900})
+            page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
             page.goto(f"http://127.0.0.1:{app.port}")
             page.wait_for_selector("text=Torquing angles", timeout=60_000)
-            table = page.locator("table").first
-            page.wait_for_function(
-                "() => document.querySelector('table') && document.querySelector('table').innerText.includes('Eigen vector')",
-                timeout=60_000,
-            )
+            assert page.title() == readout.APP_NAME
             session = next(iter(app.sessions.values()))
             assert session.wait_idle()
-            shown = eigen_row(table.inner_text())
+            body = page.locator("body")
+
+            def text() -> str:
+                return body.inner_text()
+
+            assert wait_until(lambda: "eigen" in residuals(text()))
+            # The point of the page, on first sight: the conventional transfer is 10x worse.
+            res = residuals(text())
+            assert res["conventional"] >= 10 * res["eigen"], res
+            assert "assumes nominal docking and is off by" in text()
+            shown = eigen_angles(text())
             np.testing.assert_allclose(
                 shown, expected(session.params()).eigen.torquing / DEG, atol=6e-5
             )
+            assert "Legend" in text()
+            for name in ("desired", "eigen result", "conventional result", "RV1", "RV2"):
+                assert name in text()
+            for close in page.locator("button.mantine-Notification-closeButton").all():
+                close.click()
 
-            # Move the attitude-1 IGA slider by 25 steps of 0.1 deg with the keyboard.
+            # A slider moved with the keyboard changes the readout to the solver's answer.
             thumb = page.locator(f"[id='{session.handles['iga1']._impl.uuid}'] [role=slider]")
             thumb.focus()
             for _ in range(25):
                 thumb.press("ArrowRight")
-            deadline = time.monotonic() + 30
-            while session.params().iga1 != 22.5 and time.monotonic() < deadline:
-                time.sleep(0.05)
-            assert session.params().iga1 == 22.5
+            assert wait_until(lambda: session.params().iga1 == 22.5)
             assert session.wait_idle()
             want = expected(session.params()).eigen.torquing / DEG
             assert not np.allclose(want, shown, atol=1e-4), "the slider must change the answer"
-            deadline = time.monotonic() + 30
-            got = eigen_row(table.inner_text())
-            while (
-                got is None or not np.allclose(got, want, atol=6e-5)
-            ) and time.monotonic() < deadline:
-                time.sleep(0.1)
-                got = eigen_row(table.inner_text())
-            np.testing.assert_allclose(got, want, atol=6e-5)
-
-            # The arrow keys also orbit the camera: put it back, drop the software-GPU notice,
-            # let the software renderer draw, and keep a picture.
-            session.reset_camera()
-            for close in page.locator("button.mantine-Notification-closeButton").all():
-                close.click()
-            page.evaluate(  # the slider's focus scrolled the panel: show the readout again
-                "document.querySelectorAll('*').forEach(e => { if (e.scrollTop > 0) e.scrollTop = 0; })"
+            assert wait_until(
+                lambda: (
+                    (got := eigen_angles(text())) is not None and np.allclose(got, want, atol=6e-5)
+                )
             )
-            time.sleep(4)
-            page.screenshot(path=str(ARTIFACTS / "explorer.png"))
+            thumb.blur()
+
+            # The three window sizes: the stack is framed beside the panel at each.
+            for width, height in SIZES:
+                page.set_viewport_size({"width": width, "height": height})
+                size = (width, height)
+                assert wait_until(lambda s=size: session._viewport == s), session._viewport
+                session.reset_camera()
+                page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
+                time.sleep(RENDER_SECONDS)
+                page.screenshot(path=str(DOCS / f"explorer-{width}x{height}.png"))
+            page.set_viewport_size({"width": SIZES[0][0], "height": SIZES[0][1]})
+
+            # Torque, then Play: the platform stays torqued and the readout says so.
+            page.get_by_role("button", name="Torque LM platform").click()
+            assert wait_until(lambda: "torqued by the eigen vector method" in text())
+            torqued = np.array(session.stack.lm_platform.wxyz)
+            page.get_by_role("button", name="Play maneuver").click()
+            time.sleep(0.5)
+            assert session.wait_idle(30)
+            assert "torqued by the eigen vector method" in text()
+            np.testing.assert_allclose(session.stack.lm_platform.wxyz, torqued, atol=1e-12)
+            r = expected(session.params()).readings
+            drawn = quat_matrix(np.asarray(torqued)).T
+            assert np.abs(drawn - r.refsmmat_lm).max() > 1e-3  # not the untorqued platform
+
+            # The walk-through: every step says where it is and shows its numbers.
+            tour = steps(1)
+            for i in range(len(tour)):
+                page.get_by_role("button", name="Next", exact=True).click()
+                assert wait_until(lambda i=i: f"Step {i + 1} of {len(tour)}, mode 1" in text())
+                assert session.wait_idle(30)
+                page.get_by_text(f"Step {i + 1} of {len(tour)}").scroll_into_view_if_needed()
+                time.sleep(RENDER_SECONDS)
+                page.screenshot(path=str(DOCS / f"walkthrough-{i + 1}.png"))
+            assert "RV1 CSM = (" in session.walk_text.content or i > 0
+            page.get_by_role("button", name="Back", exact=True).click()
+            assert wait_until(lambda: f"Step {len(tour) - 1} of {len(tour)}" in text())
+            page.get_by_role("button", name="End the walk-through").click()
+            assert wait_until(lambda: session.step is None)
+
+            # Two tabs, two scenes: the switch changes what is drawn and what the panel says.
+            assert session.wait_idle()
+            page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
+            time.sleep(RENDER_SECONDS)
+            docked = page.screenshot()
+            page.get_by_role("button", name=readout.TAB_STARS).click()
+            assert wait_until(lambda: "Two-star fine alignment (Shuttle, 1972)" in text())
+            assert session.stars.root.visible and not session.stack.root.visible
+            assert "Torquing angles" not in text()
+            page.get_by_role("button", name="Torque platform").click()
+            assert wait_until(lambda: "torqued by the 1972 solution" in text())
+            time.sleep(RENDER_SECONDS)
+            page.screenshot(path=str(DOCS / "two-stars.png"))
+            stars = page.screenshot()
+            assert stars != docked
+            page.get_by_role("button", name=readout.TAB_DOCKED).click()
+            assert wait_until(lambda: "Torquing angles" in text())
+            assert session.stack.root.visible and not session.stars.root.visible
         finally:
             browser.close()
-    assert (ARTIFACTS / "explorer.png").stat().st_size > 20_000
+    for width, height in SIZES:
+        assert (DOCS / f"explorer-{width}x{height}.png").stat().st_size > 20_000

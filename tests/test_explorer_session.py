@@ -491,3 +491,55 @@ def test_accuracy_map_marks_the_current_geometry(session):
     assert accuracy_map.lookup(1, 60, 90) == pytest.approx(cell.rms_arcsec, rel=0.15)
     set_values(session, method=METHODS[1])
     assert "mode 2" in session.map_text.content
+
+
+@pytest.mark.parametrize("method", [METHODS[0], METHODS[1]])
+def test_walk_through_shows_each_step_with_the_solvers_numbers(session, monkeypatch, method):
+    from explorer.walkthrough import steps
+
+    monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
+    monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
+    set_values(session, method=method, noise="none", mis_y=0, mis_z=0)
+    mode = session.params().mode()
+    exp = expected(session.params())
+    sol = solver.docked_torquing_angles(
+        exp.readings.csm_gimbals[: 4 - mode],
+        exp.readings.lm_gimbals[: 4 - mode],
+        mode=mode,
+        details=True,
+    )
+    tour = steps(mode)
+    texts = []
+    for i in range(len(tour)):
+        session._walk(+1)
+        assert session.wait_idle()
+        text = session.walk_text.content
+        assert text.startswith(f"**Step {i + 1} of {len(tour)}, mode {mode}.**")
+        texts.append(text)
+        # Only the step's objects are drawn.
+        for name, node in session.stack.objects.items():
+            assert node.visible == (
+                name in tour[i].objects and not (mode == 2 and name.startswith("rv2"))
+            ), (i, name)
+    joined = "\n".join(texts)
+    for eq in ("eq 1", "eqs 2a", "eq 17", "eqs 8-9", "eqs 10-11", "eq 12", "eqs 13-16"):
+        assert eq in joined, eq
+    assert ("eqs 20a and 22a" in joined) == (mode == 2)
+    rv1 = re.search(r"RV1 CSM = \(([^)]*)\)", joined)
+    np.testing.assert_allclose([float(v) for v in rv1.group(1).split(",")], sol.rv1_csm, atol=1e-5)
+    y, z, x = (
+        float(v)
+        for v in re.search(
+            r"Y = ([-+\d.]+) deg, Z = ([-+\d.]+) deg, X = ([-+\d.]+) deg", joined
+        ).groups()
+    )
+    np.testing.assert_allclose([x, y, z], sol.torquing / DEG, atol=6e-5)
+    # The last step torqued the platform, and the state holds after the tour ends.
+    assert "torqued by the eigen vector method" in session.readout.content
+    session._walk(None)
+    assert session.wait_idle()
+    assert all(
+        node.visible
+        for name, node in session.stack.objects.items()
+        if name != "frame" and not (mode == 2 and name.startswith("rv2"))
+    )
