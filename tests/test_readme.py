@@ -25,7 +25,7 @@ def test_quick_start_is_the_explorer_and_the_tests():
     block = README.split("## Quick start", 1)[1]
     commands = re.findall(r"```sh\n(.*?)```", block, re.S)[0].strip().splitlines()
     assert commands == ["uv run imu-explorer", "uv run pytest"]  # test_explorer_cli runs the first
-    assert (ROOT / "docs" / "explorer.png").stat().st_size > 20_000
+    assert (ROOT / "docs" / "explorer-1280x800.png").stat().st_size > 20_000
 
 
 def test_cli_example_output_is_what_the_cli_prints():
