@@ -237,19 +237,6 @@ def docked_markdown(
             f"theta = {float(e.theta) / DEG:.3f} deg (between {theta_of})."
         )
         lines.append("")
-    if view.conventional is not None:
-        g = solver.transfer_lm_gimbals(
-            view.readings.csm_gimbals[0],
-            docking_index=view.params.docking_index * DEG,
-            **_transfer_platforms(view),
-        )
-        lines.append(
-            "Conventional transfer: the LM gimbals that would put the LM platform on the "
-            f"desired one, from the CSM's at attitude 1 and the docking index "
-            f"{view.params.docking_index:+.1f} deg (Noun 20 order OGA, IGA, MGA): "
-            f"{_n20(g)}."
-        )
-        lines.append("")
     if view.eigen is not None and predicted is not None:
         lines.append(predicted)
         lines.append("")
@@ -268,6 +255,22 @@ def docked_markdown(
     lines += [f"- {_escape(w)}" for w in warnings]
     lines += [f"- {_escape(n)}" for n in notes]
     return "\n".join(lines)
+
+
+def transfer_line(view: DockedView) -> str:
+    """The LM gimbal angles the conventional transfer computes (drawn once the controls rest)."""
+    if view.conventional is None:
+        return ""
+    g = solver.transfer_lm_gimbals(
+        view.readings.csm_gimbals[0],
+        docking_index=view.params.docking_index * DEG,
+        **_transfer_platforms(view),
+    )
+    return (
+        "Conventional transfer: the LM gimbals that would put the LM platform on the desired "
+        f"one, from the CSM's at attitude 1 and the docking index "
+        f"{view.params.docking_index:+.1f} deg (Noun 20 order OGA, IGA, MGA): {_n20(g)}."
+    )
 
 
 def _transfer_platforms(view: DockedView) -> dict[str, FloatArray]:

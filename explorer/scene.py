@@ -354,9 +354,7 @@ class StackScene:
         self._show_only(frozenset(shown))
         self._text(
             self.exaggeration_label,
-            f"errors drawn x{exaggeration:g}"
-            if exaggeration != 1
-            else "errors drawn at true size",
+            f"errors drawn x{exaggeration:g}" if exaggeration != 1 else "errors drawn at true size",
         )
 
     def pose_stack(self, b_csm: FloatArray, b_lm: FloatArray) -> None:

@@ -75,6 +75,8 @@ class Session:
         self._unpredicted: model.DockedView | None = None
         self._map_key: tuple[int, int] | None = None
         self._viewport: tuple[int, int] | None = None
+        self._enabled: tuple[bool, ...] | None = None
+        self._stars_drawn: tuple[object, ...] | None = None
         self.predict_seconds = 0.0
         """How long the last predicted error and map took (the latency benchmark reports it)."""
 
@@ -238,12 +240,16 @@ class Session:
 
     def _enable(self, p: Params) -> None:
         """Controls that do nothing visible in this scenario are disabled."""
+        state = (p.desired_on, p.noise is Noise.GAUSSIAN, p.method is Method.MODE2)
+        if state == self._enabled:
+            return
+        self._enabled = state
+        desired, gauss, mode2 = state
         for key in ("des_x", "des_y", "des_z"):
-            self.handles[key].disabled = not p.desired_on
-        gauss = p.noise is Noise.GAUSSIAN
+            self.handles[key].disabled = not desired
         self.handles["sigma"].disabled = not gauss
         self.handles[f"button:{Action.RESEED.value}"].disabled = not gauss
-        self.handles["x_axis_attitude"].disabled = p.method is not Method.MODE2
+        self.handles["x_axis_attitude"].disabled = not mode2
 
     # Callbacks: record, wake the worker ------------------------------------------------------
 
@@ -449,6 +455,10 @@ class Session:
 
     def _draw_stars(self, star: model.StarView, p: Params) -> None:
         torqued = self.star_torqued_for is star and star.solution is not None
+        last = self._stars_drawn
+        if last is not None and last[0] is star and last[1:] == (torqued, p.exaggeration):
+            return  # nothing of the two-star tab changed
+        self._stars_drawn = (star, torqued, p.exaggeration)
         platform = None
         if torqued:
             assert star.solution is not None
@@ -464,8 +474,10 @@ class Session:
         t0 = time.perf_counter()
         pred = model.predicted_error(view)
         p = view.params
-        self._predicted_text = readout.predicted_markdown(
-            pred, view.mode, exact=p.noise is Noise.NONE
+        self._predicted_text = (
+            readout.transfer_line(view)
+            + "\n\n"
+            + readout.predicted_markdown(pred, view.mode, exact=p.noise is Noise.NONE)
         )
         self._predicted_for = view.readings
         self.readout.content = readout.docked_markdown(
@@ -549,6 +561,7 @@ class Session:
     def _torque_stars(self, star: model.StarView, p: Params) -> None:
         if star.solution is None:
             return
+        self._stars_drawn = None  # the present platform has moved: draw it again afterwards
         for m in self._paced(animations.torque(star.refsmmat_present, star.solution.torquing)):
             self.stars.pose_present(m)
         if not self.worker.busy():
