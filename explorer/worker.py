@@ -25,7 +25,6 @@ class Action(Enum):
     EXPORT = "export"
     RESEED = "reseed"
     STEP = "step"
-    FRAME = "frame"
 
 
 class Worker:

@@ -125,8 +125,19 @@ def test_explorer_in_headless_chromium(app):
             # The three window sizes: the stack is framed beside the panel at each.
             for width, height in SIZES:
                 page.set_viewport_size({"width": width, "height": height})
-                size = (width, height)
-                assert wait_until(lambda s=size: session._viewport == s), session._viewport
+
+                # The page reports its new size with its next camera message; moving the
+                # camera asks for one.  The size is the canvas's render size, which viser
+                # scales down when frames are slow: compare the shape, not the pixels.
+                def arrived(aspect: float = width / height) -> bool:
+                    v = session._viewport
+                    return v is not None and abs(v[0] / v[1] - aspect) < 0.02
+
+                for _ in range(5):
+                    session.reset_camera()
+                    if wait_until(arrived, 8):
+                        break
+                assert arrived(), session._viewport
                 session.reset_camera()
                 page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
                 time.sleep(RENDER_SECONDS)
