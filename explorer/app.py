@@ -30,7 +30,7 @@ from viser import _messages
 from websockets.asyncio.server import ServerConnection
 from websockets.http11 import Request
 
-from . import accuracy_map, model
+from . import accuracy_map, model, page, readout
 from .session import Session
 
 DEFAULT_PORT = 8080
@@ -180,9 +180,10 @@ class App:
         """Ids of the open websocket connections (kept on viser's event loop)."""
         self._lock = threading.Lock()
         installed: list[bool] = []
-        with _guarded_handshakes(served_names(host), installed):
+        # The page's title is the app's name; every handshake is checked for its origin.
+        with page.titled(readout.APP_NAME), _guarded_handshakes(served_names(host), installed):
             self.server = viser.ViserServer(
-                host=host, port=port, label="IMU alignment explorer", verbose=False
+                host=host, port=port, label=readout.APP_NAME, verbose=False
             )
         ws = self.server._websock_server
         if not installed or not refuse_stray_uploads(ws):
