@@ -495,20 +495,24 @@ def _warning_message(w: Warn, i: int, res: Outputs, mode: int, err: float) -> st
     )
 
 
+def phi_degenerate_message(j: int, phi: float, sin_phi: float) -> tuple[str, str, float]:
+    """The refusal of rotation ``j`` (phi in radians): message, quantity and value in degrees."""
+    phi_deg = phi / DEG
+    return (
+        f"phi{j} = {phi_deg:.4f} deg (sin phi{j} = {sin_phi:.2e} < {DEGENERATE_SIN:g}): the "
+        f"stack {'barely turned' if phi_deg < 90 else 'turned nearly 180 deg'} between "
+        f"attitudes {j} and {j + 1}, so R^T - R vanishes and eigen axis {j} is 0/0; maneuver "
+        "between 30 and 150 deg",
+        f"phi{j}",
+        phi_deg,
+    )
+
+
 def _degenerate_message(reason: Reason, i: int, res: Outputs, mode: int) -> tuple[str, str, float]:
     """(message, quantity, value in degrees) for a refused case at flat index ``i``."""
     if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
         j = 1 if reason is Reason.PHI1_DEGENERATE else 2
-        phi = float(res[f"phi{j}"][i]) / DEG
-        s = float(res[f"sin_phi{j}"][i])
-        return (
-            f"phi{j} = {phi:.4f} deg (sin phi{j} = {s:.2e} < {DEGENERATE_SIN:g}): the stack "
-            f"{'barely turned' if phi < 90 else 'turned nearly 180 deg'} between attitudes "
-            f"{j} and {j + 1}, so R^T - R vanishes and eigen axis {j} is 0/0; maneuver "
-            "between 30 and 150 deg",
-            f"phi{j}",
-            phi,
-        )
+        return phi_degenerate_message(j, float(res[f"phi{j}"][i]), float(res[f"sin_phi{j}"][i]))
     if reason is Reason.AXES_PARALLEL:
         theta = float(res["theta"][i]) / DEG
         what = "the rotation axis and the docked X axis" if mode == 2 else "the two eigen axes"

@@ -50,6 +50,7 @@ from .eigen import (
     ROUNDING_FLOOR,
     SIN_GIMBAL_LOCK_WARN,
     mga_message,
+    phi_degenerate_message,
     theta_z_message,
     torquing_from_a1,
 )
@@ -434,15 +435,8 @@ def _degenerate_message(
     if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
         bad = res["sin_phi"][i] < DEGENERATE_SIN
         j = _first(bad, 1)
-        phi = float(res["phi"][i, j - 1]) / DEG
-        s = float(res["sin_phi"][i, j - 1])
-        return (
-            f"phi{j} = {phi:.4f} deg (sin phi{j} = {s:.2e} < {DEGENERATE_SIN:g}): the stack "
-            f"{'barely turned' if phi < 90 else 'turned nearly 180 deg'} between attitudes "
-            f"{j} and {j + 1}, so R^T - R vanishes and eigen axis {j} is 0/0; maneuver "
-            "between 30 and 150 deg",
-            f"phi{j}",
-            phi,
+        return phi_degenerate_message(
+            j, float(res["phi"][i, j - 1]), float(res["sin_phi"][i, j - 1])
         )
     if reason is Reason.AXES_PARALLEL:
         theta = float(res["theta"][i]) / DEG

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_helpers import run, write
 
 from solver import DEG, cli, smnb
 
@@ -17,18 +18,6 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "assets" / "examples"
 
 DOCKED_MODE1 = json.loads((EXAMPLES / "docked_mode1.json").read_text())
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    status = cli.main(list(argv))
-    out, err = capsys.readouterr()
-    return status, out, err
-
-
-def write(tmp_path: Path, doc: object, name: str = "in.json") -> str:
-    p = tmp_path / name
-    p.write_text(doc if isinstance(doc, str) else json.dumps(doc))
-    return str(p)
 
 
 def assert_one_line_error(status: int, out: str, err: str, expected_status: int, text: str) -> None:

@@ -8,8 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_helpers import run, write
 
-from solver import CDU_COUNT, DEG, cli
+from solver import CDU_COUNT, DEG
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "assets" / "examples" / "docked_lsq.json"
@@ -19,18 +20,6 @@ spec = importlib.util.spec_from_file_location("make_examples", ROOT / "assets" /
 assert spec and spec.loader
 make_examples = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(make_examples)
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    status = cli.main(list(argv))
-    out, err = capsys.readouterr()
-    return status, out, err
-
-
-def write(tmp_path: Path, doc: object) -> str:
-    p = tmp_path / "in.json"
-    p.write_text(json.dumps(doc))
-    return str(p)
 
 
 def test_json_has_the_documented_keys_and_recovers_the_truth(capsys):

@@ -7,25 +7,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_helpers import run, write
 
-from solver import DEG, cli
+from solver import DEG
 from solver import simulate as sim
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "assets" / "examples" / "plan.json"
 DOC = json.loads(EXAMPLE.read_text())
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    status = cli.main(list(argv))
-    out, err = capsys.readouterr()
-    return status, out, err
-
-
-def write(tmp_path: Path, doc: object) -> str:
-    p = tmp_path / "in.json"
-    p.write_text(json.dumps(doc))
-    return str(p)
 
 
 def test_json_has_the_documented_keys_and_tindall_lm_angles(capsys):

@@ -28,12 +28,14 @@ def test_quick_start_is_the_explorer_and_the_tests():
     assert (ROOT / "docs" / "explorer-1280x800.png").stat().st_size > 20_000
 
 
-def test_cli_example_output_is_what_the_cli_prints():
-    block = README.split("## Quick start", 1)[1]
-    command = re.findall(r"```sh\n(uv run imu-solve.*?)```", block, re.S)[0].strip()
-    shown = re.findall(r"```\n(LM IMU.*?)```", block, re.S)[0]
+def assert_display_is_what_the_cli_prints(section: str, command: str, display: str) -> None:
+    """The first ``uv run imu-solve COMMAND ...`` block of ``section`` and the display shown
+    after it, starting with ``display``: the CLI prints exactly that."""
+    block = README.split(f"## {section}", 1)[1].split("\n## ", 1)[0]
+    cmd = re.findall(rf"```sh\n(uv run imu-solve {command}.*?)```", block, re.S)[0].strip()
+    shown = re.findall(rf"```\n({display}.*?)```", block, re.S)[0]
     p = subprocess.run(
-        [sys.executable, "-m", "solver", *command.split()[3:]],
+        [sys.executable, "-m", "solver", *cmd.split()[3:]],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -41,21 +43,14 @@ def test_cli_example_output_is_what_the_cli_prints():
     )
     assert p.returncode == 0
     assert p.stdout == shown
+
+
+def test_cli_example_output_is_what_the_cli_prints():
+    assert_display_is_what_the_cli_prints("Quick start", "docked", "LM IMU")
 
 
 def test_apollo13_display_is_what_the_cli_prints():
-    block = README.split("## Apollo's own numbers", 1)[1].split("\n## ", 1)[0]
-    command = re.findall(r"```sh\n(uv run imu-solve transfer.*?)```", block, re.S)[0].strip()
-    shown = re.findall(r"```\n(LM GIMBAL.*?)```", block, re.S)[0]
-    p = subprocess.run(
-        [sys.executable, "-m", "solver", *command.split()[3:]],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
-    assert p.returncode == 0
-    assert p.stdout == shown
+    assert_display_is_what_the_cli_prints("Apollo's own numbers", "transfer", "LM GIMBAL")
 
 
 def test_nothing_points_at_the_shared_folder():
