@@ -222,14 +222,26 @@ class StackScene:
         self.lm_label = scene.add_label(
             "/docked/platform/lm/label", "LM platform", position=(0.0, 0.0, 3.9)
         )
+        # The three triads point almost the same way: their labels are stacked 1.4 m apart
+        # beside the X tips, so that they do not print over each other.
         self.lm_desired, _ = _solid_triad(
-            scene, "/docked/platform/lm_desired", 4.6, DESIRED, "desired", (4.8, 0.0, -0.9)
+            scene, "/docked/platform/lm_desired", 4.6, DESIRED, "desired", (4.8, 0.0, -2.0)
         )
         self.eigen_result, self.eigen_label = _solid_triad(
-            scene, "/docked/platform/eigen_result", 5.2, EIGEN_RESULT, "eigen result"
+            scene,
+            "/docked/platform/eigen_result",
+            5.2,
+            EIGEN_RESULT,
+            "eigen result",
+            (5.6, 0.0, -0.6),
         )
         self.conventional_result, self.conventional_label = _solid_triad(
-            scene, "/docked/platform/conventional_result", 5.2, CONVENTIONAL_RESULT, "conventional"
+            scene,
+            "/docked/platform/conventional_result",
+            5.2,
+            CONVENTIONAL_RESULT,
+            "conventional",
+            (5.6, 0.0, 0.8),
         )
         self.csm_nb = scene.add_frame(
             "/docked/nb/csm", axes_length=1.6, axes_radius=0.035, visible=False
