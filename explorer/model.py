@@ -13,6 +13,7 @@ are the CSM's attitude in inertial space.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +25,7 @@ import numpy.typing as npt
 import solver
 from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, accuracy
 from solver import simulate as sim
+from solver.jsonio import read_docked, read_options
 from solver.rotations import rotation_from_vector
 
 from .params import Method, Noise, Params
@@ -46,11 +48,13 @@ class DockedView:
     eigen_error: str | None
     conventional: solver.TransferSolution | None
     conventional_error: str | None
-    truth: FloatArray  # (3,) x, y, z
+    truth: FloatArray | None  # (3,) x, y, z; None for flown readings (no ground truth)
     residual_eigen: float | None  # arcsec after torquing with the eigen solution
     residual_conventional: float | None
     axes_csm: FloatArray | None  # (2, 3) eigen axes in inertial space, from the CSM readings
     axes_lm: FloatArray | None  # (2, 3) the same from the LM readings
+    flown: FlownCase | None = None
+    """The crew's readings this view shows as measured (None: a simulated scenario)."""
 
     @property
     def conventional_selected(self) -> bool:
@@ -251,6 +255,99 @@ def docked_view(p: Params) -> DockedView:
         ),
         axes_csm=axes_csm,
         axes_lm=axes_lm,
+    )
+
+
+# Flown readings ---------------------------------------------------------------------------
+
+FLOWN_PATHS = (
+    Path(__file__).resolve().parent / "data" / "apollo16_095.json",  # an installed wheel
+    Path(__file__).resolve().parents[1] / "assets" / "flown" / "apollo16_095.json",  # the repo
+)
+
+
+@dataclass(frozen=True)
+class FlownCase:
+    """Gimbal readings a crew voiced (``assets/flown/apollo16_095.json``): no simulation, so
+    no ground truth.  Gimbals ``(k, 3)`` radians, (IGA, MGA, OGA); index radians."""
+
+    mission: str
+    get: tuple[str, ...]
+    source: str
+    mode: int
+    x_axis_attitude: int
+    csm_gimbals: FloatArray
+    lm_gimbals: FloatArray
+    docking_index: float
+
+
+def load_flown() -> FlownCase:
+    """Apollo 16's two pairs of readings (095:23:24 and 096:02:20 GET), as ``imu-solve`` reads
+    them (``solver.jsonio``, Noun 20 order)."""
+    path = next(p for p in FLOWN_PATHS if p.exists())
+    doc = json.loads(path.read_text())
+    kw = read_docked(doc)
+    index = read_options(doc).docking_index
+    assert index is not None, "the flown case gives the docking index the crew read"
+    about = doc["about"]
+    return FlownCase(
+        mission=str(about["mission"]),
+        get=tuple(about["get"]),
+        source=str(about["source"]),
+        mode=int(kw["mode"]),
+        x_axis_attitude=int(kw.get("x_axis_attitude", 1)),
+        csm_gimbals=np.asarray(kw["csm_gimbals"], dtype=np.float64),
+        lm_gimbals=np.asarray(kw["lm_gimbals"], dtype=np.float64),
+        docking_index=float(index),
+    )
+
+
+def flown_view(case: FlownCase, p: Params) -> DockedView:
+    """The flown readings as measured, solved both ways as ``imu-solve docked`` solves them.
+
+    Nothing is simulated.  The CSM platform is the inertial frame (REFSMMAT_CSM = I), and
+    the LM platform is drawn on the same REFSMMAT, where the LM's P52 had aligned it; each
+    vehicle is drawn where its own IMU's readings place it (``B = SMNB REFSMMAT``).  The
+    "residuals" are then how far each method would turn the LM platform from that
+    REFSMMAT; there is no truth to measure them against.
+    """
+    r = sim.DockedReadings(
+        csm_gimbals=case.csm_gimbals,
+        lm_gimbals=case.lm_gimbals,
+        csm_attitudes=sim.nav_base_attitudes(case.csm_gimbals, REFSMMAT_CSM),
+        lm_attitudes=sim.nav_base_attitudes(case.lm_gimbals, REFSMMAT_CSM),
+        refsmmat_csm=REFSMMAT_CSM,
+        refsmmat_lm=REFSMMAT_CSM,
+        refsmmat_lm_desired=REFSMMAT_CSM,
+        # Unknown: flown readings have no ground truth.  Never shown (DockedView.truth is None).
+        true_torquing=np.full(3, np.nan),
+    )
+    eigen = solver.docked_torquing_angles(
+        case.csm_gimbals,
+        case.lm_gimbals,
+        mode=case.mode,
+        x_axis_attitude=case.x_axis_attitude,
+        details=True,
+    )
+    conventional = solver.transfer_torquing_angles(
+        case.csm_gimbals[0], case.lm_gimbals[0], docking_index=case.docking_index
+    )
+    assert eigen.rv1_csm is not None and eigen.rv2_csm is not None
+    assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
+    return DockedView(
+        params=p,
+        readings=r,
+        mode=case.mode,
+        eigen=eigen,
+        eigen_error=None,
+        conventional=conventional,
+        conventional_error=None,
+        truth=None,
+        residual_eigen=residual_arcsec(r, eigen.torquing),
+        residual_conventional=residual_arcsec(r, conventional.torquing),
+        axes_csm=np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm,
+        axes_lm=np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm,
+        flown=case,
     )
 
 

@@ -16,6 +16,7 @@ import numpy.typing as npt
 from solver import DEG
 from solver import simulate as sim
 
+from .model import load_flown
 from .params import Method, Noise, Params
 
 AXES_90 = ((0.11, 0.957, -0.269), (0.274, -0.289, -0.917))
@@ -59,6 +60,25 @@ pitch, yaw 355.57, 167.78, 351.87 (OGA, IGA, MGA; MGA 351.87 = -8.13)."""
 APOLLO13_LM = (347.78, 8.13, 302.43)
 """The LM gimbals Houston computed for them with docking index -2.0 deg (Noun 20: 302.43,
 347.78, 008.13)."""
+
+APOLLO16 = "Apollo 16, 095:23"
+"""The one preset that is not simulated: the session shows the crew's readings as measured."""
+FLOWN = load_flown()
+"""Apollo 16's readings, read from ``assets/flown/apollo16_095.json`` at run time."""
+
+
+def flown_sliders(gimbals: npt.NDArray[np.float64]) -> dict[str, float]:
+    """The CSM gimbal sliders of each flown attitude (IGA, MGA, OGA radians), to the 0.01 deg
+    the crew read: where a simulated scenario starts when a control leaves the preset."""
+    g = gimbals / DEG
+    g[:, [0, 2]] = np.mod(g[:, [0, 2]], 360.0)
+    g[:, 1] = (g[:, 1] + 180.0) % 360.0 - 180.0
+    return {
+        f"{n}{j + 1}": round(float(g[j, i]), 2)
+        for j in range(len(g))
+        for i, n in enumerate(("iga", "mga", "oga"))
+    }
+
 
 PRESETS: tuple[Preset, ...] = (
     Preset(
@@ -159,6 +179,30 @@ PRESETS: tuple[Preset, ...] = (
             "lmp_z": 0.0,
             "method": Method.CONVENTIONAL,
             "noise": Noise.NONE,
+        },
+    ),
+    Preset(
+        APOLLO16,
+        "On the fifth day of Apollo 16, after the LM's P52 had aligned both platforms to the "
+        "same REFSMMAT, the crew voiced two simultaneous pairs of CM and LM gimbal angles 39 "
+        "minutes apart (095:23:24 and 096:02:20 GET) and read the docking index as minus 3.5. "
+        "The eigen vector method was never flown, but these are the readings its mode 2 needs. "
+        "Nothing is simulated here: the scene and the numbers are the readings as measured, "
+        "solved both ways; moving a gimbal, docking, platform or noise control leaves them for "
+        "a simulated scenario.",
+        {
+            **flown_sliders(FLOWN.csm_gimbals),
+            **_NO_MISALIGNMENT,
+            "docking_index": round(FLOWN.docking_index / DEG, 2),
+            "flex": 0.0,
+            "lmp_x": 0.0,
+            "lmp_y": 0.0,
+            "lmp_z": 0.0,
+            "desired_on": False,
+            "method": Method.MODE2,
+            "x_axis_attitude": FLOWN.x_axis_attitude,
+            "noise": Noise.CDU,
+            "attitude": 1,
         },
     ),
 )

@@ -94,6 +94,17 @@ STARS_LEGEND = "\n".join(
     ]
 )
 
+LEFT_FLOWN = (
+    "*(custom):* a simulated scenario again. The Apollo 16 readings cannot follow a "
+    "control, so the sliders now set a simulation (its CSM gimbals start at the crew's "
+    "readings); pick **Apollo 16, 095:23** again to see the readings as measured."
+)
+
+NO_TRUTH = (
+    "No *True* row: flown readings have no ground truth. Both platforms had just been aligned "
+    "to the same REFSMMAT, so the true angles were near zero."
+)
+
 TAB_DOCKED = "Docked (1969)"
 TAB_STARS = "Two stars (1972)"
 
@@ -158,6 +169,13 @@ def noise_label(noise: Noise, sigma_arcsec: float) -> str:
 def headline(view: DockedView) -> str:
     """One plain sentence comparing the two methods, with this scenario's numbers."""
     eig, conv = view.residual_eigen, view.residual_conventional
+    if view.flown is not None and eig is not None and conv is not None:
+        f = view.flown
+        return (
+            f"**{f.mission}'s own readings ({', '.join(f.get)} GET), as measured: the eigen "
+            f"vector method would turn the LM platform by {eig:.0f} arcsec, the conventional "
+            f"transfer by {conv:.0f}.** Nothing is simulated, so nothing says which is right."
+        )
     if eig is None or conv is None:
         refused = "eigen vector method" if eig is None else "conventional transfer"
         return f"**The {refused} refuses this case** (the reason is below)."
@@ -189,8 +207,11 @@ def headline(view: DockedView) -> str:
     )
 
 
-def predicted_markdown(pred: Prediction | None, mode: int, *, exact: bool) -> str:
-    """The predicted 1-sigma error of both methods, naming each method and the noise."""
+def predicted_markdown(
+    pred: Prediction | None, mode: int, *, exact: bool, flown: bool = False
+) -> str:
+    """The predicted 1-sigma error of both methods, naming each method and the noise
+    (``flown``: the readings were flown, so the docking misalignment is unknown)."""
     if pred is None:
         return "Predicted 1-sigma error: computing ..."
     t = float(pred.eigen.total) / ARCSEC
@@ -211,6 +232,12 @@ def predicted_markdown(pred: Prediction | None, mode: int, *, exact: bool) -> st
         f"{pred.misalignment_arcsec:.0f} arcsec navigation-base misalignment and "
         f"{np.sqrt(6.0) * pred.sigma_arcsec:.1f} arcsec from the readings, in quadrature",
     ]
+    if flown:  # no one measured the docking: only the readings' part is known
+        lines[-1] = (
+            f"- conventional transfer: {np.sqrt(6.0) * pred.sigma_arcsec:.1f} arcsec from the "
+            "readings, plus whatever the docking adds (a navigation-base misalignment, a "
+            "misread index): unknown for flown readings"
+        )
     if pred.broken:
         lines += [
             "",
@@ -223,6 +250,12 @@ def predicted_markdown(pred: Prediction | None, mode: int, *, exact: bool) -> st
 
 def torque_line(view: DockedView, torqued: bool) -> str:
     """Which LM platform the scene shows."""
+    if view.flown is not None and not torqued:
+        return (
+            "**LM platform shown:** on the REFSMMAT the LM's P52 aligned it to, the CSM "
+            "platform's; each vehicle where its own IMU's readings place it (press *Torque LM "
+            "platform*)."
+        )
     if not torqued:
         return "**LM platform shown:** as it is now, before torquing (press *Torque LM platform*)."
     conventional = view.conventional_selected
@@ -232,6 +265,11 @@ def torque_line(view: DockedView, torqued: bool) -> str:
         else f"the eigen vector method, mode {view.mode}"
     )
     residual = view.residual_conventional if conventional else view.residual_eigen
+    if view.flown is not None:
+        return (
+            f"**LM platform shown:** torqued by {name}, {residual:.1f} arcsec from where its "
+            "P52 had put it (it stays torqued until the scenario changes)."
+        )
     return (
         f"**LM platform shown:** torqued by {name}; it is {residual:.1f} arcsec from the desired "
         "platform (it stays torqued until the scenario changes)."
@@ -250,20 +288,41 @@ def docked_markdown(
     conv_sel = view.conventional_selected
     eig_t = None if view.eigen is None else view.eigen.torquing
     conv_t = None if view.conventional is None else view.conventional.torquing
+    flown = view.flown is not None
+    last = "turns the platform by, arcsec" if flown else "residual, arcsec"
     lines = [
         headline(view),
         "",
         "**Torquing angles** (torque Y, then Z, then X; ▶ the method *Torque* applies)",
         "",
-        "| method | X (OT), deg | Y (IN), deg | Z (MI), deg | residual, arcsec |",
+        f"| method | X (OT), deg | Y (IN), deg | Z (MI), deg | {last} |",
         "|:--|--:|--:|--:|--:|",
         _row(eigen_name, eig_t, view.residual_eigen, "" if conv_sel else "▶ "),
         _row("Conventional", conv_t, view.residual_conventional, "▶ " if conv_sel else ""),
-        _row("True", view.truth, None),
-        "",
-        "The residual is the LM platform's error after torquing by that row's angles.",
-        "",
     ]
+    if view.truth is not None:
+        lines.append(_row("True", view.truth, None))
+    lines.append("")
+    if flown:
+        assert view.eigen is not None and view.conventional is not None
+        r = view.readings
+        diff = solver.platform_error(
+            solver.torque_platform(r.refsmmat_lm, view.eigen.torquing),
+            solver.torque_platform(r.refsmmat_lm, view.conventional.torquing),
+        )
+        lines += [
+            NO_TRUTH
+            + " The last column is how far each answer would turn the LM platform from that "
+            f"REFSMMAT; the two answers differ by {float(diff) / ARCSEC:.1f} arcsec. The "
+            "conventional transfer uses attitude 1 and the docking index as read, "
+            f"{view.params.docking_index:+.1f} deg.",
+            "",
+        ]
+    else:
+        lines += [
+            "The residual is the LM platform's error after torquing by that row's angles.",
+            "",
+        ]
     if view.eigen is not None:
         e = view.eigen
         phi2 = "—" if e.phi2 is None else f"{float(e.phi2) / DEG:.3f}"
@@ -306,6 +365,7 @@ def transfer_line(view: DockedView) -> str:
         "Conventional transfer: the LM gimbals that would put the LM platform on the desired "
         f"one, from the CSM's at attitude 1 and the docking index "
         f"{view.params.docking_index:+.1f} deg (Noun 20 order OGA, IGA, MGA): {_n20(g)}."
+        + ("" if view.flown is None else f" The LM's IMU read {_n20(view.readings.lm_gimbals[0])}.")
     )
 
 
@@ -502,7 +562,19 @@ def walk_markdown(view: DockedView, index: int) -> str:
     e = view.eigen
     assert e is not None
     x, y, z = (float(v) / DEG for v in e.torquing)
+    if step.kind is Kind.ANGLES and view.truth is None:
+        return "\n".join(
+            [
+                head + "The torquing angles are the gimbal angles of A (eqs 13-16, the "
+                "inverse of eq 1): Y (IN) first, then Z (MI), then X (OT).",
+                "",
+                f"Y = {y:+.4f} deg, Z = {z:+.4f} deg, X = {x:+.4f} deg",
+                "",
+                NO_TRUTH,
+            ]
+        )
     if step.kind is Kind.ANGLES:
+        assert view.truth is not None
         return "\n".join(
             [
                 head + "The torquing angles are the gimbal angles of A (eqs 13-16, the "
@@ -516,6 +588,17 @@ def walk_markdown(view: DockedView, index: int) -> str:
             ]
         )
     conv = view.residual_conventional
+    if view.flown is not None:
+        return "\n".join(
+            [
+                head + f"Torque the LM platform: Y {y:+.4f}, then Z {z:+.4f}, then X {x:+.4f} "
+                f"deg, {view.residual_eigen:.1f} arcsec in all (teal triad; the dark grey one is "
+                "the REFSMMAT its P52 had put it on).",
+                "",
+                f"The conventional transfer would turn it {conv:.1f} arcsec (crimson triad). The "
+                "readings cannot say which is right: see the readout.",
+            ]
+        )
     return "\n".join(
         [
             head + f"Torque the LM platform: Y {y:+.4f}, then Z {z:+.4f}, then X {x:+.4f} deg. "

@@ -240,6 +240,7 @@ class StackScene:
         )
         scene.add_label("/docked/nb/lm/label", "LM NB", position=(1.7, 0.0, 0.0))
         self.eigen: dict[str, Any] = {}
+        self.eigen_labels: dict[str, Any] = {}
         for name, color, radius, label in (
             ("rv1_csm", RV1_CSM, 0.06, "RV1 (CSM)"),
             ("rv2_csm", RV2_CSM, 0.06, "RV2 (CSM)"),
@@ -257,7 +258,9 @@ class StackScene:
             )
             # CSM labels at the arrow's head, LM labels at its tail: never on top of each other.
             x = AXIS_LENGTH + 0.5 if name.endswith("csm") else -AXIS_LENGTH - 0.5
-            scene.add_label(f"/docked/eigen/{name}/label", label, position=(x, 0.0, 0.0))
+            self.eigen_labels[name] = scene.add_label(
+                f"/docked/eigen/{name}/label", label, position=(x, 0.0, 0.0)
+            )
             self.eigen[name] = node
         # The eigen frame (eqs 8-11): X along RV1, Y along RV1 x RV2, at the tunnel.
         self.frame, _ = _solid_triad(
@@ -309,7 +312,8 @@ class StackScene:
         Torque; default the actual one).  ``only``: the objects a walk-through step shows.
         """
         r = view.readings
-        j = attitude - 1
+        j = min(attitude, len(r.csm_attitudes)) - 1  # flown readings: two attitudes only
+        flown = view.flown is not None
         self.csm_nb.visible = show_nb
         self.lm_nb.visible = show_nb
         self.pose_stack(r.csm_attitudes[j], r.lm_attitudes[j])
@@ -331,13 +335,20 @@ class StackScene:
             m, k = exaggerated(t, des, exaggeration)
             used.append(k)
             self.poser[name].wxyz(wxyz_of(m.T))
-            self._text(label, title if k == 1 else f"{title} (error x{k:.0f})")
+            what = "turn" if flown else "error"  # flown: no truth, only each method's turn
+            self._text(label, title if k == 1 else f"{title} ({what} x{k:.0f})")
         axes = {"csm": view.axes_csm, "lm": view.axes_lm}
         for name in self.eigen:
             vectors = axes[name.split("_")[1]]
-            if vectors is None or (view.mode == 2 and name.startswith("rv2")):
+            if vectors is None or (view.mode == 2 and name.startswith("rv2") and not flown):
                 shown.discard(name)  # mode 2's second axis is the docked X axis, not drawn
                 continue
+            if name.startswith("rv2"):  # flown: the docked X axis, drawn as measured
+                who = name.split("_")[1].upper()
+                self._text(
+                    self.eigen_labels[name],
+                    f"docked X ({who})" if view.mode == 2 else f"RV2 ({who})",
+                )
             u = vectors[int(name[2]) - 1]
             if name.endswith("lm") and view.axes_csm is not None:
                 u = exaggerated_axis(view.axes_csm[int(name[2]) - 1], u, exaggeration)

@@ -26,7 +26,7 @@ from solver import DEG
 from . import accuracy_map, animations, framing, model, readout
 from .controls import PHYSICS_KEYS, Choice, Controls
 from .params import Method, Noise, Params
-from .presets import PRESET_NAMES, preset
+from .presets import APOLLO16, FLOWN, PRESET_NAMES, preset
 from .scene import StackScene, StarsScene, exaggerated
 from .walkthrough import Kind, steps
 from .worker import Action, Worker
@@ -255,6 +255,9 @@ class Session:
 
     def _on_set(self, key: str) -> None:
         if key in PHYSICS_KEYS and self.preset.value != CUSTOM:
+            if self.preset.value == APOLLO16:
+                # The flown readings cannot follow a control: say what is shown instead.
+                self.preset_text.content = readout.LEFT_FLOWN
             self.controls.suspended += 1
             try:
                 self.preset.value = CUSTOM
@@ -363,8 +366,14 @@ class Session:
             self.controls.bump("seed")
             p = p.with_(seed=p.seed + 1)
         old = self.view
-        if old is None or any(getattr(old.params, k) != getattr(p, k) for k in PHYSICS_KEYS):
-            view = model.docked_view(p)
+        # The flown preset shows the crew's readings as measured; any other, a simulation.
+        flown = FLOWN if self.preset.value == APOLLO16 else None
+        if (
+            old is None
+            or old.flown is not flown
+            or any(getattr(old.params, k) != getattr(p, k) for k in PHYSICS_KEYS)
+        ):
+            view = model.docked_view(p) if flown is None else model.flown_view(flown, p)
             self.computations += 1
             if self.step is not None and old is not None and old.mode != view.mode:
                 self.step = min(self.step, len(steps(view.mode)) - 1)
@@ -477,7 +486,9 @@ class Session:
         self._predicted_text = (
             readout.transfer_line(view)
             + "\n\n"
-            + readout.predicted_markdown(pred, view.mode, exact=p.noise is Noise.NONE)
+            + readout.predicted_markdown(
+                pred, view.mode, exact=p.noise is Noise.NONE, flown=view.flown is not None
+            )
         )
         self._predicted_for = view.readings
         self.readout.content = readout.docked_markdown(

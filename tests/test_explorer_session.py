@@ -18,7 +18,7 @@ import solver.cli
 from explorer import animations
 from explorer.meshes import CSM_IMU, LM_IMU, csm_parts, extent, lm_parts
 from explorer.params import METHODS, SPECS, Noise, Params
-from explorer.presets import PRESET_NAMES, PRESETS
+from explorer.presets import APOLLO16, PRESET_NAMES, PRESETS
 from explorer.session import Session
 from solver import ARCSEC, DEG
 
@@ -294,7 +294,7 @@ def test_export_is_what_imu_solve_reads(session, tmp_path, capsys):
     )
 
 
-@pytest.mark.parametrize("name", PRESET_NAMES)
+@pytest.mark.parametrize("name", [n for n in PRESET_NAMES if n != APOLLO16])
 def test_presets_apply_whole_scenarios_with_explanations(session, name):
     session.preset.value = name
     assert session.wait_idle()
