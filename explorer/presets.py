@@ -203,6 +203,8 @@ PRESETS: tuple[Preset, ...] = (
             "x_axis_attitude": FLOWN.x_axis_attitude,
             "noise": Noise.CDU,
             "attitude": 1,
+            # The two answers are 0.24 and 0.45 deg turns: drawn x100 their triads separate.
+            "exaggeration": 100.0,
         },
     ),
 )

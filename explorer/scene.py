@@ -363,9 +363,12 @@ class StackScene:
         if only is None:
             shown.discard("frame")
         self._show_only(frozenset(shown))
+        what = "turns and splits" if flown else "errors"  # flown: no truth, so no errors
         self._text(
             self.exaggeration_label,
-            f"errors drawn x{exaggeration:g}" if exaggeration != 1 else "errors drawn at true size",
+            f"{what} drawn x{exaggeration:g}"
+            if exaggeration != 1
+            else f"{what} drawn at true size",
         )
 
     def pose_stack(self, b_csm: FloatArray, b_lm: FloatArray) -> None:
