@@ -423,7 +423,8 @@ class Session:
         if t is None:
             return None, "LM platform"
         m, k = exaggerated(t, view.readings.refsmmat_lm_desired, p.exaggeration)
-        return m, "LM platform, torqued" + ("" if k == 1 else f" (error x{k:.0f})")
+        what = "error" if view.flown is None else "turn"  # flown: no truth, so no error
+        return m, "LM platform, torqued" + ("" if k == 1 else f" ({what} x{k:.0f})")
 
     def _draw(self, view: model.DockedView, p: Params) -> None:
         shown = self.good_view or view
