@@ -31,8 +31,11 @@ from .params import Method, Noise, Params
 FloatArray = npt.NDArray[np.float64]
 
 REFSMMAT_CSM = np.eye(3)
-FLEX_AXES = np.array([[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
-"""Tunnel flex direction at attitudes 1-3 (LM NB axes): none, then about Y, then about Z."""
+FLEX_AXES = np.array(
+    [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0, 1.0, 0], [0, 0, 1.0], [0, 1.0, 0]]
+)
+"""Tunnel flex direction at attitudes 1-6 (LM NB axes): none, then about Y, then about Z,
+and on alternately (attitudes 4-6 are only flown for least squares)."""
 
 
 @dataclass(frozen=True)
@@ -51,6 +54,15 @@ class DockedView:
     residual_conventional: float | None
     axes_csm: FloatArray | None  # (2, 3) eigen axes in inertial space, from the CSM readings
     axes_lm: FloatArray | None  # (2, 3) the same from the LM readings
+    lsq: solver.LeastSquaresSolution | None = None
+    """Least squares over all the scenario's attitudes (the least-squares method only)."""
+    lsq_error: str | None = None
+    residual_mode1: float | None = None
+    """Least squares: mode 1's residual on attitudes 1-3, arcsec (beside the least squares')."""
+
+    @property
+    def lsq_selected(self) -> bool:
+        return self.params.method is Method.LSQ
 
     @property
     def conventional_selected(self) -> bool:
@@ -58,16 +70,26 @@ class DockedView:
         return self.params.method is Method.CONVENTIONAL
 
     @property
-    def selected_torquing(self) -> FloatArray | None:
-        sol = self.conventional if self.conventional_selected else self.eigen
+    def eigen_torquing(self) -> FloatArray | None:
+        """The eigen vector method's torquing angles: least squares' when it is selected."""
+        sol = self.lsq if self.lsq_selected else self.eigen
         return None if sol is None else sol.torquing
+
+    @property
+    def selected_torquing(self) -> FloatArray | None:
+        if self.conventional_selected:
+            return None if self.conventional is None else self.conventional.torquing
+        return self.eigen_torquing
 
     def torqued(self, conventional: bool) -> FloatArray | None:
         """REFSMMAT of the LM platform after torquing by one method's angles (None: refused)."""
-        sol = self.conventional if conventional else self.eigen
-        if sol is None:
+        if conventional:
+            t = None if self.conventional is None else self.conventional.torquing
+        else:
+            t = self.eigen_torquing
+        if t is None:
             return None
-        return solver.torque_platform(self.readings.refsmmat_lm, sol.torquing)
+        return solver.torque_platform(self.readings.refsmmat_lm, t)
 
     @property
     def misalignment_arcsec(self) -> float:
@@ -88,7 +110,8 @@ def _platforms(p: Params) -> tuple[FloatArray, FloatArray]:
 def simulate(p: Params) -> sim.DockedReadings:
     """The readings both IMUs would show for scenario ``p``."""
     r_lm, r_des = _platforms(p)
-    attitudes = sim.nav_base_attitudes(np.array(p.csm_gimbals_deg()) * DEG, REFSMMAT_CSM)
+    k = p.attitude_count()
+    attitudes = sim.nav_base_attitudes(np.array(p.csm_gimbals_deg(k)) * DEG, REFSMMAT_CSM)
     return sim.simulate_docked(
         attitudes,
         refsmmat_csm=REFSMMAT_CSM,
@@ -96,7 +119,7 @@ def simulate(p: Params) -> sim.DockedReadings:
         refsmmat_lm_desired=r_des,
         misalignment=np.array([p.mis_x, p.mis_y, p.mis_z]) * DEG,
         docking_index=p.docking_index * DEG,
-        flex=FLEX_AXES * p.flex * DEG if p.flex else None,
+        flex=FLEX_AXES[:k] * p.flex * DEG if p.flex else None,
         noise_sigma=p.sigma * ARCSEC if p.noise is Noise.GAUSSIAN else 0.0,
         quantize_readings=p.noise is Noise.CDU,
         rng=np.random.default_rng(p.seed),
@@ -149,6 +172,8 @@ class Prediction:
     conventional_arcsec: float
     misalignment_arcsec: float
     broken: tuple[str, ...]
+    lsq: solver.LeastSquaresSolution | None = None
+    """Least squares' solution with this noise (its ``predicted_error``), when selected."""
 
 
 def reading_sigma(noise: Noise, sigma_arcsec: float) -> float:
@@ -192,6 +217,14 @@ def predicted_error(view: DockedView) -> Prediction | None:
         noise=p.sigma * ARCSEC if noise is Noise.GAUSSIAN else "cdu",
     )
     mis = view.misalignment_arcsec
+    lsq = None
+    if view.lsq is not None:
+        lsq = solver.docked_least_squares(
+            r.csm_gimbals,
+            r.lm_gimbals,
+            **refsmmat_option(p, r),
+            noise=p.sigma * ARCSEC if noise is Noise.GAUSSIAN else "cdu",
+        )
     return Prediction(
         noise=noise,
         sigma_arcsec=sigma,
@@ -199,6 +232,7 @@ def predicted_error(view: DockedView) -> Prediction | None:
         conventional_arcsec=math.hypot(mis, math.sqrt(6.0) * sigma),
         misalignment_arcsec=mis,
         broken=broken_assumptions(p),
+        lsq=lsq,
     )
 
 
@@ -230,6 +264,12 @@ def docked_view(p: Params) -> DockedView:
         )
     except DegenerateGeometryError as exc:
         conventional_error = str(exc)
+    lsq = lsq_error = None
+    if p.lsq:
+        try:
+            lsq = solver.docked_least_squares(r.csm_gimbals, r.lm_gimbals, **option)
+        except DegenerateGeometryError as exc:
+            lsq_error = str(exc)
     axes_csm = axes_lm = None
     if eigen is not None:
         assert eigen.rv1_csm is not None and eigen.rv2_csm is not None
@@ -245,12 +285,19 @@ def docked_view(p: Params) -> DockedView:
         conventional=conventional,
         conventional_error=conventional_error,
         truth=r.true_torquing,
-        residual_eigen=None if eigen is None else residual_arcsec(r, eigen.torquing),
+        residual_eigen=(
+            (None if lsq is None else residual_arcsec(r, lsq.torquing))
+            if p.lsq
+            else (None if eigen is None else residual_arcsec(r, eigen.torquing))
+        ),
         residual_conventional=(
             None if conventional is None else residual_arcsec(r, conventional.torquing)
         ),
         axes_csm=axes_csm,
         axes_lm=axes_lm,
+        lsq=lsq,
+        lsq_error=lsq_error,
+        residual_mode1=(None if eigen is None or not p.lsq else residual_arcsec(r, eigen.torquing)),
     )
 
 

@@ -27,9 +27,13 @@ class Method(Enum):
     MODE1 = "Mode 1 (three attitudes)"
     MODE2 = "Mode 2 (two attitudes + X axis)"
     CONVENTIONAL = "Conventional (one attitude)"
+    LSQ = "Least squares (k attitudes)"
 
 
 NOISE_MODES = tuple(Noise)
+MAX_ATTITUDES = 6
+"""Attitudes the explorer can simulate (least squares uses 3 to 6 of them)."""
+LSQ_ATTITUDES = (3, 4, 5, 6)
 METHODS = tuple(Method)
 
 
@@ -56,7 +60,7 @@ class Spec:
 
 def _gimbal_specs() -> list[Spec]:
     out = []
-    for j in (1, 2, 3):
+    for j in range(1, MAX_ATTITUDES + 1):
         out += [
             Spec(f"iga{j}", "IGA", 0.0, 360.0, 0.1, f"CSM inner gimbal angle at attitude {j}, deg"),
             Spec(
@@ -113,7 +117,8 @@ SPECS: dict[str, Spec] = {
             0.0,
             2.0,
             0.01,
-            "tunnel flex: the LM turns this much about its Y at attitude 2 and its Z at attitude 3, deg",
+            "tunnel flex: the LM turns this much about its Y at attitude 2 and its Z at attitude 3 "
+            "(then Y, Z, Y at attitudes 4 to 6), deg",
         ),
         Spec("sigma", "Noise sigma", 0.0, 600.0, 1.0, "Gaussian reading noise, arcsec"),
         *_xyz(
@@ -152,6 +157,17 @@ class Params:
     iga3: float = 56.5
     mga3: float = -3.5
     oga3: float = 102.5
+    # Least squares only: three more attitudes, 60 deg rotations on from attitude 3.
+    iga4: float = 53.8
+    mga4: float = 54.0
+    oga4: float = 121.4
+    iga5: float = 19.0
+    mga5: float = 63.3
+    oga5: float = 94.6
+    iga6: float = 144.1
+    mga6: float = 48.6
+    oga6: float = 338.9
+    lsq_attitudes: int = 5
     # A realistic docking: the LM navigation base a few tenths of a degree from nominal
     # (0.30 deg in all), which the conventional transfer cannot know about.
     mis_x: float = 0.25
@@ -182,12 +198,22 @@ class Params:
     ssigma: float = 5.0
     extra: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
-    def csm_gimbals_deg(self) -> list[list[float]]:
-        return [[getattr(self, f"{g}{j}") for g in ("iga", "mga", "oga")] for j in (1, 2, 3)]
+    def csm_gimbals_deg(self, k: int = 3) -> list[list[float]]:
+        """CSM (IGA, MGA, OGA) of attitudes 1 to ``k``, deg."""
+        return [[getattr(self, f"{g}{j}") for g in ("iga", "mga", "oga")] for j in range(1, k + 1)]
 
     def mode(self) -> int:
-        """The eigen vector method's mode: 2 for the mode-2 choice, else 1."""
+        """The eigen vector method's mode: 2 for the mode-2 choice, else 1 (least squares
+        shows mode 1 on attitudes 1-3 beside its own answer)."""
         return 2 if self.method is Method.MODE2 else 1
+
+    @property
+    def lsq(self) -> bool:
+        return self.method is Method.LSQ
+
+    def attitude_count(self) -> int:
+        """Attitudes simulated: least squares' count, else the three of modes 1 and 2."""
+        return self.lsq_attitudes if self.lsq else 3
 
     def with_(self, **changes: Any) -> Params:
         return replace(self, **changes)

@@ -24,6 +24,7 @@ from .model import (
     refsmmat_option,
 )
 from .params import Noise
+from .plan import PlanView
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -155,14 +156,36 @@ def noise_label(noise: Noise, sigma_arcsec: float) -> str:
     return f"CDU-quantized readings (sigma {sigma_arcsec:.1f} arcsec each)"
 
 
+def eigen_method_name(view: DockedView) -> str:
+    """The eigen vector method as the readout names it: least squares, or the mode."""
+    if view.lsq_selected:
+        return f"least squares over {view.params.lsq_attitudes} attitudes"
+    return f"eigen vector method, mode {view.mode}"
+
+
 def headline(view: DockedView) -> str:
     """One plain sentence comparing the two methods, with this scenario's numbers."""
     eig, conv = view.residual_eigen, view.residual_conventional
     if eig is None or conv is None:
-        refused = "eigen vector method" if eig is None else "conventional transfer"
+        refused = (
+            ("least squares method" if view.lsq_selected else "eigen vector method")
+            if eig is None
+            else "conventional transfer"
+        )
         return f"**The {refused} refuses this case** (the reason is below)."
     mis = view.misalignment_arcsec
     broken = broken_assumptions(view.params)
+    if view.lsq_selected:
+        return (
+            f"**Least squares over all {view.params.lsq_attitudes} attitudes is off by "
+            f"{eig:.0f} arcsec, the conventional transfer by {conv:.0f}**"
+            + (
+                ""
+                if view.residual_mode1 is None
+                else f" (mode 1 on attitudes 1-3 alone: {view.residual_mode1:.0f})"
+            )
+            + "."
+        )
     if broken:
         return (
             f"**Here the eigen vector method is off by {eig:.0f} arcsec and the conventional "
@@ -211,6 +234,16 @@ def predicted_markdown(pred: Prediction | None, mode: int, *, exact: bool) -> st
         f"{pred.misalignment_arcsec:.0f} arcsec navigation-base misalignment and "
         f"{np.sqrt(6.0) * pred.sigma_arcsec:.1f} arcsec from the readings, in quadrature",
     ]
+    if pred.lsq is not None:
+        ls = pred.lsq
+        sx, sy, sz = (float(v) / ARCSEC for v in np.sqrt(np.diag(ls.covariance)))
+        lines.insert(
+            2,
+            f"- least squares over {ls.phi.shape[-1] + 1} attitudes: "
+            f"**{float(ls.predicted_error) / ARCSEC:.1f} arcsec** (about X {sx:.1f}, Y {sy:.1f}, "
+            f"Z {sz:.1f}), every eigen axis weighted by its predicted variance",
+        )
+        lines[3] = lines[3].replace(f"mode {mode}:", f"mode {mode} on attitudes 1-3 alone:")
     if pred.broken:
         lines += [
             "",
@@ -226,11 +259,7 @@ def torque_line(view: DockedView, torqued: bool) -> str:
     if not torqued:
         return "**LM platform shown:** as it is now, before torquing (press *Torque LM platform*)."
     conventional = view.conventional_selected
-    name = (
-        "the conventional transfer"
-        if conventional
-        else f"the eigen vector method, mode {view.mode}"
-    )
+    name = "the conventional transfer" if conventional else f"the {eigen_method_name(view)}"
     residual = view.residual_conventional if conventional else view.residual_eigen
     return (
         f"**LM platform shown:** torqued by {name}; it is {residual:.1f} arcsec from the desired "
@@ -250,6 +279,18 @@ def docked_markdown(
     conv_sel = view.conventional_selected
     eig_t = None if view.eigen is None else view.eigen.torquing
     conv_t = None if view.conventional is None else view.conventional.torquing
+    rows = [_row(eigen_name, eig_t, view.residual_eigen, "" if conv_sel else "▶ ")]
+    if view.lsq_selected:
+        lsq_t = None if view.lsq is None else view.lsq.torquing
+        rows = [
+            _row(
+                f"Least squares, {view.params.lsq_attitudes} attitudes",
+                lsq_t,
+                view.residual_eigen,
+                "▶ ",
+            ),
+            _row("Eigen vector, mode 1 (attitudes 1-3)", eig_t, view.residual_mode1),
+        ]
     lines = [
         headline(view),
         "",
@@ -257,7 +298,7 @@ def docked_markdown(
         "",
         "| method | X (OT), deg | Y (IN), deg | Z (MI), deg | residual, arcsec |",
         "|:--|--:|--:|--:|--:|",
-        _row(eigen_name, eig_t, view.residual_eigen, "" if conv_sel else "▶ "),
+        *rows,
         _row("Conventional", conv_t, view.residual_conventional, "▶ " if conv_sel else ""),
         _row("True", view.truth, None),
         "",
@@ -273,17 +314,32 @@ def docked_markdown(
             f"theta = {float(e.theta) / DEG:.3f} deg (between {theta_of})."
         )
         lines.append("")
+    if view.lsq is not None:
+        phis = ", ".join(f"{float(v) / DEG:.1f}" for v in view.lsq.phi)
+        weights = ", ".join(f"{float(v):.2f}" for v in view.lsq.weights)
+        lines.append(
+            f"Least squares: phi = {phis} deg, weights {weights}, spread theta = "
+            f"{float(view.lsq.theta) / DEG:.1f} deg."
+        )
+        lines.append("")
     if view.eigen is not None and predicted is not None:
         lines.append(predicted)
         lines.append("")
     if view.eigen_error:
         lines.append(f"**Eigen vector method refused:** {_escape(view.eigen_error)}")
         lines.append("")
+    if view.lsq_error:
+        lines.append(f"**Least squares refused:** {_escape(view.lsq_error)}")
+        lines.append("")
     if view.conventional_error:
         lines.append(f"**Conventional method refused:** {_escape(view.conventional_error)}")
         lines.append("")
     lines.append(torque_line(view, torqued))
     warnings = [] if view.eigen is None else list(view.eigen.warnings)
+    if view.lsq is not None:
+        warnings = [f"least squares: {w}" for w in view.lsq.warnings] + [
+            f"mode 1 (attitudes 1-3): {w}" for w in warnings
+        ]
     if view.conventional is not None:
         warnings += [f"conventional: {w}" for w in view.conventional.warnings]
     lines.append("")
@@ -364,7 +420,7 @@ def export_document(view: DockedView) -> dict[str, object]:
     """The scenario's readings as the JSON that ``imu-solve docked`` reads, the gimbal angles
     rounded to the 0.01 deg the DSKY shows (the REFSMMATs to 1e-9)."""
     p, r = view.params, view.readings
-    csm, lm = eigen_readings(p, r)
+    csm, lm = (r.csm_gimbals, r.lm_gimbals) if view.lsq_selected else eigen_readings(p, r)
     step = CDU_READOUT_DEG * DEG
     option = refsmmat_option(p, r)
     doc = docked_input(
@@ -374,6 +430,8 @@ def export_document(view: DockedView) -> dict[str, object]:
         x_axis_attitude=p.x_axis_attitude,
         **option,
     )
+    if view.lsq_selected:
+        doc["mode"] = "lsq"
     for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
         doc[key] = [[round(v, 2) for v in row] for row in doc[key]]
     for key in ("refsmmat_csm", "refsmmat_lm_desired"):
@@ -526,3 +584,55 @@ def walk_markdown(view: DockedView, index: int) -> str:
             "triad): it assumes the nominal docking, the eigen vector method never uses it.",
         ]
     )
+
+
+# "Plan maneuvers" ---------------------------------------------------------------------------
+
+
+def plan_markdown(view: PlanView) -> str:
+    """The plan: per maneuver its rotation and the largest |MGA| of both IMUs along it."""
+    plan, p = view.plan, view.params
+    limit = plan.max_mga_limit / DEG
+    k = plan.csm_gimbals.shape[0]
+    if plan.mode is solver.PlanMode.LSQ:
+        method = f"least squares over {k} attitudes"
+    elif plan.mode is solver.PlanMode.MODE_2:
+        method = "mode 2 (the docked X axis at attitude 1)"
+    else:
+        method = "mode 1" + (
+            " (the conventional transfer needs no maneuver)"
+            if p.method.name == "CONVENTIONAL"
+            else ""
+        )
+    start = _gimbals(plan.csm_gimbals[0])
+    lines = [
+        f"**Maneuver plan** for {method}, from attitude 1 ({start}); attitudes 2 to {k} are "
+        f"set to it. |MGA| of both IMUs stays within {limit:.0f} deg all along the maneuvers "
+        f"(the LM's through the nominal docking, docking index {p.docking_index:+.1f} deg, "
+        "and the LM platform as set).",
+        "",
+        "| maneuver | rotation, deg | max \\|MGA\\| CSM, deg | max \\|MGA\\| LM, deg | limit, deg |",
+        "|:--|--:|--:|--:|--:|",
+    ]
+    for j, ((c, m), phi) in enumerate(zip(view.leg_max_deg(), plan.phi, strict=True)):
+        lines.append(
+            f"| {j + 1} to {j + 2} | {float(phi) / DEG:.1f} | {c:.2f} | {m:.2f} | {limit:.0f} |"
+        )
+    theta = "spread theta" if plan.mode is solver.PlanMode.LSQ else "theta"
+    lines += [
+        "",
+        f"Predicted 1-sigma error of the plan: **{plan.predicted_error / ARCSEC:.1f} arcsec** "
+        f"(CDU-quantized readings), {theta} = {plan.theta / DEG:.1f} deg; the largest |MGA| "
+        f"anywhere along the path {plan.max_mga / DEG:.2f} deg.",
+    ]
+    if p.mis_x or p.mis_y or p.mis_z:
+        lines += [
+            "",
+            "The planner cannot know the navigation-base misalignment (it is what the "
+            "alignment finds): the LM's MGA flown differs from the plan's by up to it.",
+        ]
+    return "\n".join(lines)
+
+
+def plan_refused_markdown(message: str) -> str:
+    return f"**No maneuver plan:** {_escape(message)}"

@@ -24,8 +24,9 @@ import solver
 from solver import DEG
 
 from . import accuracy_map, animations, framing, model, readout
+from . import plan as planning
 from .controls import PHYSICS_KEYS, Choice, Controls
-from .params import Method, Noise, Params
+from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Noise, Params
 from .presets import PRESET_NAMES, preset
 from .scene import StackScene, StarsScene, exaggerated
 from .walkthrough import Kind, steps
@@ -75,8 +76,10 @@ class Session:
         self._unpredicted: model.DockedView | None = None
         self._map_key: tuple[int, int] | None = None
         self._viewport: tuple[int, int] | None = None
-        self._enabled: tuple[bool, ...] | None = None
+        self._enabled: tuple[object, ...] | None = None
         self._stars_drawn: tuple[object, ...] | None = None
+        self.plan: planning.PlanView | None = None
+        """The last maneuver plan made (the "Plan maneuvers" button)."""
         self.predict_seconds = 0.0
         """How long the last predicted error and map took (the latency benchmark reports it)."""
 
@@ -132,6 +135,20 @@ class Session:
             self._button(
                 "Play maneuver", Action.PLAY, "animate attitude 1 to 2 to 3 about the eigen axes"
             )
+            self._button(
+                "Plan maneuvers",
+                Action.PLAN,
+                "set attitudes 2.. to the planner's: the smallest predicted error for the "
+                "method, |MGA| of both IMUs within 70 deg all along the maneuvers",
+            )
+            self.plan_folder = gui.add_folder("Maneuver plan", visible=False)
+            with self.plan_folder:
+                self.plan_text = gui.add_markdown("")
+                self.plan_image = gui.add_image(
+                    np.full((8, 8, 3), 255, np.uint8),
+                    format="png",
+                    label="|MGA| along the path (CSM blue, LM orange, limit red)",
+                )
             with gui.add_folder("Walk through the method"):
                 self.walk_text = gui.add_markdown(
                     "The 1969 procedure step by step, with this scenario's numbers and the "
@@ -163,17 +180,28 @@ class Session:
                     Choice.of_ints((1, 2)),
                     "mode 2: the attitude whose readings give the docked X axis",
                 )
+                c.dropdown(
+                    "lsq_attitudes",
+                    "Attitudes (least squares)",
+                    Choice.of_ints(LSQ_ATTITUDES),
+                    "least squares: how many attitudes are flown and read (3 to 6)",
+                )
             with gui.add_folder("Attitudes"):
                 c.dropdown(
                     "attitude",
                     "Show attitude",
-                    Choice.of_ints((1, 2, 3)),
-                    "the attitude at which the stack is drawn",
+                    Choice.of_ints(tuple(range(1, MAX_ATTITUDES + 1))),
+                    "the attitude at which the stack is drawn (4 to 6: least squares only)",
                 )
-                for j in (1, 2, 3):
-                    with gui.add_folder(
-                        f"Attitude {j} (CSM gimbals, deg)", expand_by_default=j == 1
-                    ):
+                self.attitude_folders = []
+                for j in range(1, MAX_ATTITUDES + 1):
+                    folder = gui.add_folder(
+                        f"Attitude {j} (CSM gimbals, deg)",
+                        expand_by_default=j == 1,
+                        visible=j <= 3,
+                    )
+                    self.attitude_folders.append(folder)
+                    with folder:
                         for g in ("iga", "mga", "oga"):
                             c.slider(f"{g}{j}")
             with gui.add_folder("Docking (deg)", expand_by_default=False):
@@ -240,11 +268,20 @@ class Session:
 
     def _enable(self, p: Params) -> None:
         """Controls that do nothing visible in this scenario are disabled."""
-        state = (p.desired_on, p.noise is Noise.GAUSSIAN, p.method is Method.MODE2)
+        state = (
+            p.desired_on,
+            p.noise is Noise.GAUSSIAN,
+            p.method is Method.MODE2,
+            p.attitude_count(),
+            p.lsq,
+        )
         if state == self._enabled:
             return
         self._enabled = state
-        desired, gauss, mode2 = state
+        desired, gauss, mode2, count, lsq = state
+        for j, folder in enumerate(self.attitude_folders, start=1):
+            folder.visible = j <= count
+        self.handles["lsq_attitudes"].disabled = not lsq
         for key in ("des_x", "des_y", "des_z"):
             self.handles[key].disabled = not desired
         self.handles["sigma"].disabled = not gauss
@@ -359,6 +396,9 @@ class Session:
 
     def _serve(self, action: Action | None) -> None:
         p = self.params()
+        if action is Action.PLAN:
+            self._plan(p)
+            p = self.params()
         if action is Action.RESEED:
             self.controls.bump("seed")
             p = p.with_(seed=p.seed + 1)
@@ -422,7 +462,7 @@ class Session:
         lm, label = self._lm_shown(shown, p)
         self.stack.show(
             shown,
-            p.attitude if step is None else step.attitude,
+            min(p.attitude, len(shown.readings.csm_gimbals)) if step is None else step.attitude,
             show_nb=p.show_nb,
             exaggeration=p.exaggeration,
             lm_platform=lm,
@@ -517,13 +557,36 @@ class Session:
             time.sleep(animations.FRAME_SECONDS)
 
     def _play(self, view: model.DockedView, p: Params) -> None:
-        """Animate the stack from attitude 1 to 2 (to 3), each leg about its own axis."""
+        """Animate the stack from attitude 1 to 2 (to 3, or to k for least squares), each leg
+        about its own axis."""
         r = view.readings
-        for b_csm, b_lm in self._paced(animations.maneuver(r, 2 if view.mode == 1 else 1)):
+        legs = len(r.csm_gimbals) - 1 if view.lsq_selected else 2 if view.mode == 1 else 1
+        for b_csm, b_lm in self._paced(animations.maneuver(r, legs)):
             self.stack.pose_stack(b_csm, b_lm)
         if not self.worker.busy():
             time.sleep(0.5)
         self._draw(view, p)  # back to the shown attitude, torque state and all
+
+    def _plan(self, p: Params) -> None:
+        """Plan from attitude 1 and set the attitudes through the controls (so validation,
+        the preset's "(custom)" and the next update behave as for a student's own values)."""
+        self.plan_folder.visible = True
+        self.plan_text.content = "planning ..."
+        try:
+            pv = planning.plan_for(p)
+        except ValueError as exc:
+            self.plan = None
+            self.plan_text.content = readout.plan_refused_markdown(str(exc))
+            self.plan_image.visible = False
+            return
+        self.plan = pv
+        for key, value in pv.changes.items():
+            self.handles[key].value = value
+        if p.method is Method.MODE2 and p.x_axis_attitude != 1:
+            self.handles["x_axis_attitude"].value = "1"  # the planner's mode 2 reads X at 1
+        self.plan_text.content = readout.plan_markdown(pv)
+        self.plan_image.image = planning.mga_image(pv)
+        self.plan_image.visible = True
 
     def _step_animation(self, view: model.DockedView, p: Params) -> None:
         """A maneuver step flies the stack there; the torque step torques the platform."""

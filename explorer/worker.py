@@ -25,6 +25,7 @@ class Action(Enum):
     EXPORT = "export"
     RESEED = "reseed"
     STEP = "step"
+    PLAN = "plan"
 
 
 class Worker:
