@@ -27,6 +27,43 @@ class Expected:
     residual_conventional: float
 
 
+def _flex(p: Params, k: int) -> np.ndarray:
+    """Flex at attitudes 1..k as the control's hint says: none, Y, Z, then Y, Z, Y."""
+    axes = [[0, 0, 0], [0, 1, 0], [0, 0, 1], [0, 1, 0], [0, 0, 1], [0, 1, 0]]
+    return np.array(axes[:k], float) * p.flex * DEG
+
+
+@dataclass
+class ExpectedLsq:
+    readings: sim.DockedReadings
+    lsq: solver.LeastSquaresSolution
+    residual: float
+
+
+def expected_lsq(p: Params) -> ExpectedLsq:
+    """The least-squares method on all ``p.lsq_attitudes`` attitudes, from the library alone."""
+    k = p.lsq_attitudes
+    r_csm = np.eye(3)
+    r_lm = solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG)
+    g = np.array([[getattr(p, f"{n}{j}") for n in ("iga", "mga", "oga")] for j in range(1, k + 1)])
+    r = sim.simulate_docked(
+        sim.nav_base_attitudes(g * DEG, r_csm),
+        refsmmat_csm=r_csm,
+        refsmmat_lm=r_lm,
+        refsmmat_lm_desired=r_csm,
+        misalignment=np.array([p.mis_x, p.mis_y, p.mis_z]) * DEG,
+        docking_index=p.docking_index * DEG,
+        flex=_flex(p, k),
+        quantize_readings=p.noise is Noise.CDU,
+        noise_sigma=p.sigma * ARCSEC if p.noise is Noise.GAUSSIAN else 0.0,
+        rng=np.random.default_rng(p.seed),
+    )
+    assert not p.desired_on  # the tests of least squares use the CSM's platform as desired
+    lsq = solver.docked_least_squares(r.csm_gimbals, r.lm_gimbals)
+    new = solver.torque_platform(r_lm, lsq.torquing)
+    return ExpectedLsq(r, lsq, float(solver.platform_error(new, r_csm)) / ARCSEC)
+
+
 def expected(p: Params) -> Expected:
     """The readings and both methods' answers for scenario ``p``, from the library alone."""
     r_csm = np.eye(3)  # the explorer's CSM platform is the inertial frame
@@ -93,7 +130,9 @@ def parse_readout(text: str) -> dict[str, tuple[float, ...]]:
             continue
         name = m["name"].lower()
         key = (
-            "eigen"
+            "lsq"
+            if name.startswith("least")
+            else "eigen"
             if name.startswith("eigen")
             else "conventional"
             if name.startswith("conv")

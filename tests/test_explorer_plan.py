@@ -1,0 +1,238 @@
+"""The explorer's "Plan maneuvers" button and its least-squares method, in-process.
+
+Expected values come from the simulator and the public solvers (``explorer_oracle``):
+the plan's path is flown again here with ``solver.simulate`` and its gimbals read by the
+simulator, independently of the planner and of the explorer's own path sampling.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+
+import numpy as np
+import pytest
+import viser
+from explorer_oracle import expected, expected_lsq, parse_readout, quat_matrix
+from scipy.spatial.transform import Rotation
+
+import solver
+from explorer import animations
+from explorer.params import SPECS, Method, Noise
+from explorer.presets import PRESET_NAMES
+from explorer.session import CUSTOM, Session
+from solver import ARCSEC, DEG
+from solver import simulate as sim
+
+ATOL_DEG = 6e-5  # the readout prints 4 decimals
+LIMIT_DEG = 70.0
+
+
+@pytest.fixture
+def server():
+    srv = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    yield srv
+    srv.stop()
+
+
+@pytest.fixture
+def session(server):
+    s = Session(server.gui, server.scene)
+    assert s.wait_idle()
+    yield s
+    s.close()
+
+
+def set_values(s: Session, **values: object) -> None:
+    for key, value in values.items():
+        if key in ("attitude", "x_axis_attitude", "lsq_attitudes"):
+            value = str(value)
+        if isinstance(value, Method | Noise):
+            value = value.value
+        s.handles[key].value = value
+    assert s.wait_idle()
+
+
+def flown_path_mga(s: Session, k: int, samples: int = 721) -> tuple[np.ndarray, np.ndarray]:
+    """|MGA| (deg) of the CSM and the LM along each single-axis maneuver between the
+    session's attitudes 1..k, flown and read by the simulator, ``(k - 1, samples)`` each."""
+    p = s.params()
+    g = np.array([[getattr(p, f"{n}{j}") for n in ("iga", "mga", "oga")] for j in range(1, k + 1)])
+    b = sim.nav_base_attitudes(g * DEG, np.eye(3))
+    r_lm = solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG)
+    csm, lm = [], []
+    for j in range(k - 1):
+        # B_{j+1} = B_j Rot(a, phi)^T: the rotation (inertial axis, angle) between the two.
+        rv = Rotation.from_matrix(b[j + 1].T @ b[j]).as_rotvec()
+        phi = float(np.linalg.norm(rv))
+        t = np.linspace(0.0, phi, samples)
+        path = sim.maneuver(
+            np.broadcast_to(b[j], (samples, 3, 3)),
+            np.broadcast_to(rv / phi, (samples, 1, 3)),
+            t[:, None],
+        )[:, 1]
+        r = sim.simulate_docked(
+            path[:, None],
+            refsmmat_csm=np.eye(3),
+            refsmmat_lm=r_lm,
+            misalignment=np.array([p.mis_x, p.mis_y, p.mis_z]) * DEG,
+            docking_index=p.docking_index * DEG,
+        )
+        csm.append(np.abs(r.csm_gimbals[:, 0, 1]) / DEG)
+        lm.append(np.abs(r.lm_gimbals[:, 0, 1]) / DEG)
+    return np.array(csm), np.array(lm)
+
+
+def plan_rows(text: str) -> list[tuple[float, float, float]]:
+    """(rotation, max |MGA| CSM, max |MGA| LM) of each maneuver row of the plan text."""
+    rows = re.findall(r"^\| \d to \d \| ([\d.]+) \| ([\d.]+) \| ([\d.]+) \| 70 \|$", text, re.M)
+    return [(float(a), float(b), float(c)) for a, b, c in rows]
+
+
+@pytest.mark.parametrize(
+    ("method", "k"), [(Method.MODE1, 3), (Method.LSQ, 5), (Method.MODE2, 2)], ids=str
+)
+def test_plan_sets_attitudes_whose_flown_path_keeps_mga_within_the_limit(session, method, k):
+    # A preset first: the plan's attitudes come through the controls, so it becomes "(custom)".
+    session.preset.value = PRESET_NAMES[0]  # nominal docking, exact readings
+    assert session.wait_idle()
+    set_values(session, method=method, docking_index=-2.0)
+    before = session.params()
+    session.request("plan")
+    assert session.wait_idle()
+    p = session.params()
+    assert session.preset.value == CUSTOM
+    assert (p.iga1, p.mga1, p.oga1) == (before.iga1, before.mga1, before.oga1)  # the start
+    assert any(getattr(p, f"iga{j}") != getattr(before, f"iga{j}") for j in range(2, k + 1))
+    csm, lm = flown_path_mga(session, k)
+    assert max(csm.max(), lm.max()) <= LIMIT_DEG
+    # The readout gives each maneuver's largest |MGA| of both IMUs, as flown.
+    rows = plan_rows(session.plan_text.content)
+    assert len(rows) == k - 1
+    for (phi, c, m), c_path, m_path in zip(rows, csm, lm, strict=True):
+        assert abs(c - c_path.max()) < 0.011 and abs(m - m_path.max()) < 0.011
+        assert 30.0 <= phi <= 150.0
+    # The plan's predicted error, as the public planner gives it for this start.
+    plan = solver.plan_docked_maneuvers(
+        np.array([p.iga1, p.mga1, p.oga1]) * DEG,
+        attitudes=k,
+        mode={Method.MODE1: 1, Method.MODE2: 2, Method.LSQ: "lsq"}[method],
+        docking_index=-2.0 * DEG,
+        refsmmat_lm=solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG),
+    )
+    shown = re.search(r"plan: \*\*([\d.]+) arcsec", session.plan_text.content)
+    assert shown is not None
+    assert float(shown[1]) == pytest.approx(plan.predicted_error / ARCSEC, abs=0.051)
+    assert session.plan_image.visible and session.plan_image.image.shape[0] > 100
+    # The scene and readout followed the new attitudes: exact readings, exact answer.
+    got = parse_readout(session.readout.content)
+    key = "lsq" if method is Method.LSQ else "eigen"
+    assert got[key][3] < 0.5  # arcsec
+
+
+def test_plan_without_misalignment_knowledge_still_solves_and_names_it(session):
+    set_values(session, mis_x=2.0, mis_y=0.0, mis_z=0.0)
+    session.request("plan")
+    assert session.wait_idle()
+    csm, lm = flown_path_mga(session, 3)
+    assert csm.max() <= LIMIT_DEG
+    assert lm.max() <= LIMIT_DEG + 2.0  # the LM's MGA flown is off the plan's by <= 2 deg
+    assert "cannot know the navigation-base misalignment" in session.plan_text.content
+    exp = expected(session.params())
+    got = parse_readout(session.readout.content)
+    assert exp.eigen is not None
+    np.testing.assert_allclose(got["eigen"][:3], exp.eigen.torquing / DEG, atol=ATOL_DEG)
+
+
+def test_plan_from_a_start_beyond_the_limit_is_refused_and_changes_nothing(session):
+    set_values(session, mga1=80.0)
+    before = session.params()
+    session.request("plan")
+    assert session.wait_idle()
+    assert "No maneuver plan" in session.plan_text.content
+    assert "max_mga" in session.plan_text.content
+    assert session.params() == before
+    assert session.last_error is None
+
+
+def test_least_squares_readout_matches_the_solver(session, monkeypatch):
+    set_values(session, method=Method.LSQ, lsq_attitudes=5, noise=Noise.CDU, exaggeration=1.0)
+    exp = expected_lsq(session.params())
+    got = parse_readout(session.readout.content)
+    np.testing.assert_allclose(got["lsq"][:3], exp.lsq.torquing / DEG, atol=ATOL_DEG)
+    np.testing.assert_allclose(got["lsq"][3], exp.residual, atol=0.06)
+    # CDU-quantized readings: small, and within 3 sigma of the predicted error.
+    assert got["lsq"][3] < 3 * exp.lsq.predicted_error / ARCSEC < 100
+    # Mode 1 on attitudes 1-3 is shown beside it, as the oracle computes it.
+    mode1 = expected(session.params())
+    assert mode1.eigen is not None
+    np.testing.assert_allclose(got["eigen"][:3], mode1.eigen.torquing / DEG, atol=ATOL_DEG)
+    # The predicted error (drawn once the controls rest) is least squares' own.
+    assert session.wait_idle()
+    deadline = time.monotonic() + 10.0  # not a timing test: the rest wait, generously bounded
+    while "least squares over 5 attitudes: **" not in session.readout.content:
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    m = re.search(r"least squares over 5 attitudes: \*\*([\d.]+) arcsec", session.readout.content)
+    assert m is not None
+    assert float(m[1]) == pytest.approx(exp.lsq.predicted_error / ARCSEC, abs=0.051)
+    # The eigen result triad is where the least-squares angles torque the LM platform.
+    node = session.stack.eigen_result
+    torqued = solver.torque_platform(exp.readings.refsmmat_lm, exp.lsq.torquing)
+    np.testing.assert_allclose(quat_matrix(np.array(node.wxyz)), torqued.T, atol=1e-6)
+    # Attitudes 4 and 5 are shown, 6 is not; Play flies through all five.
+    assert [f.visible for f in session.attitude_folders] == [True] * 5 + [False]
+    monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
+    seen = []
+    original = session.stack.pose_stack
+
+    def spy(b_csm, b_lm):
+        seen.append(b_csm.copy())
+        original(b_csm, b_lm)
+
+    monkeypatch.setattr(session.stack, "pose_stack", spy)
+    session.request("play")
+    assert session.wait_idle()
+    att = exp.readings.csm_attitudes
+    for j in range(1, 5):
+        assert any(np.allclose(b, att[j], atol=1e-9) for b in seen), j
+
+
+def test_least_squares_on_exact_readings_is_exact(session):
+    set_values(session, method=Method.LSQ, lsq_attitudes=4, noise=Noise.NONE)
+    got = parse_readout(session.readout.content)
+    exp = expected_lsq(session.params())
+    assert exp.residual < 1e-3
+    assert got["lsq"][3] < 0.05
+    np.testing.assert_allclose(got["lsq"][:3], exp.readings.true_torquing / DEG, atol=ATOL_DEG)
+
+
+def test_mode1_hides_the_extra_attitudes(session):
+    assert [f.visible for f in session.attitude_folders] == [True] * 3 + [False] * 3
+    assert session.handles["lsq_attitudes"].disabled
+    assert "Least squares" not in session.readout.content
+
+
+def test_hostile_values_for_the_new_controls(session):
+    set_values(session, method=Method.LSQ)
+    for bad in ("7", "2", "1e9", "5; drop", "x" * 10_000):
+        session.handles["lsq_attitudes"].value = bad
+        assert session.wait_idle()
+        assert session.params().lsq_attitudes == 5
+    assert "not one of the options" in session.readout.content
+    session.handles["iga5"].value = float("nan")
+    assert session.wait_idle()
+    assert session.params().iga5 == 19.0
+    session.handles["mga6"].value = 1e9
+    assert session.wait_idle()
+    assert session.params().mga6 == SPECS["mga6"].hi
+    session.handles["attitude"].value = "9"
+    assert session.wait_idle()
+    assert session.params().attitude == 1
+    # An attitude beyond the method's count is drawn at the last one there is.
+    set_values(session, method=Method.MODE1, attitude=6)
+    assert session.last_error is None
+    exp = expected(session.params())
+    np.testing.assert_allclose(
+        quat_matrix(np.array(session.stack.csm.wxyz)), exp.readings.csm_attitudes[2].T, atol=1e-6
+    )
