@@ -143,7 +143,7 @@ def mga_image(view: PlanView) -> npt.NDArray[np.uint8]:
         img[TOP : TOP + HEIGHT, x] = GRID_INK
         label = str(j + 1)
         accuracy_map._text(img, label, x - accuracy_map._width(label) // 2, TOP + HEIGHT + 6)
-    accuracy_map._text(img, "deg", 1, TOP + HEIGHT + 6)
+    accuracy_map._text(img, "deg", 1, TOP + HEIGHT - 24)
     img[TOP + HEIGHT, LEFT : LEFT + WIDTH] = accuracy_map.INK
     img[TOP : TOP + HEIGHT + 1, LEFT - 1] = accuracy_map.INK
     limit = view.plan.max_mga_limit / DEG

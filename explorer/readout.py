@@ -606,12 +606,13 @@ def plan_markdown(view: PlanView) -> str:
         )
     start = _gimbals(plan.csm_gimbals[0])
     lines = [
-        f"**Maneuver plan** for {method}, from attitude 1 ({start}); attitudes 2 to {k} are "
-        f"set to it. |MGA| of both IMUs stays within {limit:.0f} deg all along the maneuvers "
-        f"(the LM's through the nominal docking, docking index {p.docking_index:+.1f} deg, "
-        "and the LM platform as set).",
+        f"**Maneuver plan** for {method}, from attitude 1 ({start}): attitudes 2 to {k} are "
+        "set to it. The LM's gimbals follow from the nominal docking (docking index "
+        f"{p.docking_index:+.1f} deg) and the LM platform as set.",
         "",
-        "| maneuver | rotation, deg | max \\|MGA\\| CSM, deg | max \\|MGA\\| LM, deg | limit, deg |",
+        f"Largest |MGA| along each maneuver, deg (limit {limit:.0f}, both IMUs):",
+        "",
+        "| maneuver | phi, deg | CSM | LM | limit |",
         "|:--|--:|--:|--:|--:|",
     ]
     for j, ((c, m), phi) in enumerate(zip(view.leg_max_deg(), plan.phi, strict=True)):

@@ -147,7 +147,7 @@ class Session:
                 self.plan_image = gui.add_image(
                     np.full((8, 8, 3), 255, np.uint8),
                     format="png",
-                    label="|MGA| along the path (CSM blue, LM orange, limit red)",
+                    label="|MGA| along the path, attitude by attitude (CSM blue, LM orange, limit red)",
                 )
             with gui.add_folder("Walk through the method"):
                 self.walk_text = gui.add_markdown(

@@ -194,3 +194,34 @@ def test_explorer_in_headless_chromium(app):
             browser.close()
     for width, height in SIZES:
         assert (DOCS / f"explorer-{width}x{height}.png").stat().st_size > 20_000
+
+
+def test_plan_maneuvers_in_headless_chromium(app):
+    """The "Plan maneuvers" button from the page: the attitudes change to the plan's and stay
+    (the page does not snap them to the sliders' steps), the plan and its |MGA| plot show."""
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        try:
+            page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
+            page.goto(f"http://127.0.0.1:{app.port}")
+            page.wait_for_selector("text=Torquing angles", timeout=60_000)
+            session = next(iter(app.sessions.values()))
+            assert session.wait_idle()
+            for close in page.locator("button.mantine-Notification-closeButton").all():
+                close.click()
+            page.get_by_role("button", name="Plan maneuvers").click()
+            assert wait_until(lambda: session.plan is not None)
+            assert session.wait_idle(30)
+            plan = session.plan
+            assert plan is not None
+            body = page.locator("body")
+            assert wait_until(lambda: "Largest |MGA| along each maneuver" in body.inner_text())
+            page.get_by_text("|MGA| along the path").last.scroll_into_view_if_needed()
+            time.sleep(RENDER_SECONDS)
+            page.screenshot(path=str(DOCS / "explorer-plan.png"))
+            p = session.params()
+            for key, value in plan.changes.items():
+                assert getattr(p, key) == value, key
+        finally:
+            browser.close()
+    assert (DOCS / "explorer-plan.png").stat().st_size > 20_000
