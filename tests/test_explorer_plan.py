@@ -7,6 +7,7 @@ simulator, independently of the planner and of the explorer's own path sampling.
 
 from __future__ import annotations
 
+import json
 import re
 import time
 
@@ -17,6 +18,7 @@ from explorer_oracle import expected, expected_lsq, parse_readout, quat_matrix
 from scipy.spatial.transform import Rotation
 
 import solver
+import solver.cli
 from explorer import animations
 from explorer.params import SPECS, Method, Noise
 from explorer.presets import PRESET_NAMES
@@ -235,4 +237,24 @@ def test_hostile_values_for_the_new_controls(session):
     exp = expected(session.params())
     np.testing.assert_allclose(
         quat_matrix(np.array(session.stack.csm.wxyz)), exp.readings.csm_attitudes[2].T, atol=1e-6
+    )
+
+
+def test_least_squares_export_is_what_imu_solve_reads(session, tmp_path, capsys):
+    set_values(session, method=Method.LSQ, lsq_attitudes=4)
+    session.request("export")
+    assert session.wait_idle()
+    doc = json.loads(session.export_text.content.split("```json\n")[1].split("```")[0])
+    assert doc["mode"] == "lsq"
+    exp = expected_lsq(session.params())
+    csm = np.round(exp.readings.csm_gimbals / DEG, 2)
+    lm = np.round(exp.readings.lm_gimbals / DEG, 2)
+    np.testing.assert_array_equal(doc["csm_gimbals_deg"], csm)
+    path = tmp_path / "readings.json"
+    path.write_text(json.dumps(doc))
+    assert solver.cli.main(["docked", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    ref = solver.docked_least_squares(csm * DEG, lm * DEG)
+    np.testing.assert_allclose(
+        [out["torquing_deg"][k] for k in "xyz"], ref.torquing / DEG, atol=1e-6
     )
