@@ -258,3 +258,16 @@ def test_least_squares_export_is_what_imu_solve_reads(session, tmp_path, capsys)
     np.testing.assert_allclose(
         [out["torquing_deg"][k] for k in "xyz"], ref.torquing / DEG, atol=1e-6
     )
+
+
+def test_mode2_plan_reads_the_x_axis_at_attitude_1(session):
+    set_values(session, method=Method.MODE2, x_axis_attitude=2, mis_y=0.0, mis_z=0.0)
+    session.request("plan")
+    assert session.wait_idle()
+    p = session.params()
+    assert p.x_axis_attitude == 1  # what the planner's mode 2 is for
+    assert "mode 2 (the docked X axis at attitude 1)" in session.plan_text.content
+    exp = expected(p)
+    got = parse_readout(session.readout.content)
+    assert exp.eigen is not None
+    np.testing.assert_allclose(got["eigen"][:3], exp.eigen.torquing / DEG, atol=ATOL_DEG)
