@@ -53,6 +53,12 @@ class PlanView:
             out |= {f"iga{j + 1}": iga % 360.0, f"mga{j + 1}": mga, f"oga{j + 1}": oga % 360.0}
         return out
 
+    @property
+    def start(self) -> dict[str, float]:
+        """The slider values of attitude 1 the plan started from."""
+        p = self.params
+        return {"iga1": p.iga1, "mga1": p.mga1, "oga1": p.oga1}
+
     def leg_max_deg(self) -> list[tuple[float, float]]:
         """The largest |MGA| of the CSM and of the LM along each maneuver, deg."""
         return [

@@ -589,8 +589,9 @@ def walk_markdown(view: DockedView, index: int) -> str:
 # "Plan maneuvers" ---------------------------------------------------------------------------
 
 
-def plan_markdown(view: PlanView) -> str:
-    """The plan: per maneuver its rotation and the largest |MGA| of both IMUs along it."""
+def plan_markdown(view: PlanView, *, stale: bool = False) -> str:
+    """The plan: per maneuver its rotation and the largest |MGA| of both IMUs along it;
+    ``stale``: the scenario's attitudes or method have changed since."""
     plan, p = view.plan, view.params
     limit = plan.max_mga_limit / DEG
     k = plan.csm_gimbals.shape[0]
@@ -606,6 +607,15 @@ def plan_markdown(view: PlanView) -> str:
         )
     start = _gimbals(plan.csm_gimbals[0])
     lines = [
+        *(
+            [
+                "*The attitudes or the method have changed since this plan; press Plan "
+                "maneuvers again for a new one.*",
+                "",
+            ]
+            if stale
+            else []
+        ),
         f"**Maneuver plan** for {method}, from attitude 1 ({start}): attitudes 2 to {k} are "
         "set to it. The LM's gimbals follow from the nominal docking (docking index "
         f"{p.docking_index:+.1f} deg) and the LM platform as set.",

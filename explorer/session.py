@@ -414,6 +414,7 @@ class Session:
         if view.eigen is not None:
             self.good_view = view
         self._enable(p)
+        self._plan_staleness(p)
         if self.star_params is None or any(
             getattr(self.star_params, k) != getattr(p, k) for k in STAR_KEYS
         ):
@@ -587,6 +588,18 @@ class Session:
         self.plan_text.content = readout.plan_markdown(pv)
         self.plan_image.image = planning.mga_image(pv)
         self.plan_image.visible = True
+
+    def _plan_staleness(self, p: Params) -> None:
+        """Say so above the last plan once the attitudes (or the method) differ from it."""
+        pv = self.plan
+        if pv is None:
+            return
+        same = planning.plan_mode(p) == planning.plan_mode(pv.params) and all(
+            getattr(p, key) == value for key, value in {**pv.changes, **pv.start}.items()
+        )
+        text = readout.plan_markdown(pv, stale=not same)
+        if self.plan_text.content != text:
+            self.plan_text.content = text
 
     def _step_animation(self, view: model.DockedView, p: Params) -> None:
         """A maneuver step flies the stack there; the torque step torques the platform."""

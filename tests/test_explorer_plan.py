@@ -271,3 +271,11 @@ def test_mode2_plan_reads_the_x_axis_at_attitude_1(session):
     got = parse_readout(session.readout.content)
     assert exp.eigen is not None
     np.testing.assert_allclose(got["eigen"][:3], exp.eigen.torquing / DEG, atol=ATOL_DEG)
+
+
+def test_the_plan_says_when_the_attitudes_have_changed_since(session):
+    session.request("plan")
+    assert session.wait_idle()
+    assert "changed since this plan" not in session.plan_text.content
+    set_values(session, iga2=10.0)
+    assert "changed since this plan" in session.plan_text.content
