@@ -44,7 +44,7 @@ LEGEND = "\n".join(
         "turned as the stable members are in inertial space",
         "- **desired** (dark grey triad): where the LM platform should end up",
         "- **eigen result** (teal triad): where the eigen vector solution torques the LM platform",
-        "- **conventional result** (crimson triad): where the conventional transfer torques it",
+        "- **conventional result** (pink triad): where the conventional transfer torques it",
         "- **RV1** violet, **RV2** orange: the eigen axes through the stack as the CSM "
         "measures them (thick) and as the LM does (thin, pale); they coincide unless the "
         "tunnel flexes",
@@ -86,7 +86,7 @@ STARS_INTRO = (
 
 STARS_LEGEND = "\n".join(
     [
-        "- **present platform**: triad X red, Y green, Z blue, before torquing",
+        "- **present platform**: triad X red, Y green, Z blue (before, or after *Torque*, as the readout says)",
         "- **desired platform**: dark grey triad",
         "- **catalogue** line of sight: deep blue, labelled with the star",
         "- **as sighted**: orange, the sighting read as if the platform were where it should "
@@ -563,7 +563,9 @@ def walk_markdown(view: DockedView, index: int) -> str:
             f"platform: R{step.index} = SMNB{step.index}^T SMNB{step.index + 1} (eqs {eq_r[0]} "
             f"CSM, {eq_r[1]} LM). Its axis RV{step.index} = Unit[S32, S13, S21] of S = R^T - R "
             "(eqs 3-4 CSM, 6-7 LM) is the same inertial axis seen from each platform, whatever "
-            "the docking: that is the whole trick.",
+            "the docking: that is the whole trick. Its two sets of numbers below differ "
+            "because each platform has its own axes; the two turned into inertial space agree "
+            "(the strong and pale arrows in the scene coincide).",
             "",
         ]
         for v in (0, 1):
@@ -653,7 +655,7 @@ def walk_markdown(view: DockedView, index: int) -> str:
                 f"deg, {view.residual_eigen:.1f} arcsec in all (teal triad; the dark grey one is "
                 "the REFSMMAT its P52 had put it on).",
                 "",
-                f"The conventional transfer would turn it {conv:.1f} arcsec (crimson triad). The "
+                f"The conventional transfer would turn it {conv:.1f} arcsec (pink triad). The "
                 "readings cannot say which is right: see the readout.",
             ]
         )
@@ -663,7 +665,7 @@ def walk_markdown(view: DockedView, index: int) -> str:
             f"It lands {view.residual_eigen:.1f} arcsec from the desired platform (teal triad "
             "on the dark grey one).",
             "",
-            f"The conventional transfer would have left it {conv:.1f} arcsec off (crimson "
+            f"The conventional transfer would have left it {conv:.1f} arcsec off (pink "
             "triad): it assumes the nominal docking, the eigen vector method never uses it.",
         ]
     )

@@ -44,7 +44,7 @@ RV1_CSM, RV1_LM = (110, 50, 220), (190, 170, 250)  # violet, pale violet
 RV2_CSM, RV2_LM = (225, 110, 0), (255, 195, 110)  # orange, pale orange
 DESIRED = (70, 70, 70)  # dark grey
 EIGEN_RESULT = (0, 150, 160)  # teal
-CONVENTIONAL_RESULT = (200, 0, 70)  # crimson
+CONVENTIONAL_RESULT = (200, 0, 70)  # pink on screen (crimson, lit)
 CATALOG_LINE = (20, 40, 200)  # deep blue
 SIGHTED_LINE = (230, 90, 0)  # orange
 DIM = (200, 200, 200)  # a walk-through step's objects that are not the point
@@ -352,10 +352,10 @@ class StackScene:
         axes = {"csm": view.axes_csm, "lm": view.axes_lm}
         for name in self.eigen:
             vectors = axes[name.split("_")[1]]
-            if vectors is None or (view.mode == 2 and name.startswith("rv2") and not flown):
-                shown.discard(name)  # mode 2's second axis is the docked X axis, not drawn
+            if vectors is None:
+                shown.discard(name)
                 continue
-            if name.startswith("rv2"):  # flown: the docked X axis, drawn as measured
+            if name.startswith("rv2"):  # mode 2's second axis is the docked X axis
                 who = name.split("_")[1].upper()
                 self._text(
                     self.eigen_labels[name],

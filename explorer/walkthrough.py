@@ -58,7 +58,7 @@ def steps(mode: int) -> tuple[Step, ...]:
             Step(Kind.AXIS, 3, _PLATFORMS | {"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"}, 2),
         ]
     else:
-        out.append(Step(Kind.XAXIS, 2, _PLATFORMS | {"rv1_csm", "rv1_lm"}, 2))
+        out.append(Step(Kind.XAXIS, 2, _PLATFORMS | {"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"}, 2))
     last = 3 if mode == 1 else 2
     axes = frozenset({"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"})
     out += [

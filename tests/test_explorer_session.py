@@ -235,7 +235,7 @@ def test_torque_with_the_conventional_method_leaves_the_misalignment(session, mo
     assert re.search(
         r"torqued by the conventional transfer; it is 10800\.0 arcsec", session.readout.content
     )
-    # Drawn exaggerated, it sits on the crimson triad: turned 10 times as far.
+    # Drawn exaggerated, it sits on the pink triad: turned 10 times as far.
     set_values(session, exaggeration=10.0)
     shown = quat_matrix(np.asarray(session.stack.lm_platform.wxyz)).T
     assert solver.platform_error(shown, r.refsmmat_lm_desired) / DEG == pytest.approx(
@@ -518,9 +518,8 @@ def test_walk_through_shows_each_step_with_the_solvers_numbers(session, monkeypa
         texts.append(text)
         # Only the step's objects are drawn.
         for name, node in session.stack.objects.items():
-            assert node.visible == (
-                name in tour[i].objects and not (mode == 2 and name.startswith("rv2"))
-            ), (i, name)
+            # (mode 2's second axis, rv2, is the docked X axis, drawn where a step uses it)
+            assert node.visible == (name in tour[i].objects), (i, name)
     joined = "\n".join(texts)
     for eq in ("eq 1", "eqs 2a", "eq 17", "eqs 8-9", "eqs 10-11", "eq 12", "eqs 13-16"):
         assert eq in joined, eq
