@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 import pytest
-import viser
+from explorer_controls import set_values
 from explorer_oracle import expected, expected_lsq, parse_readout, quat_matrix
 from scipy.spatial.transform import Rotation
 
@@ -28,31 +28,6 @@ from solver import simulate as sim
 
 ATOL_DEG = 6e-5  # the readout prints 4 decimals
 LIMIT_DEG = 70.0
-
-
-@pytest.fixture
-def server():
-    srv = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    yield srv
-    srv.stop()
-
-
-@pytest.fixture
-def session(server):
-    s = Session(server.gui, server.scene)
-    assert s.wait_idle()
-    yield s
-    s.close()
-
-
-def set_values(s: Session, **values: object) -> None:
-    for key, value in values.items():
-        if key in ("attitude", "x_axis_attitude", "lsq_attitudes"):
-            value = str(value)
-        if isinstance(value, Method | Noise):
-            value = value.value
-        s.handles[key].value = value
-    assert s.wait_idle()
 
 
 def flown_path_mga(s: Session, k: int, samples: int = 721) -> tuple[np.ndarray, np.ndarray]:

@@ -6,11 +6,10 @@ from __future__ import annotations
 import json
 import re
 import threading
-from enum import Enum
 
 import numpy as np
 import pytest
-import viser
+from explorer_controls import set_values
 from explorer_oracle import expected, parse_readout, quat_matrix
 
 import solver
@@ -23,32 +22,6 @@ from explorer.session import Session
 from solver import ARCSEC, DEG
 
 ATOL_DEG = 6e-5  # the readout prints 4 decimals
-
-
-@pytest.fixture
-def server():
-    srv = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    yield srv
-    srv.stop()
-
-
-@pytest.fixture
-def session(server):
-    s = Session(server.gui, server.scene)
-    assert s.wait_idle()
-    yield s
-    s.close()
-
-
-def set_values(s: Session, **values: object) -> None:
-    for key, value in values.items():
-        handle = s.handles[key]
-        if key in ("attitude", "x_axis_attitude"):
-            value = str(value)
-        if isinstance(value, Enum):
-            value = value.value  # the dropdown's label
-        handle.value = value
-    assert s.wait_idle()
 
 
 def assert_readout_matches(s: Session) -> None:
