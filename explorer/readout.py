@@ -622,19 +622,15 @@ def walk_markdown(view: DockedView, index: int) -> str:
     e = view.eigen
     assert e is not None
     x, y, z = (float(v) / DEG for v in e.torquing)
-    if step.kind is Kind.ANGLES and view.truth is None:
-        return "\n".join(
-            [
-                head + "The torquing angles are the gimbal angles of A (eqs 13-16, the "
-                "inverse of eq 1): Y (IN) first, then Z (MI), then X (OT).",
-                "",
-                f"Y = {y:+.4f} deg, Z = {z:+.4f} deg, X = {x:+.4f} deg",
-                "",
-                NO_TRUTH,
-            ]
-        )
     if step.kind is Kind.ANGLES:
-        assert view.truth is not None
+        if view.truth is None:
+            truth = NO_TRUTH
+        else:
+            tx, ty, tz = (float(v) / DEG for v in view.truth)
+            truth = (
+                f"The true angles are Y = {ty:+.4f}, Z = {tz:+.4f}, X = {tx:+.4f} deg: "
+                "the difference is the readings' error."
+            )
         return "\n".join(
             [
                 head + "The torquing angles are the gimbal angles of A (eqs 13-16, the "
@@ -642,9 +638,7 @@ def walk_markdown(view: DockedView, index: int) -> str:
                 "",
                 f"Y = {y:+.4f} deg, Z = {z:+.4f} deg, X = {x:+.4f} deg",
                 "",
-                f"The true angles are Y = {float(view.truth[1]) / DEG:+.4f}, Z = "
-                f"{float(view.truth[2]) / DEG:+.4f}, X = {float(view.truth[0]) / DEG:+.4f} deg: "
-                "the difference is the readings' error.",
+                truth,
             ]
         )
     conv = view.residual_conventional

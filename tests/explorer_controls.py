@@ -17,3 +17,16 @@ def set_values(s: Session, **values: object) -> None:
             value = value.value  # the dropdown's label
         s.handles[key].value = value
     assert s.wait_idle()
+
+
+def record_stack_poses(s: Session, monkeypatch) -> list:
+    """From now on, every CSM attitude the tab draws the stack at (the list fills as it plays)."""
+    seen: list = []
+    original = s.stack.pose_stack
+
+    def spy(b_csm, b_lm):
+        seen.append(b_csm.copy())
+        original(b_csm, b_lm)
+
+    monkeypatch.setattr(s.stack, "pose_stack", spy)
+    return seen

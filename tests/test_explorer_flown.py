@@ -14,7 +14,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import viser
 from explorer_oracle import expected, parse_readout, quat_matrix
 
 import solver
@@ -22,7 +21,6 @@ import solver.cli
 from explorer import animations
 from explorer.params import METHODS
 from explorer.presets import APOLLO16, FLOWN
-from explorer.session import Session
 from solver import ARCSEC, DEG, accuracy
 from solver.jsonio import read_docked, read_options
 
@@ -44,21 +42,12 @@ def oracle():
     return {"csm": csm, "lm": lm, "eigen": eigen, "conventional": conv, "index": index}
 
 
-@pytest.fixture(scope="module")
-def server():
-    srv = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    yield srv
-    srv.stop()
-
-
 @pytest.fixture
-def session(server):
-    s = Session(server.gui, server.scene)
-    assert s.wait_idle()
-    s.preset.value = APOLLO16
-    assert s.wait_idle()
-    yield s
-    s.close()
+def session(session):
+    """conftest's tab, on the Apollo 16 preset."""
+    session.preset.value = APOLLO16
+    assert session.wait_idle()
+    return session
 
 
 def turned_arcsec(torquing: np.ndarray) -> float:

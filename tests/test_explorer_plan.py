@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 import pytest
-from explorer_controls import set_values
+from explorer_controls import record_stack_poses, set_values
 from explorer_oracle import expected, expected_lsq, parse_readout, quat_matrix
 from scipy.spatial.transform import Rotation
 
@@ -160,14 +160,7 @@ def test_least_squares_readout_matches_the_solver(session, monkeypatch):
     # Attitudes 4 and 5 are shown, 6 is not; Play flies through all five.
     assert [f.visible for f in session.attitude_folders] == [True] * 5 + [False]
     monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
-    seen = []
-    original = session.stack.pose_stack
-
-    def spy(b_csm, b_lm):
-        seen.append(b_csm.copy())
-        original(b_csm, b_lm)
-
-    monkeypatch.setattr(session.stack, "pose_stack", spy)
+    seen = record_stack_poses(session, monkeypatch)
     session.request("play")
     assert session.wait_idle()
     att = exp.readings.csm_attitudes

@@ -9,7 +9,7 @@ import threading
 
 import numpy as np
 import pytest
-from explorer_controls import set_values
+from explorer_controls import record_stack_poses, set_values
 from explorer_oracle import expected, parse_readout, quat_matrix
 
 import solver
@@ -222,14 +222,7 @@ def test_torque_with_the_conventional_method_leaves_the_misalignment(session, mo
 def test_play_maneuver_turns_about_the_axes_and_returns(session, monkeypatch):
     monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.3)
     r = expected(session.params()).readings
-    seen = []
-    original = session.stack.pose_stack
-
-    def spy(b_csm, b_lm):
-        seen.append(b_csm.copy())
-        original(b_csm, b_lm)
-
-    monkeypatch.setattr(session.stack, "pose_stack", spy)
+    seen = record_stack_poses(session, monkeypatch)
     session.request("play")
     assert session.wait_idle()
     assert len(seen) > 10

@@ -78,6 +78,13 @@ def rotations(draw: st.DrawFn, optional: bool = True) -> object:
     return m
 
 
+def refsmmat_pair(data: st.DataObject, lm: str = "refsmmat_lm_desired") -> dict[str, object]:
+    """Half the time, the REFSMMAT pair (each a rotation, a batch, spoiled, or missing)."""
+    if not data.draw(st.booleans()):
+        return {}
+    return {"refsmmat_csm": data.draw(rotations()), lm: data.draw(rotations())}
+
+
 def scalars(*good: object) -> st.SearchStrategy[object]:
     bad = [-1.0, np.nan, np.inf, 1e308, 10**400, True, "x", None, np.array([1.0, 2.0]), 1j]
     return st.sampled_from([*good, *bad, np.float64(1e-4), np.array(1e-5), 3])
@@ -121,11 +128,7 @@ def finite_where_valid(sol, *fields: str) -> None:
 )
 def test_docked_torquing_angles(tail, data, mode, xatt, err, oi, details):
     kw = {"mode": mode, "x_axis_attitude": xatt, "reading_error": err, "on_invalid": oi}
-    if data.draw(st.booleans()):
-        kw |= {
-            "refsmmat_csm": data.draw(rotations()),
-            "refsmmat_lm_desired": data.draw(rotations()),
-        }
+    kw |= refsmmat_pair(data)
     csm, lm = data.draw(gimbals(tail)), data.draw(gimbals(tail))
     sol = call(solver.docked_torquing_angles, csm, lm, details=details, **kw)
     if sol is not None:
@@ -137,11 +140,7 @@ def test_docked_torquing_angles(tail, data, mode, xatt, err, oi, details):
 def test_predicted_docked_error_and_jacobian(data, mode, xatt, noise):
     tail = data.draw(st.sampled_from([(3, 3), (2, 3)]))
     kw = {"mode": mode, "x_axis_attitude": xatt}
-    if data.draw(st.booleans()):
-        kw |= {
-            "refsmmat_csm": data.draw(rotations()),
-            "refsmmat_lm_desired": data.draw(rotations()),
-        }
+    kw |= refsmmat_pair(data)
     csm, lm = data.draw(gimbals(tail)), data.draw(gimbals(tail))
     pred = call(solver.predicted_docked_error, csm, lm, noise=noise, **kw)
     if pred is not None:
@@ -233,11 +232,7 @@ def test_building_blocks(data):
 def test_docked_least_squares(data, x_axes, noise, oi):
     k = data.draw(st.sampled_from([2, 3, 4, 5]))
     kw = {"x_axis_attitudes": x_axes, "noise": noise, "on_invalid": oi}
-    if data.draw(st.booleans()):
-        kw |= {
-            "refsmmat_csm": data.draw(rotations()),
-            "refsmmat_lm_desired": data.draw(rotations()),
-        }
+    kw |= refsmmat_pair(data)
     csm, lm = data.draw(gimbals((k, 3))), data.draw(gimbals((k, 3)))
     sol = call(solver.docked_least_squares, csm, lm, **kw)
     if sol is not None:
@@ -257,8 +252,7 @@ def test_docked_least_squares(data, x_axes, noise, oi):
 def test_plan_docked_maneuvers(data, attitudes, mode, max_mga, index):
     start = data.draw(gimbals((3,)))
     kw = {"attitudes": attitudes, "mode": mode, "max_mga": max_mga, "docking_index": index}
-    if data.draw(st.booleans()):
-        kw |= {"refsmmat_csm": data.draw(rotations()), "refsmmat_lm": data.draw(rotations())}
+    kw |= refsmmat_pair(data, "refsmmat_lm")
     plan = call(solver.plan_docked_maneuvers, start, **kw)
     if plan is not None:
         assert np.isfinite(plan.predicted_error) and plan.max_mga <= plan.max_mga_limit + 1e-9
