@@ -1,9 +1,16 @@
-"""Shared test setup: seeded generators and hypothesis profiles."""
+"""Shared test setup: seeded generators, hypothesis profiles, the browser and the markers.
+
+Markers (registered in pyproject.toml): ``browser`` marks every test that drives a real
+Chromium (any test using the ``browser`` fixture gets it), ``slow`` the tests that take
+more than about ten seconds.  The contributors' fast loop is
+``uv run pytest -m "not browser and not slow"``.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers.browser import Screenshots, launched, require_chromium
 from hypothesis import HealthCheck, settings
 
 settings.register_profile(
@@ -37,3 +44,44 @@ def session(server):
     assert s.wait_idle()
     yield s
     s.close()
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--update-screenshots",
+        action="store_true",
+        help="write the browser tests' screenshots into docs/ (a plain run never touches docs/)",
+    )
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    for item in items:
+        if "browser" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.browser)
+
+
+@pytest.fixture
+def app():
+    """The whole explorer app (``imu-explorer``) on a free loopback port."""
+    from explorer.app import App
+
+    a = App("127.0.0.1", 0)
+    yield a
+    a.stop()
+
+
+@pytest.fixture(scope="session")
+def chromium_executable() -> str:
+    """The Chromium found (see helpers.browser); skips, or fails with IMU_REQUIRE_BROWSER=1."""
+    return require_chromium()
+
+
+@pytest.fixture
+def browser(chromium_executable):
+    """A headless Chromium (playwright), closed after the test."""
+    yield from launched(chromium_executable)
+
+
+@pytest.fixture
+def screenshots(request) -> Screenshots:
+    return Screenshots(update_docs=request.config.getoption("--update-screenshots"))

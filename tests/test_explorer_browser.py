@@ -3,41 +3,24 @@
 The default page teaches its point (the conventional residual is at least 10 times the
 eigen residual, read from the page), the tab is titled with the app's name, the legend
 is there, the tabs switch what is drawn, the walk-through steps run, and the torqued
-platform survives Play.  Screenshots go to docs/ (the README shows them) at three
-window sizes and one per walk-through step.
+platform survives Play.  Screenshots are taken at three window sizes and one per
+walk-through step (``pytest --update-screenshots`` writes them into docs/ for the README).
 """
 
 from __future__ import annotations
 
 import re
-import shutil
 import time
-from pathlib import Path
 
 import numpy as np
-import pytest
 from explorer_oracle import expected, quat_matrix
-from playwright.sync_api import sync_playwright
+from helpers.browser import RENDER_SECONDS, wait_until
 
 from explorer import readout
-from explorer.app import App
 from explorer.walkthrough import steps
 from solver import DEG
 
-CHROMIUM = "/usr/bin/chromium"
-ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--enable-unsafe-swiftshader",
-    "--no-first-run",
-    "--disable-component-update",
-    "--disable-sync",
-]
-DOCS = Path(__file__).resolve().parents[1] / "docs"
 SIZES = ((1280, 800), (1024, 700), (800, 600))
-RENDER_SECONDS = 2.5  # software WebGL draws a few frames a second
 NUMBER = r"([-+]?\d+\.\d+)"
 ROW = re.compile(
     rf"(Eigen vector, mode \d|Conventional)\s+{NUMBER}\s+{NUMBER}\s+{NUMBER}\s+{NUMBER}"
@@ -57,171 +40,134 @@ def eigen_angles(text: str) -> np.ndarray | None:
     return None if m is None else np.array([float(m[i]) for i in (2, 3, 4)])
 
 
-@pytest.fixture
-def app():
-    a = App("127.0.0.1", 0)
-    yield a
-    a.stop()
+def test_explorer_in_headless_chromium(app, browser, screenshots):
+    page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
+    page.goto(f"http://127.0.0.1:{app.port}")
+    page.wait_for_selector("text=Torquing angles", timeout=60_000)
+    assert page.title() == readout.APP_NAME
+    session = next(iter(app.sessions.values()))
+    assert session.wait_idle()
+    body = page.locator("body")
 
+    def text() -> str:
+        return body.inner_text()
 
-def wait_until(cond, timeout: float = 30.0) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if cond():
-            return True
-        time.sleep(0.1)
-    return False
+    assert wait_until(lambda: "eigen" in residuals(text()))
+    # The point of the page, on first sight: the conventional transfer is 10x worse.
+    res = residuals(text())
+    assert res["conventional"] >= 10 * res["eigen"], res
+    assert "assumes nominal docking and is off by" in text()
+    shown = eigen_angles(text())
+    np.testing.assert_allclose(shown, expected(session.params()).eigen.torquing / DEG, atol=6e-5)
+    assert "Legend" in text()
+    for name in ("desired", "eigen result", "conventional result", "RV1", "RV2"):
+        assert name in text()
+    for close in page.locator("button.mantine-Notification-closeButton").all():
+        close.click()
 
-
-def test_explorer_in_headless_chromium(app):
-    assert shutil.which(CHROMIUM) or Path(CHROMIUM).exists(), (
-        "Debian's chromium is needed for this test: apt-get install -y chromium (.ci/run does it)"
+    # A slider moved with the keyboard changes the readout to the solver's answer.
+    thumb = page.locator(f"[id='{session.handles['iga1']._impl.uuid}'] [role=slider]")
+    thumb.focus()
+    for _ in range(25):
+        thumb.press("ArrowRight")
+    assert wait_until(lambda: session.params().iga1 == 22.5)
+    assert session.wait_idle()
+    want = expected(session.params()).eigen.torquing / DEG
+    assert not np.allclose(want, shown, atol=1e-4), "the slider must change the answer"
+    assert wait_until(
+        lambda: (got := eigen_angles(text())) is not None and np.allclose(got, want, atol=6e-5)
     )
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        try:
-            page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
-            page.goto(f"http://127.0.0.1:{app.port}")
-            page.wait_for_selector("text=Torquing angles", timeout=60_000)
-            assert page.title() == readout.APP_NAME
-            session = next(iter(app.sessions.values()))
-            assert session.wait_idle()
-            body = page.locator("body")
+    thumb.blur()
 
-            def text() -> str:
-                return body.inner_text()
-
-            assert wait_until(lambda: "eigen" in residuals(text()))
-            # The point of the page, on first sight: the conventional transfer is 10x worse.
-            res = residuals(text())
-            assert res["conventional"] >= 10 * res["eigen"], res
-            assert "assumes nominal docking and is off by" in text()
-            shown = eigen_angles(text())
-            np.testing.assert_allclose(
-                shown, expected(session.params()).eigen.torquing / DEG, atol=6e-5
-            )
-            assert "Legend" in text()
-            for name in ("desired", "eigen result", "conventional result", "RV1", "RV2"):
-                assert name in text()
-            for close in page.locator("button.mantine-Notification-closeButton").all():
-                close.click()
-
-            # A slider moved with the keyboard changes the readout to the solver's answer.
-            thumb = page.locator(f"[id='{session.handles['iga1']._impl.uuid}'] [role=slider]")
-            thumb.focus()
-            for _ in range(25):
-                thumb.press("ArrowRight")
-            assert wait_until(lambda: session.params().iga1 == 22.5)
-            assert session.wait_idle()
-            want = expected(session.params()).eigen.torquing / DEG
-            assert not np.allclose(want, shown, atol=1e-4), "the slider must change the answer"
-            assert wait_until(
-                lambda: (
-                    (got := eigen_angles(text())) is not None and np.allclose(got, want, atol=6e-5)
-                )
-            )
-            thumb.blur()
-
-            # The three window sizes: the stack is framed beside the panel at each.
-            for width, height in SIZES:
-                page.set_viewport_size({"width": width, "height": height})
-
-                # The page reports its new size with its next camera message; moving the
-                # camera asks for one.  The size is the canvas's render size, which viser
-                # scales down when frames are slow: compare the shape, not the pixels.
-                def arrived(aspect: float = width / height) -> bool:
-                    v = session._viewport
-                    return v is not None and abs(v[0] / v[1] - aspect) < 0.02
-
-                for _ in range(5):
-                    session.reset_camera()
-                    if wait_until(arrived, 8):
-                        break
-                assert arrived(), session._viewport
-                session.reset_camera()
-                page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
-                time.sleep(RENDER_SECONDS)
-                page.screenshot(path=str(DOCS / f"explorer-{width}x{height}.png"))
-            page.set_viewport_size({"width": SIZES[0][0], "height": SIZES[0][1]})
-
-            # Torque, then Play: the platform stays torqued and the readout says so.
-            page.get_by_role("button", name="Torque LM platform").click()
-            assert wait_until(lambda: "torqued by the eigen vector method" in text())
-            torqued = np.array(session.stack.lm_platform.wxyz)
-            page.get_by_role("button", name="Play maneuver").click()
-            time.sleep(0.5)
-            assert session.wait_idle(30)
-            assert "torqued by the eigen vector method" in text()
-            np.testing.assert_allclose(session.stack.lm_platform.wxyz, torqued, atol=1e-12)
-            r = expected(session.params()).readings
-            drawn = quat_matrix(np.asarray(torqued)).T
-            assert np.abs(drawn - r.refsmmat_lm).max() > 1e-3  # not the untorqued platform
-
-            # The walk-through: every step says where it is and shows its numbers.
-            tour = steps(1)
-            for i in range(len(tour)):
-                page.get_by_role("button", name="Next", exact=True).click()
-                assert wait_until(lambda i=i: f"Step {i + 1} of {len(tour)}, mode 1" in text())
-                assert session.wait_idle(30)
-                page.get_by_text(f"Step {i + 1} of {len(tour)}").scroll_into_view_if_needed()
-                time.sleep(RENDER_SECONDS)
-                page.screenshot(path=str(DOCS / f"walkthrough-{i + 1}.png"))
-            assert "RV1 CSM = (" in session.walk_text.content or i > 0
-            page.get_by_role("button", name="Back", exact=True).click()
-            assert wait_until(lambda: f"Step {len(tour) - 1} of {len(tour)}" in text())
-            page.get_by_role("button", name="End the walk-through").click()
-            assert wait_until(lambda: session.step is None)
-
-            # Two tabs, two scenes: the switch changes what is drawn and what the panel says.
-            assert session.wait_idle()
-            page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
-            time.sleep(RENDER_SECONDS)
-            docked = page.screenshot()
-            page.get_by_role("button", name=readout.TAB_STARS).click()
-            assert wait_until(lambda: "Two-star fine alignment (Shuttle, 1972)" in text())
-            assert session.stars.root.visible and not session.stack.root.visible
-            assert "Torquing angles" not in text()
-            page.get_by_role("button", name="Torque platform").click()
-            assert wait_until(lambda: "torqued by the 1972 solution" in text())
-            time.sleep(RENDER_SECONDS)
-            page.screenshot(path=str(DOCS / "two-stars.png"))
-            stars = page.screenshot()
-            assert stars != docked
-            page.get_by_role("button", name=readout.TAB_DOCKED).click()
-            assert wait_until(lambda: "Torquing angles" in text())
-            assert session.stack.root.visible and not session.stars.root.visible
-        finally:
-            browser.close()
+    # The three window sizes: the stack is framed beside the panel at each.
     for width, height in SIZES:
-        assert (DOCS / f"explorer-{width}x{height}.png").stat().st_size > 20_000
+        page.set_viewport_size({"width": width, "height": height})
+
+        # The page reports its new size with its next camera message; moving the
+        # camera asks for one.  The size is the canvas's render size, which viser
+        # scales down when frames are slow: compare the shape, not the pixels.
+        def arrived(aspect: float = width / height) -> bool:
+            v = session._viewport
+            return v is not None and abs(v[0] / v[1] - aspect) < 0.02
+
+        for _ in range(5):
+            session.reset_camera()
+            if wait_until(arrived, 8):
+                break
+        assert arrived(), session._viewport
+        session.reset_camera()
+        page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
+        time.sleep(RENDER_SECONDS)
+        screenshots.take(page, f"explorer-{width}x{height}.png")
+    page.set_viewport_size({"width": SIZES[0][0], "height": SIZES[0][1]})
+
+    # Torque, then Play: the platform stays torqued and the readout says so.
+    page.get_by_role("button", name="Torque LM platform").click()
+    assert wait_until(lambda: "torqued by the eigen vector method" in text())
+    torqued = np.array(session.stack.lm_platform.wxyz)
+    page.get_by_role("button", name="Play maneuver").click()
+    time.sleep(0.5)
+    assert session.wait_idle(30)
+    assert "torqued by the eigen vector method" in text()
+    np.testing.assert_allclose(session.stack.lm_platform.wxyz, torqued, atol=1e-12)
+    r = expected(session.params()).readings
+    drawn = quat_matrix(np.asarray(torqued)).T
+    assert np.abs(drawn - r.refsmmat_lm).max() > 1e-3  # not the untorqued platform
+
+    # The walk-through: every step says where it is and shows its numbers.
+    tour = steps(1)
+    for i in range(len(tour)):
+        page.get_by_role("button", name="Next", exact=True).click()
+        assert wait_until(lambda i=i: f"Step {i + 1} of {len(tour)}, mode 1" in text())
+        assert session.wait_idle(30)
+        page.get_by_text(f"Step {i + 1} of {len(tour)}").scroll_into_view_if_needed()
+        time.sleep(RENDER_SECONDS)
+        screenshots.take(page, f"walkthrough-{i + 1}.png")
+    assert "RV1 CSM = (" in session.walk_text.content or i > 0
+    page.get_by_role("button", name="Back", exact=True).click()
+    assert wait_until(lambda: f"Step {len(tour) - 1} of {len(tour)}" in text())
+    page.get_by_role("button", name="End the walk-through").click()
+    assert wait_until(lambda: session.step is None)
+
+    # Two tabs, two scenes: the switch changes what is drawn and what the panel says.
+    assert session.wait_idle()
+    page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
+    time.sleep(RENDER_SECONDS)
+    docked = page.screenshot()
+    page.get_by_role("button", name=readout.TAB_STARS).click()
+    assert wait_until(lambda: "Two-star fine alignment (Shuttle, 1972)" in text())
+    assert session.stars.root.visible and not session.stack.root.visible
+    assert "Torquing angles" not in text()
+    page.get_by_role("button", name="Torque platform").click()
+    assert wait_until(lambda: "torqued by the 1972 solution" in text())
+    time.sleep(RENDER_SECONDS)
+    stars = screenshots.take(page, "two-stars.png")
+    assert stars != docked
+    page.get_by_role("button", name=readout.TAB_DOCKED).click()
+    assert wait_until(lambda: "Torquing angles" in text())
+    assert session.stack.root.visible and not session.stars.root.visible
 
 
-def test_plan_maneuvers_in_headless_chromium(app):
+def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):
     """The "Plan maneuvers" button from the page: the attitudes change to the plan's and stay
     (the page does not snap them to the sliders' steps), the plan and its |MGA| plot show."""
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        try:
-            page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
-            page.goto(f"http://127.0.0.1:{app.port}")
-            page.wait_for_selector("text=Torquing angles", timeout=60_000)
-            session = next(iter(app.sessions.values()))
-            assert session.wait_idle()
-            for close in page.locator("button.mantine-Notification-closeButton").all():
-                close.click()
-            page.get_by_role("button", name="Plan maneuvers").click()
-            assert wait_until(lambda: session.plan is not None)
-            assert session.wait_idle(30)
-            plan = session.plan
-            assert plan is not None
-            body = page.locator("body")
-            assert wait_until(lambda: "Largest |MGA| along each maneuver" in body.inner_text())
-            page.get_by_text("|MGA| along the path").last.scroll_into_view_if_needed()
-            time.sleep(RENDER_SECONDS)
-            page.screenshot(path=str(DOCS / "explorer-plan.png"))
-            p = session.params()
-            for key, value in plan.changes.items():
-                assert getattr(p, key) == value, key
-        finally:
-            browser.close()
-    assert (DOCS / "explorer-plan.png").stat().st_size > 20_000
+    page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
+    page.goto(f"http://127.0.0.1:{app.port}")
+    page.wait_for_selector("text=Torquing angles", timeout=60_000)
+    session = next(iter(app.sessions.values()))
+    assert session.wait_idle()
+    for close in page.locator("button.mantine-Notification-closeButton").all():
+        close.click()
+    page.get_by_role("button", name="Plan maneuvers").click()
+    assert wait_until(lambda: session.plan is not None)
+    assert session.wait_idle(30)
+    plan = session.plan
+    assert plan is not None
+    body = page.locator("body")
+    assert wait_until(lambda: "Largest |MGA| along each maneuver" in body.inner_text())
+    page.get_by_text("|MGA| along the path").last.scroll_into_view_if_needed()
+    time.sleep(RENDER_SECONDS)
+    screenshots.take(page, "explorer-plan.png")
+    p = session.params()
+    for key, value in plan.changes.items():
+        assert getattr(p, key) == value, key

@@ -1,5 +1,6 @@
 """The "Apollo 16, 095:23" preset in a real browser: the page shows the readings as measured
-(both answers, no True row, the reason), and its screenshot goes to docs/apollo16.png."""
+(both answers, no True row, the reason), and its screenshot (docs/apollo16.png with
+``--update-screenshots``)."""
 
 from __future__ import annotations
 
@@ -7,52 +8,36 @@ import re
 import time
 
 import numpy as np
-from playwright.sync_api import sync_playwright
-from test_explorer_browser import (
-    ARGS,
-    CHROMIUM,
-    DOCS,
-    RENDER_SECONDS,
-    app,
-    eigen_angles,
-    wait_until,
-)
+from helpers.browser import RENDER_SECONDS, wait_until
+from test_explorer_browser import eigen_angles
 
 import solver
 from explorer.presets import APOLLO16, FLOWN
 from solver import DEG
 
-__all__ = ["app"]  # the fixture, shared with the main browser test
 
-
-def test_the_apollo16_preset_in_headless_chromium(app):
+def test_the_apollo16_preset_in_headless_chromium(app, browser, screenshots):
     want = solver.docked_torquing_angles(
         FLOWN.csm_gimbals, FLOWN.lm_gimbals, mode=2, x_axis_attitude=1
     ).torquing
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        try:
-            page = browser.new_page(viewport={"width": 1280, "height": 800})
-            page.goto(f"http://127.0.0.1:{app.port}")
-            page.wait_for_selector("text=Torquing angles", timeout=60_000)
-            session = next(iter(app.sessions.values()))
-            assert session.wait_idle()
-            body = page.locator("body")
-            session.preset.value = APOLLO16  # as the dropdown sets it (tested in-process)
-            assert wait_until(lambda: "no ground truth" in body.inner_text())
-            assert session.wait_idle()
-            text = body.inner_text()
-            assert "095:23:24" in text and "No True row" in text
-            assert not re.search(r"^True\s+[-+]\d", text, re.MULTILINE)  # no truth to show
-            shown = eigen_angles(text)
-            assert shown is not None
-            np.testing.assert_allclose(shown, want / DEG, atol=6e-5)
-            for close in page.locator("button.mantine-Notification-closeButton").all():
-                close.click()
-            session.reset_camera()
-            page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
-            time.sleep(RENDER_SECONDS)
-            page.screenshot(path=str(DOCS / "apollo16.png"))
-        finally:
-            browser.close()
-    assert (DOCS / "apollo16.png").stat().st_size > 20_000
+    page = browser.new_page(viewport={"width": 1280, "height": 800})
+    page.goto(f"http://127.0.0.1:{app.port}")
+    page.wait_for_selector("text=Torquing angles", timeout=60_000)
+    session = next(iter(app.sessions.values()))
+    assert session.wait_idle()
+    body = page.locator("body")
+    session.preset.value = APOLLO16  # as the dropdown sets it (tested in-process)
+    assert wait_until(lambda: "no ground truth" in body.inner_text())
+    assert session.wait_idle()
+    text = body.inner_text()
+    assert "095:23:24" in text and "No True row" in text
+    assert not re.search(r"^True\s+[-+]\d", text, re.MULTILINE)  # no truth to show
+    shown = eigen_angles(text)
+    assert shown is not None
+    np.testing.assert_allclose(shown, want / DEG, atol=6e-5)
+    for close in page.locator("button.mantine-Notification-closeButton").all():
+        close.click()
+    session.reset_camera()
+    page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
+    time.sleep(RENDER_SECONDS)
+    screenshots.take(page, "apollo16.png")

@@ -1,0 +1,130 @@
+"""A real Chromium for the explorer's browser tests, found wherever it is installed.
+
+The browser is looked for in this order: ``$IMU_CHROMIUM``, Debian's
+``/usr/bin/chromium``, ``chromium``, ``chromium-browser`` or ``google-chrome`` on
+PATH, then the Chromium that ``playwright install chromium`` puts in Playwright's
+own cache.  With none found the browser tests *skip*, naming what was looked for
+and how to install one; with ``IMU_REQUIRE_BROWSER=1`` (``.ci/run`` sets it) they
+fail instead, so CI can never skip them silently.
+
+Screenshots are always taken (the tests check that the page drew) and written to
+``tests/artifacts/screenshots/`` (ignored by git) for a look; they replace the
+tracked ones in ``docs/`` only with ``pytest --update-screenshots``, so a plain
+run leaves ``git status`` clean.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCS = ROOT / "docs"
+ARTIFACTS = ROOT / "tests" / "artifacts" / "screenshots"
+DEBIAN_CHROMIUM = "/usr/bin/chromium"
+ON_PATH = ("chromium", "chromium-browser", "google-chrome")
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--enable-unsafe-swiftshader",
+    "--no-first-run",
+    "--disable-component-update",
+    "--disable-sync",
+]
+RENDER_SECONDS = 2.5  # software WebGL draws a few frames a second
+MIN_SCREENSHOT_BYTES = 20_000  # a blank or unrendered page compresses far below this
+
+LOOKED_FOR = (
+    "$IMU_CHROMIUM, /usr/bin/chromium, chromium / chromium-browser / google-chrome on PATH, "
+    "and Playwright's own Chromium"
+)
+HOW_TO_INSTALL = (
+    "install one (Debian: apt-get install -y chromium; elsewhere: uv run playwright install "
+    "chromium) or point IMU_CHROMIUM at a Chromium or Chrome executable"
+)
+
+
+def _playwright_chromium() -> str | None:
+    """The executable of Playwright's own downloaded Chromium, if it is there."""
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        return None
+    try:
+        with sync_playwright() as pw:
+            path = pw.chromium.executable_path
+    except Exception:
+        return None
+    return path if path and Path(path).is_file() else None
+
+
+def find_chromium(env: dict[str, str] | None = None) -> str | None:
+    """The first Chromium found in the documented order, or None."""
+    env = dict(os.environ) if env is None else env
+    given = env.get("IMU_CHROMIUM")
+    if given:
+        return shutil.which(given) or (given if Path(given).is_file() else None)
+    if Path(DEBIAN_CHROMIUM).is_file():
+        return DEBIAN_CHROMIUM
+    for name in ON_PATH:
+        found = shutil.which(name, path=env.get("PATH"))
+        if found:
+            return found
+    return _playwright_chromium()
+
+
+def require_chromium() -> str:
+    """The browser's executable; skips the test (fails under ``IMU_REQUIRE_BROWSER=1``) without."""
+    path = find_chromium()
+    if path is not None:
+        return path
+    message = f"no Chromium found (looked for {LOOKED_FOR}): {HOW_TO_INSTALL}"
+    if os.environ.get("IMU_REQUIRE_BROWSER") == "1":
+        pytest.fail(f"IMU_REQUIRE_BROWSER=1 but {message}", pytrace=False)
+    pytest.skip(message)
+
+
+def launched(executable: str) -> Iterator[Any]:
+    """A headless Chromium driven by playwright, closed afterwards."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=executable, args=ARGS)
+        try:
+            yield browser
+        finally:
+            browser.close()
+
+
+def wait_until(cond: Callable[[], object], timeout: float = 30.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if cond():
+            return True
+        time.sleep(0.1)
+    return False
+
+
+class Screenshots:
+    """Takes a page's screenshot, checks it drew, and keeps it where it was asked to go."""
+
+    def __init__(self, update_docs: bool) -> None:
+        self.update_docs = update_docs
+
+    def take(self, page: Any, name: str) -> bytes:
+        """The PNG of ``page`` as ``name`` (e.g. ``"explorer-1280x800.png"``)."""
+        png: bytes = page.screenshot()
+        assert len(png) > MIN_SCREENSHOT_BYTES, f"{name}: {len(png)} bytes, the page did not draw"
+        ARTIFACTS.mkdir(parents=True, exist_ok=True)
+        (ARTIFACTS / name).write_bytes(png)
+        if self.update_docs:
+            (DOCS / name).write_bytes(png)
+        return png
