@@ -21,7 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .eigen import DockedSolution
-from .least_squares import LeastSquaresSolution
+from .least_squares import MAX_ATTITUDES, LeastSquaresSolution
 from .planner import ManeuverPlan
 from .stars import StarSolution
 from .units import ARCSEC, DEG
@@ -366,6 +366,12 @@ def read_docked_lsq(doc: object) -> dict[str, Any]:
     """Keyword arguments for :func:`solver.docked_least_squares` from the docked JSON form
     with ``"mode": "lsq"``: any k >= 3 attitudes (k >= 2 with ``x_axis_attitudes``)."""
     d = _object(doc, LSQ_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked least-squares")
+    for key in ("csm_gimbals_deg", "lm_gimbals_deg"):  # before any is converted
+        if isinstance(d[key], list) and len(d[key]) > MAX_ATTITUDES:
+            raise ValueError(
+                f"Expected at most {MAX_ATTITUDES} attitudes in `{key}` for mode lsq, "
+                f"got {len(d[key])}"
+            )
     out: dict[str, Any] = {}
     order = gimbal_order(d)
     for key in ("csm_gimbals_deg", "lm_gimbals_deg"):

@@ -35,6 +35,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -62,7 +63,13 @@ from .units import CDU_COUNT, DEG
 FloatArray = npt.NDArray[np.float64]
 
 BLOCK = 4096
-"""Cases solved at a time, so that the Jacobians of a block stay in tens of MB whatever n is."""
+"""Most cases solved at a time, so that the Jacobians of a block stay in tens of MB whatever n is."""
+BLOCK_ATTITUDES = 6 * BLOCK
+"""Most attitudes (cases times k) in one block: a block's memory is linear in this, so a
+case of many attitudes is solved in a block of fewer cases (at least one)."""
+MAX_ATTITUDES = 10_000
+"""Most attitudes of one case.  Memory is linear in k (about 10 kB per attitude), but a
+crew takes a handful of readings: thousands are a generated file, refused beyond this."""
 
 
 @dataclass(frozen=True)
@@ -113,55 +120,70 @@ class LeastSquaresSolution:
     x_axis_attitudes: tuple[int, ...]
 
 
-def _observations(
-    g: FloatArray, x_axes: tuple[int, ...], x_sign: float
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-    """One vehicle's observations and their tangents, from its readings ``(n, k, 3)``.
+class _Observations(NamedTuple):
+    """One vehicle's observations, with the tangents of each for only the readings it uses.
 
-    Returns ``obs (n, m, 3)`` (unit vectors: the k - 1 eigen axes, then the X
-    axes), ``dobs (n, m, 3k, 3)`` (per radian of each reading, attitude by
-    attitude, IGA, MGA, OGA within each), ``sin_phi``, ``cos_phi`` ``(n, k - 1)``
-    and ``|sin MGA|`` of every reading ``(n, k)``.
+    An eigen axis depends on the 6 readings of its two attitudes and an X axis on the 3
+    of its one, so the tangents are kept per observation (linear in k); the full
+    Jacobian over all 3k readings would be k times larger, almost all zeros.
     """
-    n, k = g.shape[:2]
+
+    obs: FloatArray
+    """(n, m, 3) unit vectors: the k - 1 eigen axes, then the X axes."""
+    d_pair: FloatArray
+    """(n, k - 1, 6, 3): eigen axis a per radian of attitude a's IGA, MGA, OGA, then a+1's."""
+    d_x: FloatArray
+    """(n, len(x_axes), 3, 3): each X axis per radian of its attitude's IGA, MGA, OGA."""
+    sin_phi: FloatArray
+    """(n, k - 1)"""
+    cos_phi: FloatArray
+    """(n, k - 1)"""
+    sin_mga: FloatArray
+    """(n, k): ``|sin MGA|`` of every reading."""
+
+
+def _observations(g: FloatArray, x_axes: tuple[int, ...], x_sign: float) -> _Observations:
+    """One vehicle's observations and their tangents, from its readings ``(n, k, 3)``."""
     s = smnb(g)  # eq 1: (n, k, 3, 3)
-    axes = gimbal_axes(g)  # (n, k, 3, 3): the NB axes of the three gimbals of each reading
-    p = 3 * k
-    # w[:, q, j]: the NB turn of attitude j per unit error of reading q (SMNB -> (I - [w]x) SMNB).
-    w = np.zeros((n, p, k, 3))
-    for j in range(k):
-        w[:, 3 * j : 3 * j + 3, j, :] = axes[:, j]
-    obs, dobs = [], []
-    sin_phi, cos_phi = [], []
-    for a in range(k - 1):
-        sa, sb = s[:, a], s[:, a + 1]
-        r = np.swapaxes(sa, -1, -2) @ sb  # eqs 2, 5: R = SMNB_a^T SMNB_b
-        sv = _vex(np.swapaxes(r, -1, -2) - r)  # eqs 3-4: [S32, S13, S21], |.| = 2 sin phi
-        # R -> (I + [eps]x) R with eps = SMNB_a^T (w_a - w_b) (see solver.accuracy).
-        eps = np.einsum("nji,nqj->nqi", sa, w[:, :, a] - w[:, :, a + 1])
-        dr = skew(eps) @ r[:, None]
-        norm = np.linalg.norm(sv, axis=-1)
-        # phi exactly 0 or 180 deg: the axis is 0/0; any unit vector stands in (the case is
-        # refused, and a near-degenerate axis gets no weight).
-        sv = np.where(norm[:, None] > 1e-150, sv, [1.0, 0.0, 0.0])
-        u, du, _ = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
-        obs.append(u)
-        dobs.append(du)
-        sin_phi.append(0.5 * norm)
-        cos_phi.append(np.clip(0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0))
-    for att in x_axes:
-        j = att - 1
-        row = s[:, j, 0]  # row 1 of SMNB: the NB X axis in SM coordinates
-        drow = -(skew(w[:, :, j]) @ s[:, j, None])[..., 0, :]
-        obs.append(x_sign * row)
-        dobs.append(x_sign * drow)
-    return (
-        np.stack(obs, 1),
-        np.stack(dobs, 1),
-        np.stack(sin_phi, 1),
-        np.stack(cos_phi, 1),
-        np.abs(s[:, :, 0, 1]),
+    # The NB turn per unit error of each reading (SMNB -> (I - [w]x) SMNB): (n, k, 3, 3).
+    axes = gimbal_axes(g)
+    sa, sb = s[:, :-1], s[:, 1:]
+    r = np.swapaxes(sa, -1, -2) @ sb  # eqs 2, 5: R = SMNB_a^T SMNB_b, all pairs at once
+    sv = _vex(np.swapaxes(r, -1, -2) - r)  # eqs 3-4: [S32, S13, S21], |.| = 2 sin phi
+    # R -> (I + [eps]x) R with eps = SMNB_a^T (w_a - w_b) (see solver.accuracy): attitude
+    # a's readings turn it by +w_a, attitude a+1's by -w_b.
+    local = np.concatenate([axes[:, :-1], -axes[:, 1:]], axis=2)  # (n, k-1, 6, 3)
+    eps = np.einsum("npji,npqj->npqi", sa, local)
+    dr = skew(eps) @ r[:, :, None]
+    norm = np.linalg.norm(sv, axis=-1)
+    # phi exactly 0 or 180 deg: the axis is 0/0; any unit vector stands in (the case is
+    # refused, and a near-degenerate axis gets no weight).
+    sv = np.where(norm[..., None] > 1e-150, sv, [1.0, 0.0, 0.0])
+    u, du, _ = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
+    cos_phi = np.clip(0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
+    j = np.asarray(x_axes, dtype=np.intp) - 1
+    row = s[:, j, 0]  # row 1 of SMNB: the NB X axis in SM coordinates, (n, nx, 3)
+    d_row = -(skew(axes[:, j]) @ s[:, j, None])[..., 0, :]  # (n, nx, 3, 3)
+    return _Observations(
+        obs=np.concatenate([u, x_sign * row], axis=1),
+        d_pair=du,
+        d_x=x_sign * d_row,
+        sin_phi=0.5 * norm,
+        cos_phi=cos_phi,
+        sin_mga=np.abs(s[:, :, 0, 1]),
     )
+
+
+def _spread(per_obs: FloatArray, x_axes: tuple[int, ...], pairs: int, k: int) -> FloatArray:
+    """Per-observation contributions ``(n, m, 6 or 3, 3)`` summed onto the readings they
+    came from: ``(n, 3k, 3)``, attitude-major (IGA, MGA, OGA of attitude 1 first)."""
+    n = per_obs.shape[0]
+    out = np.zeros((n, k, 3, 3))
+    out[:, :-1] += per_obs[:, :pairs, :3]  # eigen axis a: attitude a's readings ...
+    out[:, 1:] += per_obs[:, :pairs, 3:6]  # ... and attitude a + 1's
+    if x_axes:
+        out[:, np.asarray(x_axes, dtype=np.intp) - 1] += per_obs[:, pairs:, :3]  # distinct
+    return out.reshape(n, 3 * k, 3)
 
 
 def _solve_block(
@@ -172,14 +194,23 @@ def _solve_block(
     err: float,
 ) -> dict[str, FloatArray]:
     """The method on batch-first readings ``(n, k, 3)`` and option ``g`` ``(n or 1, 3, 3)``."""
-    pairs = csm.shape[1] - 1
-    u, du, sin_c, cos_c, mga_c = _observations(csm, x_axes, -1.0)
-    v, dv, sin_l, cos_l, mga_l = _observations(lm, x_axes, 1.0)
+    k = csm.shape[1]
+    pairs = k - 1
+    c = _observations(csm, x_axes, -1.0)
+    lm_obs = _observations(lm, x_axes, 1.0)
+    u, v = c.obs, lm_obs.obs
+    sin_c, cos_c, cos_l = c.sin_phi, c.cos_phi, lm_obs.cos_phi
     # Predicted variance of each observation's CSM-minus-LM mismatch, per unit sigma^2.
-    var = np.sum(du**2, axis=(-2, -1)) + np.sum(dv**2, axis=(-2, -1))
+    var = np.concatenate(
+        [
+            np.sum(c.d_pair**2, axis=(-2, -1)) + np.sum(lm_obs.d_pair**2, axis=(-2, -1)),
+            np.sum(c.d_x**2, axis=(-2, -1)) + np.sum(lm_obs.d_x**2, axis=(-2, -1)),
+        ],
+        axis=1,
+    )
     weights = 1.0 / np.maximum(var, 1e-300)
     # A refused (degenerate) eigen axis would otherwise dominate with a huge weight or a 0/0.
-    sin_pair = np.minimum(sin_c, sin_l)
+    sin_pair = np.minimum(sin_c, lm_obs.sin_phi)
     usable = np.ones_like(weights, dtype=bool)
     usable[:, :pairs] = sin_pair >= DEGENERATE_SIN
     weights = np.where(usable, weights, 0.0)
@@ -195,10 +226,25 @@ def _solve_block(
     scatter = np.einsum("nm,nmi,nmj->nij", weights, u, u)
     lam = np.linalg.eigvalsh(scatter)  # ascending
     theta = 2.0 * np.arctan(np.sqrt(np.maximum(lam[:, 1], 0.0) / np.maximum(lam[:, 2], 1e-300)))
-    # Linearized fit: delta = P^-1 sum w u x r, r = du - A dv; columns CSM readings then LM's.
-    r = np.concatenate([du, -np.einsum("nij,nmqj->nmqi", a, dv)], axis=2)  # (n, m, 6k, 3)
+    # Linearized fit: delta = P^-1 sum w u x r with r = du - A dv; columns the CSM readings,
+    # then the LM's.  Each observation adds only to the readings it uses.
+    wu = weights[..., None] * u  # (n, m, 3)
+    wu_pair, wu_x = wu[:, :pairs, None], wu[:, pairs:, None]
+
+    def turned(d_pair: FloatArray, d_x: FloatArray, sign: float, rotate: bool) -> FloatArray:
+        if rotate:  # r = -A dv for the LM's readings
+            d_pair = np.einsum("nij,npqj->npqi", a, d_pair)
+            d_x = np.einsum("nij,npqj->npqi", a, d_x)
+        per_obs = np.zeros((*u.shape[:2], 6, 3))
+        per_obs[:, :pairs] = sign * np.cross(wu_pair, d_pair)
+        per_obs[:, pairs:, :3] = sign * np.cross(wu_x, d_x)
+        return _spread(per_obs, x_axes, pairs, k)
+
+    rhs = np.concatenate(
+        [turned(c.d_pair, c.d_x, 1.0, False), turned(lm_obs.d_pair, lm_obs.d_x, -1.0, True)],
+        axis=1,
+    )  # (n, 6k, 3)
     info = np.eye(3) * weights.sum(-1)[:, None, None] - scatter  # sum w (I - u u^T)
-    rhs = np.einsum("nm,nmqi->nqi", weights, np.cross(u[:, :, None], r))  # (n, 6k, 3)
     ok_info = np.abs(np.linalg.det(info)) > 1e-12
     safe_info = np.where(ok_info[:, None, None], info, np.eye(3))
     delta = np.linalg.solve(safe_info[:, None], rhs[..., None])[..., 0]  # (n, 6k, 3)
@@ -231,7 +277,7 @@ def _solve_block(
         "res_w": res_w,
         "tol_w": tol_w,
         "weights": weights,
-        "sin_mga_max": np.maximum(mga_c.max(-1), mga_l.max(-1)),
+        "sin_mga_max": np.maximum(c.sin_mga.max(-1), lm_obs.sin_mga.max(-1)),
         "info_ok": ok_info,
     }
 
@@ -324,6 +370,10 @@ def docked_least_squares(
             f"Expected at least {need} attitudes in `csm_gimbals` and `lm_gimbals`"
             f"{' with x_axis_attitudes' if x_axes else ' (or 2 with x_axis_attitudes)'}, got {k}"
         )
+    if k > MAX_ATTITUDES:
+        raise ValueError(
+            f"Expected at most {MAX_ATTITUDES} attitudes in `csm_gimbals` and `lm_gimbals`, got {k}"
+        )
     err = CDU_COUNT / 2  # the consistency bound of one reading, as in mode 1
 
     cases = Cases(on_inv)
@@ -333,8 +383,9 @@ def docked_least_squares(
     cases.freeze()
     rows = [cases.rows(csm), cases.rows(lm), cases.rows(g)]
     parts: list[dict[str, FloatArray]] = []
-    for start in range(0, max(cases.n, 1), BLOCK):
-        stop = min(start + BLOCK, cases.n)
+    block = max(1, min(BLOCK, BLOCK_ATTITUDES // k))
+    for start in range(0, max(cases.n, 1), block):
+        stop = min(start + block, cases.n)
         csm_b, lm_b = (_block(x, start, stop, cases.sanitize) for x in rows[:2])
         g_b = None if rows[2] is None else _block(rows[2], start, stop, cases.sanitize)
         parts.append(_solve_block(csm_b, lm_b, g_b, x_axes, err))

@@ -22,6 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
         ),
         ("explorer_latency.py", ["in-process", "websocket", "predicted error and map"]),
         ("least_squares.py", ["lsq5 / mode1", "lsq3 / mode1", "worst predicted/observed"]),
+        ("least_squares_memory.py", ["peak RSS MB", "address-space cap"]),
         ("planner.py", ["MC RMS mean / max", "path |MGA| max", "targets (mode 1)"]),
     ],
 )

@@ -126,6 +126,13 @@ TABLE = [
         1,
         "got a list of 100000 (a list of 3 (float), ...)",
     ),
+    (
+        "lsq-too-many-attitudes",
+        "docked",
+        json.dumps({"mode": "lsq", "csm_gimbals_deg": [[1, 2, 3]] * 10_001, "lm_gimbals_deg": []}),
+        1,
+        "Expected at most 10000 attitudes in `csm_gimbals_deg`",
+    ),
     ("not-utf8-name", "docked", "", 1, "is not valid JSON"),
     ("lone-surrogate", "docked", json.dumps({**DOCKED, "mode": "\ud800"}), 1, r'got "\ud800"'),
 ]

@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+import json
+import resource
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -112,7 +118,7 @@ def finite_difference_covariance(r: sim.DockedReadings, x_axes: tuple[int, ...])
     return CDU_SIGMA**2 * jac @ jac.T
 
 
-@pytest.mark.parametrize(("k", "x_axes"), [(3, ()), (5, ()), (3, (3,))])
+@pytest.mark.parametrize(("k", "x_axes"), [(3, ()), (5, ()), (3, (3,)), (6, (6, 1))])
 def test_covariance_equals_finite_differences(rng, k, x_axes):
     r = draw(rng, 1, k, misalignment_deg=0.0)
     one = sim.DockedReadings(*(getattr(r, f)[0] for f in r.__dataclass_fields__))
@@ -277,3 +283,49 @@ def test_inputs_broadcast_and_nan_cases_stay_apart(rng):
     np.testing.assert_array_equal(
         nan.torquing[5], docked_least_squares(r.csm_gimbals[5], r.lm_gimbals[5]).torquing
     )
+
+
+def test_hundreds_of_attitudes_give_the_exact_answer(rng):
+    r = draw(rng, 2, 400, misalignment_deg=0.0)  # the X axes assume no tilt
+    sol = docked_least_squares(r.csm_gimbals, r.lm_gimbals, x_axis_attitudes=(400, 1))
+    assert residual(sol.torquing, r).max() < TIGHT
+    assert sol.phi.shape == (2, 399) and sol.weights.shape == (2, 401)
+
+
+def test_more_than_the_maximum_attitudes_are_refused_by_name():
+    k = solver.least_squares.MAX_ATTITUDES + 1
+    gimbals = np.zeros((k, 3))
+    with pytest.raises(ValueError, match=rf"Expected at most {k - 1} attitudes .*, got {k}$"):
+        docked_least_squares(gimbals, gimbals)
+
+
+def _cap_address_space() -> None:
+    cap = 1024 * 2**20
+    resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+
+
+def test_3000_attitudes_solve_in_1_gib_of_address_space(rng, tmp_path):
+    # Memory grew as k^2: this case took 2.5 GB (exit 70 "out of memory" under 3 GB).
+    r = draw(rng, 1, 3000, misalignment_deg=1.0, quantize_readings=True)
+    doc = {
+        "mode": "lsq",
+        "csm_gimbals_deg": np.degrees(r.csm_gimbals[0]).tolist(),
+        "lm_gimbals_deg": np.degrees(r.lm_gimbals[0]).tolist(),
+    }
+    path = tmp_path / "k3000.json"
+    path.write_text(json.dumps(doc))
+    p = subprocess.run(
+        [sys.executable, "-m", "solver", "docked", str(path), "--json"],
+        cwd=Path(__file__).resolve().parents[1],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        preexec_fn=_cap_address_space,
+    )
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert len(out["phi_deg"]) == 2999
+    # Quantized readings over 2999 axes: the residual is far below one CDU count.
+    torquing = np.radians([out["torquing_deg"][a] for a in "xyz"])
+    one = sim.DockedReadings(*(getattr(r, f)[0] for f in r.__dataclass_fields__))
+    assert residual(torquing, one) < 5 * ARCSEC
