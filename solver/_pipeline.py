@@ -693,11 +693,13 @@ class Pipeline:
         fut.add_done_callback(lambda _: self._slots.release())
         return fut
 
-    def close(self) -> None:
-        self._pool.shutdown(wait=True, cancel_futures=True)
+    def close(self, wait: bool = True) -> None:
+        """End the pool; without ``wait`` the blocks in flight are abandoned (worker
+        processes are killed), for an interrupt that should end the study now."""
+        self._pool.shutdown(wait=wait, cancel_futures=True)
 
     def __enter__(self) -> Pipeline:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+    def __exit__(self, kind: type[BaseException] | None, *exc: object) -> None:
+        self.close(wait=kind is None)

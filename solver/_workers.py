@@ -13,9 +13,11 @@ the lock released).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
 import queue
+import signal
 import subprocess
 import sys
 import threading
@@ -49,13 +51,24 @@ def _receive(stream: IO[bytes]) -> bytes:
 
 
 def serve() -> None:
-    """A worker's loop: run each task read from stdin, write its outcome to stdout."""
+    """A worker's loop: run each task read from stdin, write its outcome to stdout.
+
+    The worker ends, silently, when its stdin ends or its stdout breaks: its parent
+    closed the pool, or died (a SIGTERM, a SIGKILL) and the pipes went with it.  A
+    Ctrl-C is for the parent, which ends its workers itself.
+    """
     from ._pipeline import keep_freed_memory
 
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     keep_freed_memory()
     tasks = os.fdopen(os.dup(0), "rb")
     results = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)  # a stray print must not corrupt the results stream
+    with contextlib.suppress(OSError):  # a broken pipe: nobody is left to tell
+        _serve(tasks, results)
+
+
+def _serve(tasks: IO[bytes], results: IO[bytes]) -> None:
     while True:
         try:
             data = _receive(tasks)
@@ -85,6 +98,11 @@ class ProcessPool(Executor):
                 [sys.executable, "-c", _SERVE],
                 stdin=subprocess.PIPE,
                 stdout=subprocess.PIPE,
+                # Never a word from a worker (a failure comes back as the task's exception,
+                # a dead worker as "a study worker process stopped"), and a terminal's Ctrl-C
+                # goes to the caller alone (its own process group), which ends the pool.
+                stderr=subprocess.DEVNULL,
+                process_group=0,
                 env=env,
             )
             for _ in range(count)

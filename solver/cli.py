@@ -4,7 +4,8 @@ Exit status: 0 solved; 1 the input was refused (unreadable file, bad JSON,
 unknown or duplicate key, bad value, too large or too deeply nested); 2 bad
 command line; 3 the geometry is degenerate (the formulas are 0/0 there); 70 an
 internal error (a bug: please report it); 74 the result could not be written
-(stdout closed, full, or a broken pipe).  On any error exactly one line, of at
+(stdout closed, full, or a broken pipe); 130 interrupted (SIGINT); 143 terminated
+(SIGTERM).  On any error exactly one line, of at
 most :data:`LINE_CHARS` characters with control characters escaped, goes to
 stderr and nothing to stdout; Python warnings never reach stderr.
 """
@@ -12,11 +13,14 @@ stderr and nothing to stdout; Python warnings never reach stderr.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import signal
 import sys
+import threading
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, NoReturn
 
 import numpy as np
@@ -55,6 +59,8 @@ EXIT_USAGE = 2
 EXIT_DEGENERATE = 3
 EXIT_INTERNAL = 70
 EXIT_OUTPUT = 74  # EX_IOERR of sysexits.h, as 70 is EX_SOFTWARE
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report a Ctrl-C
+EXIT_TERMINATED = 143  # 128 + SIGTERM
 PROG = "imu-solve"
 MAX_INPUT_BYTES = 10 * 1024 * 1024
 """Largest input FILE read (10 MiB; the forms take a few hundred bytes)."""
@@ -64,6 +70,28 @@ MIN_SIGMA_ARCSEC = 1e-6
 MAX_SIGMA_ARCSEC = 3600.0
 """Range of --noise gauss:SIGMA_ARCSEC: beyond a degree a reading is not merely noisy, and
 below a micro-arcsecond the noise is lost in float64 rounding of the angles."""
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that the study's workers are ended on the way
+    out (not an Exception: no ``except Exception`` on the way may swallow it)."""
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise Terminated
+
+
+@contextlib.contextmanager
+def _sigterm_raises() -> Iterator[None]:
+    """While solving, SIGTERM raises :class:`Terminated` (only the main thread can set it)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 class CliError(Exception):
@@ -406,7 +434,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="IMU platform alignment of the Apollo and Shuttle era. Input and output "
         "JSON are in degrees; see the README for the forms and assets/examples/ for samples.",
         epilog="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
-        "geometry, 70 internal error (a bug), 74 the result could not be written. Input is "
+        "geometry, 70 internal error (a bug), 74 the result could not be written, 130 "
+        "interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM). Input is "
         f"at most {MAX_INPUT_BYTES // 2**20} MiB; errors are one line on stderr.",
     )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
@@ -503,6 +532,11 @@ def _progress(done: int, total: int, what: str) -> None:
     end = "\n" if done == total else ""
     sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {what:<45s}{end}")
     sys.stderr.flush()
+    _bar_open[0] = done != total
+
+
+_bar_open = [False]
+"""Whether the progress bar's line is unfinished (an interrupt's line then starts anew)."""
 
 
 def _accuracy(args: argparse.Namespace) -> str:
@@ -623,15 +657,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         # Warnings (numpy's RuntimeWarnings on overflowing input, say) are not for the
         # user: inputs are refused with a message, and results are checked to be finite.
-        with warnings.catch_warnings(), np.errstate(all="ignore"):
+        with _sigterm_raises(), warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
             text = run(argv)
     except CliError as exc:
         _say(one_line(str(exc)))
         return exc.status
     except KeyboardInterrupt:
-        _say(f"{PROG}: interrupted")
-        return 130
+        _say(("\n" if _bar_open[0] else "") + f"{PROG}: interrupted")
+        return EXIT_INTERRUPTED
+    except Terminated:
+        _say(("\n" if _bar_open[0] else "") + f"{PROG}: terminated")
+        return EXIT_TERMINATED
     except MemoryError:
         _say(one_line("out of memory", f"{PROG}: internal error: "))
         return EXIT_INTERNAL

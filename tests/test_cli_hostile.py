@@ -322,6 +322,7 @@ def test_help_lists_every_exit_status(capsys):
     for status in ("0 solved", "1 input refused", "2 bad command line", "3 degenerate"):
         assert status in text
     assert "70 internal error" in text and "74 the result could not be written" in text
+    assert "130 interrupted" in text and "143 terminated" in text
     assert "10 MiB" in text
 
 
@@ -436,7 +437,15 @@ def test_readme_states_the_limits_the_code_enforces():
     assert cli.MAX_INPUT_BYTES == 10 * 2**20
     assert f"The line is at most {cli.LINE_CHARS} characters" in readme
     assert f"nest at most {MAX_DEPTH} deep" in readme
-    for status in (cli.EXIT_INPUT, cli.EXIT_USAGE, cli.EXIT_DEGENERATE, 70, cli.EXIT_OUTPUT):
+    for status in (
+        cli.EXIT_INPUT,
+        cli.EXIT_USAGE,
+        cli.EXIT_DEGENERATE,
+        70,
+        cli.EXIT_OUTPUT,
+        cli.EXIT_INTERRUPTED,
+        cli.EXIT_TERMINATED,
+    ):
         assert f"| {status} |" in readme
     sigma = f"SIGMA_ARCSEC is from {cli.MIN_SIGMA_ARCSEC:g} to {cli.MAX_SIGMA_ARCSEC:g}"
     assert sigma.replace("1e-06", "1e-6") in readme
