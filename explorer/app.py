@@ -1,4 +1,4 @@
-"""``imu-explorer``: serve the docked-alignment explorer in the browser.
+"""The explorer's server (``imu-explorer``, see :mod:`explorer.cli`).
 
 Every tab gets its own :class:`~explorer.session.Session` (its own GUI, scene
 and scenario), built when it connects and dropped when it leaves.
@@ -11,16 +11,13 @@ dropped, and no session outlives its connection.
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import functools
 import http
 import ipaddress
 import socket
-import sys
 import threading
-import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator
 from typing import Any
 from urllib.parse import urlsplit
 
@@ -30,10 +27,10 @@ from viser import _messages
 from websockets.asyncio.server import ServerConnection
 from websockets.http11 import Request
 
-from . import accuracy_map, model, page, readout
+from . import accuracy_map, hosts, model, page, readout
 from .session import Session
 
-DEFAULT_PORT = 8080
+DEFAULT_PORT = hosts.DEFAULT_PORT
 
 _SERVE_PATCH = threading.Lock()
 """Held while viser starts its websocket server with the handshake guard patched in."""
@@ -130,19 +127,6 @@ def _guarded_handshakes(names: frozenset[str], installed: list[bool]) -> Iterato
             websockets.asyncio.server.serve = real  # type: ignore[misc]
 
 
-def check_bindable(host: str) -> None:
-    """Raise OSError now if ``host`` cannot be bound (nothing is sent anywhere).
-
-    viser moves on to the next port when a bind fails, for a thousand ports, and
-    then waits forever; an address that is not this machine's would hang there.
-    """
-    for family, kind, proto, _, address in socket.getaddrinfo(
-        host, 0, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE
-    ):
-        with socket.socket(family, kind, proto) as probe:
-            probe.bind(address)
-
-
 def _start_upload(
     gui: viser.GuiApi, start: Callable[..., Any], client_id: int, message: Any
 ) -> Any:
@@ -173,7 +157,11 @@ class App:
     """The server and its sessions, one per connected tab."""
 
     def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_PORT) -> None:
-        check_bindable(host)
+        # Resolved and probed here: viser would try a thousand ports and then wait forever.
+        self.bind = hosts.resolve(host)
+        self.requested_port = port
+        port = hosts.free_port(self.bind, port)
+        host = self.bind.host
         self.catalog = model.load_catalog()
         self.sessions: dict[int, Session] = {}
         self._live: set[int] = set()
@@ -250,60 +238,11 @@ class App:
     def port(self) -> int:
         return self.server.get_port()
 
-    def url(self, host: str) -> str:
-        shown = socket.gethostname() if host in ("0.0.0.0", "::") else host
-        return f"http://{shown}:{self.port}"
+    def url(self) -> str:
+        """The address to open (this machine's name when every interface is served)."""
+        return self.bind.url(self.port)
 
     def stop(self) -> None:
         for session in list(self.sessions.values()):
             session.close()
         self.server.stop()
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(
-        prog="imu-explorer",
-        description="3D browser explorer of Apollo docked IMU alignment (the 1969 eigen vector "
-        "method) and the 1972 two-star fine alignment.",
-    )
-    parser.add_argument(
-        "--host",
-        default="127.0.0.1",
-        help="address to bind (default 127.0.0.1; 0.0.0.0 serves a classroom)",
-    )
-    parser.add_argument(
-        "--port",
-        type=int,
-        default=DEFAULT_PORT,
-        help=f"port (default {DEFAULT_PORT}; the next free one is used if busy)",
-    )
-    args = parser.parse_args(argv)
-    # A tab that closes while its GUI is being built makes viser warn about every message
-    # queued after it left; its session is closed as soon as it is built (see App._connect).
-    warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
-    if not 0 <= args.port <= 65535:
-        print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
-        return 2
-    try:
-        app = App(args.host, args.port)
-    except OSError as exc:
-        print(
-            f"imu-explorer: error: cannot serve on {args.host}:{args.port}: {exc}", file=sys.stderr
-        )
-        return 1
-    if app.port != args.port and args.port != 0:
-        print(f"imu-explorer: port {args.port} was busy; using {app.port}")
-    if args.host in ("0.0.0.0", "::"):
-        print(
-            f"imu-explorer: serving on ALL network interfaces (classroom mode) at {app.url(args.host)}"
-        )
-    else:
-        print(f"imu-explorer: serving at {app.url(args.host)}")
-    sys.stdout.flush()
-    try:
-        app.server.sleep_forever()
-    except KeyboardInterrupt:
-        pass
-    finally:
-        app.stop()
-    return 0

@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from explorer import cli, hosts
+
 EXE = str(Path(sys.executable).parent / "imu-explorer")
 
 
@@ -125,3 +127,116 @@ def test_an_address_that_cannot_be_bound_fails_at_once():
     lines = p.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"imu-explorer: error: cannot serve on {bad}:0")
     assert p.stdout == ""
+
+
+# -- every spelling of --host ------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("spelling", "bound"),
+    [
+        ("0", "0.0.0.0"),
+        ("0x0", "0.0.0.0"),
+        ("0.0.0.00", "0.0.0.0"),
+        ("000.0.0.0", "0.0.0.0"),
+        ("::", "::"),
+        ("::0", "::"),
+        ("0:0:0:0:0:0:0:0", "::"),
+        ("::ffff:0.0.0.0", "0.0.0.0"),
+    ],
+)
+def test_every_spelling_of_the_wildcard_is_all_interfaces(spelling, bound):
+    bind = hosts.resolve(spelling)
+    assert bind.host == bound and bind.wildcard
+
+
+@pytest.mark.parametrize(
+    ("spelling", "bound"),
+    [
+        ("127.1", "127.0.0.1"),
+        ("0x7f.1", "127.0.0.1"),
+        ("::ffff:127.0.0.1", "127.0.0.1"),  # asyncio's IPv6-only socket cannot bind it
+        ("::1", "::1"),
+        ("0:0::1", "::1"),
+    ],
+)
+def test_address_literals_are_bound_in_their_canonical_form(spelling, bound):
+    bind = hosts.resolve(spelling)
+    assert bind.host == bound and not bind.wildcard
+    port = hosts.free_port(bind, 0)
+    assert port == 0  # the system chooses; the probe bound it
+
+
+def test_a_wildcard_spelling_serves_every_interface_and_says_so():
+    proc, lines = start("--host", "0", "--port", "0")
+    try:
+        assert "imu-explorer: --host 0 is 0.0.0.0" in lines, lines
+        assert any("ALL network interfaces (classroom mode)" in ln for ln in lines), lines
+        port = int(served_url(lines).rsplit(":", 1)[1])
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}", timeout=10) as resp:
+            assert resp.status == 200
+    finally:
+        stop(proc)
+
+
+def test_an_ipv4_mapped_address_binds_its_ipv4_address():
+    proc, lines = start("--host", "::ffff:127.0.0.1", "--port", "0")
+    try:
+        url = served_url(lines)
+        assert url.startswith("http://127.0.0.1:"), lines
+        with urllib.request.urlopen(url, timeout=10) as resp:
+            assert resp.status == 200
+    finally:
+        stop(proc)
+
+
+@pytest.mark.parametrize(
+    ("host", "text"),
+    [
+        ("\x1b[31mx", r"got '\x1b[31mx'"),
+        ("", "got ''"),
+        ("bad\nhost", r"got 'bad\nhost'"),
+        ("1.2.3.4.5", "cannot resolve '1.2.3.4.5'"),
+    ],
+)
+def test_a_host_that_names_nothing_here_fails_with_one_escaped_line(host, text):
+    p = subprocess.run([EXE, "--host", host, "--port", "0"], capture_output=True, timeout=60)
+    assert p.returncode == 1 and p.stdout == b""
+    err = p.stderr.decode()
+    assert err.count("\n") == 1 and err.startswith("imu-explorer: error: --host"), err
+    assert text in err and not any(ord(c) < 0x20 for c in err[:-1])
+
+
+def test_a_busy_port_range_fails_with_one_line(capsys, monkeypatch):
+    monkeypatch.setattr(hosts, "PORT_TRIES", 3)
+    socks = []
+    try:
+        # Three consecutive ports, all listening (some other process may hold one too).
+        for _ in range(50):
+            with socket.socket() as probe:
+                probe.bind(("127.0.0.1", 0))
+                base = probe.getsockname()[1]
+            if base + 2 > 65535:
+                continue
+            try:
+                for port in range(base, base + 3):
+                    s = socket.socket()
+                    socks.append(s)
+                    s.bind(("127.0.0.1", port))
+                    s.listen()
+                break
+            except OSError:
+                for s in socks:
+                    s.close()
+                socks.clear()
+        assert len(socks) == 3
+        status = cli.main(["--host", "127.0.0.1", "--port", str(base)])
+    finally:
+        for s in socks:
+            s.close()
+    out, err = capsys.readouterr()
+    assert status == 1 and out == ""
+    assert err == (
+        f"imu-explorer: error: cannot serve on 127.0.0.1:{base}-{base + 2}: "
+        "Address already in use\n"
+    )

@@ -1,0 +1,80 @@
+"""``imu-explorer``: serve the docked-alignment explorer in the browser.
+
+The command line is checked, and the host resolved and a free port found, before the
+server's heavy imports (viser, trimesh: seconds on a busy machine), so that a bad
+``--host`` or a busy port range fails at once with one line and exit 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from collections.abc import Sequence
+
+from . import hosts
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="imu-explorer",
+        description="3D browser explorer of Apollo docked IMU alignment (the 1969 eigen vector "
+        "method) and the 1972 two-star fine alignment.",
+        epilog="exit status: 0 stopped (Ctrl-C), 1 cannot serve (a --host that is not this "
+        "machine's, no free port), 2 bad command line.",
+    )
+    parser.add_argument(
+        "--host",
+        default="127.0.0.1",
+        help="address to bind (default 127.0.0.1; 0.0.0.0 serves a classroom): any spelling of "
+        "an address is resolved first and announced as what is bound",
+    )
+    parser.add_argument(
+        "--port",
+        type=int,
+        default=hosts.DEFAULT_PORT,
+        help=f"port (default {hosts.DEFAULT_PORT}; if busy, the next free one of the "
+        f"{hosts.PORT_TRIES} from it; none free: exit 1)",
+    )
+    args = parser.parse_args(argv)
+    if not 0 <= args.port <= 65535:
+        print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
+        return 2
+    try:
+        hosts.free_port(hosts.resolve(args.host), args.port)
+    except hosts.HostError as exc:
+        print(f"imu-explorer: error: {exc}", file=sys.stderr)
+        return 1
+    from .app import App  # viser and the meshes: only once there is something to serve
+
+    # A tab that closes while its GUI is being built makes viser warn about every message
+    # queued after it left; its session is closed as soon as it is built (see App._connect).
+    warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
+    try:
+        app = App(args.host, args.port)
+    except hosts.HostError as exc:  # the port was taken meanwhile, say
+        print(f"imu-explorer: error: {exc}", file=sys.stderr)
+        return 1
+    except OSError as exc:
+        print(
+            f"imu-explorer: error: cannot serve on {hosts.shown(args.host)}:{args.port}: "
+            f"{exc.strerror or exc}",
+            file=sys.stderr,
+        )
+        return 1
+    if app.port != args.port and args.port != 0:
+        print(f"imu-explorer: port {args.port} was busy; using {app.port}")
+    if app.bind.host != args.host:
+        print(f"imu-explorer: --host {hosts.shown(args.host)} is {app.bind.host}")
+    if app.bind.wildcard:
+        print(f"imu-explorer: serving on ALL network interfaces (classroom mode) at {app.url()}")
+    else:
+        print(f"imu-explorer: serving at {app.url()}")
+    sys.stdout.flush()
+    try:
+        app.server.sleep_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        app.stop()
+    return 0
