@@ -66,6 +66,8 @@ MAX_INPUT_BYTES = 10 * 1024 * 1024
 """Largest input FILE read (10 MiB; the forms take a few hundred bytes)."""
 LINE_CHARS = 300
 """Longest error line written to stderr, prefix included."""
+MAX_CASES = 1_000_000_000
+"""Most --cases: memory is flat, but 10^9 cases take about twenty minutes on two cores."""
 MIN_SIGMA_ARCSEC = 1e-6
 MAX_SIGMA_ARCSEC = 3600.0
 """Range of --noise gauss:SIGMA_ARCSEC: beyond a degree a reading is not merely noisy, and
@@ -451,7 +453,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--cases",
         type=_positive_int,
         default=50_000,
-        help="Monte Carlo cases in all, spread over the cells (default 50000)",
+        help=f"Monte Carlo cases in all, spread over the cells, 1 to {MAX_CASES:,} (default 50000)",
     )
     acc.add_argument(
         "--noise",
@@ -479,8 +481,10 @@ def _positive_int(text: str) -> int:
         raise argparse.ArgumentTypeError(
             f"expected a whole number of cases, got {text!r}"
         ) from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1 case, got {value}")
+    if not 1 <= value <= MAX_CASES:
+        raise argparse.ArgumentTypeError(
+            f"expected 1 to {MAX_CASES:,} cases, got {clip(str(value))}"
+        )
     return value
 
 
@@ -512,17 +516,26 @@ def _plot_path(text: str) -> str:
 
 
 def _check_writable(path: str) -> None:
-    """Refuse a --plot FILE that cannot be written before the study runs for minutes."""
-    folder = os.path.dirname(path) or "."
+    """Refuse a --plot FILE that cannot be written, before the study runs for minutes, by
+    creating it (``os.access`` passes paths that cannot be written, such as /proc/x.png).
+    A file that was not there is removed again; one that was is left for the plot to
+    overwrite."""
     if os.path.isdir(path):
-        reason = "it is a directory"
-    elif not os.path.isdir(folder):
-        reason = f"no directory {folder}"
-    elif not os.access(folder, os.W_OK):
-        reason = f"directory {folder} is not writable"
-    else:
-        return
-    raise CliError(f"cannot write {clip(path, 80)}: {clip(reason, 100)}", EXIT_INPUT)
+        raise CliError(
+            f"argument --plot: cannot write {clip(path, 80)}: it is a directory", EXIT_USAGE
+        )
+    existed = os.path.lexists(path)
+    try:
+        with open(path, "ab"):
+            pass
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise CliError(
+            f"argument --plot: cannot write {clip(path, 80)}: {clip(reason, 100)}", EXIT_USAGE
+        ) from None
+    if not existed:
+        with contextlib.suppress(OSError):
+            os.remove(path)
 
 
 def _progress(done: int, total: int, what: str) -> None:
@@ -572,9 +585,9 @@ def _accuracy(args: argparse.Namespace) -> str:
     if args.plot is not None:
         try:
             study.plot(result, args.plot)
-        except OSError as exc:
+        except OSError as exc:  # it could be created before the study: the disk filled, say
             raise CliError(
-                f"cannot write {clip(args.plot, 80)}: {exc.strerror or exc}", EXIT_INPUT
+                f"cannot write {clip(args.plot, 80)}: {exc.strerror or exc}", EXIT_OUTPUT
             ) from None
     return json.dumps(study.to_json(result), indent=2) if args.json else study.table(result)
 

@@ -341,12 +341,12 @@ def test_accuracy_command_table_plot_and_gauss(capsys, tmp_path):
             2,
             "--noise: Expected the noise to be 'cdu' or 'gauss:SIGMA_ARCSEC'",
         ),
-        (["accuracy", "--cases", "0"], 2, "expected at least 1 case, got 0"),
+        (["accuracy", "--cases", "0"], 2, "expected 1 to 1,000,000,000 cases, got 0"),
         (["accuracy", "--cases", "many"], 2, "expected a whole number of cases"),
         (
             ["accuracy", "--cases", "47", "--plot", "/nonexistent/dir/x.png"],
-            1,
-            "cannot write /nonexistent/dir/x.png",
+            2,
+            "argument --plot: cannot write /nonexistent/dir/x.png",
         ),
     ],
 )

@@ -260,6 +260,13 @@ def test_long_star_vectors_solve_as_their_directions(capsys, tmp_path):
         (["--plot", "/tmp"], 2, "got '/tmp'"),
         (["--plot", "noext"], 2, "argument --plot"),
         (["--cases", "x" * 100_000], 2, "expected a whole number of cases"),
+        (["--cases", "0"], 2, "expected 1 to 1,000,000,000 cases, got 0"),
+        (["--cases", str(10**9 + 1)], 2, "expected 1 to 1,000,000,000 cases, got 1000000001"),
+        (["--cases", "9" * 4000], 2, "argument --cases: expected 1 to 1,000,000,000 cases"),
+        # os.access passes these; only creating the file tells.
+        (["--plot", "/proc/x.png"], 2, "argument --plot: cannot write /proc/x.png"),
+        (["--plot", "/sys/x.svg"], 2, "argument --plot: cannot write /sys/x.svg"),
+        (["--plot", "/dev/null/x.pdf"], 2, "Not a directory"),
     ],
 )
 def test_accuracy_flags_are_checked_before_the_study_runs(
@@ -279,13 +286,31 @@ def test_plot_writes_exactly_the_path_given(capsys, tmp_path, monkeypatch):
     named_like_a_png = tmp_path / "dir.png"
     named_like_a_png.mkdir()
     status, line = run(capsys, "accuracy", "--plot", str(named_like_a_png))
-    assert status == 1 and line.endswith("it is a directory")
+    assert status == 2 and line.endswith("it is a directory")
     status, line = run(capsys, "accuracy", "--plot", str(tmp_path / "no" / "x.svg"))
-    assert status == 1 and "cannot write" in line and "no directory" in line
+    assert status == 2 and "cannot write" in line and "No such file or directory" in line
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dir.png", "figs"]
     with pytest.raises(ValueError, match=r"Expected `path` to end in \.png, \.pdf or \.svg"):
         study.plot(None, str(folder))  # type: ignore[arg-type]  # refused before drawing
     assert not (tmp_path / "figs.png").exists()
+
+
+def test_plot_file_is_created_before_the_study_and_an_old_one_kept(capsys, tmp_path, monkeypatch):
+    seen: list[bool] = []
+    target = tmp_path / "new.png"
+
+    def study_run(*args: object, **kwargs: object) -> None:
+        seen.append(target.exists())
+        raise KeyboardInterrupt  # stop here, as a Ctrl-C would
+
+    monkeypatch.setattr(study, "run", study_run)
+    status, line = run(capsys, "accuracy", "--plot", str(target))
+    assert status == cli.EXIT_INTERRUPTED and line == "imu-solve: interrupted"
+    assert seen == [False] and not target.exists()  # created, then removed again
+    old = tmp_path / "old.svg"
+    old.write_bytes(b"<svg/>")
+    status, _ = run(capsys, "accuracy", "--plot", str(old))
+    assert status == cli.EXIT_INTERRUPTED and old.read_bytes() == b"<svg/>"
 
 
 def test_usage_errors_are_clipped(capsys):
@@ -359,9 +384,13 @@ def test_process_stdin_closed():
 
 def test_process_stdout_closed_and_full():
     example = str(EXAMPLES / "docked_mode1.json")
-    p = sh(f'"$EXE" docked {example} >&-')
-    assert p.returncode == cli.EXIT_OUTPUT
-    assert check_line(p.stderr) == "imu-solve: error: cannot write the result: stdout is closed"
+    for exe in ('"$EXE"', f'"{sys.executable}" -m solver'):
+        for argv in (f"docked {example}", f"docked {example} --json", "accuracy --cases 47"):
+            p = sh(f"{exe} {argv} >&-", cwd=ROOT)
+            assert p.returncode == cli.EXIT_OUTPUT, (exe, argv, p.stderr)
+            assert check_line(p.stderr) == (
+                "imu-solve: error: cannot write the result: stdout is closed"
+            )
     with open("/dev/full", "w") as full:
         for argv in (f"docked {example}", "--help"):
             p = sh(f'"$EXE" {argv}', stdout=full)
