@@ -343,13 +343,20 @@ def star_jacobian(
     zero = np.zeros_like(dirs[..., 0, :, :])
     dv1 = np.concatenate([dirs[..., 0, :, :], zero], -2)  # (..., 4, 3)
     dv2 = np.concatenate([zero, dirs[..., 1, :, :]], -2)
-    u, du, sin_s = _frame_tangent(sp[..., 0, :], dv1, sp[..., 1, :], dv2)  # eq 6
-    u_d, _, sin_d = _frame_tangent(
-        d[..., 0, :], np.zeros_like(dv1), d[..., 1, :], np.zeros_like(dv1)
-    )
-    sines = np.stack(np.broadcast_arrays(sin_s, sin_d))
-    with np.errstate(invalid="ignore"):  # NaN frames of parallel stars: refused here
-        apart = np.arctan2(sines, np.sum(sp[..., 0, :] * sp[..., 1, :], -1))
+    # Nearly parallel stars (refused just below) overflow and 0/0 in their frames' tangents;
+    # a pair that is kept has sin >= 1e-3, where nothing overflows.
+    with np.errstate(all="ignore"):
+        u, du, sin_s = _frame_tangent(sp[..., 0, :], dv1, sp[..., 1, :], dv2)  # eq 6
+        u_d, _, sin_d = _frame_tangent(
+            d[..., 0, :], np.zeros_like(dv1), d[..., 1, :], np.zeros_like(dv1)
+        )
+        sines = np.stack(np.broadcast_arrays(sin_s, sin_d))
+        cosines = np.stack(
+            np.broadcast_arrays(
+                np.sum(sp[..., 0, :] * sp[..., 1, :], -1), np.sum(d[..., 0, :] * d[..., 1, :], -1)
+            )
+        )
+        apart = np.arctan2(sines, cosines)  # each pair's own angle
     _refuse_degenerate(
         [("star_separation", Reason.AXES_PARALLEL, sines, apart)],
         ("sighted stars", "catalogued stars"),

@@ -33,10 +33,11 @@ def as_float_array(name: str, value: object, tail: tuple[int | None, ...], form:
     """
     try:
         arr = np.asarray(value)
-    except (ValueError, TypeError) as exc:  # ragged nested lists
+    except (ValueError, TypeError):  # ragged nested lists; numpy's words are not ours
         raise ValueError(
             f"Expected `{name}` to be an array of shape {shape_text(tail)} ({form}), "
-            f"got a ragged or unreadable value ({exc})"
+            f"got a ragged or unreadable {type(value).__name__} (nested lists of unequal "
+            "lengths, or items that are not numbers)"
         ) from None
     if arr.dtype.kind not in "iuf":
         raise ValueError(

@@ -22,6 +22,14 @@ import numpy.typing as npt
 
 from . import _pipeline
 from ._batch import run_chunked
+from .checks import (
+    as_float_array,
+    batch_shape,
+    check_nonnegative,
+    nonfinite_cases,
+    not_rotation_cases,
+    shown,
+)
 from .gimbals import smnb
 from .rotations import rotation_about
 from .units import CDU_COUNT, DEG
@@ -31,6 +39,45 @@ FloatArray = npt.NDArray[np.float64]
 _X = np.array([1.0, 0.0, 0.0])
 _Y = np.array([0.0, 1.0, 0.0])
 _HALF_TURN_Y = rotation_about(_Y, np.pi)
+
+ANGLE_LIMIT = 1e9
+"""Largest |angle| (radians) the simulator takes: beyond it an angle is not one anyone
+means, and its multiples (to CDU counts, the Rodrigues vector) overflow."""
+SIGMA_LIMIT = 1.0
+"""Largest noise sigma (radians): a reading error of a radian is not noise."""
+
+
+def _angles(name: str, value: object, tail: tuple[int | None, ...], form: str) -> FloatArray:
+    """Finite angles in radians, |x| <= ANGLE_LIMIT, of trailing shape ``tail``."""
+    arr = as_float_array(name, value, tail, form)
+    nonfinite_cases(name, arr, len(tail), "raise")
+    if arr.size and np.abs(arr).max() > ANGLE_LIMIT:
+        idx = tuple(int(i) for i in np.unravel_index(int(np.argmax(np.abs(arr))), arr.shape))
+        raise ValueError(
+            f"Expected `{name}` to be angles of at most {ANGLE_LIMIT:g} radians, got "
+            f"{arr[idx]:.6g} at element {idx}"
+        )
+    return arr
+
+
+def _rotations(name: str, value: object, tail: tuple[int | None, ...], form: str) -> FloatArray:
+    """Finite proper rotation matrices (to 1e-6) of trailing shape ``tail`` (ends in 3, 3)."""
+    arr = as_float_array(name, value, tail, form)
+    nonfinite_cases(name, arr, len(tail), "raise")
+    not_rotation_cases(name, arr, "raise")
+    return arr
+
+
+def _sigma(name: str, value: object) -> float:
+    return check_nonnegative(
+        name, value, f"a finite sigma >= 0 in radians (at most {SIGMA_LIMIT:g})", SIGMA_LIMIT
+    )
+
+
+def _rng(rng: object, why: str) -> np.random.Generator:
+    if not isinstance(rng, np.random.Generator):
+        raise ValueError(f"Expected `rng` (a numpy Generator) {why}, got {shown(rng)}")
+    return rng
 
 
 def nominal_docking(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
@@ -43,7 +90,8 @@ def nominal_docking(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
     ``OGA_LM = 300 + index - OGA_CSM`` (degrees; Apollo 13 and 17 coarse aligns).
     The 1968 memo 68-PA-T-134A writes ``300 - ring``: its ring angle is ``-index``.
     """
-    roll = -(300.0 * DEG + np.asarray(docking_index, dtype=np.float64))
+    index = _angles("docking_index", docking_index, (), "the docking index in radians")
+    roll = -(300.0 * DEG + index)
     return rotation_about(_X, roll) @ _HALF_TURN_Y
 
 
@@ -53,7 +101,7 @@ def gimbal_angles(smnb_matrix: npt.ArrayLike) -> FloatArray:
     From ``SMNB = Q3(o) Q2(m) Q1(i)``: ``m = atan2(S12, hypot(S11, S13))``,
     ``i = atan2(-S13, S11)``, ``o = atan2(-S32, S22)``.  IGA and OGA in [0, 2 pi).
     """
-    m = np.asarray(smnb_matrix, dtype=np.float64)
+    m = _rotations("smnb_matrix", smnb_matrix, (3, 3), "SM-to-NB rotation matrices")
     mga = np.arctan2(m[..., 0, 1], np.hypot(m[..., 0, 0], m[..., 0, 2]))
     iga = np.arctan2(-m[..., 0, 2], m[..., 0, 0])
     oga = np.arctan2(-m[..., 2, 1], m[..., 1, 1])
@@ -65,7 +113,11 @@ def true_torquing_angles(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLik
 
     ``T = REFSMMAT_desired REFSMMAT^T = Q3(x) Q2(z) Q1(y)``, read like a gimbal triple.
     """
-    t = np.asarray(refsmmat_desired) @ np.swapaxes(np.asarray(refsmmat), -1, -2)
+    form = "inertial-to-SM rotation matrices"
+    r = _rotations("refsmmat", refsmmat, (3, 3), form)
+    r_des = _rotations("refsmmat_desired", refsmmat_desired, (3, 3), form)
+    batch_shape([("refsmmat", r, 2), ("refsmmat_desired", r_des, 2)])
+    t = r_des @ np.swapaxes(r, -1, -2)
     iga, mga, oga = np.moveaxis(gimbal_angles(t), -1, 0)
     wrap = np.mod(np.stack([oga, iga, mga], axis=-1) + np.pi, 2 * np.pi) - np.pi
     return wrap
@@ -73,7 +125,10 @@ def true_torquing_angles(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLik
 
 def nav_base_attitudes(gimbals: npt.ArrayLike, refsmmat: npt.ArrayLike) -> FloatArray:
     """Inertial-to-NB attitude ``B = SMNB(gimbals) REFSMMAT`` of a vehicle, ``(..., 3, 3)``."""
-    return smnb(gimbals) @ np.asarray(refsmmat, dtype=np.float64)
+    g = _angles("gimbals", gimbals, (3,), "(IGA, MGA, OGA) in radians")
+    r = _rotations("refsmmat", refsmmat, (3, 3), "inertial-to-SM rotation matrices")
+    batch_shape([("gimbals", g, 1), ("refsmmat", r, 2)])
+    return smnb(g) @ r
 
 
 def maneuver(start: npt.ArrayLike, axes: npt.ArrayLike, angles: npt.ArrayLike) -> FloatArray:
@@ -93,8 +148,25 @@ def maneuver(start: npt.ArrayLike, axes: npt.ArrayLike, angles: npt.ArrayLike) -
     (..., m + 1, 3, 3)
         Attitudes 1 to m + 1: ``B_{j+1} = B_j Rot(axis_j, angle_j)^T``.
     """
-    b = np.asarray(start, dtype=np.float64)
-    rots = rotation_about(np.asarray(axes, dtype=np.float64), angles)
+    b = _rotations("start", start, (3, 3), "an inertial-to-NB rotation matrix")
+    ax = as_float_array("axes", axes, (None, 3), "the inertial unit axes of the m rotations")
+    nonfinite_cases("axes", ax, 2, "raise")
+    with np.errstate(all="ignore"):  # huge or tiny axes: only their direction counts
+        length = np.linalg.norm(ax / np.abs(ax).max(axis=-1, keepdims=True), axis=-1)
+    if ax.size and not (length > 0).all():
+        raise ValueError(
+            "Expected `axes` to be nonzero vectors (only their direction counts), got a zero axis"
+        )
+    ang = _angles("angles", angles, (None,), "the m rotation angles in radians")
+    if ang.shape[-1] != ax.shape[-2]:
+        raise ValueError(
+            f"Expected `angles` to have one angle per axis ({ax.shape[-2]}), got {ang.shape[-1]}"
+        )
+    batch = batch_shape([("start", b, 2), ("axes", ax, 2), ("angles", ang, 1)])
+    b = np.broadcast_to(b, (*batch, 3, 3))  # attitude 1 has the batch of the others
+    with np.errstate(all="ignore"):
+        unit = ax / np.abs(ax).max(axis=-1, keepdims=True) if ax.size else ax
+    rots = rotation_about(unit, ang)
     out = [b]
     for j in range(rots.shape[-3]):
         b = b @ np.swapaxes(rots[..., j, :, :], -1, -2)
@@ -106,7 +178,19 @@ def axes_at_angle(
     rng: np.random.Generator, theta: npt.ArrayLike, shape: tuple[int, ...] = ()
 ) -> FloatArray:
     """Random pairs of inertial unit axes ``(*shape, 2, 3)`` that are ``theta`` apart."""
-    theta = np.broadcast_to(np.asarray(theta, dtype=np.float64), shape)
+    rng = _rng(rng, "to draw the axes")
+    if not isinstance(shape, tuple) or not all(
+        isinstance(n, int | np.integer) and not isinstance(n, bool) and 0 <= n <= 2**31
+        for n in shape
+    ):
+        raise ValueError(f"Expected `shape` to be a tuple of sizes >= 0, got {shown(shape)}")
+    t = _angles("theta", theta, (), "the angle between the axes in radians")
+    try:
+        theta = np.broadcast_to(t, shape)
+    except ValueError:
+        raise ValueError(
+            f"Expected `theta` to broadcast to `shape` {shape}, got shape {t.shape}"
+        ) from None
     a = rng.standard_normal((*shape, 3))
     a /= np.linalg.norm(a, axis=-1, keepdims=True)
     p = rng.standard_normal((*shape, 3))
@@ -118,7 +202,8 @@ def axes_at_angle(
 
 def quantize(angles: npt.ArrayLike) -> FloatArray:
     """Round angles to whole Apollo CDU counts (2^-15 revolution)."""
-    return np.round(np.asarray(angles, dtype=np.float64) / CDU_COUNT) * CDU_COUNT
+    a = _angles("angles", angles, (), "angles in radians")
+    return np.round(a / CDU_COUNT) * CDU_COUNT
 
 
 @dataclass(frozen=True)
@@ -182,16 +267,37 @@ def simulate_docked(
     core); every case is computed by the same operations whatever the batch, so a batch
     equals a loop over singles.
     """
-    b_csm = np.asarray(csm_attitudes, dtype=np.float64)
-    r_csm = np.asarray(refsmmat_csm, dtype=np.float64)
-    r_lm = np.asarray(refsmmat_lm, dtype=np.float64)
-    r_des = r_csm if refsmmat_lm_desired is None else np.asarray(refsmmat_lm_desired, float)
-    mis = np.asarray(misalignment, dtype=np.float64)
-    index = np.asarray(docking_index, dtype=np.float64)
-    fl = None if flex is None else np.asarray(flex, dtype=np.float64)
-    if noise_sigma > 0.0 and rng is None:
-        raise ValueError("Expected `rng` (a numpy Generator) with noise_sigma > 0, got None")
+    rot = "inertial-to-SM rotation matrices"
+    b_csm = _rotations("csm_attitudes", csm_attitudes, (None, 3, 3), "inertial-to-CSM-NB attitudes")
+    r_csm = _rotations("refsmmat_csm", refsmmat_csm, (3, 3), rot)
+    r_lm = _rotations("refsmmat_lm", refsmmat_lm, (3, 3), rot)
+    r_des = (
+        r_csm
+        if refsmmat_lm_desired is None
+        else _rotations("refsmmat_lm_desired", refsmmat_lm_desired, (3, 3), rot)
+    )
+    mis = _angles("misalignment", misalignment, (3,), "a rotation vector in radians")
+    index = _angles("docking_index", docking_index, (), "the docking index in radians")
     k = b_csm.shape[-3]
+    fl = None if flex is None else _angles("flex", flex, (k, 3), f"{k} rotation vectors in radians")
+    noise_sigma = _sigma("noise_sigma", noise_sigma)
+    if not isinstance(quantize_readings, bool | np.bool_):
+        raise ValueError(
+            f"Expected `quantize_readings` to be True or False, got {shown(quantize_readings)}"
+        )
+    if noise_sigma > 0.0:
+        rng = _rng(rng, "with noise_sigma > 0")
+    batch_shape(
+        [
+            ("csm_attitudes", b_csm, 3),
+            ("refsmmat_csm", r_csm, 2),
+            ("refsmmat_lm", r_lm, 2),
+            ("refsmmat_lm_desired", r_des, 2),
+            ("misalignment", mis, 1),
+            ("docking_index", index, 0),
+            *(() if fl is None else (("flex", fl, 2),)),
+        ]
+    )
     # The CSM readings have the batch of the attitudes and the CSM platform; the LM's that of
     # everything (as the plain matrix products broadcast).
     csm_batch = np.broadcast_shapes(b_csm.shape[:-3], r_csm.shape[:-2])
@@ -202,6 +308,17 @@ def simulate_docked(
         index.shape,
         *(() if fl is None else (fl.shape[:-2],)),
     )
+    if math.prod(csm_batch) == 0 or math.prod(lm_batch) == 0:  # no case: empty results
+        return DockedReadings(
+            csm_gimbals=np.zeros((*csm_batch, k, 3)),
+            lm_gimbals=np.zeros((*lm_batch, k, 3)),
+            csm_attitudes=b_csm,
+            lm_attitudes=np.zeros((*lm_batch, k, 3, 3)),
+            refsmmat_csm=r_csm,
+            refsmmat_lm=r_lm,
+            refsmmat_lm_desired=r_des,
+            true_torquing=np.zeros((*lm_batch, 3)),
+        )
     noise_csm = noise_lm = None
     if noise_sigma > 0.0:
         assert rng is not None
@@ -318,12 +435,20 @@ def simulate_stars(
     SM).  ``sigma`` adds Gaussian pointing noise (radians per axis across the
     line of sight).
     """
-    s = np.asarray(stars_reference, dtype=np.float64)
-    m = np.asarray(refsmmat_present, dtype=np.float64)
+    s = as_float_array("stars_reference", stars_reference, (2, 3), "two star unit vectors")
+    nonfinite_cases("stars_reference", s, 2, "raise")
+    with np.errstate(all="ignore"):  # 1e308 long: inf, refused
+        length = np.linalg.norm(s, axis=-1)
+    if s.size and not (np.abs(length - 1.0) <= 1e-6).all():
+        raise ValueError(
+            "Expected `stars_reference` to be unit vectors (to 1e-6), got another length"
+        )
+    m = _rotations("refsmmat_present", refsmmat_present, (3, 3), "a reference-to-SM rotation")
+    batch_shape([("stars_reference", s, 2), ("refsmmat_present", m, 2)])
+    sigma = _sigma("sigma", sigma)
     v = np.einsum("...ij,...kj->...ki", m, s)
     if sigma > 0.0:
-        if rng is None:
-            raise ValueError("Expected `rng` (a numpy Generator) with sigma > 0, got None")
+        rng = _rng(rng, "with sigma > 0")
         d = rng.normal(0.0, sigma, v.shape)
         d -= np.sum(d * v, axis=-1, keepdims=True) * v  # across the line of sight only
         v = v + d

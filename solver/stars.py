@@ -105,6 +105,8 @@ def _kernel(
         "angle_present": ap,
         "angle_reference": ar,
         "sin_between": sin_between,
+        "sin_present": sin_s,
+        "sin_reference": sin_d,
         "cos_z": cos_z,
         "reason": reason.astype(np.int64),
         "flags": flags.astype(np.int64),
@@ -211,10 +213,19 @@ def _zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.b
 
 def _degenerate_message(reason: Reason, i: int, res: Outputs) -> tuple[str, str, float]:
     if reason is Reason.AXES_PARALLEL:
-        sep = float(res["angle_present"][i]) / DEG
+        # Name the pair that is degenerate, with its own angle and sine: the sighted pair
+        # (eq 6, i_1S x i_2S) or the catalogued one (eq 7, the desired-SM stars).
+        sighted = float(res["sin_present"][i]) < DEGENERATE_SIN
+        which, key, eq = (
+            ("sighted", "present", "i_1S x i_2S")
+            if sighted
+            else ("catalogued", "reference", "i_1DS x i_2DS")
+        )
+        sep = float(res[f"angle_{key}"][i]) / DEG
         return (
-            f"the stars are {sep:.4f} deg apart (sin = {float(res['sin_between'][i]):.2e} < "
-            f"{DEGENERATE_SIN:g}): unit(i_1S x i_2S) is 0/0; pick two stars at least 30 deg apart",
+            f"the {which} stars are {sep:.4f} deg apart (sin = "
+            f"{float(res[f'sin_{key}'][i]):.2e} < {DEGENERATE_SIN:g}): unit({eq}) is 0/0; "
+            "pick two stars at least 30 deg apart",
             "star_separation",
             sep,
         )

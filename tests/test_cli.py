@@ -277,7 +277,20 @@ def test_stars_degenerate(capsys, tmp_path):
     assert_one_line_error(
         *run(capsys, "stars", write(tmp_path, doc)),
         3,
-        "degenerate geometry: the stars are 0.0000 deg apart",
+        "degenerate geometry: the sighted stars are 0.0000 deg apart",
+    )
+    # Sighted 90 deg apart, catalogued 0.05 deg apart: the catalogued pair is named, with
+    # its own angle and sine (it was reported with the sighted pair's 90 deg).
+    sin = float(np.sin(np.radians(0.05)))
+    doc = {
+        **doc,
+        "stars_present": [[0, 0, 1], [0, 1, 0]],
+        "stars_reference": [[1, 0, 0], [1, sin, 0]],
+    }
+    assert_one_line_error(
+        *run(capsys, "stars", write(tmp_path, doc)),
+        3,
+        "degenerate geometry: the catalogued stars are 0.0500 deg apart (sin = 8.73e-04 < 0.001)",
     )
 
 

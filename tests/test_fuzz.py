@@ -17,6 +17,7 @@ from scipy.spatial.transform import Rotation
 
 import solver
 from solver import DegenerateGeometryError, accuracy
+from solver import simulate as sim
 
 # 80 examples a test keeps the module to a few seconds; FUZZ_EXAMPLES=1500 (about two
 # minutes) is how it was run while the library was hardened.
@@ -94,6 +95,17 @@ choices = st.sampled_from([1, 2, 1, 2, 0, 3, 7, True, 1.0, "1", None, np.int64(2
 on_invalid = st.sampled_from(["raise", "nan", "nan", "skip", None, 1])
 
 
+NUMPY_WORDS = (
+    "setting an array element",
+    "inhomogeneous",
+    "could not be broadcast",
+    "could not convert",
+    "operands",
+    "gufunc",
+)
+"""Phrases of numpy's own errors, which must never be the project's message."""
+
+
 def call(fn, *args, **kwargs):
     """``fn(*args, **kwargs)``, or None if it refused in the documented way."""
     try:
@@ -104,6 +116,8 @@ def call(fn, *args, **kwargs):
     except ValueError as e:
         assert str(e).startswith("Expected "), str(e)
         assert len(str(e)) < 2000, "the message must not echo a whole input"
+        for numpy_words in NUMPY_WORDS:
+            assert numpy_words not in str(e), str(e)
         return None
 
 
@@ -256,3 +270,115 @@ def test_plan_docked_maneuvers(data, attitudes, mode, max_mga, index):
     plan = call(solver.plan_docked_maneuvers, start, **kw)
     if plan is not None:
         assert np.isfinite(plan.predicted_error) and plan.max_mga <= plan.max_mga_limit + 1e-9
+
+
+# -- the simulator -------------------------------------------------------------------------
+
+SIM_NOT = st.sampled_from([None, "x", object(), 10**400, True, [[1, 2], [3]], {}, 1j])
+angle_values = st.one_of(st.sampled_from(EDGE), st.floats(-7.0, 7.0))
+
+
+@st.composite
+def sim_angles(draw: st.DrawFn, tail: tuple[int, ...]) -> object:
+    """Angles of trailing shape ``tail``: ordinary, hostile floats, or no array at all."""
+    kind = draw(st.sampled_from(["ok", "ok", "any", "shape", "not"]))
+    if kind == "not":
+        return draw(SIM_NOT)
+    if kind == "shape":
+        tail = tuple(draw(st.lists(st.integers(0, 4), max_size=3)))
+    shape = (*draw(batches()), *tail)
+    elements = st.floats(-7.0, 7.0) if kind == "ok" else angle_values
+    return draw(hnp.arrays(np.float64, shape, elements=elements))
+
+
+def finite_out(out: object) -> None:
+    """A simulator result that was not refused is finite, every array of it."""
+    if out is None:
+        return
+    fields = out.__dict__.values() if hasattr(out, "__dict__") else [out]
+    for value in fields:
+        assert np.isfinite(np.asarray(value, dtype=float)).all()
+
+
+@FUZZ
+@given(st.data())
+def test_simulate_functions(data):
+    m, m2 = data.draw(rotations(optional=False)), data.draw(rotations(optional=False))
+    k = data.draw(st.integers(0, 3))
+    finite_out(call(sim.nominal_docking, data.draw(sim_angles(()))))
+    finite_out(call(sim.quantize, data.draw(sim_angles(()))))
+    finite_out(call(sim.gimbal_angles, m))
+    finite_out(call(sim.true_torquing_angles, m, m2))
+    finite_out(call(sim.nav_base_attitudes, data.draw(sim_angles((3,))), m))
+    axes = data.draw(st.one_of(arrays((k, 3)), SIM_NOT))
+    finite_out(call(sim.maneuver, m, axes, data.draw(sim_angles((k,)))))
+    rng = data.draw(st.sampled_from([np.random.default_rng(1), None, 3, "rng"]))
+    shape = data.draw(st.sampled_from([(), (2,), (0, 3), (-1,), (True,), "2", None, (2.0,)]))
+    finite_out(call(sim.axes_at_angle, rng, data.draw(sim_angles(())), shape))
+    stars = data.draw(st.one_of(star_pairs(), SIM_NOT))
+    sigma = data.draw(scalars(0.0, 1e-4))
+    finite_out(call(sim.simulate_stars, stars, m, sigma=sigma, rng=rng))
+
+
+@FUZZ
+@given(st.data(), scalars(0.0, 1e-4), st.sampled_from([False, True, 1, "yes", None]))
+def test_simulate_docked(data, sigma, quantized):
+    k = data.draw(st.integers(1, 3))
+    start = data.draw(rotations(optional=False))
+    attitudes = data.draw(
+        st.one_of(
+            st.just(call(sim.maneuver, np.eye(3), np.eye(3)[: k - 1], [0.5] * (k - 1))),
+            st.just(start),
+            arrays((k, 3, 3)),
+            SIM_NOT,
+        )
+    )
+    kw = {
+        "refsmmat_csm": data.draw(rotations(optional=False)),
+        "refsmmat_lm": data.draw(rotations(optional=False)),
+        "refsmmat_lm_desired": data.draw(rotations()),
+        "misalignment": data.draw(sim_angles((3,))),
+        "docking_index": data.draw(sim_angles(())),
+        "flex": data.draw(st.one_of(st.none(), sim_angles((k, 3)))),
+        "noise_sigma": sigma,
+        "quantize_readings": quantized,
+        "rng": data.draw(st.sampled_from([np.random.default_rng(2), None, 7])),
+    }
+    finite_out(call(sim.simulate_docked, attitudes, **kw))
+
+
+def test_the_simulator_refuses_what_broke_its_contract():
+    for fn, args in [
+        (sim.maneuver, (np.eye(3), [], [])),  # IndexError
+        (sim.quantize, (object(),)),  # TypeError
+        (sim.nominal_docking, (1e308,)),  # a RuntimeWarning
+        (sim.quantize, (1e308,)),
+        (sim.maneuver, (np.eye(3), [[0.0, 0.0, 0.0]], [1.0])),
+        (sim.maneuver, (np.eye(3), [[1.0, 0.0, 0.0]], [1.0, 2.0])),
+    ]:
+        assert call(fn, *args) is None, (fn, args)
+
+
+def test_predicted_error_refuses_the_stars_the_solver_refuses():
+    present, reference = [[0, 0, 1], [0, 1e-300, 1]], [[1, 0, 0], [0, 1, 0]]
+    for fn, kw in (
+        (solver.star_torquing_angles, {}),
+        (solver.predicted_star_error, {"sigma": 1e-5}),
+    ):
+        try:
+            fn(present, reference, np.eye(3), **kw)
+        except DegenerateGeometryError as e:
+            assert "sighted stars" in str(e)
+        else:
+            raise AssertionError(f"{fn.__name__} did not refuse parallel stars")
+
+
+def test_ragged_input_is_refused_in_the_projects_words():
+    for value in ([[1, 2, 3], [4, 5]], [[1, 2, 3], "abc"], [[1, 2, 3], [4, [5], 6]]):
+        try:
+            solver.smnb(value)
+        except ValueError as e:
+            assert "got a ragged or unreadable list" in str(e)
+            assert not any(words in str(e) for words in NUMPY_WORDS), str(e)
+        else:
+            raise AssertionError("ragged input was accepted")
