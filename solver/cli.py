@@ -34,6 +34,7 @@ from .jsonio import (
     GimbalOrder,
     clip,
     docked_output,
+    in_json_words,
     loads,
     lsq_output,
     plan_output,
@@ -606,7 +607,7 @@ def run(argv: Sequence[str] | None = None) -> str:
     except OverflowError:
         raise CliError(_TOO_LARGE, EXIT_INPUT) from None
     except ValueError as exc:
-        raise CliError(str(exc), EXIT_INPUT) from None
+        raise CliError(in_json_words(str(exc)), EXIT_INPUT) from None
     try:  # a number that overflowed on the way must not print as NaN or Infinity
         as_json = json.dumps(out, indent=2, allow_nan=False)
     except ValueError:

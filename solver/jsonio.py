@@ -59,8 +59,9 @@ PLAN_KEYS = (
     "docking_index_deg",
     "refsmmat_csm",
     "refsmmat_lm",
+    "about",
 )
-STARS_KEYS = ("stars_present", "stars_reference", "m_r_ds")
+STARS_KEYS = ("stars_present", "stars_reference", "m_r_ds", "about")
 TRANSFER_KEYS = (
     "csm_gimbals_deg",
     "lm_gimbals_deg",
@@ -404,6 +405,25 @@ def read_docked_lsq(doc: object) -> dict[str, Any]:
     return out
 
 
+LIBRARY_NAMES = {
+    "csm_gimbals": "csm_gimbals_deg",
+    "lm_gimbals": "lm_gimbals_deg",
+    "csm_gimbals_start": "csm_gimbals_deg",
+    "max_mga": "max_mga_deg",
+    "docking_index": "docking_index_deg",
+}
+"""The library's argument names in its messages, and the JSON keys they came from: what
+the JSON checks leave to the library (a plan beyond ``max_mga``, say) is reported in the
+input's words.  Values the library quotes in radians are checked here first, in degrees."""
+
+
+def in_json_words(message: str) -> str:
+    """A library message with its argument names replaced by the JSON keys."""
+    for name, key in LIBRARY_NAMES.items():
+        message = message.replace(f"`{name}`", f"`{key}`")
+    return message
+
+
 def read_plan(doc: object) -> dict[str, Any]:
     """Keyword arguments for :func:`solver.plan_docked_maneuvers` from the plan JSON form."""
     d = _object(doc, PLAN_KEYS, ("csm_gimbals_deg",), "plan")
@@ -427,6 +447,11 @@ def read_plan(doc: object) -> dict[str, Any]:
     for key, name in (("max_mga_deg", "max_mga"), ("docking_index_deg", "docking_index")):
         if key in d:
             out[name] = float(numbers(key, d[key], (), "a number of degrees")) * DEG
+    if "max_mga_deg" in d and not 0.0 < out["max_mga"] < 90.0 * DEG:  # in degrees, here
+        raise ValueError(
+            f"Expected `max_mga_deg` to be an angle in (0, 90) degrees, got "
+            f"{json.dumps(d['max_mga_deg'])}"
+        )
     for key in ("refsmmat_csm", "refsmmat_lm"):
         if key in d:
             out[key] = numbers(key, d[key], (3, 3), MATRIX_FORM)
@@ -447,7 +472,7 @@ def plan_output(plan: ManeuverPlan) -> dict[str, Any]:
 
 def read_stars(doc: object) -> dict[str, Any]:
     """Positional arguments for :func:`solver.star_torquing_angles`, as a dict."""
-    d = _object(doc, STARS_KEYS, STARS_KEYS, "stars")
+    d = _object(doc, STARS_KEYS, STARS_KEYS[:3], "stars")
     form = "two star vectors as a list of 2 lists of 3 numbers"
     return {
         "stars_present": _scaled_down(numbers("stars_present", d["stars_present"], (2, 3), form)),

@@ -68,8 +68,13 @@ def test_platforms_and_index_are_used(capsys, tmp_path):
         ({"mode": 1.0}, "Expected `mode`"),
         ({"attitudes": 4}, "Expected `attitudes` to be 3 for mode 1"),
         ({"attitudes": "3"}, "Expected `attitudes` to be a whole number"),
-        ({"max_mga_deg": 5}, "Expected the start attitude within `max_mga`"),
-        ({"max_mga_deg": 90}, "Expected `max_mga`"),
+        ({"max_mga_deg": 5}, "Expected the start attitude within `max_mga_deg` = 5.00 deg"),
+        # The JSON key and degrees (it said `max_mga` ... in radians, got 1.5707963267948966).
+        ({"max_mga_deg": 90}, "Expected `max_mga_deg` to be an angle in (0, 90) degrees, got 90"),
+        (
+            {"max_mga_deg": -1.5},
+            "Expected `max_mga_deg` to be an angle in (0, 90) degrees, got -1.5",
+        ),
         ({"csm_gimbals_deg": [1, 2]}, "Expected `csm_gimbals_deg`"),
         ({"refsmmat_lm": [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}, "Expected `refsmmat_lm`"),
         ({"ring_angle_deg": 0}, "docking_index_deg"),
@@ -94,3 +99,20 @@ def test_readme_displays_are_what_the_cli_prints(capsys, section, argv):
     shown = block.split("```sh\n", 1)[1].split("```\n\n```\n", 1)[1].split("```", 1)[0]
     status, out, _ = run(capsys, *argv)
     assert status == 0 and out == shown
+
+
+def test_about_is_accepted_in_every_command(capsys, tmp_path):
+    examples = Path(__file__).resolve().parents[1] / "assets" / "examples"
+    for command, name in [
+        ("plan", "plan.json"),
+        ("stars", "stars.json"),
+        ("docked", "docked_mode1.json"),
+        ("docked", "docked_lsq.json"),
+        ("transfer", "transfer.json"),
+    ]:
+        doc = json.loads((examples / name).read_text())
+        plain = run(capsys, command, write(tmp_path, doc), "--json")
+        noted = run(
+            capsys, command, write(tmp_path, {**doc, "about": {"note": [1, "x"]}}), "--json"
+        )
+        assert noted == plain and plain[0] == 0, (command, noted[2])
