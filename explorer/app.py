@@ -15,8 +15,10 @@ import contextlib
 import functools
 import http
 import ipaddress
+import logging
 import socket
 import threading
+import traceback
 from collections.abc import Callable, Iterator
 from typing import Any
 from urllib.parse import urlsplit
@@ -69,6 +71,11 @@ def handshake_refusal(request: Request, names: frozenset[str]) -> str | None:
     Origin is not a browser and could send any Origin it liked, so it is not
     refused for that.
     """
+    # Two of either would be a proxy's or an attacker's doing, and which one counts is
+    # anyone's guess (``headers.get`` raised on them: an HTTP 500, not a refusal).
+    for header in ("Host", "Origin"):
+        if len(request.headers.get_all(header)) > 1:
+            return f"more than one {header} header"
     host = request.headers.get("Host")
     origin = request.headers.get("Origin")
     if origin is None:
@@ -153,11 +160,61 @@ def refuse_stray_uploads(interface: Any) -> int:
     return guarded
 
 
+LOG_LINE_CHARS = 200
+"""Longest line of the server's log: a client's value (a 10 MB string quoted in a
+KeyError's traceback) is cut to this."""
+LOG_LINES = 60
+"""Most lines of one log record (a traceback keeps its first and last lines)."""
+LOGGERS = ("asyncio", "websockets", "websockets.server", "websockets.asyncio.server", "viser")
+"""The loggers that viser's server writes through (a filter acts on its own logger's records)."""
+
+
+def _bounded_line(line: str) -> str:
+    if len(line) <= LOG_LINE_CHARS:
+        return line
+    return f"{line[:LOG_LINE_CHARS]}... ({len(line)} characters)"
+
+
+class BoundedLog(logging.Filter):
+    """Rewrites each record into its bounded text: at most :data:`LOG_LINES` lines of at
+    most :data:`LOG_LINE_CHARS` characters, the traceback included (six hostile 10 MB
+    messages wrote 73 MB of log quoting them)."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        try:
+            text = record.getMessage()
+        except Exception:  # a malformed record: keep what can be shown of it
+            text = str(record.msg)
+        if record.exc_info:
+            text += "\n" + "".join(traceback.format_exception(*record.exc_info)).rstrip()
+        elif record.exc_text:
+            text += "\n" + record.exc_text
+        lines = [_bounded_line(line) for line in text.splitlines()]
+        if len(lines) > LOG_LINES:
+            half = LOG_LINES // 2
+            lines = [*lines[:half], f"... ({len(lines) - 2 * half} lines)", *lines[-half:]]
+        record.msg, record.args = "\n".join(lines), None
+        record.exc_info, record.exc_text, record.stack_info = None, None, None
+        return True
+
+
+_BOUNDED = BoundedLog()
+
+
+def bound_server_logs() -> None:
+    """Put :class:`BoundedLog` on every logger the server writes through (once)."""
+    for name in LOGGERS:
+        logger = logging.getLogger(name)
+        if _BOUNDED not in logger.filters:
+            logger.addFilter(_BOUNDED)
+
+
 class App:
     """The server and its sessions, one per connected tab."""
 
     def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_PORT) -> None:
         # Resolved and probed here: viser would try a thousand ports and then wait forever.
+        bound_server_logs()
         self.bind = hosts.resolve(host)
         self.requested_port = port
         port = hosts.free_port(self.bind, port)

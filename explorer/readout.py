@@ -7,6 +7,7 @@ the headless tests can parse exactly what a student sees.
 from __future__ import annotations
 
 import html
+import re
 
 import numpy as np
 import numpy.typing as npt
@@ -153,8 +154,20 @@ def clip(value: object, limit: int = ECHO_CHARS) -> str:
         used += len(shown)
     body = "".join(out) + ("…" if cut else "")
     if not isinstance(value, str):
-        return body
-    return f"'{body}'" + (f" ({total} characters)" if cut else "")
+        return code(body)
+    return code(f"'{body}'") + (f" ({total} characters)" if cut else "")
+
+
+def code(text: str) -> str:
+    """``text`` as a markdown code span, so that a client's value is shown, never rendered
+    (``![x](http://evil.example/t.png)`` would otherwise make the browser fetch an image).
+
+    The fence is one backtick longer than the longest run of them inside (CommonMark),
+    with a space either side so that a value that starts or ends with one still closes.
+    """
+    longest = max((len(run) for run in re.findall(r"`+", text)), default=0)
+    fence = "`" * (longest + 1)
+    return f"{fence} {text} {fence}" if longest else f"{fence}{text}{fence}"
 
 
 def _escape(text: str) -> str:
@@ -404,7 +417,9 @@ def docked_markdown(
     lines.append("")
     lines.append("**Warnings:** " + ("none" if not warnings and not notes else ""))
     lines += [f"- {_escape(w)}" for w in warnings]
-    lines += [f"- {_escape(n)}" for n in notes]
+    # Notes are ours, with every client value in a code span (clip): escaping them again
+    # would show "&lt;" inside the span, where markdown renders nothing anyway.
+    lines += [f"- {n}" for n in notes]
     return "\n".join(lines)
 
 

@@ -5,6 +5,7 @@ and uploads aimed at controls that are not uploads are dropped."""
 from __future__ import annotations
 
 import base64
+import logging
 import os
 import socket
 import threading
@@ -76,11 +77,13 @@ def test_no_session_outlives_its_tab(app):
     assert wait_for(lambda: not app.sessions and session_threads() == sessions)
 
 
-def handshake(port: int, host: str | None, origin: str | None) -> int:
-    """The HTTP status a websocket handshake with these Host and Origin headers gets."""
+def handshake(port: int, host: str | None, origin: str | None, extra: tuple[str, ...] = ()) -> int:
+    """The HTTP status a websocket handshake with these Host and Origin headers gets
+    (``extra`` header lines are added after them)."""
     lines = [
         "GET / HTTP/1.1",
         *([f"Host: {host}"] if host is not None else []),
+        *extra,
         "Upgrade: websocket",
         "Connection: Upgrade",
         f"Sec-WebSocket-Key: {base64.b64encode(os.urandom(16)).decode()}",
@@ -128,15 +131,56 @@ def test_own_origins_are_accepted_and_foreign_ones_refused(app):
     tab.close()
 
 
+def test_duplicate_host_or_origin_headers_are_refused_with_403(app):
+    port = app.port
+    host, origin = f"127.0.0.1:{port}", f"http://127.0.0.1:{port}"
+    assert handshake(port, host, origin) == 101  # the same request with one of each opens
+    for extra in (
+        (f"Origin: {origin}",),  # the same Origin twice
+        ("Origin: http://evil.example",),
+        (f"Host: {host}",),
+        ("Host: evil.example",),
+    ):
+        assert handshake(port, host, origin, extra) == 403, extra
+    assert not app.sessions
+
+
+def test_the_server_log_is_bounded_per_message(app, caplog):
+    """Hostile 10 MB values made viser log tracebacks quoting them whole (73 MB of log from
+    six messages); each record is now at most LOG_LINES lines of LOG_LINE_CHARS characters."""
+    from explorer.app import LOG_LINE_CHARS, LOG_LINES
+
+    big = "Q" * 10_000_000
+    tab = Tab(app.port)
+    s = session_of(app, tab)
+    with caplog.at_level(logging.INFO):
+        # An unknown property (an AssertionError in viser's handler), then an unknown
+        # message type (a KeyError quoting the type, and the connection closes).
+        tab.send({"type": "GuiUpdateMessage", "uuid": uuid(s, "method"), "updates": {big: 1}})
+        tab.send({"type": big})
+        assert wait_for(lambda: tab.closed)
+        assert wait_for(lambda: "connection handler failed" in caplog.text)
+    assert "QQQQQ" in caplog.text  # the value's start is shown ...
+    for record in caplog.records:
+        lines = record.getMessage().splitlines()
+        assert len(lines) <= LOG_LINES + 1
+        for line in lines:  # ... and no line holds more than LOG_LINE_CHARS of it
+            assert "Q" * (LOG_LINE_CHARS + 1) not in line, len(line)
+    assert len(caplog.text) < 100_000
+
+
 def test_clip():
-    assert clip("Mode 9") == "'Mode 9'"
-    assert clip(1e9) == "1000000000.0"
+    assert clip("Mode 9") == "`'Mode 9'`"
+    assert clip(1e9) == "`1000000000.0`"
     long = clip("x" * 10_000_000)
-    assert long == "'" + "x" * ECHO_CHARS + "…' (10000000 characters)"
-    assert clip("\x1b[31m\n\u202e") == r"'\x1b[31m\n\u202e'"
+    assert long == "`'" + "x" * ECHO_CHARS + "…'` (10000000 characters)"
+    assert clip("\x1b[31m\n\u202e") == r"`'\x1b[31m\n\u202e'`"
     escaped = clip("\x00" * 100)
     assert "\x00" not in escaped and len(escaped) < ECHO_CHARS + 30
-    assert clip(10**5000) == "<int>"
+    assert clip(10**5000) == "`<int>`"
+    # A value is shown as code, never rendered: a backtick inside cannot close the span.
+    assert clip("![x](http://evil.example/t.png)") == "`'![x](http://evil.example/t.png)'`"
+    assert clip("a`b``c") == "``` 'a`b``c' ```"
 
 
 def test_echoed_values_are_clipped(app):
@@ -145,8 +189,9 @@ def test_echoed_values_are_clipped(app):
     before = len(s.readout.content)
     # One at a time: a callback reads the control's latest value, not the one it was sent.
     for value, echo in (
-        ("M" * 10_000_000, "refused '" + "M" * ECHO_CHARS + "…' (10000000 characters)"),
-        ("\x1b]0;owned\x07\r\n- injected", r"refused '\x1b]0;owned\x07\r\n- injected'"),
+        ("M" * 10_000_000, "refused `'" + "M" * ECHO_CHARS + "…'` (10000000 characters)"),
+        ("\x1b]0;owned\x07\r\n- injected", r"refused `'\x1b]0;owned\x07\r\n- injected'`"),
+        ("![x](http://evil.example/t.png)", "refused `'![x](http://evil.example/t.png)'`"),
     ):
         tab.set_value(uuid(s, "method"), value)
         assert wait_for(lambda echo=echo: echo in s.readout.content), s.readout.content[-300:]

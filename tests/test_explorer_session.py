@@ -325,7 +325,7 @@ def test_programmatic_bad_values_are_clamped_or_refused(session):
     session.handles["mga1"].value = float("nan")
     assert session.wait_idle()
     assert session.params().mga1 == 10.0
-    assert "refused nan" in session.readout.content
+    assert "refused `nan`" in session.readout.content
     session.handles["method"].value = "Mode 9"
     assert session.wait_idle()
     assert session.params().method == METHODS[0]

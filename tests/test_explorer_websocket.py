@@ -62,15 +62,15 @@ def test_each_tab_has_its_own_scenario(app):
 @pytest.mark.parametrize(
     ("key", "value", "expect", "note"),
     [
-        ("iga1", float("nan"), 20.0, "refused nan"),
-        ("iga1", float("inf"), 20.0, "refused inf"),
+        ("iga1", float("nan"), 20.0, "refused `nan`"),
+        ("iga1", float("inf"), 20.0, "refused `inf`"),
         ("iga1", 1e9, 360.0, "clamped to 360"),
         ("mga1", -500.0, -89.0, "clamped to -89"),
         ("iga1", "abc", 20.0, None),  # viser cannot cast it; the callback never fires
         ("iga1", None, 20.0, None),
         ("iga1", [1, 2], 20.0, None),
-        ("method", "Mode 9", METHODS[0], "refused 'Mode 9'"),
-        ("attitude", "7", 1, "refused '7'"),
+        ("method", "Mode 9", METHODS[0], "refused `'Mode 9'`"),
+        ("attitude", "7", 1, "refused `'7'`"),
         ("star1", "99 Nowhere", 0, "refused"),
         ("desired_on", "yes", True, None),  # viser casts to bool
     ],
