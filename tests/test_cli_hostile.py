@@ -41,6 +41,7 @@ def check_line(err: str, out: str = "") -> str:
     assert line.startswith("imu-solve: ")
     assert not any(ord(ch) < 0x20 or 0x7F <= ord(ch) < 0xA0 for ch in line), repr(line)
     assert "Traceback" not in line and "Warning" not in line
+    assert "inhomogeneous" not in line and "setting an array element" not in line  # numpy's
     return line
 
 
@@ -132,6 +133,34 @@ TABLE = [
         json.dumps({"mode": "lsq", "csm_gimbals_deg": [[1, 2, 3]] * 10_001, "lm_gimbals_deg": []}),
         1,
         "Expected at most 10000 attitudes in `csm_gimbals_deg`",
+    ),
+    (
+        "plan-max-mga-90",
+        "plan",
+        json.dumps({"csm_gimbals_deg": [12, 8, 35], "max_mga_deg": 90}),
+        1,
+        "Expected `max_mga_deg` to be an angle in (0, 90) degrees, got 90",
+    ),
+    (
+        "plan-start-beyond-limit",
+        "plan",
+        json.dumps({"csm_gimbals_deg": [12, 8, 35], "max_mga_deg": 5}),
+        1,
+        "Expected the start attitude within `max_mga_deg` = 5.00 deg",
+    ),
+    (
+        "stars-catalogued-parallel",
+        "stars",
+        json.dumps({**STARS, "stars_reference": [[1, 0, 0], [1, 8.7e-4, 0]]}),
+        3,
+        "the catalogued stars are 0.0498 deg apart",
+    ),
+    (
+        "stars-ragged",
+        "stars",
+        json.dumps({**STARS, "m_r_ds": [[1, 0, 0], [0, 1], [0, 0, 1]]}),
+        1,
+        "m_r_ds",
     ),
     ("not-utf8-name", "docked", "", 1, "is not valid JSON"),
     ("lone-surrogate", "docked", json.dumps({**DOCKED, "mode": "\ud800"}), 1, r'got "\ud800"'),
@@ -476,5 +505,9 @@ def test_readme_states_the_limits_the_code_enforces():
         cli.EXIT_TERMINATED,
     ):
         assert f"| {status} |" in readme
+    assert f"N is from 1 to {cli.MAX_CASES:,}" in readme
+    from solver.least_squares import MAX_ATTITUDES
+
+    assert f"At most {MAX_ATTITUDES:,} attitudes** a case" in readme
     sigma = f"SIGMA_ARCSEC is from {cli.MIN_SIGMA_ARCSEC:g} to {cli.MAX_SIGMA_ARCSEC:g}"
     assert sigma.replace("1e-06", "1e-6") in readme
