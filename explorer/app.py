@@ -19,7 +19,7 @@ import logging
 import socket
 import threading
 import traceback
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 from urllib.parse import urlsplit
 
@@ -303,3 +303,11 @@ class App:
         for session in list(self.sessions.values()):
             session.close()
         self.server.stop()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``imu-explorer`` through this module, as a console script installed before the
+    command line moved to :mod:`explorer.cli` still calls it (until ``uv sync``)."""
+    from .cli import main as cli_main
+
+    return cli_main(argv)
