@@ -19,6 +19,8 @@ on screen).  Scene nodes are created once per tab; afterwards only their poses
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from enum import Enum
 from typing import Any
 
 import numpy as np
@@ -184,19 +186,54 @@ def _solid_triad(
     return node, text
 
 
-# Names of the docked scene's objects a walk-through step can show (the others are hidden).
-OBJECTS = (
-    "csm_platform",
-    "lm_platform",
-    "lm_desired",
-    "eigen_result",
-    "conventional_result",
-    "rv1_csm",
-    "rv1_lm",
-    "rv2_csm",
-    "rv2_lm",
-    "frame",
+class Obj(Enum):
+    """The docked scene's objects a walk-through step can show (the others are hidden)."""
+
+    CSM_PLATFORM = "csm_platform"
+    LM_PLATFORM = "lm_platform"
+    LM_DESIRED = "lm_desired"
+    EIGEN_RESULT = "eigen_result"
+    CONVENTIONAL_RESULT = "conventional_result"
+    RV1_CSM = "rv1_csm"
+    RV1_LM = "rv1_lm"
+    RV2_CSM = "rv2_csm"
+    RV2_LM = "rv2_lm"
+    FRAME = "frame"
+
+
+OBJECTS = tuple(Obj)
+
+
+@dataclass(frozen=True)
+class AxisArrow:
+    """One eigen-axis arrow: which axis (0: RV1, 1: RV2) as which vehicle measures it."""
+
+    obj: Obj
+    index: int
+    lm: bool  # measured by the LM (else the CSM)
+    colour: tuple[int, int, int]
+    radius: float
+    label: str
+
+
+AXIS_ARROWS = (
+    AxisArrow(Obj.RV1_CSM, 0, False, RV1_CSM, 0.06, "RV1 (CSM)"),
+    AxisArrow(Obj.RV2_CSM, 1, False, RV2_CSM, 0.06, "RV2 (CSM)"),
+    AxisArrow(Obj.RV1_LM, 0, True, RV1_LM, 0.035, "RV1 (LM)"),
+    AxisArrow(Obj.RV2_LM, 1, True, RV2_LM, 0.035, "RV2 (LM)"),
 )
+EIGEN_AXES = frozenset(a.obj for a in AXIS_ARROWS)
+AT_LM_IMU = (Obj.LM_PLATFORM, Obj.LM_DESIRED, Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT)
+"""The triads drawn at the LM IMU (they move with the LM)."""
+
+
+class Vehicle(Enum):
+    """The docked scene's nodes that only the stack's attitude moves."""
+
+    CSM = "csm"
+    LM = "lm"
+    CSM_NB = "csm_nb"
+    LM_NB = "lm_nb"
 
 
 class StackScene:
@@ -251,29 +288,25 @@ class StackScene:
             "/docked/nb/lm", axes_length=1.6, axes_radius=0.035, visible=False
         )
         scene.add_label("/docked/nb/lm/label", "LM NB", position=(1.7, 0.0, 0.0))
-        self.eigen: dict[str, Any] = {}
-        self.eigen_labels: dict[str, Any] = {}
-        for name, color, radius, label in (
-            ("rv1_csm", RV1_CSM, 0.06, "RV1 (CSM)"),
-            ("rv2_csm", RV2_CSM, 0.06, "RV2 (CSM)"),
-            ("rv1_lm", RV1_LM, 0.035, "RV1 (LM)"),
-            ("rv2_lm", RV2_LM, 0.035, "RV2 (LM)"),
-        ):
-            node = scene.add_frame(f"/docked/eigen/{name}", show_axes=False)
+        self.eigen: dict[Obj, Any] = {}
+        self.eigen_labels: dict[Obj, Any] = {}
+        for arrow in AXIS_ARROWS:
+            path = f"/docked/eigen/{arrow.obj.value}"
+            node = scene.add_frame(path, show_axes=False)
             scene.add_arrows(
-                f"/docked/eigen/{name}/arrow",
+                f"{path}/arrow",
                 np.array([[[-AXIS_LENGTH, 0, 0], [AXIS_LENGTH, 0, 0]]]),
-                np.array(color, np.uint8),
-                shaft_radius=radius,
-                head_radius=3 * radius,
+                np.array(arrow.colour, np.uint8),
+                shaft_radius=arrow.radius,
+                head_radius=3 * arrow.radius,
                 head_length=0.8,
             )
             # CSM labels at the arrow's head, LM labels at its tail: never on top of each other.
-            x = AXIS_LENGTH + 0.5 if name.endswith("csm") else -AXIS_LENGTH - 0.5
-            self.eigen_labels[name] = scene.add_label(
-                f"/docked/eigen/{name}/label", label, position=(x, 0.0, 0.0)
+            x = -AXIS_LENGTH - 0.5 if arrow.lm else AXIS_LENGTH + 0.5
+            self.eigen_labels[arrow.obj] = scene.add_label(
+                f"{path}/label", arrow.label, position=(x, 0.0, 0.0)
             )
-            self.eigen[name] = node
+            self.eigen[arrow.obj] = node
         # The eigen frame (eqs 8-11): X along RV1, Y along RV1 x RV2, at the tunnel.
         self.frame, _ = _solid_triad(
             scene, "/docked/eigen/frame", 8.0, (40, 40, 40), "eigen frame: N = M (eqs 8-11)"
@@ -281,18 +314,26 @@ class StackScene:
         self.exaggeration_label = scene.add_label(
             "/docked/exaggeration", "", position=(0.0, 0.0, -11.0)
         )
-        self.objects: dict[str, Any] = {
-            "csm_platform": self.csm_platform,
-            "lm_platform": self.lm_platform,
-            "lm_desired": self.lm_desired,
-            "eigen_result": self.eigen_result,
-            "conventional_result": self.conventional_result,
+        self.objects: dict[Obj, Any] = {
+            Obj.CSM_PLATFORM: self.csm_platform,
+            Obj.LM_PLATFORM: self.lm_platform,
+            Obj.LM_DESIRED: self.lm_desired,
+            Obj.EIGEN_RESULT: self.eigen_result,
+            Obj.CONVENTIONAL_RESULT: self.conventional_result,
             **self.eigen,
-            "frame": self.frame,
+            Obj.FRAME: self.frame,
         }
-        nodes = {"csm": self.csm, "lm": self.lm, "csm_nb": self.csm_nb, "lm_nb": self.lm_nb}
-        self.poser = {name: _Poser(node) for name, node in {**nodes, **self.objects}.items()}
-        self._visible: dict[str, bool] = {}
+        self.poser = {obj: _Poser(node) for obj, node in self.objects.items()}
+        self.vehicle_poser = {
+            v: _Poser(node)
+            for v, node in (
+                (Vehicle.CSM, self.csm),
+                (Vehicle.LM, self.lm),
+                (Vehicle.CSM_NB, self.csm_nb),
+                (Vehicle.LM_NB, self.lm_nb),
+            )
+        }
+        self._visible: dict[Obj, bool] = {}
         self._texts: dict[int, str] = {}
 
     def _text(self, label: Any, text: str) -> None:
@@ -300,11 +341,11 @@ class StackScene:
             self._texts[id(label)] = text
             label.text = text
 
-    def _show_only(self, names: frozenset[str]) -> None:
-        for name, node in self.objects.items():
-            v = name in names
-            if self._visible.get(name) != v:
-                self._visible[name] = v
+    def _show_only(self, objs: frozenset[Obj]) -> None:
+        for obj, node in self.objects.items():
+            v = obj in objs
+            if self._visible.get(obj) != v:
+                self._visible[obj] = v
                 node.visible = v
 
     def show(
@@ -316,7 +357,7 @@ class StackScene:
         exaggeration: float,
         lm_platform: FloatArray | None = None,
         lm_label: str = "LM platform",
-        only: frozenset[str] | None = None,
+        only: frozenset[Obj] | None = None,
     ) -> None:
         """Pose everything for ``view`` with the stack at ``attitude`` (1-3).
 
@@ -330,50 +371,49 @@ class StackScene:
         self.lm_nb.visible = show_nb
         self.pose_stack(r.csm_attitudes[j], r.lm_attitudes[j])
         des = r.refsmmat_lm_desired
-        self.poser["csm_platform"].wxyz(wxyz_of(r.refsmmat_csm.T))
+        self.poser[Obj.CSM_PLATFORM].wxyz(wxyz_of(r.refsmmat_csm.T))
         self.pose_lm_platform(r.refsmmat_lm if lm_platform is None else lm_platform)
         self._text(self.lm_label, lm_label)
-        self.poser["lm_desired"].wxyz(wxyz_of(des.T))
+        self.poser[Obj.LM_DESIRED].wxyz(wxyz_of(des.T))
         shown = set(OBJECTS if only is None else only)
         used = []
-        for name, conventional, label, title in (
-            ("eigen_result", False, self.eigen_label, "eigen result"),
-            ("conventional_result", True, self.conventional_label, "conventional result"),
+        for obj, conventional, label, title in (
+            (Obj.EIGEN_RESULT, False, self.eigen_label, "eigen result"),
+            (Obj.CONVENTIONAL_RESULT, True, self.conventional_label, "conventional result"),
         ):
             t = view.torqued(conventional)
             if t is None:
-                shown.discard(name)
+                shown.discard(obj)
                 continue
             m, k = exaggerated(t, des, exaggeration)
             used.append(k)
-            self.poser[name].wxyz(wxyz_of(m.T))
+            self.poser[obj].wxyz(wxyz_of(m.T))
             what = "turn" if flown else "error"  # flown: no truth, only each method's turn
             self._text(label, title if k == 1 else f"{title} ({what} x{k:.0f})")
-        axes = {"csm": view.axes_csm, "lm": view.axes_lm}
-        for name in self.eigen:
-            vectors = axes[name.split("_")[1]]
+        for arrow in AXIS_ARROWS:
+            vectors = view.axes_lm if arrow.lm else view.axes_csm
             if vectors is None:
-                shown.discard(name)
+                shown.discard(arrow.obj)
                 continue
-            if name.startswith("rv2"):  # mode 2's second axis is the docked X axis
-                who = name.split("_")[1].upper()
+            if arrow.index == 1:  # mode 2's second axis is the docked X axis
+                who = "LM" if arrow.lm else "CSM"
                 self._text(
-                    self.eigen_labels[name],
+                    self.eigen_labels[arrow.obj],
                     f"docked X ({who})" if view.mode == 2 else f"RV2 ({who})",
                 )
-            u = vectors[int(name[2]) - 1]
-            if name.endswith("lm") and view.axes_csm is not None:
-                u = exaggerated_axis(view.axes_csm[int(name[2]) - 1], u, exaggeration)
-            self.poser[name].wxyz(wxyz_along(u))
+            u = vectors[arrow.index]
+            if arrow.lm and view.axes_csm is not None:
+                u = exaggerated_axis(view.axes_csm[arrow.index], u, exaggeration)
+            self.poser[arrow.obj].wxyz(wxyz_along(u))
         if view.axes_csm is not None:
             ux = view.axes_csm[0]
             uy = np.cross(ux, view.axes_csm[1])
             uy /= np.linalg.norm(uy)
-            self.poser["frame"].wxyz(wxyz_of(np.column_stack([ux, uy, np.cross(ux, uy)])))
+            self.poser[Obj.FRAME].wxyz(wxyz_of(np.column_stack([ux, uy, np.cross(ux, uy)])))
         else:
-            shown.discard("frame")
+            shown.discard(Obj.FRAME)
         if only is None:
-            shown.discard("frame")
+            shown.discard(Obj.FRAME)
         self._show_only(frozenset(shown))
         what = "turns and splits" if flown else "errors"  # flown: no truth, so no errors
         self._text(
@@ -387,21 +427,22 @@ class StackScene:
         """Put the vehicles (and the IMU-mounted triads) at attitudes ``b_csm``, ``b_lm``."""
         q_csm, q_lm = wxyz_of(b_csm.T), wxyz_of(b_lm.T)
         p_csm, p_lm = b_csm.T @ CSM_IMU, b_lm.T @ LM_IMU
-        self.poser["csm"].wxyz(q_csm)
-        self.poser["lm"].wxyz(q_lm)
-        self.poser["csm_platform"].position(p_csm)
-        for name in ("lm_platform", "lm_desired", "eigen_result", "conventional_result"):
-            self.poser[name].position(p_lm)
-        self.poser["frame"].position(0.5 * (p_csm + p_lm))
+        v = self.vehicle_poser
+        v[Vehicle.CSM].wxyz(q_csm)
+        v[Vehicle.LM].wxyz(q_lm)
+        self.poser[Obj.CSM_PLATFORM].position(p_csm)
+        for obj in AT_LM_IMU:
+            self.poser[obj].position(p_lm)
+        self.poser[Obj.FRAME].position(0.5 * (p_csm + p_lm))
         if self.csm_nb.visible:  # hidden triads catch up when shown
-            self.poser["csm_nb"].position(p_csm)
-            self.poser["csm_nb"].wxyz(q_csm)
-            self.poser["lm_nb"].position(p_lm)
-            self.poser["lm_nb"].wxyz(q_lm)
+            v[Vehicle.CSM_NB].position(p_csm)
+            v[Vehicle.CSM_NB].wxyz(q_csm)
+            v[Vehicle.LM_NB].position(p_lm)
+            v[Vehicle.LM_NB].wxyz(q_lm)
 
     def pose_lm_platform(self, refsmmat: FloatArray) -> None:
         """Turn the LM platform triad to ``refsmmat`` (during the torquing animation)."""
-        self.poser["lm_platform"].wxyz(wxyz_of(refsmmat.T))
+        self.poser[Obj.LM_PLATFORM].wxyz(wxyz_of(refsmmat.T))
 
 
 class StarsScene:

@@ -19,6 +19,7 @@ import numpy.typing as npt
 import solver
 
 from .model import DockedView
+from .scene import EIGEN_AXES, Obj
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -38,11 +39,13 @@ class Kind(Enum):
 class Step:
     kind: Kind
     attitude: int  # the attitude the stack is drawn at
-    objects: frozenset[str]  # the scene objects shown (scene.OBJECTS)
+    objects: frozenset[Obj]  # the scene objects shown
     index: int = 0  # which attitude or axis (1-based) the step is about
 
 
-_PLATFORMS = frozenset({"csm_platform", "lm_platform"})
+_PLATFORMS = frozenset({Obj.CSM_PLATFORM, Obj.LM_PLATFORM})
+_RV1 = frozenset({Obj.RV1_CSM, Obj.RV1_LM})
+_LM = frozenset({Obj.LM_PLATFORM, Obj.LM_DESIRED})
 
 
 def steps(mode: int) -> tuple[Step, ...]:
@@ -50,26 +53,21 @@ def steps(mode: int) -> tuple[Step, ...]:
     out = [
         Step(Kind.READ, 1, _PLATFORMS, 1),
         Step(Kind.MANEUVER, 2, _PLATFORMS, 2),
-        Step(Kind.AXIS, 2, _PLATFORMS | {"rv1_csm", "rv1_lm"}, 1),
+        Step(Kind.AXIS, 2, _PLATFORMS | _RV1, 1),
     ]
     if mode == 1:
         out += [
             Step(Kind.MANEUVER, 3, _PLATFORMS, 3),
-            Step(Kind.AXIS, 3, _PLATFORMS | {"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"}, 2),
+            Step(Kind.AXIS, 3, _PLATFORMS | EIGEN_AXES, 2),
         ]
     else:
-        out.append(Step(Kind.XAXIS, 2, _PLATFORMS | {"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"}, 2))
+        out.append(Step(Kind.XAXIS, 2, _PLATFORMS | EIGEN_AXES, 2))
     last = 3 if mode == 1 else 2
-    axes = frozenset({"rv1_csm", "rv1_lm", "rv2_csm", "rv2_lm"})
     out += [
-        Step(Kind.FRAMES, last, axes | {"frame"}),
-        Step(Kind.A, last, frozenset({"lm_platform", "lm_desired"})),
-        Step(Kind.ANGLES, last, frozenset({"lm_platform", "lm_desired", "eigen_result"})),
-        Step(
-            Kind.TORQUE,
-            last,
-            frozenset({"lm_platform", "lm_desired", "eigen_result", "conventional_result"}),
-        ),
+        Step(Kind.FRAMES, last, EIGEN_AXES | {Obj.FRAME}),
+        Step(Kind.A, last, _LM),
+        Step(Kind.ANGLES, last, _LM | {Obj.EIGEN_RESULT}),
+        Step(Kind.TORQUE, last, _LM | {Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT}),
     ]
     return tuple(out)
 

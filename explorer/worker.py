@@ -1,9 +1,9 @@
 """A coalescing worker: one thread that serves the latest request, whatever the burst.
 
 viser runs GUI callbacks on a thread pool, many at once, and merges nothing.  A
-callback here only calls :meth:`Worker.request`; the worker thread wakes, takes
-the newest action, and calls ``serve`` once for however many requests came in
-meanwhile.  A burst of slider messages therefore costs one or two computations,
+callback here only calls :meth:`Worker.request` with a :class:`Request` (the
+action and the data it needs); the worker thread wakes, takes the newest action,
+and calls ``serve`` once for however many requests came in meanwhile.  A burst of slider messages therefore costs one or two computations,
 and the last one always sees the final values.  No viser here: the tests drive
 it with plain functions.
 """
@@ -14,6 +14,7 @@ import threading
 import time
 import traceback
 from collections.abc import Callable
+from dataclasses import dataclass
 from enum import Enum
 
 
@@ -28,18 +29,36 @@ class Action(Enum):
     PLAN = "plan"
 
 
-class Worker:
-    """Calls ``serve(action)`` on its own thread until :meth:`close`.
+@dataclass(frozen=True)
+class Request:
+    """One request: an update, with an optional action and what that action needs."""
 
-    ``serve`` gets the newest action requested since its last call (or None);
-    ``idle`` runs after it when no request arrived within ``rest`` seconds (the
-    work that may wait until the controls rest).  An exception in either goes to
-    ``on_error`` and the worker keeps running.
+    action: Action | None = None
+    step: int | None = None
+    """Action.STEP: how far to move the walk-through (+1 Next, -1 Back); None ends it."""
+    stars: bool = False
+    """Action.TORQUE and Action.RESEED: the two-star tab's button (else the docked tab's)."""
+
+    @classmethod
+    def of(cls, request: Request | Action | str | None) -> Request:
+        """A request from an action, its name, or None (a plain update)."""
+        if request is None or isinstance(request, Request):
+            return request or cls()
+        return cls(Action(request))
+
+
+class Worker:
+    """Calls ``serve(request)`` on its own thread until :meth:`close`.
+
+    ``serve`` gets the newest request with an action since its last call (else a
+    plain one); when it returns True, ``idle`` runs after it if no request arrives
+    within ``rest`` seconds (the work that may wait until the controls rest).  An
+    exception in either goes to ``on_error`` and the worker keeps running.
     """
 
     def __init__(
         self,
-        serve: Callable[[Action | None], None],
+        serve: Callable[[Request], bool | None],
         *,
         idle: Callable[[], None] | None = None,
         rest: float = 0.05,
@@ -55,21 +74,20 @@ class Worker:
         self._done = threading.Condition()
         self._requested = 0
         self._finished = 0
-        self._action: Action | None = None
+        self._pending: Request | None = None
         self._closed = False
         self.served = 0
         """How many times ``serve`` has run."""
-        self.idle_pending = False
-        """Set by the owner when there is work for ``idle``; cleared before it runs."""
         self._thread = threading.Thread(target=self._loop, name=name, daemon=True)
         self._thread.start()
 
-    def request(self, action: Action | None = None) -> None:
+    def request(self, request: Request | Action | str | None = None) -> None:
         """Ask for an update (and an optional action); returns at once."""
+        r = Request.of(request)
         with self._lock:
             self._requested += 1
-            if action is not None:
-                self._action = action
+            if r.action is not None or self._pending is None:
+                self._pending = r  # the newest action wins; a plain update keeps it
         self._wake.set()
 
     def busy(self) -> bool:
@@ -99,12 +117,11 @@ class Worker:
             with self._lock:
                 self._wake.clear()
                 served = self._requested
-                action, self._action = self._action, None
+                request, self._pending = self._pending or Request(), None
             try:
-                self._serve(action)
+                pending = self._serve(request)
                 self.served += 1
-                if self._idle is not None and self.idle_pending and not self._wake.wait(self._rest):
-                    self.idle_pending = False
+                if self._idle is not None and pending and not self._wake.wait(self._rest):
                     self._idle()
             except Exception as exc:  # keep the worker alive, and say what happened
                 traceback.print_exc()

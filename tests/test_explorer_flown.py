@@ -21,6 +21,7 @@ import solver.cli
 from explorer import animations
 from explorer.params import METHODS
 from explorer.presets import APOLLO16, FLOWN
+from explorer.scene import Obj
 from solver import ARCSEC, DEG, accuracy
 from solver.jsonio import read_docked, read_options
 
@@ -132,12 +133,12 @@ def test_the_scene_shows_the_readings_as_measured(session, server, oracle):
     for node in (stack.csm_platform, stack.lm_platform, stack.lm_desired):
         np.testing.assert_allclose(quat_matrix(np.asarray(node.wxyz)), np.eye(3), atol=1e-6)
     # RV1 as each IMU measures it, and the docked X axis (CSM -X, LM +X at attitude 1).
-    np.testing.assert_allclose(arrow(stack.eigen["rv1_csm"]), inertial_axis(*b_csm), atol=1e-9)
-    np.testing.assert_allclose(arrow(stack.eigen["rv1_lm"]), inertial_axis(*b_lm), atol=1e-9)
-    np.testing.assert_allclose(arrow(stack.eigen["rv2_csm"]), -b_csm[0, 0], atol=1e-9)
-    np.testing.assert_allclose(arrow(stack.eigen["rv2_lm"]), b_lm[0, 0], atol=1e-9)
+    np.testing.assert_allclose(arrow(stack.eigen[Obj.RV1_CSM]), inertial_axis(*b_csm), atol=1e-9)
+    np.testing.assert_allclose(arrow(stack.eigen[Obj.RV1_LM]), inertial_axis(*b_lm), atol=1e-9)
+    np.testing.assert_allclose(arrow(stack.eigen[Obj.RV2_CSM]), -b_csm[0, 0], atol=1e-9)
+    np.testing.assert_allclose(arrow(stack.eigen[Obj.RV2_LM]), b_lm[0, 0], atol=1e-9)
     assert all(n.visible for n in stack.eigen.values())
-    assert stack.eigen_labels["rv2_csm"].text == "docked X (CSM)"
+    assert stack.eigen_labels[Obj.RV2_CSM].text == "docked X (CSM)"
     # The two IMUs' RV1 differ by a tenth of a degree: the readings' own disagreement.
     split = np.arccos(inertial_axis(*b_csm) @ inertial_axis(*b_lm)) / DEG
     assert 0.05 < split < 0.5
@@ -186,7 +187,7 @@ def test_the_walk_through_works_on_the_readings(session, oracle, monkeypatch):
     monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
     texts = []
     for _ in steps(2):
-        session._walk(+1)
+        session.walk(+1)
         assert session.wait_idle()
         texts.append(session.walk_text.content)
     joined = "\n".join(texts)

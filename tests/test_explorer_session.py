@@ -18,6 +18,7 @@ from explorer import animations
 from explorer.meshes import CSM_IMU, LM_IMU, csm_parts, extent, lm_parts
 from explorer.params import METHODS, SPECS, Noise, Params
 from explorer.presets import APOLLO16, PRESET_NAMES, PRESETS
+from explorer.scene import Obj
 from explorer.session import Session
 from solver import ARCSEC, DEG
 
@@ -96,20 +97,18 @@ def arrow_direction(node) -> np.ndarray:
 def test_eigen_arrows_lie_along_the_true_rotation_axes(session):
     set_values(session, exaggeration=1.0)  # the LM's axes are drawn at their true place
     r = expected(session.params()).readings
-    for j, name in ((0, "rv1"), (1, "rv2")):
+    for j, arrows in ((0, (Obj.RV1_CSM, Obj.RV1_LM)), (1, (Obj.RV2_CSM, Obj.RV2_LM))):
         axis = inertial_axis(r.csm_attitudes[j], r.csm_attitudes[j + 1])
-        for vehicle in ("csm", "lm"):
-            np.testing.assert_allclose(
-                arrow_direction(session.stack.eigen[f"{name}_{vehicle}"]), axis, atol=2e-4
-            )
+        for obj in arrows:
+            np.testing.assert_allclose(arrow_direction(session.stack.eigen[obj]), axis, atol=2e-4)
 
 
 def test_tunnel_flex_splits_the_csm_and_lm_axes(session):
     set_values(session, flex=0.5, noise="none")
     split = np.arccos(
         np.clip(
-            arrow_direction(session.stack.eigen["rv2_csm"])
-            @ arrow_direction(session.stack.eigen["rv2_lm"]),
+            arrow_direction(session.stack.eigen[Obj.RV2_CSM])
+            @ arrow_direction(session.stack.eigen[Obj.RV2_LM]),
             -1,
             1,
         )
@@ -477,7 +476,7 @@ def test_walk_through_shows_each_step_with_the_solvers_numbers(session, monkeypa
     tour = steps(mode)
     texts = []
     for i in range(len(tour)):
-        session._walk(+1)
+        session.walk(+1)
         assert session.wait_idle()
         text = session.walk_text.content
         assert text.startswith(f"**Step {i + 1} of {len(tour)}, mode {mode}.**")
@@ -501,10 +500,10 @@ def test_walk_through_shows_each_step_with_the_solvers_numbers(session, monkeypa
     np.testing.assert_allclose([x, y, z], sol.torquing / DEG, atol=6e-5)
     # The last step torqued the platform, and the state holds after the tour ends.
     assert "torqued by the eigen vector method" in session.readout.content
-    session._walk(None)
+    session.walk(None)
     assert session.wait_idle()
     assert all(
         node.visible
         for name, node in session.stack.objects.items()
-        if name != "frame" and not (mode == 2 and name.startswith("rv2"))
+        if name is not Obj.FRAME and not (mode == 2 and name in (Obj.RV2_CSM, Obj.RV2_LM))
     )

@@ -6,7 +6,7 @@ from __future__ import annotations
 import threading
 import time
 
-from explorer.worker import Action, Worker
+from explorer.worker import Action, Request, Worker
 
 
 def test_a_burst_from_many_threads_coalesces_and_the_last_value_is_served():
@@ -37,26 +37,30 @@ def test_a_burst_from_many_threads_coalesces_and_the_last_value_is_served():
     w.close()
 
 
-def test_the_newest_action_wins_and_errors_keep_it_running():
+def test_the_newest_action_wins_with_its_data_and_errors_keep_it_running():
     actions: list[Action | None] = []
+    steps: list[int | None] = []
     errors: list[BaseException] = []
     gate = threading.Event()
 
-    def serve(action):
-        if action is Action.EXPORT:
+    def serve(request):
+        if request.action is Action.EXPORT:
             raise RuntimeError("boom")
         gate.wait(5)
-        actions.append(action)
+        actions.append(request.action)
+        steps.append(request.step)
 
     w = Worker(serve, on_error=errors.append)
     w.request(Action.PLAY)  # blocks in serve until the gate opens
     time.sleep(0.05)
     w.request(Action.TORQUE)
-    w.request(Action.STEP)
+    w.request(Request(Action.STEP, step=-1))
+    w.request()  # a plain update after it keeps the action and its data
     assert w.busy()  # a newer request waits: an animation would stop for it
     gate.set()
     assert w.wait_idle()
     assert actions == [Action.PLAY, Action.STEP]
+    assert steps == [None, -1]
     w.request(Action.EXPORT)
     assert w.wait_idle()
     assert len(errors) == 1 and "boom" in str(errors[0])
@@ -68,9 +72,9 @@ def test_the_rest_work_waits_for_quiet():
     idle_runs: list[int] = []
     served = {"n": 0}
 
-    def serve(_action):
+    def serve(_request):
         served["n"] += 1
-        w.idle_pending = True
+        return True  # work for idle
 
     w = Worker(serve, idle=lambda: idle_runs.append(served["n"]), rest=0.2)
     for _ in range(5):  # requests 50 ms apart: never quiet for 0.2 s

@@ -1,0 +1,180 @@
+"""Drawing one tab: its state and the scenario's view into the scenes and the panel's texts.
+
+:class:`Drawing` is the one place that writes the 3D scenes' poses (through
+:mod:`scene`) and the readout, walk-through, prediction and map texts (from
+:mod:`readout`) for a computed view.  It decides nothing about what to compute.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+
+import solver
+from solver import DEG
+
+from . import accuracy_map, model, readout
+from . import plan as planning
+from .controls import Controls
+from .layout import WALK_IDLE, Layout
+from .params import Noise, Params
+from .scene import StackScene, StarsScene, exaggerated
+from .state import TabState
+
+
+class Drawing:
+    """Draws a :class:`TabState` into one tab's scenes and panel."""
+
+    def __init__(
+        self,
+        stack: StackScene,
+        stars: StarsScene,
+        layout: Layout,
+        controls: Controls,
+        state: TabState,
+    ) -> None:
+        self.stack = stack
+        self.stars = stars
+        self.layout = layout
+        self.controls = controls
+        self.state = state
+        self._map_key: tuple[int, int] | None = None
+        self._stars_drawn: tuple[object, ...] | None = None
+        self.predict_seconds = 0.0
+        """How long the last predicted error and map took (the latency benchmark reports it)."""
+
+    def lm_shown(self, view: model.DockedView, p: Params) -> tuple[np.ndarray | None, str]:
+        """The LM platform as drawn (the torqued one while torque state holds) and its label."""
+        if not self.state.torqued(view):
+            return None, "LM platform"
+        t = view.torqued(view.conventional_selected)
+        if t is None:
+            return None, "LM platform"
+        m, k = exaggerated(t, view.readings.refsmmat_lm_desired, p.exaggeration)
+        what = "error" if view.flown is None else "turn"  # flown: no truth, so no error
+        return m, "LM platform, torqued" + ("" if k == 1 else f" ({what} x{k:.0f})")
+
+    def docked(self, view: model.DockedView, p: Params) -> None:
+        """The docked scene (the last solved view if this one is refused) and its texts."""
+        state = self.state
+        shown = state.good_view or view
+        step = state.step_of(shown)
+        lm, label = self.lm_shown(shown, p)
+        self.stack.show(
+            shown,
+            min(p.attitude, len(shown.readings.csm_gimbals)) if step is None else step.attitude,
+            show_nb=p.show_nb,
+            exaggeration=p.exaggeration,
+            lm_platform=lm,
+            lm_label=label,
+            only=None if step is None else step.objects,
+        )
+        predicted = (
+            readout.predicted_markdown(None, view.mode, exact=False)
+            if state.unpredicted(view)
+            else state.predicted_text
+        )
+        self._readout(view, predicted)
+        if state.step is None:
+            self.layout.walk_text.content = WALK_IDLE
+        elif view.eigen is not None:
+            self.layout.walk_text.content = readout.walk_markdown(view, state.step)
+        else:
+            self.layout.walk_text.content = (
+                "The eigen vector method refuses this scenario: fix the geometry first."
+            )
+
+    def _readout(self, view: model.DockedView, predicted: str) -> None:
+        self.layout.readout.content = readout.docked_markdown(
+            view,
+            torqued=self.state.torqued(view),
+            notes=self.controls.notes(),
+            predicted=predicted,
+        )
+
+    def star_tab(self, star: model.StarView, p: Params) -> None:
+        torqued = self.state.stars_torqued(star)
+        last = self._stars_drawn
+        if last is not None and last[0] is star and last[1:] == (torqued, p.exaggeration):
+            return  # nothing of the two-star tab changed
+        self._stars_drawn = (star, torqued, p.exaggeration)
+        platform = None
+        if torqued:
+            assert star.solution is not None
+            platform = solver.torque_platform(star.refsmmat_present, star.solution.torquing)
+        self.stars.show(star, p.exaggeration, platform)
+        self.layout.star_readout.content = readout.star_markdown(star, torqued=torqued)
+
+    def star_moved(self) -> None:
+        """The present platform was animated: draw the two-star tab again next time."""
+        self._stars_drawn = None
+
+    def predicted(self, view: model.DockedView) -> None:
+        """The predicted error, the transfer's line and the accuracy map (once at rest)."""
+        t0 = time.perf_counter()
+        pred = model.predicted_error(view)
+        p, state = view.params, self.state
+        state.predicted_text = (
+            readout.transfer_line(view)
+            + "\n\n"
+            + readout.predicted_markdown(
+                pred, view.mode, exact=p.noise is Noise.NONE, flown=view.flown is not None
+            )
+        )
+        state.predicted_for = view.readings
+        self._readout(view, state.predicted_text)
+        e = view.eigen
+        assert e is not None and pred is not None
+        theta = float(e.theta) / DEG
+        marks = [(float(e.phi1) / DEG, theta)]
+        if e.phi2 is not None:
+            marks.append((float(e.phi2) / DEG, theta))
+        key = (view.mode, hash(tuple(np.round(marks, 1).ravel())))
+        if self._map_key != key:
+            self._map_key = key
+            self.layout.map_image.image = accuracy_map.framed(view.mode, marks)
+        at = accuracy_map.lookup(view.mode, marks[0][0], theta)
+        self.layout.map_text.content = readout.map_caption(
+            view.mode,
+            at,
+            float(pred.eigen.total) / solver.ARCSEC,
+            readout.noise_label(pred.noise, pred.sigma_arcsec),
+            e.phi2 is not None,
+        )
+        self.predict_seconds = time.perf_counter() - t0
+
+    def plan_started(self) -> None:
+        self.layout.plan_folder.visible = True
+        self.layout.plan_text.content = "planning ..."
+
+    def plan_refused(self, message: str) -> None:
+        self.layout.plan_text.content = readout.plan_refused_markdown(message)
+        self.layout.plan_image.visible = False
+
+    def plan(self, pv: planning.PlanView) -> None:
+        self.layout.plan_text.content = readout.plan_markdown(pv)
+        self.layout.plan_image.image = planning.mga_image(pv)
+        self.layout.plan_image.visible = True
+
+    def plan_staleness(self, p: Params) -> None:
+        """Say so above the last plan once the attitudes (or the method) differ from it."""
+        pv = self.state.plan
+        if pv is None:
+            return
+        same = planning.plan_mode(p) == planning.plan_mode(pv.params) and all(
+            getattr(p, key) == value for key, value in {**pv.changes, **pv.start}.items()
+        )
+        text = readout.plan_markdown(pv, stale=not same)
+        if self.layout.plan_text.content != text:
+            self.layout.plan_text.content = text
+
+    def export(self, view: model.DockedView) -> str:
+        """Show the readings as `imu-solve docked` JSON; returns the JSON text."""
+        text = json.dumps(readout.export_document(view), indent=1)
+        self.layout.export_text.content = (
+            "Downloaded as `readings.json` (gimbal angles to the 0.01 deg the DSKY shows); "
+            "run `imu-solve docked readings.json`:\n\n```json\n" + text + "\n```"
+        )
+        return text

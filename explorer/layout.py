@@ -1,0 +1,268 @@
+"""One tab's panel: every folder, widget and button, in the order the page shows them.
+
+:class:`Layout` builds the widgets once and keeps the handles the session writes
+to (the readout, the walk-through text, the plan, the map).  It decides nothing:
+a button sends a :class:`~explorer.worker.Request` through ``handlers``, a control
+goes through :class:`~explorer.controls.Controls`.  :meth:`Layout.enable` greys
+out the controls that do nothing in a scenario.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+import viser
+
+from . import accuracy_map, readout
+from .controls import Choice, Controls
+from .model import Star
+from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Noise, Params
+from .presets import PRESET_NAMES
+from .worker import Action, Request
+
+CUSTOM = "(custom)"
+WALK_IDLE = (
+    "The 1969 procedure step by step, with this scenario's numbers and the note's equation "
+    "numbers. Press **Next** to start."
+)
+DEFAULT_TEXT = (
+    "*Default scenario:* a realistic docking, the LM navigation base 0.30 deg from "
+    "nominal. Pick a preset to see one point at a time."
+)
+
+
+class Handlers(Protocol):
+    """What the panel's buttons and selectors call (the session)."""
+
+    def request(self, request: Request | Action | str | None = None) -> None: ...
+
+    def on_tab(self, name: str) -> None: ...
+
+    def on_preset(self) -> None: ...
+
+    def reset_camera(self) -> None: ...
+
+
+class Layout:
+    """The widgets of one tab's panel (docked folder, two-star folder)."""
+
+    def __init__(
+        self, gui: viser.GuiApi, controls: Controls, catalog: list[Star], handlers: Handlers
+    ) -> None:
+        self.gui = gui
+        self.controls = controls
+        self.handles = controls.handles
+        self._handlers = handlers
+        self._enabled: tuple[object, ...] | None = None
+        self.tabs = gui.add_button_group(
+            "Show", (readout.TAB_DOCKED, readout.TAB_STARS), hint="each tab has its own scene"
+        )
+        self.tabs.on_click(lambda _event: handlers.on_tab(self.tabs.value))
+        self.tab_text = gui.add_markdown(f"Showing: **{readout.TAB_DOCKED}**")
+        self.docked_folder = gui.add_folder("Docked alignment (1969)")
+        with self.docked_folder:
+            self._docked_top()
+            self._walkthrough()
+            with gui.add_folder("Legend"):
+                gui.add_markdown(readout.LEGEND)
+            with gui.add_folder("Glossary", expand_by_default=False):
+                gui.add_markdown(readout.GLOSSARY)
+            self._method_and_attitudes()
+            self._scenario()
+            self._view_map_export()
+        self.stars_folder = gui.add_folder("Two-star alignment (1972)", visible=False)
+        with self.stars_folder:
+            self._stars(catalog)
+
+    def button(self, label: str, request: Request, hint: str, key: str | None = None) -> Any:
+        """A button that sends ``request``; its handle is ``handles["button:<key>"]``."""
+        handle = self.gui.add_button(label, hint=hint)
+        handle.on_click(lambda _event: self._handlers.request(request))
+        assert request.action is not None
+        self.handles[f"button:{key or request.action.value}"] = handle
+        return handle
+
+    def _docked_top(self) -> None:
+        gui = self.gui
+        gui.add_markdown(readout.INTRO)
+        self.preset: Any = gui.add_dropdown(
+            "Preset",
+            (CUSTOM, *PRESET_NAMES),
+            initial_value=CUSTOM,
+            hint="teaching scenarios, each with its explanation below",
+        )
+        self.preset.on_update(lambda _e: self._handlers.on_preset())
+        self.preset_text = gui.add_markdown(DEFAULT_TEXT)
+        self.readout = gui.add_markdown("**Torquing angles**\n\ncomputing ...")
+        self.button(
+            "Torque LM platform",
+            Request(Action.TORQUE),
+            "turn the LM platform about its Y, Z, X gyros by the selected method's angles",
+        )
+        self.button(
+            "Play maneuver",
+            Request(Action.PLAY),
+            "animate attitude 1 to 2 to 3 about the eigen axes",
+        )
+        self.button(
+            "Plan maneuvers",
+            Request(Action.PLAN),
+            "set attitudes 2.. to the planner's: the smallest predicted error for the "
+            "method, |MGA| of both IMUs within 70 deg all along the maneuvers",
+        )
+        self.plan_folder = gui.add_folder("Maneuver plan", visible=False)
+        with self.plan_folder:
+            self.plan_text = gui.add_markdown("")
+            self.plan_image = gui.add_image(
+                np.full((8, 8, 3), 255, np.uint8),
+                format="png",
+                label="|MGA| along the path, attitude by attitude (CSM blue, LM orange, limit red)",
+            )
+
+    def _walkthrough(self) -> None:
+        with self.gui.add_folder("Walk through the method"):
+            self.walk_text = self.gui.add_markdown(WALK_IDLE)
+            self.button("Back", Request(Action.STEP, step=-1), "the previous step", "back")
+            self.button("Next", Request(Action.STEP, step=+1), "the next step", "next")
+            self.button(
+                "End the walk-through",
+                Request(Action.STEP, step=None),
+                "show the whole scene again",
+                "end",
+            )
+
+    def _method_and_attitudes(self) -> None:
+        gui, c = self.gui, self.controls
+        with gui.add_folder("Method"):
+            c.dropdown(
+                "method",
+                "Method",
+                Choice.of_enum(Method),
+                "the solution the Torque button applies (both are in the readout)",
+            )
+            c.dropdown(
+                "x_axis_attitude",
+                "X-axis attitude",
+                Choice.of_ints((1, 2)),
+                "mode 2: the attitude whose readings give the docked X axis",
+            )
+            c.dropdown(
+                "lsq_attitudes",
+                "Attitudes (least squares)",
+                Choice.of_ints(LSQ_ATTITUDES),
+                "least squares: how many attitudes are flown and read (3 to 6)",
+            )
+        with gui.add_folder("Attitudes"):
+            c.dropdown(
+                "attitude",
+                "Show attitude",
+                Choice.of_ints(tuple(range(1, MAX_ATTITUDES + 1))),
+                "the attitude at which the stack is drawn (4 to 6: least squares only)",
+            )
+            self.attitude_folders = []
+            for j in range(1, MAX_ATTITUDES + 1):
+                folder = gui.add_folder(
+                    f"Attitude {j} (CSM gimbals, deg)", expand_by_default=j == 1, visible=j <= 3
+                )
+                self.attitude_folders.append(folder)
+                with folder:
+                    for g in ("iga", "mga", "oga"):
+                        c.slider(f"{g}{j}")
+
+    def _scenario(self) -> None:
+        gui, c = self.gui, self.controls
+        with gui.add_folder("Docking (deg)", expand_by_default=False):
+            for key in ("mis_x", "mis_y", "mis_z", "docking_index", "flex"):
+                c.slider(key)
+        with gui.add_folder("Platforms (deg)", expand_by_default=False):
+            for key in ("lmp_x", "lmp_y", "lmp_z"):
+                c.slider(key)
+            c.checkbox(
+                "desired_on",
+                "Desired REFSMMAT option",
+                "torque the LM to a desired platform instead of the CSM's",
+            )
+            for key in ("des_x", "des_y", "des_z"):
+                c.slider(key)
+        with gui.add_folder("Reading noise", expand_by_default=False):
+            c.dropdown(
+                "noise",
+                "Noise",
+                Choice.of_enum(Noise),
+                "what is done to every gimbal reading (CDU: rounded to 39.55 arcsec counts)",
+            )
+            c.slider("sigma")
+            self.button("New noise sample", Request(Action.RESEED), "draw the Gaussian noise again")
+
+    def _view_map_export(self) -> None:
+        gui, c = self.gui, self.controls
+        with gui.add_folder("View", expand_by_default=False):
+            c.checkbox("show_nb", "Navigation-base triads", "show each vehicle's NB axes")
+            c.slider("exaggeration")
+            reset = gui.add_button("Reset view", hint="put the camera back (arrow keys orbit it)")
+            reset.on_click(lambda _event: self._handlers.reset_camera())
+        with gui.add_folder("Accuracy map", expand_by_default=False):
+            self.map_image = gui.add_image(
+                accuracy_map.framed(1, []), format="png", label="predicted error, phi by theta"
+            )
+            self.map_text = gui.add_markdown("computing the map ...")
+        with gui.add_folder("Export readings", expand_by_default=False):
+            self.button(
+                "Export readings",
+                Request(Action.EXPORT),
+                "download the readings as `imu-solve docked` JSON",
+            )
+            self.export_text = gui.add_markdown("")
+
+    def _stars(self, catalog: list[Star]) -> None:
+        gui, c = self.gui, self.controls
+        gui.add_markdown(readout.STARS_INTRO)
+        self.star_readout = gui.add_markdown("**Two-star torquing angles**\n\ncomputing ...")
+        self.button(
+            "Torque platform",
+            Request(Action.TORQUE, stars=True),
+            "turn the present platform about its Y, Z, X gyros by the 1972 solution",
+            "torque_stars",
+        )
+        with gui.add_folder("Legend"):
+            gui.add_markdown(readout.STARS_LEGEND)
+        names = tuple(f"{s.code} {s.name}" for s in catalog)
+        stars = Choice(names, tuple(range(len(names))))
+        c.dropdown("star1", "Star 1", stars, "first star sighted")
+        c.dropdown("star2", "Star 2", stars, "second star sighted")
+        for key in ("smis_x", "smis_y", "smis_z", "ssigma"):
+            c.slider(key)
+        self.button(
+            "New sighting sample",
+            Request(Action.RESEED, stars=True),
+            "draw the sighting noise again",
+            "reseed_stars",
+        )
+
+    def show_tab(self, name: str) -> None:
+        self.docked_folder.visible = name == readout.TAB_DOCKED
+        self.stars_folder.visible = name == readout.TAB_STARS
+        self.tab_text.content = f"Showing: **{name}**"
+
+    def enable(self, p: Params) -> None:
+        """Controls that do nothing visible in this scenario are disabled."""
+        state = (
+            p.desired_on,
+            p.noise is Noise.GAUSSIAN,
+            p.method is Method.MODE2,
+            p.attitude_count(),
+            p.lsq,
+        )
+        if state == self._enabled:
+            return
+        self._enabled = state
+        desired, gauss, mode2, count, lsq = state
+        for j, folder in enumerate(self.attitude_folders, start=1):
+            folder.visible = j <= count
+        self.handles["lsq_attitudes"].disabled = not lsq
+        for key in ("des_x", "des_y", "des_z"):
+            self.handles[key].disabled = not desired
+        self.handles["sigma"].disabled = not gauss
+        self.handles[f"button:{Action.RESEED.value}"].disabled = not gauss
+        self.handles["x_axis_attitude"].disabled = not mode2
