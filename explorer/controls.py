@@ -58,6 +58,7 @@ class Controls:
         self.suspended = 0
         self.handles: dict[str, Any] = {}
         self._choices: dict[str, Choice] = {}
+        self._labels: dict[str, str] = {}
 
     # Building ---------------------------------------------------------------------------------
 
@@ -73,6 +74,7 @@ class Controls:
         )
         handle.on_update(lambda _event: self._on_number(spec, handle))
         self.handles[key] = handle
+        self._labels[key] = label or spec.label
         return handle
 
     def dropdown(self, key: str, label: str, choice: Choice, hint: str) -> Any:
@@ -82,13 +84,22 @@ class Controls:
         handle.on_update(lambda _event: self._on_choice(key, handle, choice))
         self.handles[key] = handle
         self._choices[key] = choice
+        self._labels[key] = label
         return handle
 
     def checkbox(self, key: str, label: str, hint: str) -> Any:
         handle = self.gui.add_checkbox(label, initial_value=bool(self._values[key]), hint=hint)
         handle.on_update(lambda _event: self.set(key, bool(handle.value)))
         self.handles[key] = handle
+        self._labels[key] = label
         return handle
+
+    def label(self, key: str) -> str:
+        """The control's name as the panel shows it, with its attitude for a gimbal slider."""
+        name = self._labels.get(key, key)
+        if key[:3] in ("iga", "mga", "oga") and key[3:].isdigit():
+            return f"{name} of attitude {key[3:]}"
+        return name
 
     # Values -------------------------------------------------------------------------------------
 

@@ -15,13 +15,14 @@ import numpy as np
 import solver
 from solver import DEG
 
-from . import accuracy_map, model, readout
+from . import accuracy_map, model, readout, walk_texts
 from . import plan as planning
 from .controls import Controls
 from .layout import WALK_IDLE, Layout
 from .params import Noise, Params
 from .scene import StackScene, StarsScene, exaggerated
 from .state import TabState
+from .walkthrough import tour
 
 
 class Drawing:
@@ -77,14 +78,10 @@ class Drawing:
             else state.predicted_text
         )
         self._readout(view, predicted)
-        if state.step is None:
-            self.layout.walk_text.content = WALK_IDLE
-        elif view.eigen is not None:
-            self.layout.walk_text.content = readout.walk_markdown(view, state.step)
-        else:
-            self.layout.walk_text.content = (
-                "The eigen vector method refuses this scenario: fix the geometry first."
-            )
+        self.layout.walk_text.content = (
+            WALK_IDLE if state.step is None else walk_texts.walk_markdown(view, state.step)
+        )
+        self.layout.show_walk(state.step, len(tour(view.params)))
 
     def _readout(self, view: model.DockedView, predicted: str) -> None:
         self.layout.readout.content = readout.docked_markdown(

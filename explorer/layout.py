@@ -18,17 +18,14 @@ from . import accuracy_map, readout
 from .controls import Choice, Controls
 from .model import Star
 from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Noise, Params
-from .presets import PRESET_NAMES
+from .presets import CHOICES, DEFAULT
 from .worker import Action, Request
 
-CUSTOM = "(custom)"
+RESET = "Reset to default"
+RELOAD = "Reload the preset"
 WALK_IDLE = (
     "The 1969 procedure step by step, with this scenario's numbers and the note's equation "
     "numbers. Press **Next** to start."
-)
-DEFAULT_TEXT = (
-    "*Default scenario:* a realistic docking, the LM navigation base 0.30 deg from "
-    "nominal. Pick a preset to see one point at a time."
 )
 
 
@@ -40,6 +37,8 @@ class Handlers(Protocol):
     def on_tab(self, name: str) -> None: ...
 
     def on_preset(self) -> None: ...
+
+    def reload(self, default: bool) -> None: ...
 
     def reset_camera(self) -> None: ...
 
@@ -55,6 +54,8 @@ class Layout:
         self.handles = controls.handles
         self._handlers = handlers
         self._enabled: tuple[object, ...] | None = None
+        self._outside_walk: list[Any] = []
+        """The docked panel's widgets besides the walk-through, hidden while it runs."""
         self.tabs = gui.add_button_group(
             "Show", (readout.TAB_DOCKED, readout.TAB_STARS), hint="each tab has its own scene"
         )
@@ -63,10 +64,15 @@ class Layout:
         self.docked_folder = gui.add_folder("Docked alignment (1969)")
         with self.docked_folder:
             self._docked_top()
-            self._walkthrough()
-            with gui.add_folder("Legend"):
+            self.walk = WalkPanel(self, self._outside_walk)
+            self.walk_text = self.walk.text
+            self._outside_walk.append(legend := gui.add_folder("Legend"))
+            with legend:
                 gui.add_markdown(readout.LEGEND)
-            with gui.add_folder("Glossary", expand_by_default=False):
+            self._outside_walk.append(
+                glossary := gui.add_folder("Glossary", expand_by_default=False)
+            )
+            with glossary:
                 gui.add_markdown(readout.GLOSSARY)
             self._method_and_attitudes()
             self._scenario()
@@ -74,6 +80,12 @@ class Layout:
         self.stars_folder = gui.add_folder("Two-star alignment (1972)", visible=False)
         with self.stars_folder:
             self._stars(catalog)
+
+    def folder(self, label: str, **kwargs: Any) -> Any:
+        """A folder of the docked panel that the walk-through hides while it runs."""
+        handle = self.gui.add_folder(label, **kwargs)
+        self._outside_walk.append(handle)
+        return handle
 
     def button(self, label: str, request: Request, hint: str, key: str | None = None) -> Any:
         """A button that sends ``request``; its handle is ``handles["button:<key>"]``."""
@@ -85,15 +97,18 @@ class Layout:
 
     def _docked_top(self) -> None:
         gui = self.gui
-        gui.add_markdown(readout.INTRO)
+        intro = gui.add_markdown(readout.INTRO)
         self.preset: Any = gui.add_dropdown(
             "Preset",
-            (CUSTOM, *PRESET_NAMES),
-            initial_value=CUSTOM,
+            CHOICES,
+            initial_value=DEFAULT.name,
             hint="teaching scenarios, each with its explanation below",
         )
         self.preset.on_update(lambda _e: self._handlers.on_preset())
-        self.preset_text = gui.add_markdown(DEFAULT_TEXT)
+        self.preset_text = gui.add_markdown(f"*{DEFAULT.name}:* {DEFAULT.text}")
+        row = gui.add_button_group("Scenario", (RESET, RELOAD), hint="back to a whole scenario")
+        row.on_click(lambda _e: self._handlers.reload(row.value == RESET))
+        self.handles["button:reset"] = row
         self.readout = gui.add_markdown("**Torquing angles**\n\ncomputing ...")
         self.button(
             "Torque LM platform",
@@ -111,7 +126,17 @@ class Layout:
             "set attitudes 2.. to the planner's: the smallest predicted error for the "
             "method, |MGA| of both IMUs within 70 deg all along the maneuvers",
         )
-        self.plan_folder = gui.add_folder("Maneuver plan", visible=False)
+        self.button(
+            "Start the walk-through",
+            Request(Action.STEP, step=+1),
+            "the chosen method step by step, with this scenario's numbers",
+            "walk",
+        )
+        self._outside_walk += [intro, self.preset, self.preset_text, row, self.readout]
+        self._outside_walk += [
+            self.handles[f"button:{k}"] for k in ("torque", "play", "plan", "walk")
+        ]
+        self.plan_folder = self.folder("Maneuver plan", visible=False)
         with self.plan_folder:
             self.plan_text = gui.add_markdown("")
             self.plan_image = gui.add_image(
@@ -120,21 +145,9 @@ class Layout:
                 label="|MGA| along the path, attitude by attitude (CSM blue, LM orange, limit red)",
             )
 
-    def _walkthrough(self) -> None:
-        with self.gui.add_folder("Walk through the method"):
-            self.walk_text = self.gui.add_markdown(WALK_IDLE)
-            self.button("Back", Request(Action.STEP, step=-1), "the previous step", "back")
-            self.button("Next", Request(Action.STEP, step=+1), "the next step", "next")
-            self.button(
-                "End the walk-through",
-                Request(Action.STEP, step=None),
-                "show the whole scene again",
-                "end",
-            )
-
     def _method_and_attitudes(self) -> None:
         gui, c = self.gui, self.controls
-        with gui.add_folder("Method"):
+        with self.folder("Method"):
             c.dropdown(
                 "method",
                 "Method",
@@ -153,7 +166,7 @@ class Layout:
                 Choice.of_ints(LSQ_ATTITUDES),
                 "least squares: how many attitudes are flown and read (3 to 6)",
             )
-        with gui.add_folder("Attitudes"):
+        with self.folder("Attitudes"):
             c.dropdown(
                 "attitude",
                 "Show attitude",
@@ -171,11 +184,11 @@ class Layout:
                         c.slider(f"{g}{j}")
 
     def _scenario(self) -> None:
-        gui, c = self.gui, self.controls
-        with gui.add_folder("Docking (deg)", expand_by_default=False):
+        c = self.controls
+        with self.folder("Docking (deg)", expand_by_default=False):
             for key in ("mis_x", "mis_y", "mis_z", "docking_index", "flex"):
                 c.slider(key)
-        with gui.add_folder("Platforms (deg)", expand_by_default=False):
+        with self.folder("Platforms (deg)", expand_by_default=False):
             for key in ("lmp_x", "lmp_y", "lmp_z"):
                 c.slider(key)
             c.checkbox(
@@ -185,7 +198,7 @@ class Layout:
             )
             for key in ("des_x", "des_y", "des_z"):
                 c.slider(key)
-        with gui.add_folder("Reading noise", expand_by_default=False):
+        with self.folder("Reading noise", expand_by_default=False):
             c.dropdown(
                 "noise",
                 "Noise",
@@ -197,17 +210,17 @@ class Layout:
 
     def _view_map_export(self) -> None:
         gui, c = self.gui, self.controls
-        with gui.add_folder("View", expand_by_default=False):
+        with self.folder("View", expand_by_default=False):
             c.checkbox("show_nb", "Navigation-base triads", "show each vehicle's NB axes")
             c.slider("exaggeration")
             reset = gui.add_button("Reset view", hint="put the camera back (arrow keys orbit it)")
             reset.on_click(lambda _event: self._handlers.reset_camera())
-        with gui.add_folder("Accuracy map", expand_by_default=False):
+        with self.folder("Accuracy map", expand_by_default=False):
             self.map_image = gui.add_image(
                 accuracy_map.framed(1, []), format="png", label="predicted error, phi by theta"
             )
             self.map_text = gui.add_markdown("computing the map ...")
-        with gui.add_folder("Export readings", expand_by_default=False):
+        with self.folder("Export readings", expand_by_default=False):
             self.button(
                 "Export readings",
                 Request(Action.EXPORT),
@@ -240,6 +253,9 @@ class Layout:
             "reseed_stars",
         )
 
+    def show_walk(self, step: int | None, count: int) -> None:
+        self.walk.show(step, count)
+
     def show_tab(self, name: str) -> None:
         self.docked_folder.visible = name == readout.TAB_DOCKED
         self.stars_folder.visible = name == readout.TAB_STARS
@@ -266,3 +282,50 @@ class Layout:
         self.handles["sigma"].disabled = not gauss
         self.handles[f"button:{Action.RESEED.value}"].disabled = not gauss
         self.handles["x_axis_attitude"].disabled = not mode2
+
+
+class WalkPanel:
+    """The walk-through's folder: Next, Back and End above the step's text.
+
+    While it runs, the rest of the docked panel (``outside``) is hidden, so the buttons
+    sit at the top of the panel at every step, whatever the text's length, and come back
+    as they were when it ends.
+    """
+
+    def __init__(self, layout: Layout, outside: list[Any]) -> None:
+        self.handles = layout.handles
+        self._outside = outside
+        self._shown: tuple[int | None, int] | None = None
+        self._visible_before: list[bool] = []
+        with layout.gui.add_folder("Walk through the method"):
+            layout.button("Next", Request(Action.STEP, step=+1), "the next step", "next")
+            layout.button("Back", Request(Action.STEP, step=-1), "the previous step", "back")
+            layout.button(
+                "End the walk-through",
+                Request(Action.STEP, step=None),
+                "show the whole panel and scene again",
+                "end",
+            )
+            self.text = layout.gui.add_markdown(WALK_IDLE)
+        self.show(None, 1)
+
+    def show(self, step: int | None, count: int) -> None:
+        """Back, Next and End enabled where they do something; the rest of the panel hidden
+        while a step is shown."""
+        if self._shown == (step, count):
+            return
+        was = None if self._shown is None else self._shown[0]
+        self._shown = (step, count)
+        h = self.handles
+        h["button:back"].disabled = step is None or step == 0
+        h["button:next"].disabled = step is not None and step >= count - 1
+        h["button:end"].disabled = step is None
+        if (was is None) == (step is None):
+            return
+        if step is not None:
+            self._visible_before = [w.visible for w in self._outside]
+            for w in self._outside:
+                w.visible = False
+        else:
+            for w, v in zip(self._outside, self._visible_before, strict=True):
+                w.visible = v

@@ -271,7 +271,7 @@ def docked_view(p: Params) -> DockedView:
     lsq = lsq_error = None
     if p.lsq:
         try:
-            lsq = solver.docked_least_squares(r.csm_gimbals, r.lm_gimbals, **option)
+            lsq = solver.docked_least_squares(r.csm_gimbals, r.lm_gimbals, **option, details=True)
         except DegenerateGeometryError as exc:
             lsq_error = str(exc)
     axes_csm = axes_lm = None

@@ -50,13 +50,16 @@ class Motion:
     def torque(self, view: model.DockedView, p: Params, conventional: bool) -> bool:
         """Turn the LM triad about its Y, then Z, then X gyro axis by the chosen solution,
         then grow its error to the drawn exaggeration.  True if it ran to the end."""
-        sol = view.conventional if conventional else view.eigen
-        if sol is None:
+        if conventional:
+            angles = None if view.conventional is None else view.conventional.torquing
+        else:
+            angles = view.eigen_torquing  # least squares' when it is the method
+        if angles is None:
             return False
         r = view.readings
         self.stack.pose_lm_platform(r.refsmmat_lm)
         last = r.refsmmat_lm
-        for m in self._paced(animations.torque(r.refsmmat_lm, sol.torquing)):
+        for m in self._paced(animations.torque(r.refsmmat_lm, angles)):
             self.stack.pose_lm_platform(m)
             last = m
         if self.busy():

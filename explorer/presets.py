@@ -210,6 +210,24 @@ PRESETS: tuple[Preset, ...] = (
 )
 PRESET_NAMES = tuple(p.name for p in PRESETS)
 
+DEFAULT = Preset(
+    "Default",
+    "a realistic docking, the LM navigation base 0.30 deg from nominal. Pick a preset to "
+    "see one point at a time.",
+    {},
+)
+"""The opening scenario (every control at its default), a preset like the others."""
+CHOICES = (DEFAULT.name, *PRESET_NAMES)
+"""The preset selector's options; "(custom)" joins them only once a control leaves one."""
+
 
 def preset(name: str) -> Preset:
-    return next(p for p in PRESETS if p.name == name)
+    return DEFAULT if name == DEFAULT.name else next(p for p in PRESETS if p.name == name)
+
+
+def left_note(control: str, name: str) -> str:
+    """What the preset's text becomes once ``control`` changes its scenario."""
+    return (
+        f"*(custom):* You changed {control}; this is no longer the {name} preset. "
+        "**Reset to default**, or pick a preset, to start again."
+    )

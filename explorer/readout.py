@@ -528,9 +528,10 @@ def _gimbals(g: FloatArray) -> str:
 
 def walk_markdown(view: DockedView, index: int) -> str:
     """Step ``index`` (0-based) of the tour, with this scenario's numbers and the note's eqs."""
-    from .walkthrough import Kind, numbers, steps
+    from .walkthrough import Kind, numbers
+    from .walkthrough import tour as tour_of
 
-    tour = steps(view.mode)
+    tour = tour_of(view.params)
     step = tour[index]
     n = numbers(view)
     head = f"**Step {index + 1} of {len(tour)}, mode {view.mode}.** "
@@ -645,8 +646,8 @@ def walk_markdown(view: DockedView, index: int) -> str:
     if view.flown is not None:
         return "\n".join(
             [
-                head + f"Torque the LM platform: Y {y:+.4f}, then Z {z:+.4f}, then X {x:+.4f} "
-                f"deg, {view.residual_eigen:.1f} arcsec in all (teal triad; the dark grey one is "
+                head + f"Torque the LM platform, in this order: Y = {y:+.4f} deg, Z = {z:+.4f} "
+                f"deg, X = {x:+.4f} deg, {view.residual_eigen:.1f} arcsec in all (teal triad; the dark grey one is "
                 "the REFSMMAT its P52 had put it on).",
                 "",
                 f"The conventional transfer would turn it {conv:.1f} arcsec (pink triad). The "
@@ -655,7 +656,8 @@ def walk_markdown(view: DockedView, index: int) -> str:
         )
     return "\n".join(
         [
-            head + f"Torque the LM platform: Y {y:+.4f}, then Z {z:+.4f}, then X {x:+.4f} deg. "
+            head + "Torque the LM platform, in this order: "
+            f"Y = {y:+.4f} deg, Z = {z:+.4f} deg, X = {x:+.4f} deg. "
             f"It lands {view.residual_eigen:.1f} arcsec from the desired platform (teal triad "
             "on the dark grey one).",
             "",

@@ -19,13 +19,14 @@ from solver import DEG
 
 from . import framing, model, readout
 from . import plan as planning
-from .controls import PHYSICS_KEYS, Controls
+from .controls import Controls
 from .drawing import Drawing
-from .layout import CUSTOM, Layout
+from .layout import Layout
 from .motion import Motion
 from .params import Method, Params
-from .presets import APOLLO16, FLOWN, PRESET_NAMES, preset
+from .presets import APOLLO16, FLOWN
 from .scene import StackScene, StarsScene
+from .selector import PresetSelector
 from .state import TabState
 from .walkthrough import Kind
 from .worker import Action, Request, Worker
@@ -60,6 +61,9 @@ class Session:
         self.stack = StackScene(scene)
         self.stars = StarsScene(scene)
         self.layout = Layout(gui, self.controls, self.catalog, self)
+        self.presets = PresetSelector(
+            self.layout.preset, self.layout.preset_text, self.controls, self.apply_params
+        )
         self.draw = Drawing(self.stack, self.stars, self.layout, self.controls, self.state)
         self.worker = Worker(
             self._serve,
@@ -95,29 +99,14 @@ class Session:
     # Callbacks: record, wake the worker ------------------------------------------------------
 
     def _on_set(self, key: str) -> None:
-        if key in PHYSICS_KEYS and self.preset.value != CUSTOM:
-            if self.preset.value == APOLLO16:
-                # The flown readings cannot follow a control: say what is shown instead.
-                self.preset_text.content = readout.LEFT_FLOWN
-            self.controls.suspended += 1
-            try:
-                self.preset.value = CUSTOM
-            finally:
-                self.controls.suspended -= 1
+        self.presets.control_set(key)
         self.request()
 
     def on_preset(self) -> None:
-        name = self.preset.value
-        if name not in PRESET_NAMES:
-            if name != CUSTOM:
-                self.controls.note(f"preset: refused {readout.clip(name)}")
-                self.preset.value = CUSTOM
-            return
-        if self.controls.suspended:
-            return
-        p = preset(name)
-        self.preset_text.content = f"*{p.name}:* {p.text}"
-        self.apply_params(p.params())
+        self.presets.chosen()
+
+    def reload(self, default: bool) -> None:
+        self.presets.reload(default)
 
     def on_tab(self, name: str) -> None:
         if name not in (readout.TAB_DOCKED, readout.TAB_STARS):
@@ -206,7 +195,7 @@ class Session:
             self.controls.bump("seed")
             p = p.with_(seed=p.seed + 1)
         if action is Action.STEP:
-            state.walk(request.step, p.mode())
+            state.walk(request.step, p)
         # The flown preset shows the crew's readings as measured; any other, a simulation.
         view = state.docked(p, FLOWN if self.preset.value == APOLLO16 else None)
         self.layout.enable(p)
@@ -223,7 +212,7 @@ class Session:
             if step.kind is Kind.MANEUVER:
                 self.motion.maneuver_leg(view, step)
             elif step.kind is Kind.TORQUE:
-                self._torque(view, p, conventional=False)
+                self._torque(view, p, conventional=p.method is Method.CONVENTIONAL)
         self.draw.docked(view, p)
         self.draw.star_tab(star, p)
         with self._drawn:

@@ -12,11 +12,21 @@ from dataclasses import dataclass, replace
 from . import model, readout
 from . import plan as planning
 from .controls import PHYSICS_KEYS
-from .params import Params
-from .walkthrough import Step, steps
+from .params import Method, Params
+from .walkthrough import Step, tour
 
 STAR_KEYS = ("star1", "star2", "smis_x", "smis_y", "smis_z", "ssigma", "seed")
 """The parameters the two-star tab is computed from."""
+
+
+def walk_refusal(view: model.DockedView) -> str | None:
+    """Why the chosen method cannot be walked through for this scenario (None: it can)."""
+    p = view.params
+    if p.method is Method.CONVENTIONAL:
+        return view.conventional_error or (None if view.conventional else "no solution")
+    if p.method is Method.LSQ:
+        return view.lsq_error or (None if view.lsq else "no solution")
+    return view.eigen_error or (None if view.eigen else "no solution")
 
 
 def changed(old: Params | None, new: Params, keys: tuple[str, ...]) -> bool:
@@ -48,15 +58,15 @@ class TabState:
 
     def docked(self, p: Params, flown: model.FlownCase | None) -> model.DockedView:
         """The view of ``p`` (``flown``: the crew's readings), recomputed only if the
-        scenario changed; the walk-through's step stays within the new tour."""
+        scenario changed; another method's walk-through starts at its first step."""
         old = self.view
         if old is None or old.flown is not flown or changed(old.params, p, PHYSICS_KEYS):
             view = model.docked_view(p) if flown is None else model.flown_view(flown, p)
             self.computations += 1
-            if self.step is not None and old is not None and old.mode != view.mode:
-                self.step = min(self.step, len(steps(view.mode)) - 1)
         else:
             view = replace(old, params=p)
+        if self.step is not None and old is not None and tour(old.params) != tour(p):
+            self.step = 0  # another method: its own walk-through, from its start
         self.view = view
         if view.eigen is not None:
             self.good_view = view
@@ -68,19 +78,20 @@ class TabState:
             self.star_params = p
         return self.star
 
-    def walk(self, delta: int | None, mode: int) -> None:
+    def walk(self, delta: int | None, p: Params) -> None:
         """Move the walk-through ``delta`` steps (clamped to the tour), or end it (None)."""
         if delta is None:
             self.step = None
             return
         i = -1 if self.step is None else self.step
-        self.step = min(max(i + delta, 0), len(steps(mode)) - 1)
+        self.step = min(max(i + delta, 0), len(tour(p)) - 1)
 
     def step_of(self, view: model.DockedView) -> Step | None:
-        """The walk-through step shown for ``view`` (None: not walking, or refused)."""
-        if self.step is None or view.eigen is None:
+        """The walk-through step shown for ``view`` (None: not walking, or the method
+        refused the scenario)."""
+        if self.step is None or walk_refusal(view) is not None:
             return None
-        return steps(view.mode)[self.step]
+        return tour(view.params)[self.step]
 
     def torqued(self, view: model.DockedView) -> bool:
         return self.torqued_for is view.readings

@@ -1,11 +1,15 @@
-""" "Walk through the method": the 1969 procedure step by step, with this scenario's numbers.
+""" "Walk through the method": the chosen method step by step, with this scenario's numbers.
 
-:func:`steps` lists the steps of mode 1 or mode 2; each says which attitude the
-stack is drawn at, which scene objects it shows, and which animation (if any)
-leads into it.  :func:`numbers` recomputes the note's intermediate quantities
-(SMNB, R, RV, N, M, A) from the scenario's readings with the library's eq-1
-building block, so the tour shows the same numbers the solver used (the test
-checks they reproduce its torquing angles).  The texts are in :mod:`readout`.
+:func:`steps` lists the steps of the chosen method (mode 1, mode 2, least
+squares, the conventional transfer); each says which attitude the stack is drawn
+at, which scene objects it shows, and which animation (if any) leads into it.
+:func:`numbers` recomputes the note's intermediate quantities (SMNB, R, RV, N,
+M, A) from the scenario's readings with the library's eq-1 building block, so
+the tour shows the same numbers the solver used (the test checks they reproduce
+its torquing angles); :func:`transfer_numbers` takes the conventional transfer's
+from the solver's own functions.  The least-squares fit's numbers are the
+solver's (``docked_least_squares(details=True)``).  The texts are in
+:mod:`walk_texts` and :mod:`readout`.
 """
 
 from __future__ import annotations
@@ -17,8 +21,10 @@ import numpy as np
 import numpy.typing as npt
 
 import solver
+from solver import DEG
 
 from .model import DockedView
+from .params import Method, Params
 from .scene import EIGEN_AXES, Obj
 
 FloatArray = npt.NDArray[np.float64]
@@ -33,6 +39,11 @@ class Kind(Enum):
     A = "a"  # A = N^T M
     ANGLES = "angles"  # the torquing angles
     TORQUE = "torque"  # torque the platform
+    OBSERVATIONS = "observations"  # least squares: the k - 1 eigen axes in both platforms
+    WEIGHTS = "weights"  # least squares: each observation's weight
+    FIT = "fit"  # least squares: B, its SVD, A
+    DOCKING = "docking"  # conventional: the nominal docking matrix D
+    LM_GIMBALS = "lm_gimbals"  # conventional: the LM gimbals it predicts, and A1
 
 
 @dataclass(frozen=True)
@@ -48,7 +59,45 @@ _RV1 = frozenset({Obj.RV1_CSM, Obj.RV1_LM})
 _LM = frozenset({Obj.LM_PLATFORM, Obj.LM_DESIRED})
 
 
-def steps(mode: int) -> tuple[Step, ...]:
+TITLES = {
+    Method.MODE1: "mode 1",
+    Method.MODE2: "mode 2",
+    Method.LSQ: "least squares",
+    Method.CONVENTIONAL: "conventional transfer",
+}
+"""How a step's heading names the method walked."""
+_RESULTS = _LM | {Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT}
+
+
+def steps(method: Method, lsq_attitudes: int = 3) -> tuple[Step, ...]:
+    """The tour of the chosen method (least squares: over ``lsq_attitudes`` attitudes)."""
+    if method is Method.LSQ:
+        k = lsq_attitudes
+        return (
+            Step(Kind.READ, 1, _PLATFORMS, k),
+            Step(Kind.OBSERVATIONS, 2, _PLATFORMS | EIGEN_AXES, k),
+            Step(Kind.WEIGHTS, 2, _PLATFORMS | EIGEN_AXES, k),
+            Step(Kind.FIT, 1, _LM),
+            Step(Kind.ANGLES, 1, _LM | {Obj.EIGEN_RESULT}),
+            Step(Kind.TORQUE, 1, _RESULTS),
+        )
+    if method is Method.CONVENTIONAL:
+        return (
+            Step(Kind.READ, 1, _PLATFORMS, 1),
+            Step(Kind.DOCKING, 1, _PLATFORMS),
+            Step(Kind.LM_GIMBALS, 1, _LM),
+            Step(Kind.ANGLES, 1, _LM | {Obj.CONVENTIONAL_RESULT}),
+            Step(Kind.TORQUE, 1, _RESULTS),
+        )
+    return _eigen_steps(1 if method is Method.MODE1 else 2)
+
+
+def tour(p: Params) -> tuple[Step, ...]:
+    """The walk-through of scenario ``p``'s chosen method."""
+    return steps(p.method, p.lsq_attitudes)
+
+
+def _eigen_steps(mode: int) -> tuple[Step, ...]:
     """The tour of mode 1 (three attitudes) or mode 2 (two attitudes and the X axis)."""
     out = [
         Step(Kind.READ, 1, _PLATFORMS, 1),
@@ -67,7 +116,7 @@ def steps(mode: int) -> tuple[Step, ...]:
         Step(Kind.FRAMES, last, EIGEN_AXES | {Obj.FRAME}),
         Step(Kind.A, last, _LM),
         Step(Kind.ANGLES, last, _LM | {Obj.EIGEN_RESULT}),
-        Step(Kind.TORQUE, last, _LM | {Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT}),
+        Step(Kind.TORQUE, last, _RESULTS),
     ]
     return tuple(out)
 
@@ -127,3 +176,30 @@ def numbers(view: DockedView) -> Numbers | None:
         a1 = rd.refsmmat_lm_desired @ rd.refsmmat_csm.T @ a
     theta = float(np.arccos(np.clip(rv[0, 0] @ rv[0, 1], -1, 1)))
     return Numbers(g, sm, r, rv, phi, frames, a, a1, theta)
+
+
+@dataclass(frozen=True)
+class TransferNumbers:
+    """The conventional transfer's quantities at attitude 1 (radians)."""
+
+    csm: FloatArray  # (3,) the CSM's (IGA, MGA, OGA)
+    lm: FloatArray  # (3,) the LM's, as read
+    docking: FloatArray  # (3, 3) D, CSM NB to LM NB, nominal docking
+    lm_predicted: FloatArray  # (3,) the LM gimbals it expects with the LM on the desired platform
+    a1: FloatArray  # (3, 3) the method's A1 (eqs 13-16 turn it into the angles)
+
+
+def transfer_numbers(view: DockedView) -> TransferNumbers | None:
+    """The conventional transfer's steps, from the solver's own functions (None: refused)."""
+    if view.conventional is None:
+        return None
+    r = view.readings
+    option = {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm": r.refsmmat_lm_desired}
+    index = view.params.docking_index * DEG
+    return TransferNumbers(
+        csm=r.csm_gimbals[0],
+        lm=r.lm_gimbals[0],
+        docking=solver.nominal_docking_matrix(index),
+        lm_predicted=solver.transfer_lm_gimbals(r.csm_gimbals[0], docking_index=index, **option),
+        a1=view.conventional.a1,
+    )

@@ -39,6 +39,19 @@ class Request:
     stars: bool = False
     """Action.TORQUE and Action.RESEED: the two-star tab's button (else the docked tab's)."""
 
+    def after(self, pending: Request | None) -> Request:
+        """This request, merged with the one still waiting: the newest action wins, a plain
+        update keeps the waiting action, and walk-through moves add up (two quick Nexts are
+        two steps)."""
+        if pending is None:
+            return self
+        if self.action is None:
+            return pending
+        if self.action is pending.action is Action.STEP and None not in (self.step, pending.step):
+            assert self.step is not None and pending.step is not None
+            return Request(Action.STEP, step=self.step + pending.step)
+        return self
+
     @classmethod
     def of(cls, request: Request | Action | str | None) -> Request:
         """A request from an action, its name, or None (a plain update)."""
@@ -86,8 +99,7 @@ class Worker:
         r = Request.of(request)
         with self._lock:
             self._requested += 1
-            if r.action is not None or self._pending is None:
-                self._pending = r  # the newest action wins; a plain update keeps it
+            self._pending = r.after(self._pending)
         self._wake.set()
 
     def busy(self) -> bool:

@@ -98,6 +98,14 @@ class LeastSquaresSolution:
         the X axes in the order of ``x_axis_attitudes``.
     x_axis_attitudes : tuple of int
         As given (1-based).
+    observations_csm, observations_lm : (..., m, 3)
+        The observations ``u_i`` (CSM SM coordinates) and ``v_i`` (LM SM
+        coordinates), in the order of ``weights``; with ``details=True`` only.
+    b : (..., 3, 3)
+        ``B = sum_i w_i u_i v_i^T``, whose SVD gives the fit; ``details=True`` only.
+    a : (..., 3, 3)
+        The fitted ``A = U diag(1, 1, det U det V) V^T`` (before the REFSMMAT
+        option); ``details=True`` only.
     """
 
     torquing: FloatArray
@@ -111,6 +119,14 @@ class LeastSquaresSolution:
     reason: npt.NDArray[np.int64]
     weights: FloatArray
     x_axis_attitudes: tuple[int, ...]
+    observations_csm: FloatArray | None = None
+    observations_lm: FloatArray | None = None
+    b: FloatArray | None = None
+    a: FloatArray | None = None
+
+
+DETAIL_KEYS = ("obs_csm", "obs_lm", "b", "a")
+"""The block outputs kept only with ``details=True``."""
 
 
 def _observations(
@@ -233,6 +249,10 @@ def _solve_block(
         "weights": weights,
         "sin_mga_max": np.maximum(mga_c.max(-1), mga_l.max(-1)),
         "info_ok": ok_info,
+        "obs_csm": u,
+        "obs_lm": v,
+        "b": b,
+        "a": a,
     }
 
 
@@ -272,6 +292,7 @@ def docked_least_squares(
     refsmmat_lm_desired: npt.ArrayLike | None = None,
     noise: float | str = "cdu",
     on_invalid: str = "raise",
+    details: bool = False,
 ) -> LeastSquaresSolution:
     """LM gyro torquing angles from docked readings at any number of attitudes (weighted Wahba).
 
@@ -292,6 +313,8 @@ def docked_least_squares(
         do not depend on it.
     on_invalid : {"raise", "nan"}
         As in :func:`solver.docked_torquing_angles`.
+    details : bool
+        Also return the observations, ``B`` and ``A`` (the fit step by step).
 
     Returns
     -------
@@ -338,7 +361,8 @@ def docked_least_squares(
         csm_b, lm_b = (_block(x, start, stop, cases.sanitize) for x in rows[:2])
         g_b = None if rows[2] is None else _block(rows[2], start, stop, cases.sanitize)
         parts.append(_solve_block(csm_b, lm_b, g_b, x_axes, err))
-    res = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+    keys = [key for key in parts[0] if details or key not in DETAIL_KEYS]
+    res = {key: np.concatenate([p[key] for p in parts]) for key in keys}
 
     pairs = k - 1
     degenerate = res["sin_phi"] < DEGENERATE_SIN
@@ -375,6 +399,15 @@ def docked_least_squares(
         reason=cases.reasons(),
         weights=shaped("weights"),
         x_axis_attitudes=x_axes,
+        **{
+            name: shaped(key) if details else None
+            for name, key in (
+                ("observations_csm", "obs_csm"),
+                ("observations_lm", "obs_lm"),
+                ("b", "b"),
+                ("a", "a"),
+            )
+        },
     )
 
 

@@ -17,6 +17,7 @@ from explorer_oracle import expected, quat_matrix
 from helpers.browser import RENDER_SECONDS, wait_until
 
 from explorer import readout
+from explorer.params import Method
 from explorer.walkthrough import steps
 from solver import DEG
 
@@ -115,7 +116,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
     assert np.abs(drawn - r.refsmmat_lm).max() > 1e-3  # not the untorqued platform
 
     # The walk-through: every step says where it is and shows its numbers.
-    tour = steps(1)
+    tour = steps(Method.MODE1)
     for i in range(len(tour)):
         page.get_by_role("button", name="Next", exact=True).click()
         assert wait_until(lambda i=i: f"Step {i + 1} of {len(tour)}, mode 1" in text())

@@ -19,7 +19,7 @@ from explorer_oracle import expected, parse_readout, quat_matrix
 import solver
 import solver.cli
 from explorer import animations
-from explorer.params import METHODS
+from explorer.params import METHODS, Method
 from explorer.presets import APOLLO16, FLOWN
 from explorer.scene import Obj
 from solver import ARCSEC, DEG, accuracy
@@ -186,7 +186,7 @@ def test_the_walk_through_works_on_the_readings(session, oracle, monkeypatch):
     monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
     monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
     texts = []
-    for _ in steps(2):
+    for _ in steps(Method.MODE2):
         session.walk(+1)
         assert session.wait_idle()
         texts.append(session.walk_text.content)

@@ -22,7 +22,8 @@ import solver.cli
 from explorer import animations
 from explorer.params import SPECS, Method, Noise
 from explorer.presets import PRESET_NAMES
-from explorer.session import CUSTOM, Session
+from explorer.selector import CUSTOM
+from explorer.session import Session
 from solver import ARCSEC, DEG
 from solver import simulate as sim
 

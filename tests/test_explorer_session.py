@@ -473,7 +473,7 @@ def test_walk_through_shows_each_step_with_the_solvers_numbers(session, monkeypa
         mode=mode,
         details=True,
     )
-    tour = steps(mode)
+    tour = steps(session.params().method)
     texts = []
     for i in range(len(tour)):
         session.walk(+1)

@@ -83,3 +83,10 @@ def test_the_rest_work_waits_for_quiet():
     assert w.wait_idle()
     assert idle_runs == [served["n"]]  # once, after the last one
     w.close()
+
+
+def test_walk_through_moves_add_up_and_end_wins():
+    assert Request(Action.STEP, step=1).after(Request(Action.STEP, step=1)).step == 2
+    assert Request(Action.STEP, step=None).after(Request(Action.STEP, step=1)).step is None
+    assert Request().after(Request(Action.STEP, step=-1)) == Request(Action.STEP, step=-1)
+    assert Request(Action.PLAY).after(Request(Action.STEP, step=1)).action is Action.PLAY

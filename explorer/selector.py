@@ -1,0 +1,80 @@
+"""The preset selector's state: which preset applies, "(custom)" once a control leaves it.
+
+"Default" is a preset like the others and is what the page opens on; "(custom)" is an
+option only once a control has left a preset, whose text then gives way to a note
+saying what changed.  The selector cannot send the option already selected, so
+"Reload the preset" (and "Reset to default") reload it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from . import readout
+from .controls import PHYSICS_KEYS, Controls
+from .params import Params
+from .presets import APOLLO16, CHOICES, DEFAULT, left_note, preset
+
+CUSTOM = "(custom)"
+
+
+class PresetSelector:
+    """The "Preset" dropdown and its text, kept true to the controls."""
+
+    def __init__(
+        self, dropdown: Any, text: Any, controls: Controls, apply: Callable[[Params], None]
+    ) -> None:
+        self.dropdown = dropdown
+        self.text = text
+        self.controls = controls
+        self._apply = apply
+        self.last = DEFAULT.name
+        """The preset chosen last ("Reload the preset" reloads it)."""
+
+    def control_set(self, key: str) -> None:
+        """A control changed: a scenario control leaves the preset, a view control does not."""
+        name = self.dropdown.value
+        if key not in PHYSICS_KEYS or name == CUSTOM:
+            return
+        text = left_note(self.controls.label(key), name)
+        if name == APOLLO16:  # the flown readings cannot follow a control
+            text += " " + readout.LEFT_FLOWN.removeprefix("*(custom):* ")
+        self.text.content = text
+        self.last = name
+        self._select(CUSTOM, (*CHOICES, CUSTOM))
+
+    def chosen(self) -> None:
+        """The dropdown's value changed (a client's choice: checked here)."""
+        name = self.dropdown.value
+        if name not in CHOICES:
+            if name != CUSTOM:
+                self.controls.note(f"preset: refused {readout.clip(name)}")
+                self.dropdown.value = CUSTOM if CUSTOM in self.dropdown.options else self.last
+            return
+        if not self.controls.suspended:
+            self.load(name)
+
+    def reload(self, default: bool) -> None:
+        """ "Reset to default", or "Reload the preset": the one selected or last left."""
+        self.load(DEFAULT.name if default else self.last)
+
+    def load(self, name: str) -> None:
+        """Set every control to preset ``name``'s scenario and show its text."""
+        p = preset(name)
+        self.last = name
+        self._select(name, CHOICES)
+        self.text.content = f"*{p.name}:* {p.text}"
+        self._apply(p.params())
+
+    def _select(self, name: str, options: tuple[str, ...]) -> None:
+        self.controls.suspended += 1  # no callback of ours for this
+        try:
+            if name in self.dropdown.options:
+                self.dropdown.value = name
+                self.dropdown.options = options
+            else:
+                self.dropdown.options = options
+                self.dropdown.value = name
+        finally:
+            self.controls.suspended -= 1

@@ -1,0 +1,162 @@
+"""The lesson in-process (no browser): the walk-through of each method against the solver's
+public functions and the readout's row, its buttons' states, and the preset selector's
+Default, "(custom)", Reset and Reload."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+from explorer_controls import set_values
+from explorer_oracle import expected, expected_lsq, parse_readout
+
+import solver
+from explorer import animations
+from explorer.params import Method, Params
+from explorer.presets import CHOICES, DEFAULT, PRESET_NAMES, preset
+from explorer.selector import CUSTOM
+from explorer.walkthrough import TITLES, steps
+from solver import DEG
+
+ANGLES = re.compile(r"Y = ([-+\d.]+) deg, Z = ([-+\d.]+) deg, X = ([-+\d.]+) deg")
+
+
+def matrix_after(text: str, name: str) -> np.ndarray:
+    """The 3x3 matrix printed as ``name =`` and three rows in a step's code block."""
+    lines = text.split(f"\n{name} =\n", 1)[1].splitlines()[:3]
+    return np.array([[float(v) for v in row.split()] for row in lines])
+
+
+def oracle_torquing(p: Params) -> np.ndarray:
+    """The chosen method's torquing angles from the solver's public API (radians)."""
+    if p.method is Method.LSQ:
+        return expected_lsq(p).lsq.torquing
+    exp = expected(p)
+    if p.method is Method.CONVENTIONAL:
+        return exp.conventional.torquing
+    assert exp.eigen is not None
+    return exp.eigen.torquing
+
+
+@pytest.mark.parametrize("method", list(Method), ids=lambda m: m.name)
+def test_the_walk_through_walks_the_chosen_method_with_the_readouts_numbers(
+    session, monkeypatch, method
+):
+    monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
+    monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
+    set_values(session, method=method, noise="none")
+    p = session.params()
+    tour = steps(method, p.lsq_attitudes)
+    h = session.handles
+    assert not h["button:next"].disabled and h["button:back"].disabled
+    texts = []
+    for i in range(len(tour)):
+        session.walk(+1)
+        assert session.wait_idle()
+        text = session.walk_text.content
+        assert text.startswith(f"**Step {i + 1} of {len(tour)}, {TITLES[method]}.**"), text
+        texts.append(text)
+        # Back does nothing on the first step, Next nothing on the last: both say so.
+        assert h["button:back"].disabled == (i == 0)
+        assert h["button:next"].disabled == (i == len(tour) - 1)
+        # The rest of the panel makes way, so the buttons stay at its top.
+        assert not session.readout.visible and not session.preset.visible
+    session.walk(+1)  # Next on the last step: nothing moves
+    assert session.wait_idle() and session.step == len(tour) - 1
+    want = oracle_torquing(p) / DEG
+    y, z, x = (float(v) for v in ANGLES.findall(texts[-1])[0])
+    np.testing.assert_allclose([x, y, z], want, atol=6e-5)
+    # The same numbers as the readout's row for the method.
+    rows = parse_readout(session.readout.content)
+    key = {Method.LSQ: "lsq", Method.CONVENTIONAL: "conventional"}.get(method, "eigen")
+    np.testing.assert_allclose(rows[key][:3], [x, y, z], atol=1e-9)
+    torqued = {Method.CONVENTIONAL: "conventional transfer", Method.LSQ: "least squares"}
+    assert f"torqued by the {torqued.get(method, 'eigen vector')}" in session.readout.content
+    session.walk(None)
+    assert session.wait_idle()
+    assert session.readout.visible and session.preset.visible
+    assert h["button:end"].disabled and not h["button:next"].disabled
+
+
+def test_the_least_squares_steps_show_the_solvers_fit(session):
+    set_values(session, method=Method.LSQ, noise="none", lsq_attitudes=4)
+    p = session.params()
+    lsq = expected_lsq(p).lsq
+    texts = []
+    for _ in steps(Method.LSQ, 4)[:4]:
+        session.walk(+1)
+        assert session.wait_idle()
+        texts.append(session.walk_text.content)
+    weights = [float(w) for w in re.findall(r"\| \d \| [\d.]+ \| ([\d.]+) \|", texts[2])]
+    np.testing.assert_allclose(weights, lsq.weights, atol=6e-4)
+    # A is the rotation the angles torque by (eqs 13-16 invert it), and the SVD rebuilds it.
+    a = matrix_after(texts[3], "A")
+    np.testing.assert_allclose(a, solver.torquing_matrix(lsq.torquing), atol=6e-6)
+    u, vt = matrix_after(texts[3], "U"), matrix_after(texts[3], "V^T")
+    d = np.linalg.det(u) * np.linalg.det(vt)
+    np.testing.assert_allclose(u @ np.diag([1, 1, np.sign(d)]) @ vt, a, atol=5e-5)
+
+
+def test_the_conventional_steps_show_the_transfers_own_quantities(session):
+    set_values(session, method=Method.CONVENTIONAL, noise="none", docking_index=-2.0)
+    r = expected(session.params()).readings
+    texts = []
+    for _ in range(3):
+        session.walk(+1)
+        assert session.wait_idle()
+        texts.append(session.walk_text.content)
+    d = matrix_after(texts[1], "D = Q3(300 deg + index) diag(-1, 1, -1)")
+    np.testing.assert_allclose(d, solver.nominal_docking_matrix(-2.0 * DEG), atol=6e-6)
+    want = solver.transfer_lm_gimbals(r.csm_gimbals[0], docking_index=-2.0 * DEG) / DEG
+    m = re.search(r"expected LM: IGA ([\d.]+), MGA ([-\d.]+), OGA ([\d.]+) deg", texts[2])
+    assert m
+    np.testing.assert_allclose([float(v) for v in m.groups()], want, atol=6e-4)
+
+
+def test_switching_the_method_mid_walk_starts_its_own_walk_through(session):
+    session.walk(+1)
+    session.walk(+1)
+    assert session.wait_idle() and session.step == 1
+    set_values(session, method=Method.CONVENTIONAL)
+    assert session.step == 0
+    assert session.walk_text.content.startswith("**Step 1 of 5, conventional transfer.**")
+
+
+def test_the_page_opens_on_the_default_preset_and_custom_appears_only_on_a_change(session):
+    sel = session.preset
+    assert sel.value == DEFAULT.name and CUSTOM not in sel.options
+    assert session.preset_text.content.startswith("*Default:*")
+    assert session.params() == Params()
+    set_values(session, exaggeration=10.0)  # a view control: the scenario is the same
+    assert sel.value == DEFAULT.name
+    set_values(session, mis_x=1.0)
+    assert sel.value == CUSTOM and sel.options[-1] == CUSTOM
+    assert session.preset_text.content.startswith(
+        "*(custom):* You changed NB misalign X; this is no longer the Default preset."
+    )
+    session.reload(default=True)  # "Reset to default"
+    assert session.wait_idle()
+    assert sel.value == DEFAULT.name and CUSTOM not in sel.options
+    assert session.params() == Params() and session.preset_text.content.startswith("*Default:*")
+
+
+def test_a_preset_reloads_and_the_method_leaves_it(session):
+    name = PRESET_NAMES[3]  # "Mode 2"
+    session.preset.value = name
+    assert session.wait_idle()
+    want = preset(name).params()
+    assert session.params() == want and tuple(session.preset.options) == CHOICES
+    set_values(session, attitude=3)  # a view control: still the preset
+    assert session.preset.value == name
+    session.reload(default=False)  # "Reload the preset", the one selected
+    assert session.wait_idle() and session.params() == want
+    set_values(session, method=Method.MODE1)
+    assert session.preset.value == CUSTOM
+    assert f"You changed Method; this is no longer the {name} preset." in (
+        session.preset_text.content
+    )
+    assert preset(name).text not in session.preset_text.content
+    session.preset.value = name  # chosen again from the list: reloaded
+    assert session.wait_idle()
+    assert session.params() == want and session.preset_text.content.endswith(preset(name).text)
