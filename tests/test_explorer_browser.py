@@ -123,7 +123,8 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
         assert session.wait_idle(30)
         page.get_by_text(f"Step {i + 1} of {len(tour)}").scroll_into_view_if_needed()
         time.sleep(RENDER_SECONDS)
-        screenshots.take(page, f"walkthrough-{i + 1}.png")
+        if i in (2, 5, 8):  # the README's three; every step of every method: lesson_browser
+            screenshots.take(page, f"walkthrough-{i + 1}.png")
     assert "RV1 CSM = (" in session.walk_text.content or i > 0
     page.get_by_role("button", name="Back", exact=True).click()
     assert wait_until(lambda: f"Step {len(tour) - 1} of {len(tour)}" in text())

@@ -1,0 +1,139 @@
+"""The lesson in a real browser (one page load): at 1280x800, 1024x700 and 800x600 the
+walk-through's Next and Back are inside the window at every step of every method, clicked
+where they are (a mouse click at their box, no scrolling); the last step's angles are the
+readout's row and the solver's; the page opens on the Default preset, says "(custom)"
+after a change, and Reset to default and choosing a preset again bring the scenario back.
+
+At 1024x700 and 800x600 only mode 1 is walked (the longest tour; the buttons' place does
+not depend on the method), to keep the test to a few minutes.  Screenshots of every step
+of every method at 1280x800: ``walkthrough-<method>-<n>.png``.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+
+import numpy as np
+from explorer_oracle import expected, expected_lsq
+from helpers.browser import RENDER_SECONDS, wait_until
+
+from explorer import animations
+from explorer.params import Method, Params
+from explorer.presets import DEFAULT, PRESET_NAMES, preset
+from explorer.selector import CUSTOM
+from explorer.walkthrough import steps
+from solver import DEG
+
+SIZES = ((1280, 800), (1024, 700), (800, 600))
+SHORT = {Method.MODE1: "mode1", Method.MODE2: "mode2", Method.LSQ: "lsq"}
+SHORT[Method.CONVENTIONAL] = "conventional"
+N = r"([-+]?\d+\.\d+)"
+ANGLES = re.compile(rf"Y = {N} deg, Z = {N} deg, X = {N} deg")
+ROW = re.compile(rf"▶ ([^\n\t|]+?)\s+{N}\s+{N}\s+{N}\s")
+
+
+def box(page, handle) -> dict:
+    """The on-screen box of a button (``getBoundingClientRect``) and the window's size."""
+    return page.evaluate(
+        """id => { const r = document.getElementById(id).getBoundingClientRect();
+        return {x: r.x, y: r.y, right: r.right, bottom: r.bottom,
+                w: window.innerWidth, h: window.innerHeight}; }""",
+        handle._impl.uuid,
+    )
+
+
+def inside(b: dict) -> bool:
+    return b["x"] >= 0 and b["y"] >= 0 and b["right"] <= b["w"] and b["bottom"] <= b["h"]
+
+
+def click_at(page, b: dict) -> None:
+    """Click where the button is on screen, as a teacher would (no scrolling first)."""
+    page.mouse.click((b["x"] + b["right"]) / 2, (b["y"] + b["bottom"]) / 2)
+
+
+def oracle(p: Params) -> np.ndarray:
+    if p.method is Method.LSQ:
+        return expected_lsq(p).lsq.torquing / DEG
+    exp = expected(p)
+    sol = exp.conventional if p.method is Method.CONVENTIONAL else exp.eigen
+    assert sol is not None
+    return sol.torquing / DEG
+
+
+def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots, monkeypatch):
+    monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.4)
+    monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.4)
+    page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
+    page.set_default_timeout(120_000)  # software WebGL on a shared machine can stall the page
+    page.goto(f"http://127.0.0.1:{app.port}")
+    page.wait_for_selector("text=Torquing angles", timeout=60_000)
+    session = next(iter(app.sessions.values()))
+    assert session.wait_idle()
+    for close in page.locator("button.mantine-Notification-closeButton").all():
+        close.click()
+    body = page.locator("body")
+    selector = page.locator(f"[id='{session.preset._impl.uuid}']")
+    h = session.handles
+
+    # First sight: the Default preset, named so, and no "(custom)".
+    assert selector.input_value() == DEFAULT.name
+    assert f"{DEFAULT.name}:" in body.inner_text()
+
+    for width, height in SIZES:
+        page.set_viewport_size({"width": width, "height": height})
+        # Every method at the first size (screenshots, numbers); the buttons' places at the
+        # others with the longest tour (the layout is the same for every method).
+        for method in Method if width == SIZES[0][0] else (Method.MODE1,):
+            h["method"].value = method.value
+            assert session.wait_idle()
+            p = session.params()
+            tour = steps(method, p.lsq_attitudes)
+            page.get_by_role("button", name="Start the walk-through").click()
+            for i in range(len(tour)):
+                head = f"Step {i + 1} of {len(tour)}"
+                assert wait_until(lambda head=head: head in body.inner_text()), (method, i)
+                assert session.wait_idle(30)
+                nxt, back = box(page, h["button:next"]), box(page, h["button:back"])
+                assert inside(nxt) and inside(back), (width, height, method, i, nxt, back)
+                text_top = page.get_by_text(head).first.bounding_box()
+                assert text_top is not None and 0 <= text_top["y"] < height
+                assert page.locator(f"[id='{h['button:back']._impl.uuid}']").is_disabled() == (
+                    i == 0
+                )
+                if width == SIZES[0][0]:
+                    time.sleep(RENDER_SECONDS)
+                    screenshots.take(page, f"walkthrough-{SHORT[method]}-{i + 1}.png")
+                if i < len(tour) - 1:
+                    click_at(page, nxt)
+            assert page.locator(f"[id='{h['button:next']._impl.uuid}']").is_disabled()
+            m = ANGLES.findall(session.walk_text.content)
+            assert m, session.walk_text.content
+            y, z, x = (float(v) for v in m[-1])
+            shown = page.get_by_text(re.compile(ANGLES.pattern)).last.inner_text()
+            assert ANGLES.search(shown).groups() == m[-1]  # the page shows those numbers
+            end = box(page, h["button:end"])
+            assert inside(end)
+            click_at(page, end)
+            assert wait_until(lambda: "Torquing angles" in body.inner_text())
+            row = ROW.search(body.inner_text())
+            assert row, body.inner_text()
+            np.testing.assert_allclose([float(row[k]) for k in (2, 3, 4)], [x, y, z], atol=1e-9)
+            np.testing.assert_allclose([x, y, z], oracle(p), atol=6e-5)
+
+    # A change leaves the preset: "(custom)"; Reset to default brings it back.
+    page.set_viewport_size({"width": SIZES[0][0], "height": SIZES[0][1]})
+    assert wait_until(lambda: selector.input_value() == CUSTOM)  # the method changed
+    assert "You changed Method; this is no longer the Default preset." in body.inner_text()
+    page.get_by_role("button", name="Reset to default").click()
+    assert wait_until(lambda: selector.input_value() == DEFAULT.name)
+    assert session.wait_idle() and session.params() == Params()
+    # A preset chosen from the list, left, and chosen again: reloaded.
+    name = PRESET_NAMES[3]
+    for _ in range(2):
+        selector.click()
+        page.get_by_role("option", name=name, exact=True).click()
+        assert wait_until(lambda: session.params() == preset(name).params())
+        assert selector.input_value() == name
+        h["mis_x"].value = 0.5
+        assert wait_until(lambda: selector.input_value() == CUSTOM)
