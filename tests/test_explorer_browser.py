@@ -17,6 +17,7 @@ from explorer_oracle import expected, quat_matrix
 from helpers.browser import RENDER_SECONDS, wait_until
 
 from explorer import readout
+from explorer.params import Method
 from explorer.walkthrough import steps
 from solver import DEG
 
@@ -115,14 +116,15 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
     assert np.abs(drawn - r.refsmmat_lm).max() > 1e-3  # not the untorqued platform
 
     # The walk-through: every step says where it is and shows its numbers.
-    tour = steps(1)
+    tour = steps(Method.MODE1)
     for i in range(len(tour)):
         page.get_by_role("button", name="Next", exact=True).click()
         assert wait_until(lambda i=i: f"Step {i + 1} of {len(tour)}, mode 1" in text())
         assert session.wait_idle(30)
         page.get_by_text(f"Step {i + 1} of {len(tour)}").scroll_into_view_if_needed()
         time.sleep(RENDER_SECONDS)
-        screenshots.take(page, f"walkthrough-{i + 1}.png")
+        if i in (2, 5, 8):  # the README's three; every step of every method: lesson_browser
+            screenshots.take(page, f"walkthrough-{i + 1}.png")
     assert "RV1 CSM = (" in session.walk_text.content or i > 0
     page.get_by_role("button", name="Back", exact=True).click()
     assert wait_until(lambda: f"Step {len(tour) - 1} of {len(tour)}" in text())
