@@ -25,7 +25,7 @@ import numpy.typing as npt
 import solver
 from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, accuracy
 from solver import simulate as sim
-from solver.jsonio import read_docked, read_options
+from solver.jsonio import gimbal_order, read_docked, read_options, read_transfer
 from solver.rotations import rotation_from_vector
 
 from .params import Method, Noise, Params
@@ -307,10 +307,13 @@ def docked_view(p: Params) -> DockedView:
 
 # Flown readings ---------------------------------------------------------------------------
 
-FLOWN_PATHS = (
-    Path(__file__).resolve().parent / "data" / "apollo16_095.json",  # an installed wheel
-    Path(__file__).resolve().parents[1] / "assets" / "flown" / "apollo16_095.json",  # the repo
-)
+
+def flown_path(name: str) -> Path:
+    """A flown file, ``assets/flown/<name>`` in the repository or ``explorer/data/<name>`` in
+    an installed wheel."""
+    here = Path(__file__).resolve()
+    paths = (here.parent / "data" / name, here.parents[1] / "assets" / "flown" / name)
+    return next((p for p in paths if p.exists()), paths[-1])
 
 
 @dataclass(frozen=True)
@@ -331,8 +334,7 @@ class FlownCase:
 def load_flown() -> FlownCase:
     """Apollo 16's two pairs of readings (095:23:24 and 096:02:20 GET), as ``imu-solve`` reads
     them (``solver.jsonio``, Noun 20 order)."""
-    path = next(p for p in FLOWN_PATHS if p.exists())
-    doc = json.loads(path.read_text())
+    doc = json.loads(flown_path("apollo16_095.json").read_text())
     kw = read_docked(doc)
     index = read_options(doc).docking_index
     assert index is not None, "the flown case gives the docking index the crew read"
@@ -346,6 +348,36 @@ def load_flown() -> FlownCase:
         csm_gimbals=np.asarray(kw["csm_gimbals"], dtype=np.float64),
         lm_gimbals=np.asarray(kw["lm_gimbals"], dtype=np.float64),
         docking_index=float(index),
+    )
+
+
+@dataclass(frozen=True)
+class ReadUp:
+    """A coarse alignment as flown (``assets/flown/apollo13_058.json``): the CSM gimbals the
+    crew read, the docking index, and the LM gimbals the ground read up for the LM.  Gimbals
+    (IGA, MGA, OGA) radians; index radians."""
+
+    mission: str
+    get: str
+    source: str
+    csm_gimbals: FloatArray
+    lm_read_up: FloatArray
+    docking_index: float
+
+
+def load_read_up(name: str = "apollo13_058.json") -> ReadUp:
+    """The flown coarse alignment in ``name``, read as ``imu-solve transfer`` reads it."""
+    doc = json.loads(flown_path(name).read_text())
+    kw = read_transfer(doc)
+    about = doc["about"]
+    lm = np.asarray(about["lm_entered_n20"], dtype=np.float64)
+    return ReadUp(
+        mission=str(about["mission"]),
+        get=str(about["get"]),
+        source=str(about["source"]),
+        csm_gimbals=np.asarray(kw["csm_gimbals"], dtype=np.float64),
+        lm_read_up=gimbal_order(doc).to_library(lm) * DEG,
+        docking_index=float(kw["docking_index"]),
     )
 
 

@@ -7,7 +7,7 @@ simulator, then rounded to the sliders' 0.1 deg.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -16,7 +16,7 @@ import numpy.typing as npt
 from solver import DEG
 from solver import simulate as sim
 
-from .model import load_flown
+from .model import FlownCase, ReadUp, load_flown, load_read_up
 from .params import Method, Noise, Params
 
 AXES_90 = ((0.11, 0.957, -0.269), (0.274, -0.289, -0.917))
@@ -45,6 +45,10 @@ class Preset:
     name: str
     text: str
     changes: dict[str, Any]
+    read_up: ReadUp | None = field(default=None, compare=False)
+    """A flown coarse alignment the preset starts from (its table is shown with the text)."""
+    flown: FlownCase | None = field(default=None, compare=False)
+    """Flown readings the preset shows as measured (its table is shown with the text)."""
 
     def params(self) -> Params:
         return Params().with_(**self.changes)
@@ -54,12 +58,9 @@ _NOMINAL = attitudes((20.0, 10.0, 30.0), AXES_90, (60.0, 60.0))
 _NO_MISALIGNMENT = {"mis_x": 0.0, "mis_y": 0.0, "mis_z": 0.0}
 _ROLL_ONLY = {"mis_x": 0.3, "mis_y": 0.0, "mis_z": 0.0}
 """Mode 2 needs the X axes antiparallel: a misalignment about the docking axis keeps them so."""
-APOLLO13_CSM = (167.78, -8.13, 355.57)
-"""Apollo 13, 058:02 GET: CSM gimbals (IGA, MGA, OGA), deg, from the crew's Noun 20 roll,
-pitch, yaw 355.57, 167.78, 351.87 (OGA, IGA, MGA; MGA 351.87 = -8.13)."""
-APOLLO13_LM = (347.78, 8.13, 302.43)
-"""The LM gimbals Houston computed for them with docking index -2.0 deg (Noun 20: 302.43,
-347.78, 008.13)."""
+APOLLO13 = "Apollo 13, 058:02"
+READ_UP = load_read_up()
+"""Apollo 13's coarse alignment, read from ``assets/flown/apollo13_058.json`` at run time."""
 
 APOLLO16 = "Apollo 16, 095:23"
 """The one preset that is not simulated: the session shows the crew's readings as measured."""
@@ -159,27 +160,27 @@ PRESETS: tuple[Preset, ...] = (
         },
     ),
     Preset(
-        "Apollo 13, 058:02",
-        "Two hours after the oxygen tank exploded, the crew powered up the LM as a lifeboat "
-        "and read the CSM's gimbal angles (roll, pitch, yaw 355.57, 167.78, 351.87) and the "
-        "docking index, -2.0 deg. Houston computed the LM gimbal angles 302.43, 347.78, 008.13 "
-        "from them by the conventional transfer, and the LM platform was coarse aligned there. "
-        "The explorer takes the docking as nominal (no one measured it), so the conventional "
-        "transfer is exact here; try a few tenths of a degree of misalignment.",
+        APOLLO13,
+        "Two hours after the oxygen tank exploded, the crew powered up the LM as a lifeboat, "
+        "read the CSM's gimbal angles and the docking index, and Houston computed from them the "
+        "LM gimbal angles to coarse align the LM platform to: the conventional transfer, "
+        "compared in the table with the explorer's. Nobody measured the docking, so the "
+        "simulation takes it as nominal; try a few tenths of a degree of misalignment. "
+        "**Attitudes 2 and 3 are made up** (no maneuver was flown): they let the eigen vector "
+        "method run beside.",
         {
-            **attitudes(APOLLO13_CSM, AXES_90, (60.0, 60.0)),
+            **attitudes(tuple(READ_UP.csm_gimbals / DEG), AXES_90, (60.0, 60.0)),
             # Attitude 1 as the crew read it, to the DSKY's 0.01 deg (not the sliders' 0.1).
-            "iga1": APOLLO13_CSM[0],
-            "mga1": APOLLO13_CSM[1],
-            "oga1": APOLLO13_CSM[2],
+            **flown_sliders(READ_UP.csm_gimbals[None]),
             **_NO_MISALIGNMENT,
-            "docking_index": -2.0,
+            "docking_index": round(READ_UP.docking_index / DEG, 2),
             "lmp_x": 0.0,
             "lmp_y": 0.0,
             "lmp_z": 0.0,
             "method": Method.CONVENTIONAL,
             "noise": Noise.NONE,
         },
+        read_up=READ_UP,
     ),
     Preset(
         APOLLO16,
@@ -206,6 +207,7 @@ PRESETS: tuple[Preset, ...] = (
             # The two answers are 0.24 and 0.45 deg turns: drawn x100 their triads separate.
             "exaggeration": 100.0,
         },
+        flown=FLOWN,
     ),
 )
 PRESET_NAMES = tuple(p.name for p in PRESETS)

@@ -12,19 +12,23 @@ import numpy as np
 import numpy.typing as npt
 
 import solver
-from solver import ARCSEC, DEG
+from solver import ARCSEC, DEG, accuracy
 from solver.jsonio import docked_input
 
 from .model import (
     DockedView,
+    FlownCase,
     Prediction,
+    ReadUp,
     StarView,
     broken_assumptions,
+    docked_view,
     eigen_readings,
     refsmmat_option,
 )
 from .params import Noise
 from .plan import PlanView
+from .presets import Preset
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -179,10 +183,15 @@ def headline(view: DockedView) -> str:
     eig, conv = view.residual_eigen, view.residual_conventional
     if view.flown is not None and eig is not None and conv is not None:
         f = view.flown
+        assert view.eigen is not None
+        pred = flown_prediction(f)
         return (
             f"**{f.mission}'s own readings ({', '.join(f.get)} GET), as measured: the eigen "
             f"vector method would turn the LM platform by {eig:.0f} arcsec, the conventional "
-            f"transfer by {conv:.0f}.** Nothing is simulated, so nothing says which is right."
+            f"transfer by {conv:.0f}. The stack turned only phi = "
+            f"{float(view.eigen.phi1) / DEG:.1f} deg between the readings, so the eigen "
+            f"answer's own predicted error is {float(pred.total) / ARCSEC:.0f} arcsec** (for "
+            "CDU-quantized readings). Nothing is simulated, so nothing says which is right."
         )
     if eig is None or conv is None:
         refused = (
@@ -213,9 +222,9 @@ def headline(view: DockedView) -> str:
         )
     if mis == 0:
         return (
-            f"**The vehicles are docked exactly as designed, so the conventional transfer's one "
-            f"assumption holds:** it is off by {conv:.0f} arcsec, the eigen vector method by "
-            f"{eig:.0f} arcsec."
+            f"**This simulation docks the vehicles with no navigation-base misalignment, so the "
+            f"conventional transfer's one assumption holds:** it is off by {conv:.0f} arcsec, the "
+            f"eigen vector method by {eig:.0f} arcsec."
         )
     if conv > eig:
         return (
@@ -408,15 +417,22 @@ def docked_markdown(
     return "\n".join(lines)
 
 
-def transfer_line(view: DockedView) -> str:
-    """The LM gimbal angles the conventional transfer computes (drawn once the controls rest)."""
-    if view.conventional is None:
-        return ""
-    g = solver.transfer_lm_gimbals(
+def transfer_gimbals(view: DockedView) -> FloatArray:
+    """The LM gimbals (IGA, MGA, OGA, radians) the conventional transfer computes from the
+    CSM's at attitude 1, the docking index and the platforms: where the LM platform would be
+    coarse aligned."""
+    return solver.transfer_lm_gimbals(
         view.readings.csm_gimbals[0],
         docking_index=view.params.docking_index * DEG,
         **_transfer_platforms(view),
     )
+
+
+def transfer_line(view: DockedView) -> str:
+    """The LM gimbal angles the conventional transfer computes (drawn once the controls rest)."""
+    if view.conventional is None:
+        return ""
+    g = transfer_gimbals(view)
     return (
         "Conventional transfer: the LM gimbals that would put the LM platform on the desired "
         f"one, from the CSM's at attitude 1 and the docking index "
@@ -430,10 +446,86 @@ def _transfer_platforms(view: DockedView) -> dict[str, FloatArray]:
     return {"refsmmat_csm": r.refsmmat_csm, "refsmmat_lm": r.refsmmat_lm_desired}
 
 
+def _n20_cells(g: FloatArray) -> tuple[str, str, str]:
+    """Gimbal angles (IGA, MGA, OGA) radians as a DSKY Noun 20 shows them: OGA, IGA, MGA,
+    each 0-360 deg to 0.01 (the transcripts' precision)."""
+    iga, mga, oga = (float(v) / DEG for v in g)
+    return tuple(f"{round(v % 360, 2) % 360:06.2f}" for v in (oga, iga, mga))  # type: ignore[return-value]
+
+
 def _n20(g: FloatArray) -> str:
     """Gimbal angles (IGA, MGA, OGA) radians as a DSKY Noun 20 shows them: OGA, IGA, MGA."""
-    iga, mga, oga = (float(v) / DEG for v in g)
-    return f"{oga % 360:06.2f}, {iga % 360:06.2f}, {mga % 360:06.2f}"
+    return ", ".join(_n20_cells(g))
+
+
+N20_PLACES = ("R1 roll (OGA)", "R2 pitch (IGA)", "R3 yaw (MGA)")
+
+
+def flown_prediction(case: FlownCase) -> accuracy.PredictedError:
+    """The eigen answer's predicted 1-sigma error for flown readings, taken as CDU-quantized."""
+    return accuracy.predicted_docked_error(
+        case.csm_gimbals,
+        case.lm_gimbals,
+        mode=case.mode,
+        x_axis_attitude=case.x_axis_attitude,
+        noise="cdu",
+    )
+
+
+def read_up_markdown(view: DockedView, read_up: ReadUp) -> str:
+    """Apollo 13's coarse alignment: the CSM's gimbals as read, Houston's LM read-up, the
+    explorer's conventional transfer from the same CSM angles, and the difference."""
+    mine = _n20_cells(transfer_gimbals(view))
+    houston = _n20_cells(read_up.lm_read_up)
+    csm = _n20_cells(read_up.csm_gimbals)
+    diff = _wrap_deg(transfer_gimbals(view)[[2, 0, 1]] - read_up.lm_read_up[[2, 0, 1]])
+    lines = [
+        f"**{read_up.mission}, {read_up.get} GET: the LM gimbal angles, deg** (Noun 20; "
+        f"docking index {read_up.docking_index / DEG:+.1f} deg as read)",
+        "",
+        "| Noun 20 | CSM, as read | LM, Houston's read-up | LM, transfer here | difference |",
+        "|:--|--:|--:|--:|--:|",
+    ]
+    for k, place in enumerate(N20_PLACES):
+        lines.append(f"| {place} | {csm[k]} | {houston[k]} | {mine[k]} | {diff[k]:+.2f} |")
+    return "\n".join(lines)
+
+
+def preset_markdown(preset: Preset) -> str:
+    """A preset's name and text, and the table of the flown numbers it is built on."""
+    text = f"*{preset.name}:* {preset.text}"
+    if preset.read_up is not None:
+        view = docked_view(preset.params())
+        text += "\n\n" + read_up_markdown(view, preset.read_up)
+    if preset.flown is not None:
+        text += "\n\n" + readings_markdown(preset.flown)
+    return text
+
+
+def _wrap_deg(d: FloatArray) -> list[float]:
+    """Angle differences (radians) as degrees in [-180, 180), rounded to 0.01 (+0.0 for -0)."""
+    return [round(float((v / DEG + 180.0) % 360.0 - 180.0), 2) + 0.0 for v in d]
+
+
+def readings_markdown(case: FlownCase) -> str:
+    """Apollo 16's two pairs of readings at the transcript's 0.01 deg, and what is assumed."""
+    lines = [
+        f"**{case.mission}'s readings, deg** (Noun 20: R1 roll OGA, R2 pitch IGA, R3 yaw MGA; "
+        f"docking index {case.docking_index / DEG:+.1f} deg as read)",
+        "",
+        "| GET | CM R1 | CM R2 | CM R3 | LM R1 | LM R2 | LM R3 |",
+        "|:--|--:|--:|--:|--:|--:|--:|",
+    ]
+    for j, get in enumerate(case.get):
+        cells = (*_n20_cells(case.csm_gimbals[j]), *_n20_cells(case.lm_gimbals[j]))
+        lines.append(f"| {get} | " + " | ".join(cells) + " |")
+    lines += [
+        "",
+        "*Assumed, not read:* both platforms on one REFSMMAT (the LM's P52 had just aligned "
+        "them), drawn as the inertial frame. The sliders round the readings to 0.1 deg; the "
+        "explorer solves the readings above.",
+    ]
+    return "\n".join(lines)
 
 
 def star_markdown(view: StarView, *, torqued: bool = False) -> str:

@@ -312,7 +312,7 @@ class Session:
         if self.controls.suspended:
             return
         p = preset(name)
-        self.preset_text.content = f"*{p.name}:* {p.text}"
+        self.preset_text.content = readout.preset_markdown(p)
         self.apply_params(p.params())
 
     def _on_tab(self, name: str) -> None:

@@ -268,7 +268,8 @@ def test_presets_apply_whole_scenarios_with_explanations(session, name):
     assert session.params() == p
     text = session.preset_text.content
     assert text.startswith(f"*{name}:*")
-    assert 2 <= text.count(". ") + text.endswith(".") <= 5
+    story = text.split("\n\n")[0]  # the text; a flown preset's table follows
+    assert 2 <= story.count(". ") + story.endswith(".") <= 5
     content = session.readout.content
     assert_readout_matches(session)
     if name.startswith("Poor"):
@@ -289,7 +290,7 @@ def test_presets_apply_whole_scenarios_with_explanations(session, name):
         assert "(Noun 20 order OGA, IGA, MGA): 302.43, 347.78, 008.13" in content
     mis = np.hypot(np.hypot(p.mis_x, p.mis_y), p.mis_z)
     if mis == 0:  # the text must say why the conventional method does well here
-        assert "docked exactly as designed" in content or "nominal" in text
+        assert "with no navigation-base misalignment" in content
     # Moving a control afterwards makes the scenario custom again.
     session.handles["iga1"].value = 21.0
     assert session.wait_idle()
