@@ -27,6 +27,7 @@ import viser
 
 from solver.rotations import rotation_from_vector, rotation_vector
 
+from .label_layer import LabelLayer
 from .meshes import CSM_IMU, LM_IMU, Part, csm_parts, lm_parts
 from .model import DockedView, StarView
 
@@ -42,7 +43,7 @@ EXAGGERATION_CAP_DEG = 60.0
 # Colours, named in the legend (readout.LEGEND).
 RV1_CSM, RV1_LM = (110, 50, 220), (190, 170, 250)  # violet, pale violet
 RV2_CSM, RV2_LM = (225, 110, 0), (255, 195, 110)  # orange, pale orange
-DESIRED = (70, 70, 70)  # dark grey
+DESIRED = (0, 0, 0)  # black, dashed in the docked scene (the landing legs are solid grey)
 EIGEN_RESULT = (0, 150, 160)  # teal
 CONVENTIONAL_RESULT = (200, 0, 70)  # pink on screen (crimson, lit)
 CATALOG_LINE = (20, 40, 200)  # deep blue
@@ -74,6 +75,28 @@ def exaggerated_axis(a: FloatArray, b: FloatArray, factor: float) -> FloatArray:
     angle = math.atan2(s, float(a @ b))
     used = min(factor * angle, max(angle, EXAGGERATION_CAP_DEG * math.pi / 180.0))
     return rotation_from_vector(axis / s * used) @ a
+
+
+def _axis_factor(a: FloatArray, b: FloatArray, factor: float) -> float:
+    """The factor :func:`exaggerated_axis` really turns ``b`` away from ``a`` by (capped)."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    angle = math.atan2(float(np.linalg.norm(np.cross(a, b))), float(a @ b))
+    if angle < 1e-15:
+        return factor
+    return min(factor * angle, max(angle, EXAGGERATION_CAP_DEG * math.pi / 180.0)) / angle
+
+
+def _matrix_of(q: tuple[float, float, float, float]) -> FloatArray:
+    """The rotation matrix (local to world) of viser's scalar-first quaternion."""
+    w, x, y, z = q
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 HULL_OPACITY = 0.45
@@ -166,11 +189,11 @@ def _solid_triad(
     name: str,
     length: float,
     colour: tuple[int, int, int],
-    label: str,
+    label: str | None,
     at: tuple[float, float, float] | None = None,
 ) -> tuple[Any, Any]:
     """A platform drawn in one colour (X, Y, Z arrows), labelled at ``at`` (default: just
-    past the X tip, which tells X from the others): (node, label)."""
+    past the X tip, which tells X from the others): (node, label; None without a label)."""
     node = scene.add_frame(name, show_axes=False)
     scene.add_arrows(
         f"{name}/arrows",
@@ -180,8 +203,46 @@ def _solid_triad(
         head_radius=0.035 * length,
         head_length=0.1 * length,
     )
+    if label is None:
+        return node, None
     text = scene.add_label(f"{name}/label", label, position=at or (length + 0.4, 0.0, 0.0))
     return node, text
+
+
+DASH = 0.35
+"""Length of a dash of the desired platform's triad, m (a dash and a gap per 2 DASH)."""
+
+
+def _dashed_triad(
+    scene: viser.SceneApi, name: str, length: float, colour: tuple[int, int, int]
+) -> Any:
+    """A platform drawn as dashed X, Y, Z axes with small heads: a target, not hardware
+    (the landing gear is solid grey)."""
+    node = scene.add_frame(name, show_axes=False)
+    starts = np.arange(0.0, length * 0.86, 2 * DASH)
+    dashes = np.stack([starts, np.minimum(starts + DASH, length * 0.86)], axis=-1)  # (n, 2)
+    points = np.zeros((3, len(starts), 2, 3))
+    for axis in range(3):
+        points[axis, :, :, axis] = dashes
+    scene.add_line_segments(
+        f"{name}/dashes",
+        points.reshape(-1, 2, 3),
+        np.array(colour, np.uint8),
+        thickness=3.0,
+        thickness_units="screen",
+    )
+    tips = np.zeros((3, 2, 3))
+    for axis in range(3):
+        tips[axis, :, axis] = (length * 0.86, length)
+    scene.add_arrows(
+        f"{name}/heads",
+        tips,
+        np.array(colour, np.uint8),
+        shaft_radius=0.01 * length,
+        head_radius=0.04 * length,
+        head_length=0.12 * length,
+    )
+    return node
 
 
 # Names of the docked scene's objects a walk-through step can show (the others are hidden).
@@ -199,6 +260,23 @@ OBJECTS = (
 )
 
 
+CAPTION = "caption"
+"""The exaggeration caption's label key (beside the LM IMU)."""
+EXAGGERATED = frozenset({"eigen_result", "conventional_result", "rv1_lm", "rv2_lm"})
+"""The objects drawn with their errors exaggerated (the caption says by how much)."""
+AXIS_LABEL_AT = (13.0, 11.5, 10.0, 8.5, 7.0, 5.5, 4.0)
+"""Where along an eigen axis (m from the stack's centre) its label may sit, best first."""
+TRIAD_LENGTH = {
+    "csm_platform": 3.6,
+    "lm_platform": 3.6,
+    "lm_desired": 4.6,
+    "eigen_result": 5.2,
+    "conventional_result": 5.2,
+    "frame": 8.0,
+}
+"""Axis length of each labelled triad, m: its label sits beside an axis tip."""
+
+
 class StackScene:
     """Scene nodes of the docked tab and the pose updates that show a :class:`DockedView`.
 
@@ -214,50 +292,30 @@ class StackScene:
         )
         self.csm = _add_vehicle(scene, "docked/csm", csm_parts())
         self.lm = _add_vehicle(scene, "docked/lm", lm_parts())
+        self.labels = LabelLayer(scene)
         self.csm_platform = scene.add_frame(
             "/docked/platform/csm", axes_length=3.6, axes_radius=0.1
         )
-        scene.add_label("/docked/platform/csm/label", "CSM platform", position=(0.0, 0.0, 3.9))
         self.lm_platform = scene.add_frame("/docked/platform/lm", axes_length=3.6, axes_radius=0.1)
-        self.lm_label = scene.add_label(
-            "/docked/platform/lm/label", "LM platform", position=(0.0, 0.0, 3.9)
+        self.lm_desired = _dashed_triad(scene, "/docked/platform/lm_desired", 4.6, DESIRED)
+        self.eigen_result, _ = _solid_triad(
+            scene, "/docked/platform/eigen_result", 5.2, EIGEN_RESULT, None
         )
-        # The three triads point almost the same way: their labels are stacked 1.4 m apart
-        # beside the X tips, so that they do not print over each other.
-        self.lm_desired, _ = _solid_triad(
-            scene, "/docked/platform/lm_desired", 4.6, DESIRED, "desired", (4.8, 0.0, -2.0)
-        )
-        self.eigen_result, self.eigen_label = _solid_triad(
-            scene,
-            "/docked/platform/eigen_result",
-            5.2,
-            EIGEN_RESULT,
-            "eigen result",
-            (5.6, 0.0, -0.6),
-        )
-        self.conventional_result, self.conventional_label = _solid_triad(
-            scene,
-            "/docked/platform/conventional_result",
-            5.2,
-            CONVENTIONAL_RESULT,
-            "conventional",
-            (5.6, 0.0, 0.8),
+        self.conventional_result, _ = _solid_triad(
+            scene, "/docked/platform/conventional_result", 5.2, CONVENTIONAL_RESULT, None
         )
         self.csm_nb = scene.add_frame(
             "/docked/nb/csm", axes_length=1.6, axes_radius=0.035, visible=False
         )
-        scene.add_label("/docked/nb/csm/label", "CSM NB", position=(1.7, 0.0, 0.0))
         self.lm_nb = scene.add_frame(
             "/docked/nb/lm", axes_length=1.6, axes_radius=0.035, visible=False
         )
-        scene.add_label("/docked/nb/lm/label", "LM NB", position=(1.7, 0.0, 0.0))
         self.eigen: dict[str, Any] = {}
-        self.eigen_labels: dict[str, Any] = {}
-        for name, color, radius, label in (
-            ("rv1_csm", RV1_CSM, 0.06, "RV1 (CSM)"),
-            ("rv2_csm", RV2_CSM, 0.06, "RV2 (CSM)"),
-            ("rv1_lm", RV1_LM, 0.035, "RV1 (LM)"),
-            ("rv2_lm", RV2_LM, 0.035, "RV2 (LM)"),
+        for name, color, radius in (
+            ("rv1_csm", RV1_CSM, 0.06),
+            ("rv2_csm", RV2_CSM, 0.06),
+            ("rv1_lm", RV1_LM, 0.035),
+            ("rv2_lm", RV2_LM, 0.035),
         ):
             node = scene.add_frame(f"/docked/eigen/{name}", show_axes=False)
             scene.add_arrows(
@@ -268,19 +326,34 @@ class StackScene:
                 head_radius=3 * radius,
                 head_length=0.8,
             )
-            # CSM labels at the arrow's head, LM labels at its tail: never on top of each other.
-            x = AXIS_LENGTH + 0.5 if name.endswith("csm") else -AXIS_LENGTH - 0.5
-            self.eigen_labels[name] = scene.add_label(
-                f"/docked/eigen/{name}/label", label, position=(x, 0.0, 0.0)
-            )
             self.eigen[name] = node
         # The eigen frame (eqs 8-11): X along RV1, Y along RV1 x RV2, at the tunnel.
-        self.frame, _ = _solid_triad(
-            scene, "/docked/eigen/frame", 8.0, (40, 40, 40), "eigen frame: N = M (eqs 8-11)"
-        )
-        self.exaggeration_label = scene.add_label(
-            "/docked/exaggeration", "", position=(0.0, 0.0, -11.0)
-        )
+        self.frame, _ = _solid_triad(scene, "/docked/eigen/frame", 8.0, (40, 40, 40), None)
+        self.caption = scene.add_frame("/docked/caption", show_axes=False)
+        # The labels, in the order they get the best places on screen.
+        for key, parent in (
+            ("csm_platform", "/docked/platform/csm"),
+            ("lm_platform", "/docked/platform/lm"),
+            ("lm_desired", "/docked/platform/lm_desired"),
+            ("eigen_result", "/docked/platform/eigen_result"),
+            ("conventional_result", "/docked/platform/conventional_result"),
+            (CAPTION, "/docked/caption"),
+            ("rv1_csm", "/docked/eigen/rv1_csm"),
+            ("rv2_csm", "/docked/eigen/rv2_csm"),
+            ("rv1_lm", "/docked/eigen/rv1_lm"),
+            ("rv2_lm", "/docked/eigen/rv2_lm"),
+            ("frame", "/docked/eigen/frame"),
+            ("csm_nb", "/docked/nb/csm"),
+            ("lm_nb", "/docked/nb/lm"),
+        ):
+            self.labels.add(key, parent)
+        self.eigen_labels = {name: self.labels.handle(name) for name in self.eigen}
+        self.lm_label = self.labels.handle("lm_platform")
+        self.exaggeration_label = self.labels.handle(CAPTION)
+        self._p_csm = np.zeros(3)
+        self._p_lm = np.zeros(3)
+        self._b_csm = np.eye(3)
+        self._b_lm = np.eye(3)
         self.objects: dict[str, Any] = {
             "csm_platform": self.csm_platform,
             "lm_platform": self.lm_platform,
@@ -293,12 +366,6 @@ class StackScene:
         nodes = {"csm": self.csm, "lm": self.lm, "csm_nb": self.csm_nb, "lm_nb": self.lm_nb}
         self.poser = {name: _Poser(node) for name, node in {**nodes, **self.objects}.items()}
         self._visible: dict[str, bool] = {}
-        self._texts: dict[int, str] = {}
-
-    def _text(self, label: Any, text: str) -> None:
-        if self._texts.get(id(label)) != text:
-            self._texts[id(label)] = text
-            label.text = text
 
     def _show_only(self, names: frozenset[str]) -> None:
         for name, node in self.objects.items():
@@ -316,12 +383,14 @@ class StackScene:
         exaggeration: float,
         lm_platform: FloatArray | None = None,
         lm_label: str = "LM platform",
+        lm_factor: float | None = None,
         only: frozenset[str] | None = None,
     ) -> None:
         """Pose everything for ``view`` with the stack at ``attitude`` (1-3).
 
         ``lm_platform``: the LM platform's REFSMMAT as drawn (the torqued one after
-        Torque; default the actual one).  ``only``: the objects a walk-through step shows.
+        Torque; default the actual one), ``lm_factor`` its exaggeration when it is drawn
+        exaggerated.  ``only``: the objects a walk-through step shows.
         """
         r = view.readings
         j = min(attitude, len(r.csm_attitudes)) - 1  # flown readings: two attitudes only
@@ -330,63 +399,118 @@ class StackScene:
         self.lm_nb.visible = show_nb
         self.pose_stack(r.csm_attitudes[j], r.lm_attitudes[j])
         des = r.refsmmat_lm_desired
+        lm = r.refsmmat_lm if lm_platform is None else lm_platform
         self.poser["csm_platform"].wxyz(wxyz_of(r.refsmmat_csm.T))
-        self.pose_lm_platform(r.refsmmat_lm if lm_platform is None else lm_platform)
-        self._text(self.lm_label, lm_label)
+        self.pose_lm_platform(lm)
         self.poser["lm_desired"].wxyz(wxyz_of(des.T))
         shown = set(OBJECTS if only is None else only)
-        used = []
-        for name, conventional, label, title in (
-            ("eigen_result", False, self.eigen_label, "eigen result"),
-            ("conventional_result", True, self.conventional_label, "conventional result"),
-        ):
+        frames = {"csm_platform": r.refsmmat_csm.T, "lm_platform": lm.T, "lm_desired": des.T}
+        factors: dict[str, float] = {}
+        if lm_factor is not None:
+            factors["LM platform"] = lm_factor
+        for name, conventional in (("eigen_result", False), ("conventional_result", True)):
             t = view.torqued(conventional)
             if t is None:
                 shown.discard(name)
                 continue
             m, k = exaggerated(t, des, exaggeration)
-            used.append(k)
+            factors[name.replace("_result", "")] = k
+            frames[name] = m.T
             self.poser[name].wxyz(wxyz_of(m.T))
-            what = "turn" if flown else "error"  # flown: no truth, only each method's turn
-            self._text(label, title if k == 1 else f"{title} ({what} x{k:.0f})")
         axes = {"csm": view.axes_csm, "lm": view.axes_lm}
         for name in self.eigen:
             vectors = axes[name.split("_")[1]]
             if vectors is None:
                 shown.discard(name)
                 continue
-            if name.startswith("rv2"):  # mode 2's second axis is the docked X axis
-                who = name.split("_")[1].upper()
-                self._text(
-                    self.eigen_labels[name],
-                    f"docked X ({who})" if view.mode == 2 else f"RV2 ({who})",
-                )
             u = vectors[int(name[2]) - 1]
             if name.endswith("lm") and view.axes_csm is not None:
-                u = exaggerated_axis(view.axes_csm[int(name[2]) - 1], u, exaggeration)
-            self.poser[name].wxyz(wxyz_along(u))
+                a = view.axes_csm[int(name[2]) - 1]
+                u = exaggerated_axis(a, u, exaggeration)
+                factors["LM axes"] = _axis_factor(a, vectors[int(name[2]) - 1], exaggeration)
+            q = wxyz_along(u)
+            frames[name] = _matrix_of(q)
+            self.poser[name].wxyz(q)
         if view.axes_csm is not None:
             ux = view.axes_csm[0]
             uy = np.cross(ux, view.axes_csm[1])
             uy /= np.linalg.norm(uy)
-            self.poser["frame"].wxyz(wxyz_of(np.column_stack([ux, uy, np.cross(ux, uy)])))
+            frames["frame"] = np.column_stack([ux, uy, np.cross(ux, uy)])
+            self.poser["frame"].wxyz(wxyz_of(frames["frame"]))
         else:
             shown.discard("frame")
         if only is None:
             shown.discard("frame")
         self._show_only(frozenset(shown))
+        self._label(shown, frames, view, lm_label, show_nb)
+        exaggerated_shown = bool(shown & EXAGGERATED) or lm_factor is not None
+        self._caption(exaggeration, factors, flown, exaggerated_shown)
+
+    def _label(
+        self,
+        shown: set[str],
+        frames: dict[str, FloatArray],
+        view: DockedView,
+        lm_label: str,
+        show_nb: bool,
+    ) -> None:
+        """Each shown object's label, beside the tips of its axes (or along its axis)."""
+        at = {"csm_platform": self._p_csm, "frame": 0.5 * (self._p_csm + self._p_lm)}
+        texts = {
+            "csm_platform": "CSM platform",
+            "lm_platform": lm_label,
+            "lm_desired": "desired",
+            "eigen_result": "eigen result",
+            "conventional_result": "conventional result",
+            "frame": "eigen frame: N = M (eqs 8-11)",
+        }
+        for name in self.eigen:
+            who = name.split("_")[1].upper()
+            second = name.startswith("rv2") and view.mode == 2  # mode 2: the docked X axis
+            texts[name] = f"docked X ({who})" if second else f"RV{name[2]} ({who})"
+        for key, text in texts.items():
+            if key not in shown:
+                self.labels.hide(key)
+                continue
+            if key in self.eigen:
+                # Along the axis, as far out as the window allows: CSM's at the head, LM's
+                # at the tail, so the two never start at the same point.
+                sign = 1.0 if key.endswith("csm") else -1.0
+                tips = [(sign * t, 0.0, 0.0) for t in AXIS_LABEL_AT]
+                self.labels.show(key, text, frames[key], np.zeros(3), tips)
+            else:
+                n = TRIAD_LENGTH[key]
+                self.labels.show(
+                    key, text, frames[key], at.get(key, self._p_lm), n * np.eye(3)[[2, 0, 1]]
+                )
+        for key, b, p in (("csm_nb", self._b_csm, self._p_csm), ("lm_nb", self._b_lm, self._p_lm)):
+            if show_nb:
+                self.labels.show(key, key[:-3].upper() + " NB", b.T, p, 1.6 * np.eye(3))
+            else:
+                self.labels.hide(key)
+
+    def _caption(
+        self, exaggeration: float, factors: dict[str, float], flown: bool, shown: bool
+    ) -> None:
+        """One caption beside the LM IMU: the exaggeration, and every factor the cap cut."""
+        if not shown:
+            self.labels.hide(CAPTION)
+            return
         what = "turns and splits" if flown else "errors"  # flown: no truth, so no errors
-        self._text(
-            self.exaggeration_label,
-            f"{what} drawn x{exaggeration:g}"
-            if exaggeration != 1
-            else f"{what} drawn at true size",
-        )
+        if exaggeration == 1:
+            text = f"{what} drawn at true size"
+        else:
+            text = f"{what} drawn x{exaggeration:g}"
+            capped = [f"{name} x{k:.0f}" for name, k in factors.items() if k < exaggeration - 0.5]
+            if capped:
+                text += f"\n{', '.join(capped)}: capped at {EXAGGERATION_CAP_DEG:.0f} deg"
+        self.labels.show(CAPTION, text, np.eye(3), np.zeros(3), self._p_lm[None])
 
     def pose_stack(self, b_csm: FloatArray, b_lm: FloatArray) -> None:
         """Put the vehicles (and the IMU-mounted triads) at attitudes ``b_csm``, ``b_lm``."""
         q_csm, q_lm = wxyz_of(b_csm.T), wxyz_of(b_lm.T)
         p_csm, p_lm = b_csm.T @ CSM_IMU, b_lm.T @ LM_IMU
+        self._p_csm, self._p_lm, self._b_csm, self._b_lm = p_csm, p_lm, b_csm, b_lm
         self.poser["csm"].wxyz(q_csm)
         self.poser["lm"].wxyz(q_lm)
         self.poser["csm_platform"].position(p_csm)

@@ -23,7 +23,7 @@ import viser
 import solver
 from solver import DEG
 
-from . import accuracy_map, animations, framing, model, readout
+from . import accuracy_map, animations, framing, labels, model, readout
 from . import plan as planning
 from .controls import PHYSICS_KEYS, Choice, Controls
 from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Noise, Params
@@ -36,6 +36,8 @@ STAR_KEYS = ("star1", "star2", "smis_x", "smis_y", "smis_z", "ssigma", "seed")
 REST_SECONDS = 0.05
 """Quiet time after an update before the predicted error and the accuracy map are drawn."""
 CUSTOM = "(custom)"
+DEFAULT_VIEWPORT = (1280.0, 800.0, 50 * DEG)
+"""Width, height (CSS px) and vertical field of view until the page reports its own."""
 
 
 class Session:
@@ -76,6 +78,7 @@ class Session:
         self._unpredicted: model.DockedView | None = None
         self._map_key: tuple[int, int] | None = None
         self._viewport: tuple[int, int] | None = None
+        self._camera_pose: object = None
         self._enabled: tuple[object, ...] | None = None
         self._stars_drawn: tuple[object, ...] | None = None
         self.plan: planning.PlanView | None = None
@@ -334,6 +337,10 @@ class Session:
         if size != self._viewport:
             self._viewport = size
             self.reset_camera()
+        pose = (tuple(np.round(cam.position, 3)), tuple(np.round(cam.look_at, 3)), size)
+        if pose != self._camera_pose:  # the labels follow the camera
+            self._camera_pose = pose
+            self.request()
 
     def _walk(self, delta: int | None) -> None:
         tour = steps(self.params().mode())
@@ -358,11 +365,11 @@ class Session:
             return
         cam = self.client.camera
         frame = framing.STARS if self.tab == readout.TAB_STARS else framing.DOCKED
+        width, height, fov = DEFAULT_VIEWPORT
         if cam.update_timestamp != 0.0 and cam.image_width > 0:
-            width, height, fov = cam.image_width, cam.image_height, cam.fov
-        else:
-            width, height, fov = 1280, 800, 50 * DEG
-        position, look_at = framing.camera_pose(frame, width, height, fov)
+            width, height, fov = float(cam.image_width), float(cam.image_height), cam.fov
+        widest = self.stack.labels.widest() if self.tab == readout.TAB_DOCKED else (0.0, 0.0)
+        position, look_at = framing.camera_pose(frame, width, height, fov, widest)
         cam.position = tuple(position)
         cam.look_at = tuple(look_at)
 
@@ -442,6 +449,7 @@ class Session:
         with self._drawn:
             self.drawn += 1  # the scene and the readout's angles are up to date
             self._drawn.notify_all()
+        self.stack.labels.place(self.label_view())  # then the labels find room on screen
         if action is Action.PLAY and view.eigen is not None:
             self._play(view, p)
         if action is Action.EXPORT:
@@ -456,21 +464,41 @@ class Session:
             return None
         return steps(view.mode)[self.step]
 
-    def _lm_shown(self, view: model.DockedView, p: Params) -> tuple[np.ndarray | None, str]:
-        """The LM platform as drawn (the torqued one while torque state holds) and its label."""
+    def _lm_shown(
+        self, view: model.DockedView, p: Params
+    ) -> tuple[np.ndarray | None, str, float | None]:
+        """The LM platform as drawn (the torqued one while torque state holds), its label and
+        its exaggeration (None: drawn as it is)."""
         if self.torqued_for is not view.readings:
-            return None, "LM platform"
+            return None, "LM platform", None
         t = view.torqued(view.conventional_selected)
         if t is None:
-            return None, "LM platform"
+            return None, "LM platform", None
         m, k = exaggerated(t, view.readings.refsmmat_lm_desired, p.exaggeration)
-        what = "error" if view.flown is None else "turn"  # flown: no truth, so no error
-        return m, "LM platform, torqued" + ("" if k == 1 else f" ({what} x{k:.0f})")
+        return m, "LM platform, torqued", k
+
+    def label_view(self) -> labels.View:
+        """The camera the labels are laid out for: the page's, or the framed default."""
+        cam = None if self.client is None else self.client.camera
+        if cam is not None and cam.update_timestamp != 0.0 and cam.image_width > 0:
+            return labels.View(
+                np.asarray(cam.position, dtype=np.float64),
+                np.asarray(cam.look_at, dtype=np.float64),
+                np.asarray(cam.up_direction, dtype=np.float64),
+                float(cam.fov),
+                float(cam.image_width),
+                float(cam.image_height),
+            )
+        width, height, fov = DEFAULT_VIEWPORT
+        position, look_at = framing.camera_pose(
+            framing.DOCKED, width, height, fov, self.stack.labels.widest()
+        )
+        return labels.View(position, look_at, np.array([0.0, 0.0, 1.0]), fov, width, height)
 
     def _draw(self, view: model.DockedView, p: Params) -> None:
         shown = self.good_view or view
         step = self._step_of(shown)
-        lm, label = self._lm_shown(shown, p)
+        lm, label, factor = self._lm_shown(shown, p)
         self.stack.show(
             shown,
             min(p.attitude, len(shown.readings.csm_gimbals)) if step is None else step.attitude,
@@ -478,6 +506,7 @@ class Session:
             exaggeration=p.exaggeration,
             lm_platform=lm,
             lm_label=label,
+            lm_factor=factor,
             only=None if step is None else step.objects,
         )
         fresh = self._predicted_for is not view.readings

@@ -202,7 +202,9 @@ def test_the_walk_through_works_on_the_readings(session, oracle, monkeypatch):
     np.testing.assert_allclose([x, y, z], e.torquing / DEG, atol=6e-5)
     assert "no ground truth" in texts[6] and "true angles are" not in joined
     assert "torqued by the eigen vector method" in session.readout.content
-    assert session.stack.lm_label.text == "LM platform, torqued (turn x100)"
+    assert session.stack.lm_label.text == "LM platform, torqued"
+    # One caption says how the turns are drawn (flown: no truth, so turns, not errors).
+    assert session.stack.exaggeration_label.text.startswith("turns and splits drawn x100")
     assert session.preset.value == APOLLO16 and session.last_error is None
 
 
