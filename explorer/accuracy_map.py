@@ -7,12 +7,16 @@ docked X axis) give the RMS of :func:`solver.accuracy.predicted_docked_error`
 for CDU-quantized readings.  The error is proportional to the reading noise,
 so other noise levels scale the same map.  The map is computed once per
 process (in a fraction of a second) and drawn as a small RGB image with the
-current geometry marked on it.
+current geometry marked on it, its axes and colour scale in HTML around it
+(:func:`html`), so that their text is the page's font.
 """
 
 from __future__ import annotations
 
+import base64
+import struct
 import threading
+import zlib
 from functools import cache
 
 import numpy as np
@@ -99,92 +103,95 @@ def image(mode: int, marks: list[tuple[float, float]]) -> npt.NDArray[np.uint8]:
     return img
 
 
-# Axes, ticks and a colour scale, drawn into the image (no plotting library at run time) ----
+# The map with its axes, ticks and colour scale, as HTML (text in the page's own font) ------
 
-_FONT = {  # 3 x 5 pixel glyphs, rows top to bottom
-    "0": ("111", "101", "101", "101", "111"),
-    "1": ("010", "110", "010", "010", "111"),
-    "2": ("111", "001", "111", "100", "111"),
-    "3": ("111", "001", "111", "001", "111"),
-    "4": ("101", "101", "111", "001", "001"),
-    "5": ("111", "100", "111", "001", "111"),
-    "6": ("111", "100", "111", "101", "111"),
-    "7": ("111", "001", "010", "010", "010"),
-    "8": ("111", "101", "111", "101", "111"),
-    "9": ("111", "101", "111", "001", "111"),
-    "a": ("000", "011", "101", "101", "011"),
-    "c": ("000", "011", "100", "100", "011"),
-    "e": ("010", "101", "111", "100", "011"),
-    "h": ("100", "100", "110", "101", "101"),
-    "i": ("010", "000", "010", "010", "010"),
-    "p": ("110", "101", "110", "100", "100"),
-    "r": ("000", "101", "110", "100", "100"),
-    "s": ("011", "100", "010", "001", "110"),
-    "t": ("010", "111", "010", "010", "001"),
-    "d": ("001", "001", "011", "101", "011"),
-    "g": ("011", "101", "011", "001", "110"),
-    "(": ("010", "100", "100", "100", "010"),
-    ")": ("010", "001", "001", "001", "010"),
-    " ": ("000", "000", "000", "000", "000"),
-}
-SCALE = 2  # font pixels per glyph pixel
 TICKS_DEG = (30, 60, 90, 120, 150)
 BAR_TICKS_ARCSEC = (15, 30, 100, 300, 1000, 3000)
-INK = np.array([30, 30, 30], np.uint8)
-LEFT, BOTTOM, TOP, RIGHT = 46, 30, 8, 84  # margins, px
+MAP_PX = 190  # the map as shown, CSS px (its 175 image px scaled, pixelated)
+LEFT, TOP, BOTTOM = 58, 22, 46  # margins, CSS px: phi ticks and label, bar title, theta
+BAR_X, BAR_W = LEFT + MAP_PX + 14, 12
+WIDTH = BAR_X + BAR_W + 44
+FONT_PX = 13
+"""The map's tick and axis labels, CSS px (a projector's back row reads 12 px and more)."""
 
 
-def _text(img: npt.NDArray[np.uint8], text: str, x: int, y: int, vertical: bool = False) -> None:
-    """Draw ``text`` with its top-left corner at (x, y); ``vertical`` reads bottom to top."""
-    for k, ch in enumerate(text):
-        glyph = _FONT[ch]
-        for gy, row in enumerate(glyph):
-            for gx, bit in enumerate(row):
-                if bit != "1":
-                    continue
-                if vertical:  # rotate the glyph a quarter turn anticlockwise
-                    px, py = x + gy * SCALE, y - (k * 4 + gx) * SCALE
-                else:
-                    px, py = x + (k * 4 + gx) * SCALE, y + gy * SCALE
-                img[py : py + SCALE, px : px + SCALE] = INK
+def png(rgb: npt.NDArray[np.uint8]) -> bytes:
+    """A truecolour PNG of ``rgb (h, w, 3)`` (zlib and struct only: no imaging library)."""
+    h, w, _ = rgb.shape
+    raw = b"".join(b"\x00" + np.ascontiguousarray(rgb[y]).tobytes() for y in range(h))
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        crc = zlib.crc32(kind + data) & 0xFFFFFFFF
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", crc)
+
+    header = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)
+    return (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", header)
+        + chunk(b"IDAT", zlib.compress(raw, 6))
+        + chunk(b"IEND", b"")
+    )
 
 
-def _width(text: str) -> int:
-    return (len(text) * 4 - 1) * SCALE
+def _span(text: str, style: str) -> str:
+    return f'<span style="position:absolute;white-space:nowrap;{style}">{text}</span>'
 
 
-def framed(mode: int, marks: list[tuple[float, float]]) -> npt.NDArray[np.uint8]:
-    """The map with its axes (phi up, theta right, deg), ticks and a log colour scale."""
-    inner = image(mode, marks)
-    size = inner.shape[0]
-    h, w = TOP + size + BOTTOM, LEFT + size + RIGHT
-    img = np.full((h, w, 3), 255, np.uint8)
-    img[TOP : TOP + size, LEFT : LEFT + size] = inner
-    span = ANGLES_DEG[-1] + STEP_DEG / 2 - (ANGLES_DEG[0] - STEP_DEG / 2)
+def html(mode: int, marks: list[tuple[float, float]]) -> str:
+    """The map with a cross at each (phi_deg, theta_deg) of ``marks``, its axes (phi up,
+    theta right, deg) and a log colour scale (arcsec), all text in the page's font."""
+    src = "data:image/png;base64," + base64.b64encode(png(image(mode, marks))).decode()
+    lo = ANGLES_DEG[0] - STEP_DEG / 2
+    span = ANGLES_DEG[-1] + STEP_DEG / 2 - lo
 
-    def pos(deg: float) -> int:
-        return round(float((deg - (ANGLES_DEG[0] - STEP_DEG / 2)) / span * size))
+    def pos(deg: float) -> float:
+        return float((deg - lo) / span * MAP_PX)
 
-    img[TOP + size, LEFT - 1 : LEFT + size] = INK  # theta axis
-    img[TOP : TOP + size + 1, LEFT - 1] = INK  # phi axis
+    parts = [
+        f'<img alt="predicted error by phi and theta" src="{src}" style="position:absolute;'
+        f"left:{LEFT}px;top:{TOP}px;width:{MAP_PX}px;height:{MAP_PX}px;"
+        'image-rendering:pixelated;border-left:1px solid #222;border-bottom:1px solid #222">'
+    ]
     for t in TICKS_DEG:
-        x = LEFT + pos(t)
-        img[TOP + size : TOP + size + 5, x] = INK
-        _text(img, str(t), x - _width(str(t)) // 2, TOP + size + 7)
-        y = TOP + size - pos(t)
-        img[y, LEFT - 5 : LEFT] = INK
-        _text(img, str(t), LEFT - 7 - _width(str(t)), y - 5)
-    label = "theta (deg)"
-    _text(img, label, LEFT + (size - _width(label)) // 2, TOP + size + 19)
-    _text(img, "phi (deg)", 2, TOP + (size + _width("phi (deg)")) // 2, vertical=True)
-    # The colour scale: a vertical bar, log from LO to HI arcsec, bad (dark) at the top.
-    bx = LEFT + size + 12
-    levels = np.geomspace(HI_ARCSEC, LO_ARCSEC, size)
-    img[TOP : TOP + size, bx : bx + 12] = _colours(levels)[:, None, :]
+        x, y = LEFT + pos(t), TOP + MAP_PX - pos(t)
+        parts.append(
+            _span(str(t), f"left:{x:.0f}px;top:{TOP + MAP_PX + 3}px;transform:translateX(-50%)")
+        )
+        parts.append(
+            _span(str(t), f"right:{WIDTH - LEFT + 5}px;top:{y:.0f}px;transform:translateY(-50%)")
+        )
+    parts.append(
+        _span(
+            "theta, deg",
+            f"left:{LEFT + MAP_PX / 2:.0f}px;"
+            f"top:{TOP + MAP_PX + 22}px;transform:translateX(-50%);font-weight:bold",
+        )
+    )
+    parts.append(
+        _span(
+            "phi, deg",
+            f"left:0;top:{TOP + MAP_PX / 2:.0f}px;"
+            "transform:translate(-30%,-50%) rotate(-90deg);font-weight:bold",
+        )
+    )
+    stops = ", ".join(f"rgb({r:.0f},{g:.0f},{b:.0f})" for r, g, b in _STOPS[::-1])
+    parts.append(
+        f'<div style="position:absolute;left:{BAR_X}px;top:{TOP}px;width:{BAR_W}px;'
+        f'height:{MAP_PX}px;background:linear-gradient({stops})"></div>'
+    )
     for v in BAR_TICKS_ARCSEC:
         f = np.log(HI_ARCSEC / v) / np.log(HI_ARCSEC / LO_ARCSEC)
-        y = TOP + round(float(f * (size - 1)))
-        img[y, bx + 12 : bx + 16] = INK
-        _text(img, str(v), bx + 18, y - 5)
-    _text(img, "arcsec", bx - 4, TOP + size + 7)
-    return img
+        parts.append(
+            _span(
+                str(v),
+                f"left:{BAR_X + BAR_W + 4}px;top:{TOP + f * MAP_PX:.0f}px;"
+                "transform:translateY(-50%)",
+            )
+        )
+    parts.append(_span("arcsec", f"left:{BAR_X - 8}px;top:0;font-weight:bold"))
+    return (
+        f'<div class="imu-accuracy-map" style="position:relative;width:{WIDTH}px;'
+        f'height:{TOP + MAP_PX + BOTTOM}px;font:{FONT_PX}px sans-serif;color:#222">'
+        + "".join(parts)
+        + "</div>"
+    )

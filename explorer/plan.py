@@ -7,7 +7,7 @@ with the docking index and the LM platform the scenario sets, through the
 nominal docking as the planner does (no one knows the navigation-base
 misalignment before the alignment).  It then flies each planned maneuver in
 small steps and reads both IMUs' middle gimbal along it, for the readout and
-for a small |MGA|-along-the-path plot drawn with numpy (:func:`mga_image`).
+for the |MGA|-along-the-path plot (:func:`mga_plot`, drawn by viser's uPlot widget).
 """
 
 from __future__ import annotations
@@ -22,7 +22,6 @@ from solver import DEG
 from solver import simulate as sim
 from solver.rotations import rotation_from_vector, rotation_vector
 
-from . import accuracy_map
 from .params import Method, Params
 
 FloatArray = npt.NDArray[np.float64]
@@ -120,45 +119,74 @@ def plan_for(p: Params) -> PlanView:
 
 # The plot: |MGA| of both IMUs along the path, with the limit ---------------------------------
 
-WIDTH, HEIGHT = 300, 130  # the plot area, px
-LEFT, BOTTOM, TOP, RIGHT = 30, 22, 6, 8
-CSM_INK = np.array([30, 90, 200], np.uint8)  # blue
-LM_INK = np.array([225, 140, 0], np.uint8)  # orange
-LIMIT_INK = np.array([220, 30, 30], np.uint8)  # red
-GRID_INK = np.array([215, 215, 215], np.uint8)
+CSM_INK = "rgb(30, 90, 200)"  # blue
+LM_INK = "rgb(225, 120, 0)"  # orange
+LIMIT_INK = "rgb(220, 30, 30)"  # red
 Y_MAX_DEG = 90.0
+PLOT_HEIGHT_PX = 280
+FONT = "14px sans-serif"
+LABEL_FONT = "bold 14px sans-serif"
+POINTS_PER_LEG = 181
+"""Points drawn per maneuver (the plot's width is a few hundred px)."""
 
 
-def mga_image(view: PlanView) -> npt.NDArray[np.uint8]:
-    """|MGA| (deg, up, 0-90) along the whole path (right; the maneuvers side by side, split by
-    grey lines at each attitude): CSM blue, LM orange, the limit red."""
-    img = np.full((TOP + HEIGHT + BOTTOM, LEFT + WIDTH + RIGHT, 3), 255, np.uint8)
-    legs = view.mga_csm_deg.shape[0]
-    per = WIDTH / legs
+@dataclass(frozen=True)
+class MgaPlot:
+    """|MGA| along the path as viser's uPlot widget takes it (plain dicts, no viser here):
+    x is the path in attitudes (1 at attitude 1, 2 at attitude 2, ...)."""
 
-    def y_of(deg: FloatArray) -> npt.NDArray[np.int64]:
-        f = np.clip(deg, 0, Y_MAX_DEG) / Y_MAX_DEG * (HEIGHT - 1)
-        return (TOP + HEIGHT - 1 - np.round(f)).astype(np.int64)
+    data: tuple[FloatArray, ...]
+    series: tuple[dict[str, object], ...]
+    axes: tuple[dict[str, object], ...]
+    scales: dict[str, dict[str, object]]
 
-    for t in (30, 60, 90):
-        y = int(y_of(np.array(float(t))))
-        img[y, LEFT : LEFT + WIDTH] = GRID_INK
-        accuracy_map._text(img, str(t), LEFT - 4 - accuracy_map._width(str(t)), y - 5)
-    for j in range(legs + 1):
-        x = min(LEFT + round(j * per), LEFT + WIDTH - 1)
-        img[TOP : TOP + HEIGHT, x] = GRID_INK
-        label = str(j + 1)
-        accuracy_map._text(img, label, x - accuracy_map._width(label) // 2, TOP + HEIGHT + 6)
-    accuracy_map._text(img, "deg", 1, TOP + HEIGHT - 24)
-    img[TOP + HEIGHT, LEFT : LEFT + WIDTH] = accuracy_map.INK
-    img[TOP : TOP + HEIGHT + 1, LEFT - 1] = accuracy_map.INK
-    limit = view.plan.max_mga_limit / DEG
-    yl = int(y_of(np.array(limit)))
-    img[yl, LEFT : LEFT + WIDTH : 2] = LIMIT_INK
-    for values, ink in ((view.mga_lm_deg, LM_INK), (view.mga_csm_deg, CSM_INK)):
-        for j in range(legs):
-            xs = LEFT + np.round(j * per + np.linspace(0, 1, values.shape[1]) * (per - 1))
-            ys = y_of(np.abs(values[j]))
-            for dy in (0, 1):
-                img[np.clip(ys + dy, TOP, TOP + HEIGHT - 1).astype(int), xs.astype(int)] = ink
-    return img
+
+def mga_plot(view: PlanView) -> MgaPlot:
+    """|MGA| (deg, 0-90) of the CSM (blue) and the LM (orange, dashed) along the planned
+    maneuvers, and the limit (red), with axis labels and ticks in a real font."""
+    return mga_plot_of(view.mga_csm_deg, view.mga_lm_deg, view.plan.max_mga_limit / DEG)
+
+
+def mga_plot_of(csm_deg: FloatArray, lm_deg: FloatArray, limit: float) -> MgaPlot:
+    """The plot of MGA ``(legs, n)`` of each IMU along each maneuver, deg, and the limit."""
+    legs, n = csm_deg.shape
+    pick = np.unique(np.linspace(0, n - 1, POINTS_PER_LEG).round().astype(int))
+    f = np.linspace(0.0, 1.0, n)[pick]
+    x = np.concatenate([j + 1 + f for j in range(legs)])
+    csm = np.abs(csm_deg[:, pick]).ravel()
+    lm = np.abs(lm_deg[:, pick]).ravel()
+    axis = {"font": FONT, "labelFont": LABEL_FONT, "stroke": "#222", "labelSize": 24}
+    return MgaPlot(
+        data=(x, csm, lm, np.full_like(x, limit)),
+        series=(
+            {"label": "attitude"},
+            {"label": "CSM", "stroke": CSM_INK, "width": 2.5},
+            {"label": "LM", "stroke": LM_INK, "width": 2.5, "dash": (6.0, 3.0)},
+            {"label": f"limit {limit:.0f} deg", "stroke": LIMIT_INK, "width": 3.0},
+        ),
+        axes=(
+            {
+                **axis,
+                "label": "along the path, from attitude to attitude",
+                "splits": tuple(float(j) for j in range(1, legs + 2)),
+                "values": tuple(str(j) for j in range(1, legs + 2)),
+                "size": 36,
+            },
+            {
+                **axis,
+                "label": "|MGA|, deg",
+                "splits": (0.0, 30.0, 60.0, 90.0),
+                "values": ("0", "30", "60", "90"),
+                "size": 44,
+            },
+        ),
+        scales={
+            "x": {"time": False, "range": (1.0, float(legs + 1))},
+            "y": {"range": (0.0, Y_MAX_DEG)},
+        },
+    )
+
+
+def empty_plot() -> MgaPlot:
+    """A plot of the plan's shape (four series over two legs) with nothing planned yet."""
+    return mga_plot_of(np.zeros((2, 2)), np.zeros((2, 2)), MAX_MGA_DEG)

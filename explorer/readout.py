@@ -46,7 +46,7 @@ LEGEND = "\n".join(
     [
         "- **CSM platform**, **LM platform**: triads X red, Y green, Z blue at each IMU, "
         "turned as the stable members are in inertial space",
-        "- **desired** (dark grey triad): where the LM platform should end up",
+        "- **desired** (black dashed triad): where the LM platform should end up",
         "- **eigen result** (teal triad): where the eigen vector solution torques the LM platform",
         "- **conventional result** (pink triad): where the conventional transfer torques it",
         "- **RV1** violet, **RV2** orange: the eigen axes through the stack as the CSM "
@@ -56,7 +56,8 @@ LEGEND = "\n".join(
         "docking interface. +Z is up; the grid is 2 m",
         "- *errors drawn xN*: the result triads and the LM's eigen axes are turned N times "
         "further from where they should be than they really are (View > Error exaggeration), "
-        "so that arcminutes become visible; the numbers are never exaggerated",
+        "so that arcminutes become visible; a turn is never drawn past 60 deg, and the caption "
+        "beside the LM names any factor that cap lowers; the numbers are never exaggerated",
     ]
 )
 
@@ -91,7 +92,7 @@ STARS_INTRO = (
 STARS_LEGEND = "\n".join(
     [
         "- **present platform**: triad X red, Y green, Z blue (before, or after *Torque*, as the readout says)",
-        "- **desired platform**: dark grey triad",
+        "- **desired platform**: black triad",
         "- **catalogue** line of sight: deep blue, labelled with the star",
         "- **as sighted**: orange, the sighting read as if the platform were where it should "
         "be, so it is off the catalogue line by the platform error (drawn x N, as in the docked "
@@ -738,7 +739,7 @@ def walk_markdown(view: DockedView, index: int) -> str:
         return "\n".join(
             [
                 head + f"Torque the LM platform: Y {y:+.4f}, then Z {z:+.4f}, then X {x:+.4f} "
-                f"deg, {view.residual_eigen:.1f} arcsec in all (teal triad; the dark grey one is "
+                f"deg, {view.residual_eigen:.1f} arcsec in all (teal triad; the black dashed one is "
                 "the REFSMMAT its P52 had put it on).",
                 "",
                 f"The conventional transfer would turn it {conv:.1f} arcsec (pink triad). The "
@@ -749,7 +750,7 @@ def walk_markdown(view: DockedView, index: int) -> str:
         [
             head + f"Torque the LM platform: Y {y:+.4f}, then Z {z:+.4f}, then X {x:+.4f} deg. "
             f"It lands {view.residual_eigen:.1f} arcsec from the desired platform (teal triad "
-            "on the dark grey one).",
+            "on the black dashed one).",
             "",
             f"The conventional transfer would have left it {conv:.1f} arcsec off (pink "
             "triad): it assumes the nominal docking, the eigen vector method never uses it.",

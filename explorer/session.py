@@ -147,10 +147,19 @@ class Session:
             self.plan_folder = gui.add_folder("Maneuver plan", visible=False)
             with self.plan_folder:
                 self.plan_text = gui.add_markdown("")
-                self.plan_image = gui.add_image(
-                    np.full((8, 8, 3), 255, np.uint8),
-                    format="png",
-                    label="|MGA| along the path, attitude by attitude (CSM blue, LM orange, limit red)",
+                self.plan_title = gui.add_markdown(
+                    "**|MGA| along the path**, attitude by attitude: CSM blue, LM orange "
+                    "dashed, the limit red",
+                    visible=False,
+                )
+                empty = planning.empty_plot()  # the plan's shape: four series
+                self.plan_plot = gui.add_uplot(
+                    empty.data,
+                    empty.series,  # type: ignore[arg-type]  # uPlot's TypedDicts, as dicts
+                    axes=empty.axes,  # type: ignore[arg-type]
+                    scales=empty.scales,  # type: ignore[arg-type]
+                    height=planning.PLOT_HEIGHT_PX,
+                    visible=False,
                 )
             with gui.add_folder("Walk through the method"):
                 self.walk_text = gui.add_markdown(
@@ -237,11 +246,7 @@ class Session:
                 )
                 reset.on_click(lambda _event: self.reset_camera())
             with gui.add_folder("Accuracy map", expand_by_default=False):
-                self.map_image = gui.add_image(
-                    accuracy_map.framed(1, []),
-                    format="png",
-                    label="predicted error, phi by theta",
-                )
+                self.map_html = gui.add_html(accuracy_map.html(1, []))
                 self.map_text = gui.add_markdown("computing the map ...")
             with gui.add_folder("Export readings", expand_by_default=False):
                 self._button(
@@ -577,7 +582,7 @@ class Session:
         key = (view.mode, hash(tuple(np.round(marks, 1).ravel())))
         if self._map_key != key:
             self._map_key = key
-            self.map_image.image = accuracy_map.framed(view.mode, marks)
+            self.map_html.content = accuracy_map.html(view.mode, marks)
         at = accuracy_map.lookup(view.mode, marks[0][0], theta)
         self.map_text.content = readout.map_caption(
             view.mode,
@@ -619,7 +624,7 @@ class Session:
         except ValueError as exc:
             self.plan = None
             self.plan_text.content = readout.plan_refused_markdown(str(exc))
-            self.plan_image.visible = False
+            self.plan_plot.visible = self.plan_title.visible = False
             return
         self.plan = pv
         for key, value in pv.changes.items():
@@ -627,8 +632,12 @@ class Session:
         if p.method is Method.MODE2 and p.x_axis_attitude != 1:
             self.handles["x_axis_attitude"].value = "1"  # the planner's mode 2 reads X at 1
         self.plan_text.content = readout.plan_markdown(pv)
-        self.plan_image.image = planning.mga_image(pv)
-        self.plan_image.visible = True
+        plot = planning.mga_plot(pv)
+        self.plan_plot.data = plot.data
+        self.plan_plot.series = plot.series  # type: ignore[assignment]
+        self.plan_plot.axes = plot.axes  # type: ignore[assignment]
+        self.plan_plot.scales = plot.scales  # type: ignore[assignment]
+        self.plan_plot.visible = self.plan_title.visible = True
 
     def _plan_staleness(self, p: Params) -> None:
         """Say so above the last plan once the attitudes (or the method) differ from it."""

@@ -100,7 +100,15 @@ def test_plan_sets_attitudes_whose_flown_path_keeps_mga_within_the_limit(session
     shown = re.search(r"plan: \*\*([\d.]+) arcsec", session.plan_text.content)
     assert shown is not None
     assert float(shown[1]) == pytest.approx(plan.predicted_error / ARCSEC, abs=0.051)
-    assert session.plan_image.visible and session.plan_image.image.shape[0] > 100
+    # The |MGA| plot (viser's uPlot): both IMUs' |MGA| along the path and the limit line.
+    plot = session.plan_plot
+    assert plot.visible
+    x, plot_csm, plot_lm, limit = (np.asarray(a) for a in plot.data)
+    assert x[0] == 1 and x[-1] == k and np.all(np.diff(x) >= 0)
+    assert np.all(limit == LIMIT_DEG) and plot.series[3]["label"] == "limit 70 deg"
+    # Its curves are the flown path's |MGA| (simulated above), to the plot's sampling.
+    assert plot_csm.max() == pytest.approx(np.abs(csm).max(), abs=0.3)
+    assert plot_lm.max() == pytest.approx(np.abs(lm).max(), abs=0.3)
     # The scene and readout followed the new attitudes: exact readings, exact answer.
     got = parse_readout(session.readout.content)
     key = "lsq" if method is Method.LSQ else "eigen"

@@ -436,18 +436,26 @@ def test_predicted_error_is_shown_next_to_the_torquing_angles(session):
 
 
 def test_accuracy_map_marks_the_current_geometry(session):
+    import base64
+    import io
+
+    from PIL import Image
+
     from explorer import accuracy_map
     from solver import study
 
-    framed = np.asarray(session.map_image.image)
+    content = session.map_html.content
+    src = re.search(r'src="data:image/png;base64,([^"]+)"', content)
+    assert src, content[:200]
+    img = np.asarray(Image.open(io.BytesIO(base64.b64decode(src[1]))).convert("RGB"))
     n = len(accuracy_map.ANGLES_DEG) * accuracy_map.PIXELS
-    top, left = accuracy_map.TOP, accuracy_map.LEFT
-    img = framed[top : top + n, left : left + n]
-    # Axes, ticks and a colour scale around the map: dark ink in the margins.
-    assert (framed[top + n + 1 :, left:] < 60).all(axis=-1).sum() > 50  # theta ticks, label
-    assert (framed[:, :left] < 60).all(axis=-1).sum() > 50  # phi ticks, label
-    bar = framed[top : top + n, left + n + 12 : left + n + 24]
-    np.testing.assert_array_equal(bar[0, 0], accuracy_map._colours(np.array([3000.0]))[0])
+    assert img.shape == (n, n, 3)
+    # Axes, ticks and a colour scale around the map, as text of the page.
+    text = re.sub(r"<[^>]+>", " ", content)
+    for word in ("theta, deg", "phi, deg", "arcsec", *map(str, accuracy_map.TICKS_DEG)):
+        assert word in text, word
+    assert all(str(v) in text for v in accuracy_map.BAR_TICKS_ARCSEC)
+    assert "linear-gradient(" in content
     # The marker: white at its centre, where the base map has no white.
     base = accuracy_map.base_image(1)
     assert not (base == 255).all(axis=-1).any()
