@@ -124,6 +124,8 @@ LM_INK = "rgb(225, 120, 0)"  # orange
 LIMIT_INK = "rgb(220, 30, 30)"  # red
 Y_MAX_DEG = 90.0
 PLOT_HEIGHT_PX = 280
+PLOT_PADDING = (16, 20, 0, 0)
+"""Top, right, bottom, left, CSS px: room for the top tick's text."""
 FONT = "14px sans-serif"
 LABEL_FONT = "bold 14px sans-serif"
 POINTS_PER_LEG = 181
@@ -139,6 +141,7 @@ class MgaPlot:
     series: tuple[dict[str, object], ...]
     axes: tuple[dict[str, object], ...]
     scales: dict[str, dict[str, object]]
+    legend: dict[str, object]
 
 
 def mga_plot(view: PlanView) -> MgaPlot:
@@ -175,8 +178,9 @@ def mga_plot_of(csm_deg: FloatArray, lm_deg: FloatArray, limit: float) -> MgaPlo
             {
                 **axis,
                 "label": "|MGA|, deg",
-                "splits": (0.0, 30.0, 60.0, 90.0),
-                "values": ("0", "30", "60", "90"),
+                # The limit is a tick: the red line says its own value.
+                "splits": (0.0, 30.0, limit, Y_MAX_DEG),
+                "values": ("0", "30", f"{limit:.0f}", f"{Y_MAX_DEG:.0f}"),
                 "size": 44,
             },
         ),
@@ -184,6 +188,8 @@ def mga_plot_of(csm_deg: FloatArray, lm_deg: FloatArray, limit: float) -> MgaPlo
             "x": {"time": False, "range": (1.0, float(legs + 1))},
             "y": {"range": (0.0, Y_MAX_DEG)},
         },
+        # viser draws uPlot's legend at 10 px: the title above the plot names the colours.
+        legend={"show": False},
     )
 
 

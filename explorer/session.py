@@ -148,8 +148,11 @@ class Session:
             with self.plan_folder:
                 self.plan_text = gui.add_markdown("")
                 self.plan_title = gui.add_markdown(
-                    "**|MGA| along the path**, attitude by attitude: CSM blue, LM orange "
-                    "dashed, the limit red",
+                    "**|MGA| along the path**, attitude by attitude: "
+                    f"<span style='color:{planning.CSM_INK}'>**CSM** solid blue</span>, "
+                    f"<span style='color:{planning.LM_INK}'>**LM** dashed orange</span>, "
+                    f"<span style='color:{planning.LIMIT_INK}'>**the limit** red</span> "
+                    f"({planning.MAX_MGA_DEG:.0f} deg)",
                     visible=False,
                 )
                 empty = planning.empty_plot()  # the plan's shape: four series
@@ -158,7 +161,9 @@ class Session:
                     empty.series,  # type: ignore[arg-type]  # uPlot's TypedDicts, as dicts
                     axes=empty.axes,  # type: ignore[arg-type]
                     scales=empty.scales,  # type: ignore[arg-type]
+                    legend=empty.legend,  # type: ignore[arg-type]
                     height=planning.PLOT_HEIGHT_PX,
+                    padding=planning.PLOT_PADDING,
                     visible=False,
                 )
             with gui.add_folder("Walk through the method"):
@@ -377,6 +382,7 @@ class Session:
         position, look_at = framing.camera_pose(frame, width, height, fov, widest)
         cam.position = tuple(position)
         cam.look_at = tuple(look_at)
+        self.request()  # the labels find room for the new camera
 
     # The worker ------------------------------------------------------------------------------
 
