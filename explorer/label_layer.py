@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 import viser
 
-from . import labels
+from . import framing, labels
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -112,3 +112,24 @@ class LabelLayer:
         if not sizes:
             return (0.0, 0.0)
         return (max(w for w, _ in sizes), max(h for _, h in sizes))
+
+
+def camera_view(cam: viser.CameraHandle | None) -> labels.View | None:
+    """The camera a page reported, as :func:`labels.place` takes it (None before it has)."""
+    if cam is None or cam.update_timestamp == 0.0 or cam.image_width <= 0:
+        return None
+    return labels.View(
+        np.asarray(cam.position, dtype=np.float64),
+        np.asarray(cam.look_at, dtype=np.float64),
+        np.asarray(cam.up_direction, dtype=np.float64),
+        float(cam.fov),
+        float(cam.image_width),
+        float(cam.image_height),
+    )
+
+
+def default_view(viewport: tuple[float, float, float], widest: tuple[float, float]) -> labels.View:
+    """The framed docked camera for a ``(width, height, fov)`` viewport (no page yet)."""
+    width, height, fov = viewport
+    position, look_at = framing.camera_pose(framing.DOCKED, width, height, fov, widest)
+    return labels.View(position, look_at, np.array([0.0, 0.0, 1.0]), fov, width, height)

@@ -19,6 +19,8 @@ on screen).  Scene nodes are created once per tab; afterwards only their poses
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from enum import Enum
 from typing import Any
 
 import numpy as np
@@ -245,36 +247,71 @@ def _dashed_triad(
     return node
 
 
-# Names of the docked scene's objects a walk-through step can show (the others are hidden).
-OBJECTS = (
-    "csm_platform",
-    "lm_platform",
-    "lm_desired",
-    "eigen_result",
-    "conventional_result",
-    "rv1_csm",
-    "rv1_lm",
-    "rv2_csm",
-    "rv2_lm",
-    "frame",
+class Obj(Enum):
+    """The docked scene's objects a walk-through step can show (the others are hidden)."""
+
+    CSM_PLATFORM = "csm_platform"
+    LM_PLATFORM = "lm_platform"
+    LM_DESIRED = "lm_desired"
+    EIGEN_RESULT = "eigen_result"
+    CONVENTIONAL_RESULT = "conventional_result"
+    RV1_CSM = "rv1_csm"
+    RV1_LM = "rv1_lm"
+    RV2_CSM = "rv2_csm"
+    RV2_LM = "rv2_lm"
+    FRAME = "frame"
+
+
+OBJECTS = tuple(Obj)
+
+
+@dataclass(frozen=True)
+class AxisArrow:
+    """One eigen-axis arrow: which axis (0: RV1, 1: RV2) as which vehicle measures it."""
+
+    obj: Obj
+    index: int
+    lm: bool  # measured by the LM (else the CSM)
+    colour: tuple[int, int, int]
+    radius: float
+    label: str
+
+
+AXIS_ARROWS = (
+    AxisArrow(Obj.RV1_CSM, 0, False, RV1_CSM, 0.06, "RV1 (CSM)"),
+    AxisArrow(Obj.RV2_CSM, 1, False, RV2_CSM, 0.06, "RV2 (CSM)"),
+    AxisArrow(Obj.RV1_LM, 0, True, RV1_LM, 0.035, "RV1 (LM)"),
+    AxisArrow(Obj.RV2_LM, 1, True, RV2_LM, 0.035, "RV2 (LM)"),
 )
+EIGEN_AXES = frozenset(a.obj for a in AXIS_ARROWS)
+AT_LM_IMU = (Obj.LM_PLATFORM, Obj.LM_DESIRED, Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT)
+"""The triads drawn at the LM IMU (they move with the LM)."""
 
 
 CAPTION = "caption"
 """The exaggeration caption's label key (beside the LM IMU)."""
-EXAGGERATED = frozenset({"eigen_result", "conventional_result", "rv1_lm", "rv2_lm"})
+EXAGGERATED = frozenset({Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT, Obj.RV1_LM, Obj.RV2_LM})
 """The objects drawn with their errors exaggerated (the caption says by how much)."""
 AXIS_LABEL_AT = (13.0, 11.5, 10.0, 8.5, 7.0, 5.5, 4.0)
 """Where along an eigen axis (m from the stack's centre) its label may sit, best first."""
 TRIAD_LENGTH = {
-    "csm_platform": 3.6,
-    "lm_platform": 3.6,
-    "lm_desired": 4.6,
-    "eigen_result": 5.2,
-    "conventional_result": 5.2,
-    "frame": 8.0,
+    Obj.CSM_PLATFORM: 3.6,
+    Obj.LM_PLATFORM: 3.6,
+    Obj.LM_DESIRED: 4.6,
+    Obj.EIGEN_RESULT: 5.2,
+    Obj.CONVENTIONAL_RESULT: 5.2,
+    Obj.FRAME: 8.0,
 }
 """Axis length of each labelled triad, m: its label sits beside an axis tip."""
+
+
+class Vehicle(Enum):
+    """The docked scene's nodes that only the stack's attitude moves."""
+
+    CSM = "csm"
+    LM = "lm"
+    CSM_NB = "csm_nb"
+    LM_NB = "lm_nb"
 
 
 class StackScene:
@@ -310,68 +347,69 @@ class StackScene:
         self.lm_nb = scene.add_frame(
             "/docked/nb/lm", axes_length=1.6, axes_radius=0.035, visible=False
         )
-        self.eigen: dict[str, Any] = {}
-        for name, color, radius in (
-            ("rv1_csm", RV1_CSM, 0.06),
-            ("rv2_csm", RV2_CSM, 0.06),
-            ("rv1_lm", RV1_LM, 0.035),
-            ("rv2_lm", RV2_LM, 0.035),
-        ):
-            node = scene.add_frame(f"/docked/eigen/{name}", show_axes=False)
+        self.eigen: dict[Obj, Any] = {}
+        for arrow in AXIS_ARROWS:
+            path = f"/docked/eigen/{arrow.obj.value}"
+            node = scene.add_frame(path, show_axes=False)
             scene.add_arrows(
-                f"/docked/eigen/{name}/arrow",
+                f"{path}/arrow",
                 np.array([[[-AXIS_LENGTH, 0, 0], [AXIS_LENGTH, 0, 0]]]),
-                np.array(color, np.uint8),
-                shaft_radius=radius,
-                head_radius=3 * radius,
+                np.array(arrow.colour, np.uint8),
+                shaft_radius=arrow.radius,
+                head_radius=3 * arrow.radius,
                 head_length=0.8,
             )
-            self.eigen[name] = node
+            self.eigen[arrow.obj] = node
         # The eigen frame (eqs 8-11): X along RV1, Y along RV1 x RV2, at the tunnel.
         self.frame, _ = _solid_triad(scene, "/docked/eigen/frame", 8.0, (40, 40, 40), None)
         self.caption = scene.add_frame("/docked/caption", show_axes=False)
         # The labels, in the order they get the best places on screen.
         for key, parent in (
-            ("csm_platform", "/docked/platform/csm"),
-            ("lm_platform", "/docked/platform/lm"),
-            ("lm_desired", "/docked/platform/lm_desired"),
-            ("eigen_result", "/docked/platform/eigen_result"),
-            ("conventional_result", "/docked/platform/conventional_result"),
+            (Obj.CSM_PLATFORM.value, "/docked/platform/csm"),
+            (Obj.LM_PLATFORM.value, "/docked/platform/lm"),
+            (Obj.LM_DESIRED.value, "/docked/platform/lm_desired"),
+            (Obj.EIGEN_RESULT.value, "/docked/platform/eigen_result"),
+            (Obj.CONVENTIONAL_RESULT.value, "/docked/platform/conventional_result"),
             (CAPTION, "/docked/caption"),
-            ("rv1_csm", "/docked/eigen/rv1_csm"),
-            ("rv2_csm", "/docked/eigen/rv2_csm"),
-            ("rv1_lm", "/docked/eigen/rv1_lm"),
-            ("rv2_lm", "/docked/eigen/rv2_lm"),
-            ("frame", "/docked/eigen/frame"),
-            ("csm_nb", "/docked/nb/csm"),
-            ("lm_nb", "/docked/nb/lm"),
+            *((a.obj.value, f"/docked/eigen/{a.obj.value}") for a in AXIS_ARROWS),
+            (Obj.FRAME.value, "/docked/eigen/frame"),
+            (Vehicle.CSM_NB.value, "/docked/nb/csm"),
+            (Vehicle.LM_NB.value, "/docked/nb/lm"),
         ):
             self.labels.add(key, parent)
-        self.eigen_labels = {name: self.labels.handle(name) for name in self.eigen}
-        self.lm_label = self.labels.handle("lm_platform")
+        self.eigen_labels = {obj: self.labels.handle(obj.value) for obj in self.eigen}
+        self.lm_label = self.labels.handle(Obj.LM_PLATFORM.value)
         self.exaggeration_label = self.labels.handle(CAPTION)
         self._p_csm = np.zeros(3)
         self._p_lm = np.zeros(3)
         self._b_csm = np.eye(3)
         self._b_lm = np.eye(3)
-        self.objects: dict[str, Any] = {
-            "csm_platform": self.csm_platform,
-            "lm_platform": self.lm_platform,
-            "lm_desired": self.lm_desired,
-            "eigen_result": self.eigen_result,
-            "conventional_result": self.conventional_result,
+        self.objects: dict[Obj, Any] = {
+            Obj.CSM_PLATFORM: self.csm_platform,
+            Obj.LM_PLATFORM: self.lm_platform,
+            Obj.LM_DESIRED: self.lm_desired,
+            Obj.EIGEN_RESULT: self.eigen_result,
+            Obj.CONVENTIONAL_RESULT: self.conventional_result,
             **self.eigen,
-            "frame": self.frame,
+            Obj.FRAME: self.frame,
         }
-        nodes = {"csm": self.csm, "lm": self.lm, "csm_nb": self.csm_nb, "lm_nb": self.lm_nb}
-        self.poser = {name: _Poser(node) for name, node in {**nodes, **self.objects}.items()}
-        self._visible: dict[str, bool] = {}
+        self.poser = {obj: _Poser(node) for obj, node in self.objects.items()}
+        self.vehicle_poser = {
+            v: _Poser(node)
+            for v, node in (
+                (Vehicle.CSM, self.csm),
+                (Vehicle.LM, self.lm),
+                (Vehicle.CSM_NB, self.csm_nb),
+                (Vehicle.LM_NB, self.lm_nb),
+            )
+        }
+        self._visible: dict[Obj, bool] = {}
 
-    def _show_only(self, names: frozenset[str]) -> None:
-        for name, node in self.objects.items():
-            v = name in names
-            if self._visible.get(name) != v:
-                self._visible[name] = v
+    def _show_only(self, objs: frozenset[Obj]) -> None:
+        for obj, node in self.objects.items():
+            v = obj in objs
+            if self._visible.get(obj) != v:
+                self._visible[obj] = v
                 node.visible = v
 
     def show(
@@ -384,7 +422,7 @@ class StackScene:
         lm_platform: FloatArray | None = None,
         lm_label: str = "LM platform",
         lm_factor: float | None = None,
-        only: frozenset[str] | None = None,
+        only: frozenset[Obj] | None = None,
     ) -> None:
         """Pose everything for ``view`` with the stack at ``attitude`` (1-3).
 
@@ -400,47 +438,49 @@ class StackScene:
         self.pose_stack(r.csm_attitudes[j], r.lm_attitudes[j])
         des = r.refsmmat_lm_desired
         lm = r.refsmmat_lm if lm_platform is None else lm_platform
-        self.poser["csm_platform"].wxyz(wxyz_of(r.refsmmat_csm.T))
+        self.poser[Obj.CSM_PLATFORM].wxyz(wxyz_of(r.refsmmat_csm.T))
         self.pose_lm_platform(lm)
-        self.poser["lm_desired"].wxyz(wxyz_of(des.T))
+        self.poser[Obj.LM_DESIRED].wxyz(wxyz_of(des.T))
         shown = set(OBJECTS if only is None else only)
-        frames = {"csm_platform": r.refsmmat_csm.T, "lm_platform": lm.T, "lm_desired": des.T}
+        frames = {Obj.CSM_PLATFORM: r.refsmmat_csm.T, Obj.LM_PLATFORM: lm.T, Obj.LM_DESIRED: des.T}
         factors: dict[str, float] = {}
         if lm_factor is not None:
             factors["LM platform"] = lm_factor
-        for name, conventional in (("eigen_result", False), ("conventional_result", True)):
+        for obj, conventional, name in (
+            (Obj.EIGEN_RESULT, False, "eigen"),
+            (Obj.CONVENTIONAL_RESULT, True, "conventional"),
+        ):
             t = view.torqued(conventional)
             if t is None:
-                shown.discard(name)
+                shown.discard(obj)
                 continue
             m, k = exaggerated(t, des, exaggeration)
-            factors[name.replace("_result", "")] = k
-            frames[name] = m.T
-            self.poser[name].wxyz(wxyz_of(m.T))
-        axes = {"csm": view.axes_csm, "lm": view.axes_lm}
-        for name in self.eigen:
-            vectors = axes[name.split("_")[1]]
+            factors[name] = k
+            frames[obj] = m.T
+            self.poser[obj].wxyz(wxyz_of(m.T))
+        for arrow in AXIS_ARROWS:
+            vectors = view.axes_lm if arrow.lm else view.axes_csm
             if vectors is None:
-                shown.discard(name)
+                shown.discard(arrow.obj)
                 continue
-            u = vectors[int(name[2]) - 1]
-            if name.endswith("lm") and view.axes_csm is not None:
-                a = view.axes_csm[int(name[2]) - 1]
+            u = vectors[arrow.index]
+            if arrow.lm and view.axes_csm is not None:
+                a = view.axes_csm[arrow.index]
                 u = exaggerated_axis(a, u, exaggeration)
-                factors["LM axes"] = _axis_factor(a, vectors[int(name[2]) - 1], exaggeration)
+                factors["LM axes"] = _axis_factor(a, vectors[arrow.index], exaggeration)
             q = wxyz_along(u)
-            frames[name] = _matrix_of(q)
-            self.poser[name].wxyz(q)
+            frames[arrow.obj] = _matrix_of(q)
+            self.poser[arrow.obj].wxyz(q)
         if view.axes_csm is not None:
             ux = view.axes_csm[0]
             uy = np.cross(ux, view.axes_csm[1])
             uy /= np.linalg.norm(uy)
-            frames["frame"] = np.column_stack([ux, uy, np.cross(ux, uy)])
-            self.poser["frame"].wxyz(wxyz_of(frames["frame"]))
+            frames[Obj.FRAME] = np.column_stack([ux, uy, np.cross(ux, uy)])
+            self.poser[Obj.FRAME].wxyz(wxyz_of(frames[Obj.FRAME]))
         else:
-            shown.discard("frame")
+            shown.discard(Obj.FRAME)
         if only is None:
-            shown.discard("frame")
+            shown.discard(Obj.FRAME)
         self._show_only(frozenset(shown))
         self._label(shown, frames, view, lm_label, show_nb)
         exaggerated_shown = bool(shown & EXAGGERATED) or lm_factor is not None
@@ -448,46 +488,49 @@ class StackScene:
 
     def _label(
         self,
-        shown: set[str],
-        frames: dict[str, FloatArray],
+        shown: set[Obj],
+        frames: dict[Obj, FloatArray],
         view: DockedView,
         lm_label: str,
         show_nb: bool,
     ) -> None:
         """Each shown object's label, beside the tips of its axes (or along its axis)."""
-        at = {"csm_platform": self._p_csm, "frame": 0.5 * (self._p_csm + self._p_lm)}
+        at = {Obj.CSM_PLATFORM: self._p_csm, Obj.FRAME: 0.5 * (self._p_csm + self._p_lm)}
         texts = {
-            "csm_platform": "CSM platform",
-            "lm_platform": lm_label,
-            "lm_desired": "desired",
-            "eigen_result": "eigen result",
-            "conventional_result": "conventional result",
-            "frame": "eigen frame: N = M (eqs 8-11)",
+            Obj.CSM_PLATFORM: "CSM platform",
+            Obj.LM_PLATFORM: lm_label,
+            Obj.LM_DESIRED: "desired",
+            Obj.EIGEN_RESULT: "eigen result",
+            Obj.CONVENTIONAL_RESULT: "conventional result",
+            Obj.FRAME: "eigen frame: N = M (eqs 8-11)",
         }
-        for name in self.eigen:
-            who = name.split("_")[1].upper()
-            second = name.startswith("rv2") and view.mode == 2  # mode 2: the docked X axis
-            texts[name] = f"docked X ({who})" if second else f"RV{name[2]} ({who})"
-        for key, text in texts.items():
-            if key not in shown:
-                self.labels.hide(key)
+        for arrow in AXIS_ARROWS:
+            who = "LM" if arrow.lm else "CSM"
+            second = arrow.index == 1 and view.mode == 2  # mode 2: the docked X axis
+            texts[arrow.obj] = f"docked X ({who})" if second else arrow.label
+        for obj, text in texts.items():
+            if obj not in shown:
+                self.labels.hide(obj.value)
                 continue
-            if key in self.eigen:
+            if obj in EIGEN_AXES:
                 # Along the axis, as far out as the window allows: CSM's at the head, LM's
                 # at the tail, so the two never start at the same point.
-                sign = 1.0 if key.endswith("csm") else -1.0
+                sign = -1.0 if obj in (Obj.RV1_LM, Obj.RV2_LM) else 1.0
                 tips = [(sign * t, 0.0, 0.0) for t in AXIS_LABEL_AT]
-                self.labels.show(key, text, frames[key], np.zeros(3), tips)
+                self.labels.show(obj.value, text, frames[obj], np.zeros(3), tips)
             else:
-                n = TRIAD_LENGTH[key]
+                n = TRIAD_LENGTH[obj]
                 self.labels.show(
-                    key, text, frames[key], at.get(key, self._p_lm), n * np.eye(3)[[2, 0, 1]]
+                    obj.value, text, frames[obj], at.get(obj, self._p_lm), n * np.eye(3)[[2, 0, 1]]
                 )
-        for key, b, p in (("csm_nb", self._b_csm, self._p_csm), ("lm_nb", self._b_lm, self._p_lm)):
+        for v, name, b, p in (
+            (Vehicle.CSM_NB, "CSM NB", self._b_csm, self._p_csm),
+            (Vehicle.LM_NB, "LM NB", self._b_lm, self._p_lm),
+        ):
             if show_nb:
-                self.labels.show(key, key[:-3].upper() + " NB", b.T, p, 1.6 * np.eye(3))
+                self.labels.show(v.value, name, b.T, p, 1.6 * np.eye(3))
             else:
-                self.labels.hide(key)
+                self.labels.hide(v.value)
 
     def _caption(
         self, exaggeration: float, factors: dict[str, float], flown: bool, shown: bool
@@ -511,21 +554,22 @@ class StackScene:
         q_csm, q_lm = wxyz_of(b_csm.T), wxyz_of(b_lm.T)
         p_csm, p_lm = b_csm.T @ CSM_IMU, b_lm.T @ LM_IMU
         self._p_csm, self._p_lm, self._b_csm, self._b_lm = p_csm, p_lm, b_csm, b_lm
-        self.poser["csm"].wxyz(q_csm)
-        self.poser["lm"].wxyz(q_lm)
-        self.poser["csm_platform"].position(p_csm)
-        for name in ("lm_platform", "lm_desired", "eigen_result", "conventional_result"):
-            self.poser[name].position(p_lm)
-        self.poser["frame"].position(0.5 * (p_csm + p_lm))
+        v = self.vehicle_poser
+        v[Vehicle.CSM].wxyz(q_csm)
+        v[Vehicle.LM].wxyz(q_lm)
+        self.poser[Obj.CSM_PLATFORM].position(p_csm)
+        for obj in AT_LM_IMU:
+            self.poser[obj].position(p_lm)
+        self.poser[Obj.FRAME].position(0.5 * (p_csm + p_lm))
         if self.csm_nb.visible:  # hidden triads catch up when shown
-            self.poser["csm_nb"].position(p_csm)
-            self.poser["csm_nb"].wxyz(q_csm)
-            self.poser["lm_nb"].position(p_lm)
-            self.poser["lm_nb"].wxyz(q_lm)
+            v[Vehicle.CSM_NB].position(p_csm)
+            v[Vehicle.CSM_NB].wxyz(q_csm)
+            v[Vehicle.LM_NB].position(p_lm)
+            v[Vehicle.LM_NB].wxyz(q_lm)
 
     def pose_lm_platform(self, refsmmat: FloatArray) -> None:
         """Turn the LM platform triad to ``refsmmat`` (during the torquing animation)."""
-        self.poser["lm_platform"].wxyz(wxyz_of(refsmmat.T))
+        self.poser[Obj.LM_PLATFORM].wxyz(wxyz_of(refsmmat.T))
 
 
 class StarsScene:

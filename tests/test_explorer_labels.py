@@ -20,9 +20,10 @@ from PIL import ImageFont
 
 from explorer import animations, framing, labels
 from explorer.meshes import LM_DARK
+from explorer.params import Method
 from explorer.presets import PRESET_NAMES
 from explorer.scene import DESIRED
-from explorer.walkthrough import steps
+from explorer.walkthrough import tour
 
 SIZES = ((1280, 800), (1024, 700), (800, 600))
 FOV = 50 * math.pi / 180
@@ -39,7 +40,7 @@ def label_nodes(stack) -> dict[str, object]:
         "eigen_result": stack.eigen_result,
         "conventional_result": stack.conventional_result,
         "caption": stack.caption,
-        **stack.eigen,
+        **{obj.value: node for obj, node in stack.eigen.items()},
         "frame": stack.frame,
         "csm_nb": stack.csm_nb,
         "lm_nb": stack.lm_nb,
@@ -100,24 +101,27 @@ def test_no_label_is_cut_or_overlaps_in_any_preset(session):
             got = boxes(session, w, h)
             assert_laid_out(got, w, h, f"{name} {w}x{h}")
             # Every triad and eigen axis drawn has its label.
-            for key in ("csm_platform", "lm_platform", "lm_desired", *session.stack.eigen):
+            eigen = (obj.value for obj in session.stack.eigen)
+            for key in ("csm_platform", "lm_platform", "lm_desired", *eigen):
                 assert key in got, (name, key)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("method", ["Mode 1", "Mode 2"])
+@pytest.mark.parametrize("method", list(Method), ids=lambda m: m.name)
 def test_no_label_is_cut_or_overlaps_in_any_walk_through_step(session, monkeypatch, method):
     monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.05)
     monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.05)
     session.preset.value = (
-        "Mode 2, X-axis assumption violated" if method == "Mode 2" else ("Tunnel flex")
+        "Mode 2, X-axis assumption violated" if method is Method.MODE2 else "Tunnel flex"
     )
     assert session.wait_idle()
-    for i in range(len(steps(session.view.mode))):
-        session._walk(+1)
+    session.handles["method"].value = method.value  # each method has its own walk-through
+    assert session.wait_idle()
+    for i in range(len(tour(session.params()))):
+        session.walk(+1)
         assert session.wait_idle()
         for w, h in SIZES:
-            assert_laid_out(boxes(session, w, h), w, h, f"{method} step {i + 1} {w}x{h}")
+            assert_laid_out(boxes(session, w, h), w, h, f"{method.name} step {i + 1} {w}x{h}")
 
 
 def test_the_default_page_labels_rv2_and_states_the_exaggeration_once(session):
