@@ -459,7 +459,7 @@ def _n20(g: FloatArray) -> str:
     return ", ".join(_n20_cells(g))
 
 
-N20_PLACES = ("R1 roll (OGA)", "R2 pitch (IGA)", "R3 yaw (MGA)")
+N20_PLACES = ("R1 (OGA)", "R2 (IGA)", "R3 (MGA)")
 
 
 def flown_prediction(case: FlownCase) -> accuracy.PredictedError:
@@ -481,10 +481,11 @@ def read_up_markdown(view: DockedView, read_up: ReadUp) -> str:
     csm = _n20_cells(read_up.csm_gimbals)
     diff = _wrap_deg(transfer_gimbals(view)[[2, 0, 1]] - read_up.lm_read_up[[2, 0, 1]])
     lines = [
-        f"**{read_up.mission}, {read_up.get} GET: the LM gimbal angles, deg** (Noun 20; "
-        f"docking index {read_up.docking_index / DEG:+.1f} deg as read)",
+        f"**{read_up.mission}, {read_up.get} GET, deg:** the CSM's gimbals as read, the LM's "
+        "Houston read up, the LM's the transfer gives here from the same CSM angles, and the "
+        f"difference (Noun 20; docking index {read_up.docking_index / DEG:+.1f} deg as read)",
         "",
-        "| Noun 20 | CSM, as read | LM, Houston's read-up | LM, transfer here | difference |",
+        "| Noun 20 | CSM read | LM: Houston | LM: transfer | diff |",
         "|:--|--:|--:|--:|--:|",
     ]
     for k, place in enumerate(N20_PLACES):

@@ -101,8 +101,9 @@ def _matrix_of(q: tuple[float, float, float, float]) -> FloatArray:
     )
 
 
-HULL_OPACITY = 0.45
-"""Translucent hulls: the stable members sit inside the vehicles."""
+HULL_OPACITY = 0.3
+"""Translucent hulls: the stable members sit inside the vehicles (and must show through
+the CSM when it is in front of them, as in the Apollo 13 preset)."""
 
 
 def _add_vehicle(scene: viser.SceneApi, name: str, parts: tuple[Part, ...]) -> Any:

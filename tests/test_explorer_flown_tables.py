@@ -35,7 +35,7 @@ def apollo13_rows(text: str) -> dict[str, list[float]]:
     """{"R1": [csm, houston, transfer, difference], ...} from the page's Apollo 13 table."""
     rows = {}
     for m in re.finditer(
-        rf"(R[123]) \w+ \(\w+\)\s*\|?\s*{N20}\s*\|?\s*{N20}\s*\|?\s*{N20}\s*\|?\s*([-+]\d+\.\d+)",
+        rf"(R[123]) \(\w+\)\s*\|?\s*{N20}\s*\|?\s*{N20}\s*\|?\s*{N20}\s*\|?\s*([-+]\d+\.\d+)",
         text,
     ):
         rows[m[1]] = [float(m[i]) for i in (2, 3, 4, 5)]
@@ -113,6 +113,6 @@ def test_apollo16_tables_show_both_pairs_and_the_predicted_error(session):
 
 def test_the_parsers_can_fail():
     with pytest.raises(AssertionError):
-        check_apollo13("| R1 roll (OGA) | 355.57 | 302.43 | 302.44 | +0.01 |")
+        check_apollo13("| R1 (OGA) | 355.57 | 302.43 | 302.44 | +0.01 |")
     with pytest.raises(AssertionError):
         check_apollo16("| 095:23:24 | 002.68 | 109.20 | 005.03 | 293.38 | 289.25 | 354.91 |")
