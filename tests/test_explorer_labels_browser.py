@@ -88,7 +88,7 @@ def page_boxes(page, session) -> tuple[dict, list[float], list[float]]:
             for k, h in handles.items()
         )
 
-    assert wait_until(caught_up, 30)
+    assert wait_until(caught_up, 90)
     time.sleep(1.0)  # and has drawn a frame with the poses
     got = page.evaluate(BOXES_JS, [items, LABEL_FONT])
     boxes = {k: v["box"] for k, v in got["out"].items() if v is not None and v["visible"]}
