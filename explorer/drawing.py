@@ -46,23 +46,25 @@ class Drawing:
         self.predict_seconds = 0.0
         """How long the last predicted error and map took (the latency benchmark reports it)."""
 
-    def lm_shown(self, view: model.DockedView, p: Params) -> tuple[np.ndarray | None, str]:
-        """The LM platform as drawn (the torqued one while torque state holds) and its label."""
+    def lm_shown(
+        self, view: model.DockedView, p: Params
+    ) -> tuple[np.ndarray | None, str, float | None]:
+        """The LM platform as drawn (the torqued one while torque state holds), its label and
+        its exaggeration (None: drawn as it is; the caption states the factor)."""
         if not self.state.torqued(view):
-            return None, "LM platform"
+            return None, "LM platform", None
         t = view.torqued(view.conventional_selected)
         if t is None:
-            return None, "LM platform"
+            return None, "LM platform", None
         m, k = exaggerated(t, view.readings.refsmmat_lm_desired, p.exaggeration)
-        what = "error" if view.flown is None else "turn"  # flown: no truth, so no error
-        return m, "LM platform, torqued" + ("" if k == 1 else f" ({what} x{k:.0f})")
+        return m, "LM platform, torqued", k
 
     def docked(self, view: model.DockedView, p: Params) -> None:
         """The docked scene (the last solved view if this one is refused) and its texts."""
         state = self.state
         shown = state.good_view or view
         step = state.step_of(shown)
-        lm, label = self.lm_shown(shown, p)
+        lm, label, factor = self.lm_shown(shown, p)
         self.stack.show(
             shown,
             min(p.attitude, len(shown.readings.csm_gimbals)) if step is None else step.attitude,
@@ -70,6 +72,7 @@ class Drawing:
             exaggeration=p.exaggeration,
             lm_platform=lm,
             lm_label=label,
+            lm_factor=factor,
             only=None if step is None else step.objects,
         )
         predicted = (
@@ -131,7 +134,7 @@ class Drawing:
         key = (view.mode, hash(tuple(np.round(marks, 1).ravel())))
         if self._map_key != key:
             self._map_key = key
-            self.layout.map_image.image = accuracy_map.framed(view.mode, marks)
+            self.layout.map_html.content = accuracy_map.html(view.mode, marks)
         at = accuracy_map.lookup(view.mode, marks[0][0], theta)
         self.layout.map_text.content = readout.map_caption(
             view.mode,
@@ -148,12 +151,16 @@ class Drawing:
 
     def plan_refused(self, message: str) -> None:
         self.layout.plan_text.content = readout.plan_refused_markdown(message)
-        self.layout.plan_image.visible = False
+        self.layout.plan_plot.visible = self.layout.plan_title.visible = False
 
     def plan(self, pv: planning.PlanView) -> None:
         self.layout.plan_text.content = readout.plan_markdown(pv)
-        self.layout.plan_image.image = planning.mga_image(pv)
-        self.layout.plan_image.visible = True
+        plot = planning.mga_plot(pv)
+        self.layout.plan_plot.data = plot.data
+        self.layout.plan_plot.series = plot.series  # type: ignore[assignment]
+        self.layout.plan_plot.axes = plot.axes  # type: ignore[assignment]
+        self.layout.plan_plot.scales = plot.scales  # type: ignore[assignment]
+        self.layout.plan_plot.visible = self.layout.plan_title.visible = True
 
     def plan_staleness(self, p: Params) -> None:
         """Say so above the last plan once the attitudes (or the method) differ from it."""

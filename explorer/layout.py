@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from typing import Any, Protocol
 
-import numpy as np
 import viser
 
 from . import accuracy_map, readout
+from . import plan as planning
 from .controls import Choice, Controls
 from .model import Star
 from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Noise, Params
@@ -105,7 +105,7 @@ class Layout:
             hint="teaching scenarios, each with its explanation below",
         )
         self.preset.on_update(lambda _e: self._handlers.on_preset())
-        self.preset_text = gui.add_markdown(f"*{DEFAULT.name}:* {DEFAULT.text}")
+        self.preset_text = gui.add_markdown(readout.preset_markdown(DEFAULT))
         row = gui.add_button_group("Scenario", (RESET, RELOAD), hint="back to a whole scenario")
         row.on_click(lambda _e: self._handlers.reload(row.value == RESET))
         self.handles["button:reset"] = row
@@ -139,10 +139,24 @@ class Layout:
         self.plan_folder = self.folder("Maneuver plan", visible=False)
         with self.plan_folder:
             self.plan_text = gui.add_markdown("")
-            self.plan_image = gui.add_image(
-                np.full((8, 8, 3), 255, np.uint8),
-                format="png",
-                label="|MGA| along the path, attitude by attitude (CSM blue, LM orange, limit red)",
+            self.plan_title = gui.add_markdown(
+                "**|MGA| along the path**, attitude by attitude: "
+                f"<span style='color:{planning.CSM_INK}'>**CSM** solid blue</span>, "
+                f"<span style='color:{planning.LM_INK}'>**LM** dashed orange</span>, "
+                f"<span style='color:{planning.LIMIT_INK}'>**the limit** red</span> "
+                f"({planning.MAX_MGA_DEG:.0f} deg)",
+                visible=False,
+            )
+            empty = planning.empty_plot()  # the plan's shape: four series
+            self.plan_plot = gui.add_uplot(
+                empty.data,
+                empty.series,  # type: ignore[arg-type]  # uPlot's TypedDicts, as dicts
+                axes=empty.axes,  # type: ignore[arg-type]
+                scales=empty.scales,  # type: ignore[arg-type]
+                legend=empty.legend,  # type: ignore[arg-type]
+                height=planning.PLOT_HEIGHT_PX,
+                padding=planning.PLOT_PADDING,
+                visible=False,
             )
 
     def _method_and_attitudes(self) -> None:
@@ -216,9 +230,7 @@ class Layout:
             reset = gui.add_button("Reset view", hint="put the camera back (arrow keys orbit it)")
             reset.on_click(lambda _event: self._handlers.reset_camera())
         with self.folder("Accuracy map", expand_by_default=False):
-            self.map_image = gui.add_image(
-                accuracy_map.framed(1, []), format="png", label="predicted error, phi by theta"
-            )
+            self.map_html = gui.add_html(accuracy_map.html(1, []))
             self.map_text = gui.add_markdown("computing the map ...")
         with self.folder("Export readings", expand_by_default=False):
             self.button(

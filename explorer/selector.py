@@ -64,7 +64,7 @@ class PresetSelector:
         p = preset(name)
         self.last = name
         self._select(name, CHOICES)
-        self.text.content = f"*{p.name}:* {p.text}"
+        self.text.content = readout.preset_markdown(p)
         self._apply(p.params())
 
     def _select(self, name: str, options: tuple[str, ...]) -> None:

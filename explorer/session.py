@@ -13,14 +13,16 @@ from __future__ import annotations
 import threading
 import time
 
+import numpy as np
 import viser
 
 from solver import DEG
 
-from . import framing, model, readout
+from . import framing, labels, model, readout
 from . import plan as planning
 from .controls import Controls
 from .drawing import Drawing
+from .label_layer import camera_view, default_view
 from .layout import Layout
 from .motion import Motion
 from .params import Method, Params
@@ -31,6 +33,8 @@ from .state import TabState
 from .walkthrough import Kind
 from .worker import Action, Request, Worker
 
+DEFAULT_VIEWPORT = (1280.0, 800.0, 50 * DEG)
+"""Width, height (CSS px) and vertical field of view until the page reports its own."""
 REST_SECONDS = 0.05
 """Quiet time after an update before the predicted error and the accuracy map are drawn."""
 
@@ -58,6 +62,7 @@ class Session:
         self._drawn = threading.Condition()
         self.last_error: str | None = None
         self._viewport: tuple[int, int] | None = None
+        self._camera_pose: object = None
         self.stack = StackScene(scene)
         self.stars = StarsScene(scene)
         self.layout = Layout(gui, self.controls, self.catalog, self)
@@ -83,10 +88,10 @@ class Session:
     preset = property(lambda self: self.layout.preset)
     preset_text = property(lambda self: self.layout.preset_text)
     plan_text = property(lambda self: self.layout.plan_text)
-    plan_image = property(lambda self: self.layout.plan_image)
+    plan_plot = property(lambda self: self.layout.plan_plot)
     star_readout = property(lambda self: self.layout.star_readout)
     map_text = property(lambda self: self.layout.map_text)
-    map_image = property(lambda self: self.layout.map_image)
+    map_html = property(lambda self: self.layout.map_html)
     export_text = property(lambda self: self.layout.export_text)
     attitude_folders = property(lambda self: self.layout.attitude_folders)
     step = property(lambda self: self.state.step)
@@ -125,6 +130,10 @@ class Session:
         if size != self._viewport:
             self._viewport = size
             self.reset_camera()
+        pose = (tuple(np.round(cam.position, 3)), tuple(np.round(cam.look_at, 3)), size)
+        if pose != self._camera_pose:  # the labels follow the camera
+            self._camera_pose = pose
+            self.request()
 
     def walk(self, delta: int | None) -> None:
         """Move the walk-through ``delta`` steps (Next +1, Back -1), or end it (None)."""
@@ -144,13 +153,20 @@ class Session:
             return
         cam = self.client.camera
         frame = framing.STARS if self.state.tab == readout.TAB_STARS else framing.DOCKED
+        width, height, fov = DEFAULT_VIEWPORT
         if cam.update_timestamp != 0.0 and cam.image_width > 0:
-            width, height, fov = cam.image_width, cam.image_height, cam.fov
-        else:
-            width, height, fov = 1280, 800, 50 * DEG
-        position, look_at = framing.camera_pose(frame, width, height, fov)
+            width, height, fov = float(cam.image_width), float(cam.image_height), cam.fov
+        docked = self.state.tab == readout.TAB_DOCKED
+        widest = self.stack.labels.widest() if docked else (0.0, 0.0)
+        position, look_at = framing.camera_pose(frame, width, height, fov, widest)
         cam.position = tuple(position)
         cam.look_at = tuple(look_at)
+        self.request()  # the labels find room for the new camera
+
+    def label_view(self) -> labels.View:
+        """The camera the labels are laid out for: the page's, or the framed default."""
+        cam = None if self.client is None else self.client.camera
+        return camera_view(cam) or default_view(DEFAULT_VIEWPORT, self.stack.labels.widest())
 
     # The worker ------------------------------------------------------------------------------
 
@@ -218,6 +234,7 @@ class Session:
         with self._drawn:
             self.drawn += 1  # the scene and the readout's angles are up to date
             self._drawn.notify_all()
+        self.stack.labels.place(self.label_view())  # then the labels find room on screen
         if action is Action.PLAY and view.eigen is not None:
             self.motion.play(view)
             self.draw.docked(view, p)  # back to the shown attitude, torque state and all

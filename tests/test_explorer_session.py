@@ -267,7 +267,8 @@ def test_presets_apply_whole_scenarios_with_explanations(session, name):
     assert session.params() == p
     text = session.preset_text.content
     assert text.startswith(f"*{name}:*")
-    assert 2 <= text.count(". ") + text.endswith(".") <= 5
+    story = text.split("\n\n")[0]  # the text; a flown preset's table follows
+    assert 2 <= story.count(". ") + story.endswith(".") <= 5
     content = session.readout.content
     assert_readout_matches(session)
     if name.startswith("Poor"):
@@ -288,7 +289,7 @@ def test_presets_apply_whole_scenarios_with_explanations(session, name):
         assert "(Noun 20 order OGA, IGA, MGA): 302.43, 347.78, 008.13" in content
     mis = np.hypot(np.hypot(p.mis_x, p.mis_y), p.mis_z)
     if mis == 0:  # the text must say why the conventional method does well here
-        assert "docked exactly as designed" in content or "nominal" in text
+        assert "with no navigation-base misalignment" in content
     # Moving a control afterwards makes the scenario custom again.
     session.handles["iga1"].value = 21.0
     assert session.wait_idle()
@@ -434,18 +435,26 @@ def test_predicted_error_is_shown_next_to_the_torquing_angles(session):
 
 
 def test_accuracy_map_marks_the_current_geometry(session):
+    import base64
+    import io
+
+    from PIL import Image
+
     from explorer import accuracy_map
     from solver import study
 
-    framed = np.asarray(session.map_image.image)
+    content = session.map_html.content
+    src = re.search(r'src="data:image/png;base64,([^"]+)"', content)
+    assert src, content[:200]
+    img = np.asarray(Image.open(io.BytesIO(base64.b64decode(src[1]))).convert("RGB"))
     n = len(accuracy_map.ANGLES_DEG) * accuracy_map.PIXELS
-    top, left = accuracy_map.TOP, accuracy_map.LEFT
-    img = framed[top : top + n, left : left + n]
-    # Axes, ticks and a colour scale around the map: dark ink in the margins.
-    assert (framed[top + n + 1 :, left:] < 60).all(axis=-1).sum() > 50  # theta ticks, label
-    assert (framed[:, :left] < 60).all(axis=-1).sum() > 50  # phi ticks, label
-    bar = framed[top : top + n, left + n + 12 : left + n + 24]
-    np.testing.assert_array_equal(bar[0, 0], accuracy_map._colours(np.array([3000.0]))[0])
+    assert img.shape == (n, n, 3)
+    # Axes, ticks and a colour scale around the map, as text of the page.
+    text = re.sub(r"<[^>]+>", " ", content)
+    for word in ("theta, deg", "phi, deg", "arcsec", *map(str, accuracy_map.TICKS_DEG)):
+        assert word in text, word
+    assert all(str(v) in text for v in accuracy_map.BAR_TICKS_ARCSEC)
+    assert "linear-gradient(" in content
     # The marker: white at its centre, where the base map has no white.
     base = accuracy_map.base_image(1)
     assert not (base == 255).all(axis=-1).any()
