@@ -131,7 +131,7 @@ def _lsq(view: DockedView, step: Step, head: str) -> str:
         [
             head + f"Torque the LM platform, in this order: {angles_line(s.torquing)}. It lands "
             f"{view.residual_eigen:.1f} arcsec from the desired platform (teal triad on the "
-            "dark grey one).",
+            "black dashed one).",
             "",
             f"Mode 1 on attitudes 1-3 alone would leave it {_arcsec(view.residual_mode1)} "
             f"off; the conventional transfer {_arcsec(view.residual_conventional)} (pink "
@@ -202,7 +202,7 @@ def _conventional(view: DockedView, step: Step, head: str) -> str:
         [
             head + f"Torque the LM platform, in this order: {angles_line(t)}. It lands "
             f"{view.residual_conventional:.1f} arcsec from the desired platform (pink triad; "
-            "the dark grey one is the desired platform): off by the docking misalignment "
+            "the black dashed one is the desired platform): off by the docking misalignment "
             "D did not know.",
             "",
             f"The eigen vector method would have left it {eig} off (teal triad): "
