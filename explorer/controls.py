@@ -18,11 +18,12 @@ from typing import Any
 import viser
 
 from . import readout
-from .params import SPECS, Params, Spec
+from .params import SPECS, STAR_KEYS, Params, Spec
 
-VIEW_KEYS = frozenset({"attitude", "show_nb", "exaggeration"})
+VIEW_KEYS = frozenset({"attitude", "show_nb", "exaggeration", "closeup"})
 """Keys that change only what is drawn, not the scenario."""
-PHYSICS_KEYS = tuple(k for k in asdict(Params()) if k not in VIEW_KEYS | {"extra"})
+PHYSICS_KEYS = tuple(k for k in asdict(Params()) if k not in VIEW_KEYS | set(STAR_KEYS) | {"extra"})
+"""Keys of the docked scenario (the two-star tab's are :data:`~explorer.params.STAR_KEYS`)."""
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,14 @@ class Method(Enum):
     LSQ = "Least squares (k attitudes)"
 
 
+class Misidentified(Enum):
+    """Which entered star the crew actually sighted another star for.  The value is the label."""
+
+    NONE = "none"
+    STAR1 = "star 1"
+    STAR2 = "star 2"
+
+
 NOISE_MODES = tuple(Noise)
 MAX_ATTITUDES = 6
 """Attitudes the explorer can simulate (least squares uses 3 to 6 of them)."""
@@ -196,6 +204,13 @@ class Params:
     smis_y: float = -0.25
     smis_z: float = 0.1
     ssigma: float = 5.0
+    star_seed: int = 1
+    """The sighting noise's own seed ("New sighting sample"), apart from the readings' seed."""
+    misidentified: Misidentified = Misidentified.NONE
+    actual_star: int = 2
+    """The catalogue star the crew really sighted for the misidentified one (an index)."""
+    closeup: bool = False
+    """View > IMU close-up: the docked tab shows both IMUs as gimbals instead of the stack."""
     extra: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
     def csm_gimbals_deg(self, k: int = 3) -> list[list[float]]:
@@ -218,5 +233,18 @@ class Params:
     def with_(self, **changes: Any) -> Params:
         return replace(self, **changes)
 
+
+STAR_KEYS = (
+    "star1",
+    "star2",
+    "smis_x",
+    "smis_y",
+    "smis_z",
+    "ssigma",
+    "star_seed",
+    "misidentified",
+    "actual_star",
+)
+"""The two-star tab's own scenario: none of the docked tab's values change it."""
 
 PARAM_NAMES = tuple(f.name for f in fields(Params) if f.name != "extra")

@@ -436,18 +436,47 @@ def _n20(g: FloatArray) -> str:
     return f"{oga % 360:06.2f}, {iga % 360:06.2f}, {mga % 360:06.2f}"
 
 
+def star_check_line(view: StarView) -> str:
+    """The star angle difference check with its tolerance, and whether it passes."""
+    check = view.check
+    assert check is not None
+    verdict = (
+        "**pass**"
+        if check.passed
+        else "**FAIL**: a mark is bad or a star was misidentified; the crew marks again "
+        "instead of torquing"
+    )
+    return (
+        f"**Star angle check:** sighted {check.sighted / DEG:.4f} deg, catalogue "
+        f"{check.catalogue / DEG:.4f} deg, difference {check.difference / DEG:+.4f} deg, "
+        f"tolerance {check.tolerance / DEG:.4f} deg: {verdict}."
+    )
+
+
 def star_markdown(view: StarView, *, torqued: bool = False) -> str:
     """The readout of the two-star tab."""
     s1, s2 = view.stars
+    wrong = view.misidentified
     lines = [
         f"**Two-star torquing angles** ({s1.code} {s1.name}, {s2.code} {s2.name})",
         "",
+    ]
+    if wrong is not None:
+        really = view.really_sighted[wrong]
+        entered = view.stars[wrong]
+        lines += [
+            f"**Misidentified:** for star {wrong + 1} the crew entered {entered.code} "
+            f"{entered.name} but sighted {really.code} {really.name}.",
+            "",
+        ]
+    name = "1972 method, unchecked" if wrong is not None else "1972 method"
+    lines += [
         "| | X (OT), deg | Y (IN), deg | Z (MI), deg |",
         "|:--|--:|--:|--:|",
     ]
     if view.solution is not None:
         t = view.solution.torquing
-        lines.append(f"| 1972 method | {_deg(t[0])} | {_deg(t[1])} | {_deg(t[2])} |")
+        lines.append(f"| {name} | {_deg(t[0])} | {_deg(t[1])} | {_deg(t[2])} |")
     lines.append(
         f"| True | {_deg(view.truth[0])} | {_deg(view.truth[1])} | {_deg(view.truth[2])} |"
     )
@@ -456,15 +485,27 @@ def star_markdown(view: StarView, *, torqued: bool = False) -> str:
         lines.append(f"**Refused:** {_escape(view.error or '')}")
         return "\n".join(lines)
     sol = view.solution
-    diff = float(sol.star_angle_present - sol.star_angle_reference) / DEG
+    assert view.residual is not None
+    lines += [star_check_line(view), ""]
+    if wrong is not None:
+        lines += [
+            f"**If nobody checked:** torquing by these angles would leave the platform "
+            f"{view.residual:.0f} arcsec ({view.residual / 3600:.2f} deg) from the desired one.",
+        ]
+    else:
+        lines.append(f"Residual after torquing: {view.residual:.2f} arcsec.")
     lines += [
-        f"Star angle: sighted {float(sol.star_angle_present) / DEG:.4f} deg, catalogue "
-        f"{float(sol.star_angle_reference) / DEG:.4f} deg, difference {diff:+.4f} deg.",
-        "",
-        f"Residual after torquing: {view.residual:.2f} arcsec.",
         "",
         "**Present platform shown:** "
-        + ("torqued by the 1972 solution." if torqued else "before torquing (press *Torque*)."),
+        + (
+            (
+                "torqued by the unchecked solution."
+                if wrong is not None
+                else "torqued by the 1972 solution."
+            )
+            if torqued
+            else "before torquing (press *Torque*)."
+        ),
         "",
         "**Warnings:** " + ("none" if not sol.warnings else ""),
     ]

@@ -1,0 +1,168 @@
+"""An IMU as its gimbals, computed: the rings' rotations, their axes, the close-up's layout.
+
+No viser here.  The README's conventions (1969 eq 1): ``SMNB = Q3(OGA) Q2(MGA) Q1(IGA)``
+maps stable-member (SM) coordinates to navigation-base (NB) coordinates.  Read as a chain
+of bodies from the vehicle inwards:
+
+- the **outer** gimbal turns in the case (the NB) about the NB's X axis, by OGA:
+  ``v_NB = Q3(OGA) v_outer``;
+- the **middle** gimbal turns in the outer one about the outer's Z axis, by MGA:
+  ``v_outer = Q2(MGA) v_middle``;
+- the **inner** gimbal, which carries the stable member, turns in the middle one about
+  the middle's Y axis, by IGA: ``v_middle = Q1(IGA) v_SM``.
+
+Each factor is a ring's rotation relative to its parent (child-to-parent, as a scene
+node's orientation is), so the rings composed give SMNB, and the case turned by the
+vehicle's attitude (``B^T``) leaves the stable member at ``REFSMMAT^T``, still in space.
+At |MGA| = 90 deg the inner axis (middle Y) lies along the outer axis (NB X): gimbal lock.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+import numpy.typing as npt
+
+from solver.eigen import GIMBAL_LOCK_WARN
+from solver.gimbals import q1, q2, q3
+from solver.units import DEG
+
+FloatArray = npt.NDArray[np.float64]
+
+COARSE_ALIGN_MGA = 85.0 * DEG
+"""|MGA| above which the Apollo computer forced a coarse align (the gauge's red mark)."""
+MGA_MARKS = (GIMBAL_LOCK_WARN, COARSE_ALIGN_MGA)
+"""The gauge's marks: the GIMBAL LOCK light (70 deg) and the forced coarse align (85 deg)."""
+
+
+class Ring(Enum):
+    """A gimbal ring; the value is its label.  Ordered from the case inwards."""
+
+    OUTER = "outer"
+    MIDDLE = "middle"
+    INNER = "inner"
+
+
+RING_AXIS = {Ring.OUTER: 0, Ring.MIDDLE: 2, Ring.INNER: 1}
+"""The axis (0 X, 1 Y, 2 Z) each ring turns about, in its parent's (and its own) frame."""
+RING_ANGLE = {Ring.OUTER: "OGA", Ring.MIDDLE: "MGA", Ring.INNER: "IGA"}
+_INDEX = {Ring.INNER: 0, Ring.MIDDLE: 1, Ring.OUTER: 2}  # position in (IGA, MGA, OGA)
+
+
+@dataclass(frozen=True)
+class GimbalPose:
+    """One IMU at one attitude.  ``case``: NB-to-world (``B^T``); ``local``: each ring's
+    child-to-parent rotation; ``gimbals``: (IGA, MGA, OGA) radians."""
+
+    case: FloatArray
+    local: dict[Ring, FloatArray]
+    gimbals: FloatArray
+
+    def world(self, ring: Ring) -> FloatArray:
+        """The ring's frame-to-world rotation: the case, then each ring down to ``ring``."""
+        m = self.case
+        for r in Ring:
+            m = m @ self.local[r]
+            if r is ring:
+                return m
+        raise AssertionError(ring)
+
+    def axis(self, ring: Ring) -> FloatArray:
+        """The world direction of the axis the ring turns about (its bearings)."""
+        return self.world(ring)[:, RING_AXIS[ring]]
+
+    def angle(self, ring: Ring) -> float:
+        return float(self.gimbals[_INDEX[ring]])
+
+    @property
+    def mga(self) -> float:
+        return float(self.gimbals[1])
+
+
+def gimbal_pose(attitude: FloatArray, gimbals: FloatArray) -> GimbalPose:
+    """The pose of an IMU whose vehicle is at ``attitude`` (inertial-to-NB, ``B``) and whose
+    CDUs read ``gimbals`` (IGA, MGA, OGA) radians."""
+    g = np.asarray(gimbals, dtype=np.float64)
+    return GimbalPose(
+        case=np.asarray(attitude, dtype=np.float64).T,
+        local={Ring.OUTER: q3(g[2]), Ring.MIDDLE: q2(g[1]), Ring.INNER: q1(g[0])},
+        gimbals=g,
+    )
+
+
+def lock_angle(pose: GimbalPose) -> float:
+    """Angle between the inner and the outer axis as lines (0 at gimbal lock), radians:
+    90 deg - |MGA|."""
+    c = abs(float(pose.axis(Ring.INNER) @ pose.axis(Ring.OUTER)))
+    return math.acos(min(c, 1.0))
+
+
+# The close-up's layout --------------------------------------------------------------------
+
+TILT = 40.0 * DEG
+"""The close-up camera looks this far off the normal of the inner-outer axes' plane, so that
+no ring is seen edge-on, while the angle between those axes stays near its true size."""
+MAX_ELEVATION = 0.75
+"""Largest |z| of the close-up's view direction (the orbit controls keep +Z up)."""
+SPACING = 4.6
+"""Distance between the two IMUs' centres in the close-up, m."""
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Where the close-up puts the two IMUs and looks from: unit ``direction`` the camera
+    looks along, screen ``right`` and ``up``, each IMU's centre (CSM, LM)."""
+
+    direction: FloatArray
+    right: FloatArray
+    up: FloatArray
+    centers: tuple[FloatArray, FloatArray]
+
+
+def _unit(v: FloatArray) -> FloatArray:
+    return v / np.linalg.norm(v)
+
+
+def layout(pose: GimbalPose) -> Layout:
+    """A view of ``pose`` (the CSM's) that shows its inner and outer axes side by side.
+
+    With a nominal docking the LM's outer axis is antiparallel to the CSM's and its inner
+    axis (on a nearly common platform) parallel, so the same view serves both IMUs.
+    """
+    outer, inner = pose.axis(Ring.OUTER), pose.axis(Ring.INNER)
+    normal = np.cross(outer, inner)
+    if np.linalg.norm(normal) < 1e-6:  # exactly locked: any normal to the common axis
+        normal = np.cross(outer, [0.0, 0.0, 1.0] if abs(outer[2]) < 0.9 else [1.0, 0.0, 0.0])
+    normal = _unit(normal)
+    bisector = _unit(outer + inner if outer @ inner >= 0 else outer - inner)
+    side = np.cross(normal, bisector)  # in the plane, across the bisector
+    best = None
+    for n in (normal, -normal):
+        for s in (side, -side):
+            d = -(math.cos(TILT) * n + math.sin(TILT) * s)
+            if best is None or d[2] < best[2]:  # from above where possible
+                best = d
+    assert best is not None
+    d = best
+    if abs(d[2]) > MAX_ELEVATION:
+        h = math.sqrt(1.0 - MAX_ELEVATION**2) / max(math.hypot(d[0], d[1]), 1e-9)
+        d = np.array([d[0] * h, d[1] * h, math.copysign(MAX_ELEVATION, d[2])])
+        if abs(d[0]) + abs(d[1]) < 1e-9:
+            d = np.array([math.sqrt(1.0 - MAX_ELEVATION**2), 0.0, -MAX_ELEVATION])
+    d = _unit(d)
+    right = _unit(np.cross(d, [0.0, 0.0, 1.0]))
+    up = np.cross(right, d)
+    half = 0.5 * SPACING * right
+    return Layout(direction=d, right=right, up=up, centers=(-half, half))
+
+
+def screen_angle(layout_: Layout, a: FloatArray, b: FloatArray) -> float:
+    """Angle between the lines along ``a`` and ``b`` as the close-up camera sees them
+    (projected onto its screen), radians in [0, pi/2]."""
+    pa = np.array([a @ layout_.right, a @ layout_.up])
+    pb = np.array([b @ layout_.right, b @ layout_.up])
+    c = abs(float(pa @ pb)) / float(np.linalg.norm(pa) * np.linalg.norm(pb))
+    return math.acos(min(c, 1.0))

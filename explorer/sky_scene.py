@@ -1,0 +1,207 @@
+"""The two-star tab's scene: the platform at the centre of a celestial sphere of named stars.
+
+- ``/stars/sky``: the catalogue's stars as points on the sphere (world = inertial, so each
+  at its catalogue unit vector), each named, and the equator and two meridians, faint;
+- ``/stars/entered/1``, ``/2``: the two stars the crew entered, highlighted; ``/stars/really``
+  the star really sighted when one is misidentified (red);
+- ``/stars/catalog/1``, ``/2``: the catalogue lines of sight to the entered stars (deep blue);
+- ``/stars/sighted/1``, ``/2``: the sightings (orange), drawn as read on the desired platform
+  and turned with the platform when it is torqued (:func:`explorer.sky.sighting_directions`);
+- ``/stars/present``, ``/stars/desired``: the platforms; the present one's error, like the
+  sightings', drawn exaggerated, which the caption ``/stars/exaggeration`` says.
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import viser
+
+from .model import Star, StarView
+from .scene import (
+    CATALOG_LINE,
+    DESIRED,
+    SIGHTED_LINE,
+    _Poser,
+    _solid_triad,
+    exaggerated,
+    exaggerated_axis,
+    wxyz_along,
+    wxyz_of,
+)
+from .sky import SKY_RADIUS, catalogue_directions, sighting_directions, star_points
+
+FloatArray = npt.NDArray[np.float64]
+
+SKY_STAR = (60, 70, 110)  # slate: a catalogue star
+SKY_CIRCLE = (190, 195, 215)  # pale: equator and meridians
+ENTERED_STAR = (250, 190, 0)  # gold: a star the crew entered
+REALLY_SIGHTED = (220, 20, 40)  # red: the star sighted instead of an entered one
+SIGHTED_LENGTH = 0.97 * SKY_RADIUS
+"""The sightings stop just short of the sphere, so that the catalogue star stays visible."""
+
+
+class Sky(Enum):
+    """The sky's nodes that the readout or the tests name."""
+
+    ROOT = "/stars"
+    POINTS = "/stars/sky/points"
+    REALLY = "/stars/really"
+    CAPTION = "/stars/exaggeration"
+
+
+def _circle(normal: FloatArray, n: int = 96) -> FloatArray:
+    """(n, 2, 3) segments of a great circle of the sky with unit ``normal``."""
+    a = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
+    a /= np.linalg.norm(a)
+    b = np.cross(normal, a)
+    t = np.linspace(0.0, 2 * np.pi, n + 1)
+    p = SKY_RADIUS * (np.outer(np.cos(t), a) + np.outer(np.sin(t), b))
+    return np.stack([p[:-1], p[1:]], axis=1)
+
+
+class SkyScene:
+    """Scene nodes of the two-star tab and the poses that show a :class:`StarView`.
+
+    Its own root (``/stars``) at the origin, hidden while the docked tab is shown.
+    """
+
+    def __init__(self, scene: viser.SceneApi, catalog: list[Star]) -> None:
+        self.root = scene.add_frame(Sky.ROOT.value, show_axes=False, visible=False)
+        self.catalog = catalog
+        self.points = star_points(catalog)
+        circles = np.concatenate([_circle(np.array(n, float)) for n in np.eye(3)])
+        scene.add_line_segments(
+            "/stars/sky/circles", circles, SKY_CIRCLE, thickness=1.5, thickness_units="screen"
+        )
+        self.cloud = scene.add_point_cloud(
+            Sky.POINTS.value,
+            self.points,
+            SKY_STAR,
+            point_size=0.16,
+            point_shape="circle",
+            point_shading="flat",
+            precision="float32",
+        )
+        self.star_labels = [
+            scene.add_label(
+                f"/stars/sky/name/{i + 1}",
+                star.name,
+                position=tuple(p * 1.02),
+                font_screen_scale=0.8,
+                anchor="bottom-left",
+            )
+            for i, (star, p) in enumerate(zip(catalog, self.points, strict=True))
+        ]
+        self.present = scene.add_frame("/stars/present", axes_length=2.6, axes_radius=0.07)
+        self.present_label = scene.add_label(
+            "/stars/present/label", "present platform", position=(0.0, 0.0, 2.9)
+        )
+        self.desired, _ = _solid_triad(
+            scene, "/stars/desired", 3.2, DESIRED, "desired platform", (3.4, 0.0, -0.5)
+        )
+        self.entered: list[Any] = []
+        self.entered_labels: list[Any] = []
+        self.catalog_lines: list[Any] = []
+        self.sighted: list[Any] = []
+        self.sighted_labels: list[Any] = []
+        for i in (1, 2):
+            self.entered.append(
+                scene.add_icosphere(f"/stars/entered/{i}", 0.3, ENTERED_STAR, subdivisions=2)
+            )
+            self.entered_labels.append(
+                scene.add_label(
+                    f"/stars/entered/{i}/label", "", position=(0.0, 0.0, 0.45), anchor="bottom-left"
+                )
+            )
+            line = scene.add_frame(f"/stars/catalog/{i}", show_axes=False)
+            scene.add_arrows(
+                f"/stars/catalog/{i}/arrow",
+                np.array([[[0, 0, 0], [SKY_RADIUS - 0.3, 0, 0]]]),
+                np.array(CATALOG_LINE, np.uint8),
+                shaft_radius=0.05,
+                head_radius=0.16,
+                head_length=0.5,
+            )
+            self.catalog_lines.append(line)
+            seen = scene.add_frame(f"/stars/sighted/{i}", show_axes=False)
+            scene.add_arrows(
+                f"/stars/sighted/{i}/arrow",
+                np.array([[[0, 0, 0], [SIGHTED_LENGTH, 0, 0]]]),
+                np.array(SIGHTED_LINE, np.uint8),
+                shaft_radius=0.04,
+                head_radius=0.13,
+                head_length=0.45,
+            )
+            self.sighted_labels.append(
+                scene.add_label(
+                    f"/stars/sighted/{i}/label",
+                    f"star {i} as sighted",
+                    position=(0.55 * SKY_RADIUS, 0.0, -0.3),
+                    anchor="top-left",
+                )
+            )
+            self.sighted.append(seen)
+        self.really = scene.add_icosphere(
+            Sky.REALLY.value, 0.34, REALLY_SIGHTED, subdivisions=2, visible=False
+        )
+        self.really_label = scene.add_label(
+            f"{Sky.REALLY.value}/label", "", position=(0.0, 0.0, -0.45), anchor="top-left"
+        )
+        self.caption = scene.add_label(
+            Sky.CAPTION.value, "", position=(0.0, 0.0, -3.2), anchor="top-center"
+        )
+        self.poser = {
+            "present": _Poser(self.present),
+            **{f"sighted{i}": _Poser(n) for i, n in enumerate(self.sighted)},
+        }
+        self._view: StarView | None = None
+        self._exaggeration = 1.0
+
+    def show(self, view: StarView, exaggeration: float, platform: FloatArray | None = None) -> None:
+        """Pose the sky for ``view``; ``platform`` is the present platform as it now is (the
+        torqued one after *Torque*; default: as sighted)."""
+        self._view, self._exaggeration = view, exaggeration
+        self.desired.wxyz = wxyz_of(view.refsmmat_desired.T)
+        for i, (star, direction) in enumerate(
+            zip(view.stars, catalogue_directions(view), strict=True)
+        ):
+            self.entered[i].position = tuple(SKY_RADIUS * direction)
+            self.entered_labels[i].text = f"star {i + 1}: {star.code} {star.name}"
+            self.catalog_lines[i].wxyz = wxyz_along(direction)
+        wrong = view.misidentified
+        self.really.visible = wrong is not None
+        self.really_label.visible = wrong is not None
+        if wrong is not None:
+            actual = view.really_sighted[wrong]
+            self.really.position = tuple(SKY_RADIUS * actual.vector / np.linalg.norm(actual.vector))
+            self.really_label.text = f"star {wrong + 1} really sighted: {actual.code} {actual.name}"
+        for i in range(2):
+            self.sighted_labels[i].text = (
+                f"star {i + 1} as sighted (really {view.really_sighted[i].name})"
+                if wrong == i
+                else f"star {i + 1} as sighted"
+            )
+        self.caption.text = (
+            "platform error and sightings drawn at true size"
+            if exaggeration == 1
+            else f"platform error and sightings' error drawn x{exaggeration:g}"
+        )
+        self.pose_present(view.refsmmat_present if platform is None else platform)
+
+    def pose_present(self, refsmmat: FloatArray) -> None:
+        """Turn the present platform to ``refsmmat`` and the sightings with it (exaggerated
+        like the docked tab's errors); the torquing animation calls this frame by frame."""
+        view, k = self._view, self._exaggeration
+        if view is None:
+            return
+        des = view.refsmmat_desired
+        self.poser["present"].wxyz(wxyz_of(exaggerated(refsmmat, des, k)[0].T))
+        # Each sighting's error is shown against the star really sighted (a misidentified
+        # sighting runs to that star, not to the entered star's catalogue line).
+        really = np.stack([s.vector for s in view.really_sighted])
+        for i, seen in enumerate(sighting_directions(view, refsmmat)):
+            self.poser[f"sighted{i}"].wxyz(wxyz_along(exaggerated_axis(really[i], seen, k)))

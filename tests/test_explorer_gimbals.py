@@ -1,0 +1,116 @@
+"""The IMU close-up's gimbals against an independent rotation library (scipy) and the simulator.
+
+The README's conventions: SMNB = Q3(OGA) Q2(MGA) Q1(IGA) maps SM to NB and equals scipy's
+``Rotation.from_euler('YZX', [IGA, MGA, OGA]).as_matrix().T``; so the outer ring turns in
+the case about X, the middle in the outer about Z, the inner (with the stable member) in
+the middle about Y, each by minus its angle as an active rotation of the child.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from explorer_oracle import quat_matrix
+from scipy.spatial.transform import Rotation
+
+from explorer import model
+from explorer.gimbal_rings import Ring, gimbal_pose, layout, lock_angle, screen_angle
+from explorer.gimbal_scene import GimbalScene, Imu
+from explorer.presets import preset
+from solver import DEG
+from solver import simulate as sim
+
+AXIS = {Ring.OUTER: "x", Ring.MIDDLE: "z", Ring.INNER: "y"}
+ANGLE = {Ring.INNER: 0, Ring.MIDDLE: 1, Ring.OUTER: 2}
+
+
+def random_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(B, gimbals, REFSMMAT): a random platform and vehicle, the gimbals read by the simulator."""
+    refsmmat = Rotation.random(random_state=int(rng.integers(1 << 31))).as_matrix()
+    b = Rotation.random(random_state=int(rng.integers(1 << 31))).as_matrix()
+    gimbals = sim.gimbal_angles(b @ refsmmat.T)  # SMNB = B REFSMMAT^T
+    return b, gimbals, refsmmat
+
+
+def test_each_ring_turns_about_its_own_axis_by_its_angle(rng):
+    for _ in range(50):
+        b, g, _ = random_case(rng)
+        pose = gimbal_pose(b, g)
+        for ring in Ring:
+            want = Rotation.from_euler(AXIS[ring], -g[ANGLE[ring]]).as_matrix()
+            np.testing.assert_allclose(pose.local[ring], want, atol=1e-12)
+
+
+def test_the_rings_composed_are_smnb_and_leave_the_stable_member_in_space(rng):
+    for _ in range(50):
+        b, g, refsmmat = random_case(rng)
+        pose = gimbal_pose(b, g)
+        composed = pose.local[Ring.OUTER] @ pose.local[Ring.MIDDLE] @ pose.local[Ring.INNER]
+        scipy_smnb = Rotation.from_euler("YZX", g).as_matrix().T
+        np.testing.assert_allclose(composed, scipy_smnb, atol=1e-12)
+        np.testing.assert_allclose(pose.world(Ring.INNER), refsmmat.T, atol=1e-9)
+        np.testing.assert_allclose(pose.axis(Ring.OUTER), b[0], atol=1e-12)  # NB X in space
+        np.testing.assert_allclose(pose.axis(Ring.INNER), refsmmat[1], atol=1e-9)  # SM Y
+        assert lock_angle(pose) == pytest.approx(math.pi / 2 - abs(g[1]), abs=1e-9)
+
+
+def test_the_close_up_scene_is_posed_as_scipy_says(server, rng):
+    """The scene's nodes, read back from viser's handles, compose to SMNB (scipy)."""
+    scene = GimbalScene(server.scene)
+    cases = {imu: random_case(rng) for imu in Imu}
+    poses = {imu: gimbal_pose(b, g) for imu, (b, g, _) in cases.items()}
+    scene.place(layout(poses[Imu.CSM]))
+    scene.show(poses, attitude=1)
+    for imu, (b, g, refsmmat) in cases.items():
+        nodes = scene.imus[imu]
+        case = quat_matrix(np.asarray(nodes.case.wxyz))
+        rings = [quat_matrix(np.asarray(nodes.rings[r].wxyz)) for r in Ring]
+        np.testing.assert_allclose(case, b.T, atol=1e-9)
+        np.testing.assert_allclose(
+            rings[0] @ rings[1] @ rings[2], Rotation.from_euler("YZX", g).as_matrix().T, atol=1e-9
+        )
+        np.testing.assert_allclose(case @ rings[0] @ rings[1] @ rings[2], refsmmat.T, atol=1e-9)
+        for ring in Ring:
+            text = nodes.labels[ring].text
+            angle = {Ring.INNER: "IGA", Ring.MIDDLE: "MGA", Ring.OUTER: "OGA"}[ring]
+            assert text == f"{ring.value} gimbal: {angle} {g[ANGLE[ring]] / DEG:.1f} deg"
+        assert f"|MGA| {abs(g[1]) / DEG:.1f} deg" in nodes.gauge_label.text
+
+
+def test_gauge_names_the_gimbal_lock_light_and_the_coarse_align(server):
+    scene = GimbalScene(server.scene)
+    states = {}
+    for mga in (10.0, 75.0, 87.0):
+        g = np.array([0.3, mga * DEG, 0.2])
+        pose = gimbal_pose(np.eye(3), g)
+        scene.show({Imu.CSM: pose, Imu.LM: pose}, attitude=1)
+        states[mga] = scene.imus[Imu.CSM].gauge_label.text
+    assert states[10.0].endswith(": ok")
+    assert states[75.0].endswith("GIMBAL LOCK light")
+    assert states[87.0].endswith("forced coarse align")
+
+
+def test_gimbal_lock_preset_view_shows_inner_and_outer_axes_nearly_aligned():
+    """The close-up's camera (its layout) sees both IMUs' inner and outer axes within 20 deg
+    of each other on screen at the preset's attitude (|MGA| 75 deg), where the nominal
+    preset shows them far apart."""
+    angles = {}
+    for name in ("Gimbal lock danger", "Nominal docked alignment"):
+        p = preset(name).params()
+        r = model.docked_view(p).readings
+        j = p.attitude - 1
+        poses = [
+            gimbal_pose(r.csm_attitudes[j], r.csm_gimbals[j]),
+            gimbal_pose(r.lm_attitudes[j], r.lm_gimbals[j]),
+        ]
+        lay = layout(poses[0])
+        angles[name] = [
+            screen_angle(lay, q.axis(Ring.INNER), q.axis(Ring.OUTER)) / DEG for q in poses
+        ]
+        # The camera looks down, and the two IMUs sit side by side across the screen.
+        assert lay.direction[2] < 0
+        np.testing.assert_allclose(lay.centers[1] - lay.centers[0], 4.6 * lay.right, atol=1e-12)
+    assert max(angles["Gimbal lock danger"]) < 20.0, angles
+    assert min(angles["Nominal docked alignment"]) > 45.0, angles
