@@ -37,17 +37,22 @@ STARS = Frame((0.0, 0.0, 0.0), 8.0)
 
 
 def camera_pose(
-    frame: Frame, width_px: float, height_px: float, fov_rad: float
+    frame: Frame,
+    width_px: float,
+    height_px: float,
+    fov_rad: float,
+    direction: FloatArray = VIEW_DIRECTION,
 ) -> tuple[FloatArray, FloatArray]:
     """(position, look_at) for a camera of vertical field of view ``fov_rad`` showing the
-    whole of ``frame`` in the part of a ``width_px`` x ``height_px`` viewport left of the panel."""
+    whole of ``frame`` in the part of a ``width_px`` x ``height_px`` viewport left of the panel,
+    looking along unit ``direction`` (the IMU close-up picks its own)."""
     panel = PANEL_PX if width_px >= NARROW_PX else 0.0
     free = max(width_px - panel, 0.3 * width_px)
     tan_v = math.tan(fov_rad / 2)
     tan_h = tan_v * free / height_px  # half-width of the free area, as a tangent
     half = math.atan(min(tan_v, tan_h))
     distance = frame.radius / math.sin(half)
-    d = VIEW_DIRECTION
+    d = np.asarray(direction, dtype=np.float64)
     right = np.cross(d, [0.0, 0.0, 1.0])
     right /= np.linalg.norm(right)
     # The free area's centre is panel/2 px left of the screen's: move the camera right.

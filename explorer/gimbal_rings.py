@@ -48,6 +48,8 @@ class Ring(Enum):
 
 RING_AXIS = {Ring.OUTER: 0, Ring.MIDDLE: 2, Ring.INNER: 1}
 """The axis (0 X, 1 Y, 2 Z) each ring turns about, in its parent's (and its own) frame."""
+NORMAL_OF_OUTER = 1
+"""The outer ring lies in its frame's X-Z plane (its bearings on X, the middle ring's on Z)."""
 RING_ANGLE = {Ring.OUTER: "OGA", Ring.MIDDLE: "MGA", Ring.INNER: "IGA"}
 _INDEX = {Ring.INNER: 0, Ring.MIDDLE: 1, Ring.OUTER: 2}  # position in (IGA, MGA, OGA)
 
@@ -102,9 +104,12 @@ def lock_angle(pose: GimbalPose) -> float:
 
 # The close-up's layout --------------------------------------------------------------------
 
-TILT = 40.0 * DEG
-"""The close-up camera looks this far off the normal of the inner-outer axes' plane, so that
-no ring is seen edge-on, while the angle between those axes stays near its true size."""
+TILTS = (25.0 * DEG, 45.0 * DEG)
+"""The close-up camera looks this far off the outer ring's normal, turned about the outer
+axis: the outer and inner axes stay across the screen at their true angle, and the middle
+ring is not seen edge-on."""
+ELEVATION = -0.45
+"""The z of the view direction the close-up prefers (looking down about 27 deg)."""
 MAX_ELEVATION = 0.75
 """Largest |z| of the close-up's view direction (the orbit controls keep +Z up)."""
 SPACING = 4.6
@@ -127,36 +132,51 @@ def _unit(v: FloatArray) -> FloatArray:
 
 
 def layout(pose: GimbalPose) -> Layout:
-    """A view of ``pose`` (the CSM's) that shows its inner and outer axes side by side.
+    """A view of ``pose`` (the CSM's) that shows its inner and outer axes across the screen.
 
-    With a nominal docking the LM's outer axis is antiparallel to the CSM's and its inner
-    axis (on a nearly common platform) parallel, so the same view serves both IMUs.
+    The camera looks at the outer ring's face, turned about the outer axis by one of
+    :data:`TILTS` towards the side that looks down about as steeply as :data:`ELEVATION`.
+    Near gimbal lock the inner axis lies in the outer ring's plane too, so the two axes are
+    seen nearly at their true (small) angle.  With a nominal docking the LM's outer axis is
+    antiparallel to the CSM's and its inner axis (on a nearly common platform) parallel, so
+    the same view serves both IMUs.
     """
-    outer, inner = pose.axis(Ring.OUTER), pose.axis(Ring.INNER)
-    normal = np.cross(outer, inner)
-    if np.linalg.norm(normal) < 1e-6:  # exactly locked: any normal to the common axis
-        normal = np.cross(outer, [0.0, 0.0, 1.0] if abs(outer[2]) < 0.9 else [1.0, 0.0, 0.0])
-    normal = _unit(normal)
-    bisector = _unit(outer + inner if outer @ inner >= 0 else outer - inner)
-    side = np.cross(normal, bisector)  # in the plane, across the bisector
-    best = None
-    for n in (normal, -normal):
-        for s in (side, -side):
-            d = -(math.cos(TILT) * n + math.sin(TILT) * s)
-            if best is None or d[2] < best[2]:  # from above where possible
-                best = d
-    assert best is not None
-    d = best
+    outer = pose.axis(Ring.OUTER)
+    normal = pose.world(Ring.OUTER)[:, NORMAL_OF_OUTER]  # the outer ring's plane is X-Z
+    side = np.cross(outer, normal)
+    candidates = [
+        -(math.cos(t) * n + math.sin(t) * s)
+        for n in (normal, -normal)
+        for t in TILTS
+        for s in (side, -side)
+    ]
+    d = min(candidates, key=lambda c: abs(float(c[2]) - ELEVATION))
     if abs(d[2]) > MAX_ELEVATION:
         h = math.sqrt(1.0 - MAX_ELEVATION**2) / max(math.hypot(d[0], d[1]), 1e-9)
         d = np.array([d[0] * h, d[1] * h, math.copysign(MAX_ELEVATION, d[2])])
-        if abs(d[0]) + abs(d[1]) < 1e-9:
-            d = np.array([math.sqrt(1.0 - MAX_ELEVATION**2), 0.0, -MAX_ELEVATION])
     d = _unit(d)
     right = _unit(np.cross(d, [0.0, 0.0, 1.0]))
     up = np.cross(right, d)
     half = 0.5 * SPACING * right
     return Layout(direction=d, right=right, up=up, centers=(-half, half))
+
+
+def label_ends(pose: GimbalPose, layout_: Layout, reach: dict[Ring, float]) -> dict[Ring, float]:
+    """Which end (+1 or -1) of each ring's bearing axis its label goes to, so that the three
+    labels stay apart on the close-up's screen: the outer one at the upper end, each next one
+    at the end further from those already placed.  ``reach``: each axis' half-length, m."""
+    screen = np.stack([layout_.right, layout_.up])
+    placed: list[FloatArray] = []
+    ends: dict[Ring, float] = {}
+    for ring in Ring:
+        tips = {e: screen @ (e * reach[ring] * pose.axis(ring)) for e in (1.0, -1.0)}
+        if not placed:
+            end = max(tips, key=lambda e: float(tips[e][1]))
+        else:
+            end = max(tips, key=lambda e: min(float(np.linalg.norm(tips[e] - q)) for q in placed))
+        ends[ring] = end
+        placed.append(tips[end])
+    return ends
 
 
 def screen_angle(layout_: Layout, a: FloatArray, b: FloatArray) -> float:

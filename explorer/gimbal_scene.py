@@ -31,6 +31,8 @@ from .gimbal_rings import (
     GimbalPose,
     Layout,
     Ring,
+    label_ends,
+    lock_angle,
 )
 from .scene import _Poser, wxyz_of
 
@@ -51,12 +53,8 @@ COLOUR = {Ring.OUTER: (225, 130, 20), Ring.MIDDLE: (30, 140, 130), Ring.INNER: (
 """Amber, teal, purple: apart from the stable member's red/green/blue triad."""
 NORMAL = {Ring.OUTER: 1, Ring.MIDDLE: 0, Ring.INNER: 2}
 """The axis each ring's plane is normal to: the one neither of its bearings runs along."""
-LABEL_AT = {
-    Ring.OUTER: (0.0, 0.0, -1.0),
-    Ring.MIDDLE: (0.0, 0.72, 0.72),
-    Ring.INNER: (0.72, -0.72, 0.0),
-}
-"""Where on each ring (unit circle, its own frame) its label sits."""
+REACH = {Ring.OUTER: 1.95, Ring.MIDDLE: RADIUS[Ring.OUTER] + 0.08, Ring.INNER: 1.33}
+"""Half-length of each ring's bearing axis rod, m; its label sits at one end."""
 SM_SIZE = 0.8
 SM_COLOUR = (205, 205, 212)
 PATH = {
@@ -64,7 +62,7 @@ PATH = {
     Ring.MIDDLE: "outer/middle",
     Ring.INNER: "outer/middle/inner",
 }
-GAUGE_RADIUS = 0.85
+GAUGE_RADIUS = 0.9
 GAUGE_BELOW = 2.45
 """The gauge sits this far below its IMU's centre on the screen, m."""
 GAUGE_OK, GAUGE_WARN, GAUGE_LOCK = (40, 160, 60), (235, 150, 0), (210, 20, 30)
@@ -106,13 +104,9 @@ class _ImuNodes:
     def __init__(self, scene: viser.SceneApi, imu: Imu) -> None:
         base = f"/closeup/{imu.name.lower()}"
         self.case = scene.add_frame(base, show_axes=False)
-        scene.add_frame(f"{base}/nb", axes_length=0.7, axes_radius=0.025, position=(0, 0, 0))
-        scene.add_label(
-            f"{base}/nb/label", f"{imu.value} navigation base (X, Y, Z)", position=(0.75, 0, 0)
-        )
-        # The outer bearings are on the case, along NB X.
+        # The outer bearings are on the case, along NB X (the vehicle's axis).
         scene.add_line_segments(
-            f"{base}/bearing", _rod(0, 1.95), COLOUR[Ring.OUTER], thickness=0.07
+            f"{base}/bearing", _rod(0, REACH[Ring.OUTER]), COLOUR[Ring.OUTER], thickness=0.07
         )
         self.rings: dict[Ring, Any] = {}
         self.labels: dict[Ring, Any] = {}
@@ -126,15 +120,15 @@ class _ImuNodes:
             if child is not None:  # the next ring's bearings, on this ring, along its axis
                 scene.add_line_segments(
                     f"{path}/bearing",
-                    _rod(RING_AXIS[child], RADIUS[ring] + 0.08),
+                    _rod(RING_AXIS[child], REACH[child]),
                     COLOUR[child],
                     thickness=0.06,
                 )
+            # On the ring's own frame, at one end of its bearing axis (chosen in show()).
             self.labels[ring] = scene.add_label(
                 f"{path}/label",
                 "",
-                position=tuple(RADIUS[ring] * np.array(LABEL_AT[ring])),
-                anchor="center-left",
+                anchor="center-center",
             )
         inner = f"{base}/{PATH[Ring.INNER]}"
         scene.add_box(
@@ -146,7 +140,6 @@ class _ImuNodes:
             receive_shadow=False,
         )
         scene.add_frame(f"{inner}/sm/axes", axes_length=0.75, axes_radius=0.035)
-        scene.add_label(f"{inner}/sm/label", f"{imu.value} stable member", position=(0.0, 0.0, 0.5))
         self.title = scene.add_label(
             f"/closeup/title_{imu.name.lower()}", f"{imu.value} IMU", anchor="bottom-center"
         )
@@ -160,7 +153,7 @@ class _ImuNodes:
         ):
             scene.add_line_segments(f"{g}/{name}", _arc(lo, hi), colour, thickness=0.09)
         for value in (0.0, *MGA_MARKS, 90 * DEG):
-            inner_p, outer_p = gauge_value_point(value, 0.7), gauge_value_point(value, 1.0)
+            inner_p, outer_p = gauge_value_point(value, 0.75), gauge_value_point(value, 1.05)
             scene.add_line_segments(
                 f"{g}/tick{round(value / DEG)}",
                 np.stack([inner_p, outer_p])[None],
@@ -170,8 +163,12 @@ class _ImuNodes:
             scene.add_label(
                 f"{g}/tick{round(value / DEG)}/label",
                 f"{value / DEG:.0f}",
-                position=tuple(gauge_value_point(value, 1.08)),
-                anchor="bottom-center",
+                position=tuple(gauge_value_point(value, 1.12 if value < 89 * DEG else 1.0)),
+                anchor="bottom-center"
+                if value < 80 * DEG
+                else "center-left"
+                if value < 89 * DEG
+                else "top-center",
                 font_screen_scale=0.85,
             )
         self.needle = scene.add_frame(f"{g}/needle", show_axes=False)
@@ -203,6 +200,7 @@ class GimbalScene:
         self.root = scene.add_frame("/closeup", show_axes=False, visible=False)
         self.imus = {imu: _ImuNodes(scene, imu) for imu in Imu}
         self.caption = scene.add_label("/closeup/caption", "", anchor="top-center")
+        self.lock_caption = scene.add_label("/closeup/lock", "", anchor="top-center")
         self.layout: Layout | None = None
 
     def place(self, layout: Layout) -> None:
@@ -212,21 +210,30 @@ class GimbalScene:
         for imu, center in zip(Imu, layout.centers, strict=True):
             nodes = self.imus[imu]
             nodes.case_poser.position(center)
-            nodes.title.position = tuple(center + 2.05 * layout.up)
+            nodes.title.position = tuple(center + 1.75 * layout.up)
             nodes.gauge.position = tuple(center - GAUGE_BELOW * layout.up)
             nodes.gauge.wxyz = wxyz_of(face)
-        self.caption.position = tuple(-(GAUGE_BELOW + 1.0) * layout.up)
+        self.caption.position = tuple(-(GAUGE_BELOW + 0.75) * layout.up)
+        self.lock_caption.position = tuple(-(GAUGE_BELOW + 1.15) * layout.up)
 
     def show(self, poses: dict[Imu, GimbalPose], attitude: int) -> None:
         """Turn each IMU's case and rings to its readings at the attitude shown."""
         for imu, pose in poses.items():
             nodes = self.imus[imu]
             nodes.case_poser.wxyz(wxyz_of(pose.case))
+            ends = (
+                {r: 1.0 for r in Ring}
+                if self.layout is None
+                else label_ends(pose, self.layout, REACH)
+            )
             for ring in Ring:
                 nodes.poser[ring].wxyz(wxyz_of(pose.local[ring]))
+                at = np.zeros(3)
+                at[RING_AXIS[ring]] = ends[ring] * (REACH[ring] + 0.15)
+                nodes.labels[ring].position = tuple(at)
                 nodes.text(
                     nodes.labels[ring],
-                    f"{ring.value} gimbal: {RING_ANGLE[ring]} {pose.angle(ring) / DEG:.1f} deg",
+                    f"{ring.value} {RING_ANGLE[ring]} {pose.angle(ring) / DEG:.1f} deg",
                 )
             mga = abs(pose.mga)
             p = gauge_value_point(mga)
@@ -246,6 +253,18 @@ class GimbalScene:
             )
             nodes.text(nodes.gauge_label, f"|MGA| {mga / DEG:.1f} deg: {state}")
         self.caption.text = (
-            f"attitude {attitude}: the cases turn with the vehicles, the stable members stay "
-            "where the platforms are aligned"
+            f"Attitude {attitude}. Each case (its amber outer axis is the vehicle's X) turns with "
+            "its vehicle; the grey stable members (X red, Y green, Z blue) stay put in space."
+        )
+        locked = [
+            f"{imu.value}: inner (purple) and outer (amber) axes {lock_angle(pose) / DEG:.1f} deg "
+            "apart"
+            for imu, pose in poses.items()
+            if abs(pose.mga) > MGA_MARKS[0]
+        ]
+        self.lock_caption.text = (
+            "Near gimbal lock. " + "; ".join(locked) + ". At 0 deg the two turn about one "
+            "axis: the gimbals lose a degree of freedom (gimbal lock)."
+            if locked
+            else ""
         )

@@ -173,6 +173,12 @@ class SkyScene:
             self.entered_labels[i].text = f"star {i + 1}: {star.code} {star.name}"
             self.catalog_lines[i].wxyz = wxyz_along(direction)
         wrong = view.misidentified
+        # The highlighted stars carry their own labels: their plain names would print twice.
+        named = {s.code for s in (*view.stars, *view.really_sighted)}
+        for star, label in zip(self.catalog, self.star_labels, strict=True):
+            shown = star.code not in named
+            if label.visible != shown:
+                label.visible = shown
         self.really.visible = wrong is not None
         self.really_label.visible = wrong is not None
         if wrong is not None:

@@ -75,7 +75,7 @@ def test_the_close_up_scene_is_posed_as_scipy_says(server, rng):
         for ring in Ring:
             text = nodes.labels[ring].text
             angle = {Ring.INNER: "IGA", Ring.MIDDLE: "MGA", Ring.OUTER: "OGA"}[ring]
-            assert text == f"{ring.value} gimbal: {angle} {g[ANGLE[ring]] / DEG:.1f} deg"
+            assert text == f"{ring.value} {angle} {g[ANGLE[ring]] / DEG:.1f} deg"
         assert f"|MGA| {abs(g[1]) / DEG:.1f} deg" in nodes.gauge_label.text
 
 
