@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from solver.eigen import GIMBAL_LOCK_WARN
-from solver.gimbals import q1, q2, q3
+from solver.gimbals import gimbals_from_smnb, q1, q2, q3
 from solver.units import DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -93,6 +93,12 @@ def gimbal_pose(attitude: FloatArray, gimbals: FloatArray) -> GimbalPose:
         local={Ring.OUTER: q3(g[2]), Ring.MIDDLE: q2(g[1]), Ring.INNER: q1(g[0])},
         gimbals=g,
     )
+
+
+def pose_in_flight(attitude: FloatArray, refsmmat: FloatArray) -> GimbalPose:
+    """The pose of an IMU between readings (during Play): the gimbal angles the vehicle's
+    attitude ``B`` and its platform's REFSMMAT give, ``SMNB = B REFSMMAT^T`` (eq 1 inverted)."""
+    return gimbal_pose(attitude, gimbals_from_smnb(attitude @ refsmmat.T))
 
 
 def lock_angle(pose: GimbalPose) -> float:

@@ -17,12 +17,15 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from .framing import Frame
 from .model import Star, StarView
 
 FloatArray = npt.NDArray[np.float64]
 
 SKY_RADIUS = 7.0
 """Radius of the celestial sphere drawn around the platform, m."""
+SKY_FRAME = Frame((0.0, 0.0, 0.0), SKY_RADIUS + 1.6)
+"""What the camera frames in the two-star tab: the sphere and its stars' names."""
 
 
 def unit(v: FloatArray) -> FloatArray:

@@ -149,7 +149,7 @@ class SkyScene:
             Sky.REALLY.value, 0.34, REALLY_SIGHTED, subdivisions=2, visible=False
         )
         self.really_label = scene.add_label(
-            f"{Sky.REALLY.value}/label", "", position=(0.0, 0.0, -0.45), anchor="top-left"
+            f"{Sky.REALLY.value}/label", "", position=(0.0, 0.0, 0.5), anchor="bottom-right"
         )
         self.caption = scene.add_label(
             Sky.CAPTION.value, "", position=(0.0, 0.0, -3.2), anchor="top-center"

@@ -114,3 +114,14 @@ def test_gimbal_lock_preset_view_shows_inner_and_outer_axes_nearly_aligned():
         np.testing.assert_allclose(lay.centers[1] - lay.centers[0], 4.6 * lay.right, atol=1e-12)
     assert max(angles["Gimbal lock danger"]) < 20.0, angles
     assert min(angles["Nominal docked alignment"]) > 45.0, angles
+
+
+def test_pose_in_flight_reads_the_gimbals_the_simulator_would(rng):
+    from explorer.gimbal_rings import pose_in_flight
+
+    for _ in range(20):
+        b, g, refsmmat = random_case(rng)
+        pose = pose_in_flight(b, refsmmat)
+        np.testing.assert_allclose(np.cos(pose.gimbals), np.cos(g), atol=1e-9)
+        np.testing.assert_allclose(np.sin(pose.gimbals), np.sin(g), atol=1e-9)
+        np.testing.assert_allclose(pose.world(Ring.INNER), refsmmat.T, atol=1e-9)
