@@ -18,9 +18,12 @@ from solver import DEG
 from . import accuracy_map, model, readout
 from . import plan as planning
 from .controls import Controls
+from .gimbal_rings import gimbal_pose
+from .gimbal_scene import GimbalScene, Imu
 from .layout import WALK_IDLE, Layout
 from .params import Noise, Params
-from .scene import StackScene, StarsScene, exaggerated
+from .scene import StackScene, exaggerated
+from .sky_scene import SkyScene
 from .state import TabState
 
 
@@ -30,13 +33,15 @@ class Drawing:
     def __init__(
         self,
         stack: StackScene,
-        stars: StarsScene,
+        stars: SkyScene,
+        closeup: GimbalScene,
         layout: Layout,
         controls: Controls,
         state: TabState,
     ) -> None:
         self.stack = stack
         self.stars = stars
+        self.closeup = closeup
         self.layout = layout
         self.controls = controls
         self.state = state
@@ -85,6 +90,21 @@ class Drawing:
             self.layout.walk_text.content = (
                 "The eigen vector method refuses this scenario: fix the geometry first."
             )
+
+    def imus(self, view: model.DockedView, p: Params) -> None:
+        """The IMU close-up at the attitude the stack is drawn at, from its readings."""
+        shown = self.state.good_view or view
+        r = shown.readings
+        step = self.state.step_of(shown)
+        attitude = min(p.attitude if step is None else step.attitude, len(r.csm_gimbals))
+        j = attitude - 1
+        self.closeup.show(
+            {
+                Imu.CSM: gimbal_pose(r.csm_attitudes[j], r.csm_gimbals[j]),
+                Imu.LM: gimbal_pose(r.lm_attitudes[j], r.lm_gimbals[j]),
+            },
+            attitude,
+        )
 
     def _readout(self, view: model.DockedView, predicted: str) -> None:
         self.layout.readout.content = readout.docked_markdown(

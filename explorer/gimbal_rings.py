@@ -30,6 +30,8 @@ from solver.eigen import GIMBAL_LOCK_WARN
 from solver.gimbals import gimbals_from_smnb, q1, q2, q3
 from solver.units import DEG
 
+from .framing import Frame
+
 FloatArray = npt.NDArray[np.float64]
 
 COARSE_ALIGN_MGA = 85.0 * DEG
@@ -165,6 +167,17 @@ def layout(pose: GimbalPose) -> Layout:
     up = np.cross(right, d)
     half = 0.5 * SPACING * right
     return Layout(direction=d, right=right, up=up, centers=(-half, half))
+
+
+CLOSEUP_RADIUS = 4.5
+"""Radius of the sphere the close-up's camera frames (both IMUs, titles, gauges, captions), m."""
+
+
+def frame(layout_: Layout) -> Frame:
+    """What the camera frames in the close-up: centred a little below the IMUs, since the
+    gauges and the captions hang under them."""
+    center = -1.0 * layout_.up
+    return Frame((float(center[0]), float(center[1]), float(center[2])), CLOSEUP_RADIUS)
 
 
 def label_ends(pose: GimbalPose, layout_: Layout, reach: dict[Ring, float]) -> dict[Ring, float]:

@@ -213,11 +213,12 @@ class GimbalScene:
             nodes.title.position = tuple(center + 1.75 * layout.up)
             nodes.gauge.position = tuple(center - GAUGE_BELOW * layout.up)
             nodes.gauge.wxyz = wxyz_of(face)
-        self.caption.position = tuple(-(GAUGE_BELOW + 0.75) * layout.up)
-        self.lock_caption.position = tuple(-(GAUGE_BELOW + 1.15) * layout.up)
+        self.caption.position = tuple(-(GAUGE_BELOW + 0.7) * layout.up)
+        self.lock_caption.position = tuple(-(GAUGE_BELOW + 1.25) * layout.up)
 
-    def show(self, poses: dict[Imu, GimbalPose], attitude: int) -> None:
-        """Turn each IMU's case and rings to its readings at the attitude shown."""
+    def show(self, poses: dict[Imu, GimbalPose], attitude: int | None) -> None:
+        """Turn each IMU's case and rings to its readings at ``attitude`` (None: between
+        attitudes, during a maneuver)."""
         for imu, pose in poses.items():
             nodes = self.imus[imu]
             nodes.case_poser.wxyz(wxyz_of(pose.case))
@@ -252,9 +253,11 @@ class GimbalScene:
                 else "ok"
             )
             nodes.text(nodes.gauge_label, f"|MGA| {mga / DEG:.1f} deg: {state}")
-        self.caption.text = (
-            f"Attitude {attitude}. Each case (its amber outer axis is the vehicle's X) turns with "
-            "its vehicle; the grey stable members (X red, Y green, Z blue) stay put in space."
+        where = "In flight" if attitude is None else f"Attitude {attitude}"
+        self._text(
+            self.caption,
+            f"{where}: each case turns with its vehicle (the amber outer axis is its X);\n"
+            "the grey stable members (X red, Y green, Z blue) stay put in space.",
         )
         locked = [
             f"{imu.value}: inner (purple) and outer (amber) axes {lock_angle(pose) / DEG:.1f} deg "
@@ -262,9 +265,14 @@ class GimbalScene:
             for imu, pose in poses.items()
             if abs(pose.mga) > MGA_MARKS[0]
         ]
-        self.lock_caption.text = (
-            "Near gimbal lock. " + "; ".join(locked) + ". At 0 deg the two turn about one "
+        self._text(
+            self.lock_caption,
+            "Near gimbal lock. " + ";\n".join(locked) + ".\nAt 0 deg the two turn about one "
             "axis: the gimbals lose a degree of freedom (gimbal lock)."
             if locked
-            else ""
+            else "",
         )
+
+    def _text(self, label: Any, text: str) -> None:
+        if label.text != text:
+            label.text = text

@@ -17,7 +17,7 @@ import viser
 from . import accuracy_map, readout
 from .controls import Choice, Controls
 from .model import Star
-from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Noise, Params
+from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Misidentified, Noise, Params
 from .presets import PRESET_NAMES
 from .worker import Action, Request
 
@@ -200,6 +200,12 @@ class Layout:
         with gui.add_folder("View", expand_by_default=False):
             c.checkbox("show_nb", "Navigation-base triads", "show each vehicle's NB axes")
             c.slider("exaggeration")
+            c.checkbox(
+                "closeup",
+                "IMU close-up",
+                "both IMUs as their gimbals (outer, middle, inner ring and the stable member), "
+                "large, at the attitude shown, with |MGA| gauges",
+            )
             reset = gui.add_button("Reset view", hint="put the camera back (arrow keys orbit it)")
             reset.on_click(lambda _event: self._handlers.reset_camera())
         with gui.add_folder("Accuracy map", expand_by_default=False):
@@ -236,8 +242,20 @@ class Layout:
         self.button(
             "New sighting sample",
             Request(Action.RESEED, stars=True),
-            "draw the sighting noise again",
+            "draw the sighting noise again (its own sample: the docked tab's noise stays)",
             "reseed_stars",
+        )
+        c.dropdown(
+            "misidentified",
+            "Misidentified star",
+            Choice.of_enum(Misidentified),
+            "the crew marks another star than the one entered: which entered star is wrong",
+        )
+        c.dropdown(
+            "actual_star",
+            "Crew really sighted",
+            stars,
+            "the catalogue star the crew marked instead of the misidentified one",
         )
 
     def show_tab(self, name: str) -> None:
@@ -253,11 +271,13 @@ class Layout:
             p.method is Method.MODE2,
             p.attitude_count(),
             p.lsq,
+            p.ssigma > 0,
+            p.misidentified is not Misidentified.NONE,
         )
         if state == self._enabled:
             return
         self._enabled = state
-        desired, gauss, mode2, count, lsq = state
+        desired, gauss, mode2, count, lsq, sighting_noise, misidentified = state
         for j, folder in enumerate(self.attitude_folders, start=1):
             folder.visible = j <= count
         self.handles["lsq_attitudes"].disabled = not lsq
@@ -266,3 +286,6 @@ class Layout:
         self.handles["sigma"].disabled = not gauss
         self.handles[f"button:{Action.RESEED.value}"].disabled = not gauss
         self.handles["x_axis_attitude"].disabled = not mode2
+        # The two-star tab's own: its noise and its misidentification, nothing of the docked tab.
+        self.handles["button:reseed_stars"].disabled = not sighting_noise
+        self.handles["actual_star"].disabled = not misidentified

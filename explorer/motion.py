@@ -12,16 +12,37 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 from . import animations, model
+from .gimbal_rings import pose_in_flight
+from .gimbal_scene import GimbalScene, Imu
 from .params import Params
-from .scene import StackScene, StarsScene, exaggerated
+from .scene import StackScene, exaggerated
+from .sky_scene import SkyScene
 from .walkthrough import Kind, Step
 
 
 class Motion:
-    def __init__(self, stack: StackScene, stars: StarsScene, busy: Callable[[], bool]) -> None:
+    def __init__(
+        self,
+        stack: StackScene,
+        stars: SkyScene,
+        closeup: GimbalScene,
+        busy: Callable[[], bool],
+    ) -> None:
         self.stack = stack
         self.stars = stars
+        self.closeup = closeup
         self.busy = busy
+
+    def _fly(self, view: model.DockedView, b_csm: Any, b_lm: Any) -> None:
+        """One frame of a maneuver: the stack, and the close-up's gimbals when it is shown."""
+        self.stack.pose_stack(b_csm, b_lm)
+        if self.closeup.root.visible:
+            r = view.readings
+            poses = {
+                Imu.CSM: pose_in_flight(b_csm, r.refsmmat_csm),
+                Imu.LM: pose_in_flight(b_lm, r.refsmmat_lm),
+            }
+            self.closeup.show(poses, None)
 
     def _paced(self, poses: Iterator[Any]) -> Iterator[Any]:
         """One pose a frame; stops early when a newer request waits."""
@@ -37,7 +58,7 @@ class Motion:
         r = view.readings
         legs = len(r.csm_gimbals) - 1 if view.lsq_selected else 2 if view.mode == 1 else 1
         for b_csm, b_lm in self._paced(animations.maneuver(r, legs)):
-            self.stack.pose_stack(b_csm, b_lm)
+            self._fly(view, b_csm, b_lm)
         if not self.busy():
             time.sleep(0.5)
 
@@ -45,7 +66,7 @@ class Motion:
         """A walk-through maneuver step: fly the stack to its attitude."""
         assert step.kind is Kind.MANEUVER
         for b_csm, b_lm in self._paced(animations.maneuver(view.readings, 1, step.index - 2)):
-            self.stack.pose_stack(b_csm, b_lm)
+            self._fly(view, b_csm, b_lm)
 
     def torque(self, view: model.DockedView, p: Params, conventional: bool) -> bool:
         """Turn the LM triad about its Y, then Z, then X gyro axis by the chosen solution,

@@ -86,12 +86,18 @@ STARS_INTRO = (
 
 STARS_LEGEND = "\n".join(
     [
-        "- **present platform**: triad X red, Y green, Z blue (before, or after *Torque*, as the readout says)",
-        "- **desired platform**: dark grey triad",
-        "- **catalogue** line of sight: deep blue, labelled with the star",
+        "- **sky**: the 37 catalogue stars as named points on a celestial sphere around the "
+        "platform (+Z is the celestial north pole, the circles the equator and two meridians)",
+        "- **gold**: the two stars entered; **red**: the star really sighted when one is "
+        "misidentified",
+        "- **catalogue** line of sight: deep blue, to each entered star",
         "- **as sighted**: orange, the sighting read as if the platform were where it should "
-        "be, so it is off the catalogue line by the platform error (drawn x N, as in the docked "
-        "tab)",
+        "be, so it misses its star by the platform error; *Torque* turns it with the platform",
+        "- **present platform**: triad X red, Y green, Z blue; **desired platform**: dark grey "
+        "triad",
+        "- *errors drawn xN* (the caption in the sky): the present platform's error and the "
+        "sightings' are drawn N times larger, as in the docked tab (View > Error "
+        "exaggeration); the numbers are never exaggerated",
     ]
 )
 

@@ -13,7 +13,8 @@ on screen).  Scene nodes are created once per tab; afterwards only their poses
 - ``/nb/csm``, ``/nb/lm``: the navigation bases (switchable).
 - ``/eigen/rv*_csm`` and ``/eigen/rv*_lm``: the eigen axes through the stack as
   the CSM and the LM measure them; they coincide for consistent readings.
-- ``/stars``: the two-star tab's platform and lines of sight, beside the stack.
+- ``/stars``: the two-star tab's sky (:mod:`explorer.sky_scene`); ``/closeup``: the IMUs as
+  gimbals (:mod:`explorer.gimbal_scene`).
 """
 
 from __future__ import annotations
@@ -30,14 +31,12 @@ import viser
 from solver.rotations import rotation_from_vector, rotation_vector
 
 from .meshes import CSM_IMU, LM_IMU, Part, csm_parts, lm_parts
-from .model import DockedView, StarView
+from .model import DockedView
 
 FloatArray = npt.NDArray[np.float64]
 
 AXIS_LENGTH = 14.0
 """Half-length of the eigen-axis arrows through the stack, m."""
-STAR_LINE = 7.0
-"""Length of a line of sight in the two-star tab, m (the two-star scene has its own tab)."""
 EXAGGERATION_CAP_DEG = 60.0
 """An exaggerated error is never drawn larger than this (a larger turn would wrap around)."""
 
@@ -443,66 +442,3 @@ class StackScene:
     def pose_lm_platform(self, refsmmat: FloatArray) -> None:
         """Turn the LM platform triad to ``refsmmat`` (during the torquing animation)."""
         self.poser[Obj.LM_PLATFORM].wxyz(wxyz_of(refsmmat.T))
-
-
-class StarsScene:
-    """The two-star tab's scene: present and desired platform, the stars' lines of sight.
-
-    Its own root (``/stars``) at the origin, hidden while the docked tab is shown.
-    """
-
-    def __init__(self, scene: viser.SceneApi) -> None:
-        self.root = scene.add_frame("/stars", show_axes=False, visible=False)
-        self.present = scene.add_frame("/stars/present", axes_length=3.0, axes_radius=0.08)
-        self.present_label = scene.add_label(
-            "/stars/present/label", "present platform", position=(0.0, 0.0, 3.3)
-        )
-        self.desired, _ = _solid_triad(scene, "/stars/desired", 3.8, DESIRED, "desired platform")
-        self.lines = []
-        self.labels = []
-        for i in range(2):
-            node = scene.add_frame(f"/stars/star{i + 1}", show_axes=False)
-            scene.add_arrows(
-                f"/stars/star{i + 1}/catalog",
-                np.array([[[0, 0, 0], [STAR_LINE, 0, 0]]]),
-                np.array(CATALOG_LINE, np.uint8),
-                shaft_radius=0.06,
-                head_radius=0.2,
-                head_length=0.6,
-            )
-            self.labels.append(
-                scene.add_label(f"/stars/star{i + 1}/label", "", position=(STAR_LINE + 0.5, 0, 0))
-            )
-            sighted = scene.add_frame(f"/stars/sighted{i + 1}", show_axes=False)
-            scene.add_arrows(
-                f"/stars/sighted{i + 1}/arrow",
-                np.array([[[0, 0, 0], [STAR_LINE * 0.85, 0, 0]]]),
-                np.array(SIGHTED_LINE, np.uint8),
-                shaft_radius=0.05,
-                head_radius=0.17,
-                head_length=0.5,
-            )
-            scene.add_label(
-                f"/stars/sighted{i + 1}/label",
-                f"star {i + 1} as sighted",
-                position=(STAR_LINE * 0.85 + 0.4, 0, -0.5),
-            )
-            self.lines.append((node, sighted))
-
-    def show(self, view: StarView, exaggeration: float, platform: FloatArray | None = None) -> None:
-        """Pose the lines of sight; ``platform`` is the present platform as drawn (torqued)."""
-        des = view.refsmmat_desired
-        m = view.refsmmat_present if platform is None else platform
-        self.present.wxyz = wxyz_of(m.T)
-        self.desired.wxyz = wxyz_of(des.T)
-        for i, ((catalog, sighted), label) in enumerate(zip(self.lines, self.labels, strict=True)):
-            star = view.stars[i]
-            catalog.wxyz = wxyz_along(star.vector)
-            # The sighting, read as if the platform were where it should be: off by the
-            # platform error (exaggerated, like the docked tab's), which the torquing removes.
-            seen = des.T @ view.sighted[i]
-            sighted.wxyz = wxyz_along(exaggerated_axis(star.vector, seen, exaggeration))
-            label.text = f"star {i + 1} catalogue: {star.code} {star.name}"
-
-    def pose_present(self, refsmmat: FloatArray) -> None:
-        self.present.wxyz = wxyz_of(refsmmat.T)

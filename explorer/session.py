@@ -17,15 +17,17 @@ import viser
 
 from solver import DEG
 
-from . import framing, model, readout
+from . import framing, gimbal_rings, model, readout, sky
 from . import plan as planning
 from .controls import PHYSICS_KEYS, Controls
 from .drawing import Drawing
+from .gimbal_scene import GimbalScene
 from .layout import CUSTOM, Layout
 from .motion import Motion
 from .params import Method, Params
 from .presets import APOLLO16, FLOWN, PRESET_NAMES, preset
-from .scene import StackScene, StarsScene
+from .scene import StackScene
+from .sky_scene import SkyScene
 from .state import TabState
 from .walkthrough import Kind
 from .worker import Action, Request, Worker
@@ -57,10 +59,14 @@ class Session:
         self._drawn = threading.Condition()
         self.last_error: str | None = None
         self._viewport: tuple[int, int] | None = None
+        self._closeup_key: tuple[object, ...] | None = None
         self.stack = StackScene(scene)
-        self.stars = StarsScene(scene)
+        self.sky = SkyScene(scene, self.catalog)
+        self.closeup = GimbalScene(scene)
         self.layout = Layout(gui, self.controls, self.catalog, self)
-        self.draw = Drawing(self.stack, self.stars, self.layout, self.controls, self.state)
+        self.draw = Drawing(
+            self.stack, self.sky, self.closeup, self.layout, self.controls, self.state
+        )
         self.worker = Worker(
             self._serve,
             idle=self._idle,
@@ -68,7 +74,7 @@ class Session:
             on_error=self._on_error,
             name="explorer-session",
         )
-        self.motion = Motion(self.stack, self.stars, self.worker.busy)
+        self.motion = Motion(self.stack, self.sky, self.closeup, self.worker.busy)
         if client is not None:
             client.camera.on_update(lambda _camera: self._on_camera())
         self.request()
@@ -117,16 +123,27 @@ class Session:
             return
         p = preset(name)
         self.preset_text.content = f"*{p.name}:* {p.text}"
-        self.apply_params(p.params())
+        # A preset is a scenario: the close-up stays as the student set it.
+        self.apply_params(p.params().with_(closeup=self.params().closeup))
 
     def on_tab(self, name: str) -> None:
         if name not in (readout.TAB_DOCKED, readout.TAB_STARS):
             return
         self.state.tab = name
         self.layout.show_tab(name)
-        self.stack.root.visible = name == readout.TAB_DOCKED
-        self.stars.root.visible = name == readout.TAB_STARS
+        self._show_scenes(self.params().closeup)
         self.reset_camera()
+
+    def _show_scenes(self, closeup: bool) -> None:
+        """The tab's one scene: the sky, the close-up (View > IMU close-up) or the stack."""
+        docked = self.state.tab == readout.TAB_DOCKED
+        for root, shown in (
+            (self.stack.root, docked and not closeup),
+            (self.closeup.root, docked and closeup),
+            (self.sky.root, not docked),
+        ):
+            if root.visible != shown:
+                root.visible = shown
 
     def _on_camera(self) -> None:
         """Frame the scene when the window first reports its size, and when it changes."""
@@ -154,12 +171,19 @@ class Session:
         if self.client is None:
             return
         cam = self.client.camera
-        frame = framing.STARS if self.state.tab == readout.TAB_STARS else framing.DOCKED
+        direction = framing.VIEW_DIRECTION
+        if self.state.tab == readout.TAB_STARS:
+            frame = sky.SKY_FRAME
+        elif self.closeup.root.visible and self.closeup.layout is not None:
+            frame = gimbal_rings.frame(self.closeup.layout)
+            direction = self.closeup.layout.direction
+        else:
+            frame = framing.DOCKED
         if cam.update_timestamp != 0.0 and cam.image_width > 0:
             width, height, fov = cam.image_width, cam.image_height, cam.fov
         else:
             width, height, fov = 1280, 800, 50 * DEG
-        position, look_at = framing.camera_pose(frame, width, height, fov)
+        position, look_at = framing.camera_pose(frame, width, height, fov, direction)
         cam.position = tuple(position)
         cam.look_at = tuple(look_at)
 
@@ -202,7 +226,10 @@ class Session:
         if action is Action.PLAN:
             self._plan(p)
             p = self.params()
-        if action is Action.RESEED:
+        if action is Action.RESEED and request.stars:  # the sightings' own sample
+            self.controls.bump("star_seed")
+            p = p.with_(star_seed=p.star_seed + 1)
+        elif action is Action.RESEED:
             self.controls.bump("seed")
             p = p.with_(seed=p.seed + 1)
         if action is Action.STEP:
@@ -225,6 +252,7 @@ class Session:
             elif step.kind is Kind.TORQUE:
                 self._torque(view, p, conventional=False)
         self.draw.docked(view, p)
+        self._closeup(view, p)
         self.draw.star_tab(star, p)
         with self._drawn:
             self.drawn += 1  # the scene and the readout's angles are up to date
@@ -236,6 +264,24 @@ class Session:
             self._export(view)
         # The predicted error and the accuracy map follow, once the controls rest.
         return state.unpredicted(view) and view.eigen is not None
+
+    def _closeup(self, view: model.DockedView, p: Params) -> None:
+        """Show the close-up (or the stack); lay it out and frame it afresh when it is turned
+        on, or the attitude or the preset changes (not while a slider moves within them)."""
+        self._show_scenes(p.closeup)
+        if not p.closeup:
+            self._closeup_key = None
+            return
+        shown = self.state.good_view or view
+        key = (p.attitude, self.preset.value, self.state.step)
+        if key != self._closeup_key:
+            self._closeup_key = key
+            r = shown.readings
+            j = min(p.attitude, len(r.csm_gimbals)) - 1
+            csm = gimbal_rings.gimbal_pose(r.csm_attitudes[j], r.csm_gimbals[j])
+            self.closeup.place(gimbal_rings.layout(csm))
+            self.reset_camera()
+        self.draw.imus(view, p)
 
     def _idle(self) -> None:
         view = self.state.view

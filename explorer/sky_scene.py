@@ -192,9 +192,9 @@ class SkyScene:
                 else f"star {i + 1} as sighted"
             )
         self.caption.text = (
-            "platform error and sightings drawn at true size"
+            "errors drawn at true size (the platform's and the sightings')"
             if exaggeration == 1
-            else f"platform error and sightings' error drawn x{exaggeration:g}"
+            else f"errors drawn x{exaggeration:g} (the platform's and the sightings')"
         )
         self.pose_present(view.refsmmat_present if platform is None else platform)
 

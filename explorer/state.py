@@ -12,11 +12,8 @@ from dataclasses import dataclass, replace
 from . import model, readout
 from . import plan as planning
 from .controls import PHYSICS_KEYS
-from .params import Params
+from .params import STAR_KEYS, Params
 from .walkthrough import Step, steps
-
-STAR_KEYS = ("star1", "star2", "smis_x", "smis_y", "smis_z", "ssigma", "seed")
-"""The parameters the two-star tab is computed from."""
 
 
 def changed(old: Params | None, new: Params, keys: tuple[str, ...]) -> bool:

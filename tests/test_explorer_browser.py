@@ -136,16 +136,16 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
     docked = page.screenshot()
     page.get_by_role("button", name=readout.TAB_STARS).click()
     assert wait_until(lambda: "Two-star fine alignment (Shuttle, 1972)" in text())
-    assert session.stars.root.visible and not session.stack.root.visible
+    assert session.sky.root.visible and not session.stack.root.visible
     assert "Torquing angles" not in text()
     page.get_by_role("button", name="Torque platform").click()
     assert wait_until(lambda: "torqued by the 1972 solution" in text())
     time.sleep(RENDER_SECONDS)
-    stars = screenshots.take(page, "two-stars.png")
+    stars = page.screenshot()  # two-stars.png: test_explorer_lesson_browser.py
     assert stars != docked
     page.get_by_role("button", name=readout.TAB_DOCKED).click()
     assert wait_until(lambda: "Torquing angles" in text())
-    assert session.stack.root.visible and not session.stars.root.visible
+    assert session.stack.root.visible and not session.sky.root.visible
 
 
 def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):

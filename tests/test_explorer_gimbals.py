@@ -125,3 +125,47 @@ def test_pose_in_flight_reads_the_gimbals_the_simulator_would(rng):
         np.testing.assert_allclose(np.cos(pose.gimbals), np.cos(g), atol=1e-9)
         np.testing.assert_allclose(np.sin(pose.gimbals), np.sin(g), atol=1e-9)
         np.testing.assert_allclose(pose.world(Ring.INNER), refsmmat.T, atol=1e-9)
+
+
+def test_view_closeup_shows_both_imus_at_the_attitude_shown(session):
+    """View > IMU close-up: the stack makes way for the gimbals, which follow the readings of
+    the attitude shown (composed: scipy's SMNB of the simulator's readings)."""
+    from explorer_controls import set_values
+    from explorer_oracle import expected
+
+    assert not session.closeup.root.visible and session.stack.root.visible
+    set_values(session, closeup=True)
+    assert session.closeup.root.visible and not session.stack.root.visible
+    for attitude in (1, 3, 2):
+        set_values(session, attitude=attitude)
+        r = expected(session.params()).readings
+        j = attitude - 1
+        for imu, gimbals, b in (
+            (Imu.CSM, r.csm_gimbals[j], r.csm_attitudes[j]),
+            (Imu.LM, r.lm_gimbals[j], r.lm_attitudes[j]),
+        ):
+            nodes = session.closeup.imus[imu]
+            rings = [quat_matrix(np.asarray(nodes.rings[ring].wxyz)) for ring in Ring]
+            np.testing.assert_allclose(
+                rings[0] @ rings[1] @ rings[2],
+                Rotation.from_euler("YZX", gimbals).as_matrix().T,
+                atol=1e-9,
+            )
+            np.testing.assert_allclose(quat_matrix(np.asarray(nodes.case.wxyz)), b.T, atol=1e-9)
+        assert session.closeup.caption.text.startswith(f"Attitude {attitude}:")
+    set_values(session, closeup=False)
+    assert session.stack.root.visible and not session.closeup.root.visible
+
+
+def test_gimbal_lock_preset_in_the_close_up_says_how_far_apart_the_axes_are(session):
+    from explorer_controls import set_values
+
+    set_values(session, closeup=True)
+    session.preset.value = "Gimbal lock danger"
+    assert session.wait_idle()
+    r = model.docked_view(session.params()).readings
+    mga = abs(r.csm_gimbals[1][1]) / DEG
+    assert mga > 70
+    text = session.closeup.lock_caption.text
+    assert f"CSM: inner (purple) and outer (amber) axes {90 - mga:.1f} deg apart" in text
+    assert session.closeup.imus[Imu.CSM].gauge_label.text.endswith("GIMBAL LOCK light")

@@ -353,7 +353,7 @@ def test_star_tab(session):
     truth = solver.simulate.true_torquing_angles(present, np.eye(3))
     np.testing.assert_allclose([float(g) for g in m.groups()], truth / DEG, atol=ATOL_DEG)
     catalog = session.catalog
-    direction = quat_matrix(np.asarray(session.stars.lines[0][0].wxyz)) @ [1.0, 0, 0]
+    direction = quat_matrix(np.asarray(session.sky.catalog_lines[0].wxyz)) @ [1.0, 0, 0]
     np.testing.assert_allclose(
         direction, catalog[10].vector / np.linalg.norm(catalog[10].vector), atol=1e-6
     )

@@ -86,7 +86,7 @@ def test_sightings_are_the_stars_turned_by_the_platform_error(server):
 def test_exaggeration_caption_and_the_torqued_platform_carries_the_sightings(server):
     p = Params(ssigma=0.0, exaggeration=40.0)
     scene, view = sky(server, p)
-    assert scene.caption.text.endswith("drawn x40")
+    assert scene.caption.text.startswith("errors drawn x40")
     _, v = catalogue()
     before = [angle(x_axis(scene.sighted[i]), v[k]) for i, k in enumerate((p.star1, p.star2))]
     error = [
@@ -137,3 +137,85 @@ def test_correct_stars_pass_the_check_with_the_tolerance_shown(server):
         Params(misidentified=Misidentified.STAR1, actual_star=0, star1=0), model.load_catalog()
     )
     assert same.misidentified is None and same.check is not None and same.check.passed
+
+
+# The tab, in-process: the panel's controls and buttons -------------------------------------
+
+
+def sightings_of(s) -> np.ndarray:
+    return np.stack([x_axis(n) for n in s.sky.sighted])
+
+
+def test_new_sighting_sample_works_whatever_the_docked_noise(session):
+    """Enabled under every docked noise setting (disabled only with no sighting noise); it
+    redraws the sightings and leaves the docked readings; "New noise sample" is enabled only
+    with Gaussian reading noise, and leaves the sightings."""
+    from explorer_controls import set_values
+
+    from explorer.params import Noise
+    from explorer.worker import Action, Request
+
+    sighting = session.handles["button:reseed_stars"]
+    noise = session.handles[f"button:{Action.RESEED.value}"]
+    for setting in Noise:
+        set_values(session, noise=setting)
+        assert not sighting.disabled, setting
+        assert noise.disabled is (setting is not Noise.GAUSSIAN), setting
+        before, docked = sightings_of(session), session.view.readings.csm_gimbals.copy()
+        session.request(Request(Action.RESEED, stars=True))
+        assert session.wait_idle()
+        assert angle(sightings_of(session)[0], before[0]) > 0.01 * ARCSEC
+        np.testing.assert_array_equal(session.view.readings.csm_gimbals, docked)
+    set_values(session, noise=Noise.GAUSSIAN)
+    before = sightings_of(session)
+    docked = session.view.readings.lm_gimbals.copy()
+    session.request(Request(Action.RESEED))
+    assert session.wait_idle()
+    assert np.abs(session.view.readings.lm_gimbals - docked).max() > 0
+    np.testing.assert_array_equal(sightings_of(session), before)
+    set_values(session, ssigma=0.0)
+    assert sighting.disabled  # nothing to redraw
+
+
+def test_misidentified_star_fails_the_check_in_the_panel(session):
+    from explorer_controls import set_values
+
+    names, v = catalogue()
+    assert session.handles["actual_star"].disabled
+    set_values(session, misidentified=Misidentified.STAR1)
+    assert not session.handles["actual_star"].disabled
+    session.handles["actual_star"].value = session.handles["actual_star"].options[12]
+    assert session.wait_idle()
+    text = session.star_readout.content
+    p = session.params()
+    diff = angle(v[12], v[p.star2]) - angle(v[p.star1], v[p.star2])
+    # The sighting noise moves the sighted separation by arcseconds, the tolerance is 180.
+    assert f"tolerance {STAR_ANGLE_TOL / DEG:.4f} deg: **FAIL**" in text
+    assert abs(session.star.check.difference - diff) < 60 * ARCSEC
+    assert f"crew entered {session.catalog[p.star1].code} {names[p.star1]}" in text
+    assert "If nobody checked" in text
+    assert session.sky.really.visible and names[12] in session.sky.really_label.text
+    # Back to none: the check passes again, the red star goes.
+    set_values(session, misidentified=Misidentified.NONE)
+    assert "**pass**" in session.star_readout.content and not session.sky.really.visible
+
+
+def test_torque_moves_the_sightings_onto_the_catalogue_lines(session):
+    from explorer_controls import set_values
+
+    from explorer.worker import Action, Request
+
+    set_values(session, ssigma=0.0, exaggeration=10.0)
+    _, v = catalogue()
+    p = session.params()
+    stars = (v[p.star1], v[p.star2])
+    before = [angle(s, c) for s, c in zip(sightings_of(session), stars, strict=True)]
+    assert min(before) > 10 * 100 * ARCSEC  # the 0.3 deg platform error, x10
+    session.request(Request(Action.TORQUE, stars=True))
+    assert session.wait_idle(30)
+    assert "torqued by the 1972 solution" in session.star_readout.content
+    after = [angle(s, c) for s, c in zip(sightings_of(session), stars, strict=True)]
+    assert max(after) < 10 * 0.01 * ARCSEC
+    # The drawn platform is the torqued one: within the (exaggerated) residual of desired.
+    drawn = quat_matrix(np.asarray(session.sky.present.wxyz)).T
+    assert float(solver.platform_error(drawn, np.eye(3))) < 10 * 0.01 * ARCSEC
