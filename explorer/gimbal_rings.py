@@ -169,14 +169,14 @@ def layout(pose: GimbalPose) -> Layout:
     return Layout(direction=d, right=right, up=up, centers=(-half, half))
 
 
-CLOSEUP_RADIUS = 4.5
+CLOSEUP_RADIUS = 4.2
 """Radius of the sphere the close-up's camera frames (both IMUs, titles, gauges, captions), m."""
 
 
 def frame(layout_: Layout) -> Frame:
     """What the camera frames in the close-up: centred a little below the IMUs, since the
     gauges and the captions hang under them."""
-    center = -1.0 * layout_.up
+    center = -1.1 * layout_.up
     return Frame((float(center[0]), float(center[1]), float(center[2])), CLOSEUP_RADIUS)
 
 

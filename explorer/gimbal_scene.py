@@ -63,7 +63,7 @@ PATH = {
     Ring.INNER: "outer/middle/inner",
 }
 GAUGE_RADIUS = 0.9
-GAUGE_BELOW = 2.45
+GAUGE_BELOW = 2.7
 """The gauge sits this far below its IMU's centre on the screen, m."""
 GAUGE_OK, GAUGE_WARN, GAUGE_LOCK = (40, 160, 60), (235, 150, 0), (210, 20, 30)
 NEEDLE = (30, 30, 30)
@@ -210,7 +210,7 @@ class GimbalScene:
         for imu, center in zip(Imu, layout.centers, strict=True):
             nodes = self.imus[imu]
             nodes.case_poser.position(center)
-            nodes.title.position = tuple(center + 1.75 * layout.up)
+            nodes.title.position = tuple(center + 1.6 * layout.up)
             nodes.gauge.position = tuple(center - GAUGE_BELOW * layout.up)
             nodes.gauge.wxyz = wxyz_of(face)
         self.caption.position = tuple(-(GAUGE_BELOW + 0.7) * layout.up)

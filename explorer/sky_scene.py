@@ -40,8 +40,9 @@ SKY_STAR = (60, 70, 110)  # slate: a catalogue star
 SKY_CIRCLE = (190, 195, 215)  # pale: equator and meridians
 ENTERED_STAR = (250, 190, 0)  # gold: a star the crew entered
 REALLY_SIGHTED = (220, 20, 40)  # red: the star sighted instead of an entered one
-SIGHTED_LENGTH = 0.97 * SKY_RADIUS
-"""The sightings stop just short of the sphere, so that the catalogue star stays visible."""
+SIGHTED_LENGTH = 0.88 * SKY_RADIUS
+"""The sightings (thicker) stop short of the sphere, so that where one lies on its catalogue
+line (after *Torque*) the thin blue line still shows beyond its head, up to the star."""
 
 
 class Sky(Enum):
@@ -61,6 +62,18 @@ def _circle(normal: FloatArray, n: int = 96) -> FloatArray:
     t = np.linspace(0.0, 2 * np.pi, n + 1)
     p = SKY_RADIUS * (np.outer(np.cos(t), a) + np.outer(np.sin(t), b))
     return np.stack([p[:-1], p[1:]], axis=1)
+
+
+def caption(factor: float, used: float) -> str:
+    """The sky's exaggeration caption; ``used``: the platform's factor after the cap."""
+    if factor == 1:
+        return "errors drawn at true size (the platform's and the sightings')"
+    text = f"errors drawn x{factor:g} (the platform's and the sightings')"
+    if used <= 1 < factor:
+        text += "; the platform's at true size (60 deg or more off)"
+    elif used < factor:
+        text += f"; the platform's capped at 60 deg: x{used:.1f}"
+    return text
 
 
 class SkyScene:
@@ -91,7 +104,7 @@ class SkyScene:
                 f"/stars/sky/name/{i + 1}",
                 star.name,
                 position=tuple(p * 1.02),
-                font_screen_scale=0.8,
+                font_screen_scale=0.75,
                 anchor="bottom-left",
             )
             for i, (star, p) in enumerate(zip(catalog, self.points, strict=True))
@@ -114,7 +127,11 @@ class SkyScene:
             )
             self.entered_labels.append(
                 scene.add_label(
-                    f"/stars/entered/{i}/label", "", position=(0.0, 0.0, 0.45), anchor="bottom-left"
+                    f"/stars/entered/{i}/label",
+                    "",
+                    position=(0.0, 0.0, 0.45),
+                    anchor="bottom-left",
+                    font_screen_scale=1.2,
                 )
             )
             line = scene.add_frame(f"/stars/catalog/{i}", show_axes=False)
@@ -122,9 +139,9 @@ class SkyScene:
                 f"/stars/catalog/{i}/arrow",
                 np.array([[[0, 0, 0], [SKY_RADIUS - 0.3, 0, 0]]]),
                 np.array(CATALOG_LINE, np.uint8),
-                shaft_radius=0.05,
-                head_radius=0.16,
-                head_length=0.5,
+                shaft_radius=0.03,
+                head_radius=0.12,
+                head_length=0.4,
             )
             self.catalog_lines.append(line)
             seen = scene.add_frame(f"/stars/sighted/{i}", show_axes=False)
@@ -132,9 +149,9 @@ class SkyScene:
                 f"/stars/sighted/{i}/arrow",
                 np.array([[[0, 0, 0], [SIGHTED_LENGTH, 0, 0]]]),
                 np.array(SIGHTED_LINE, np.uint8),
-                shaft_radius=0.04,
-                head_radius=0.13,
-                head_length=0.45,
+                shaft_radius=0.055,
+                head_radius=0.17,
+                head_length=0.5,
             )
             self.sighted_labels.append(
                 scene.add_label(
@@ -149,10 +166,14 @@ class SkyScene:
             Sky.REALLY.value, 0.34, REALLY_SIGHTED, subdivisions=2, visible=False
         )
         self.really_label = scene.add_label(
-            f"{Sky.REALLY.value}/label", "", position=(0.0, 0.0, 0.5), anchor="bottom-right"
+            f"{Sky.REALLY.value}/label",
+            "",
+            position=(0.0, 0.0, 0.5),
+            anchor="bottom-right",
+            font_screen_scale=1.2,
         )
         self.caption = scene.add_label(
-            Sky.CAPTION.value, "", position=(0.0, 0.0, -3.2), anchor="top-center"
+            Sky.CAPTION.value, "", position=(0.0, 0.0, -SKY_RADIUS - 0.5), anchor="top-center"
         )
         self.poser = {
             "present": _Poser(self.present),
@@ -191,11 +212,6 @@ class SkyScene:
                 if wrong == i
                 else f"star {i + 1} as sighted"
             )
-        self.caption.text = (
-            "errors drawn at true size (the platform's and the sightings')"
-            if exaggeration == 1
-            else f"errors drawn x{exaggeration:g} (the platform's and the sightings')"
-        )
         self.pose_present(view.refsmmat_present if platform is None else platform)
 
     def pose_present(self, refsmmat: FloatArray) -> None:
@@ -205,7 +221,11 @@ class SkyScene:
         if view is None:
             return
         des = view.refsmmat_desired
-        self.poser["present"].wxyz(wxyz_of(exaggerated(refsmmat, des, k)[0].T))
+        drawn, used = exaggerated(refsmmat, des, k)
+        self.poser["present"].wxyz(wxyz_of(drawn.T))
+        text = caption(k, used)
+        if self.caption.text != text:
+            self.caption.text = text
         # Each sighting's error is shown against the star really sighted (a misidentified
         # sighting runs to that star, not to the entered star's catalogue line).
         really = np.stack([s.vector for s in view.really_sighted])

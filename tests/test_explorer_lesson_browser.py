@@ -14,6 +14,7 @@ import time
 import numpy as np
 from helpers.browser import RENDER_SECONDS, wait_until
 from PIL import Image
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from explorer import readout
 from solver.stars import STAR_ANGLE_TOL
@@ -47,7 +48,10 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     assert session.wait_idle()
     body = page.locator("body")
     for close in page.locator("button.mantine-Notification-closeButton").all():
-        close.click()
+        try:
+            close.click(timeout=5000)  # the software-WebGL notice, if it still shows
+        except PlaywrightTimeout:
+            pass
     settle(page, session)
     docked = canvas_pixels(page.screenshot(), width)
 
@@ -73,10 +77,10 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     view = session.state.star
     assert view is not None and view.check is not None and not view.check.passed
     assert session.sky.really.visible
+    settle(page, session)
+    screenshots.take(page, "two-stars-misidentified.png")  # the sighting runs to the red star
     page.get_by_role("button", name="Torque platform").click()
     assert wait_until(lambda: "torqued by the unchecked solution" in body.inner_text())
-    settle(page, session)
-    screenshots.take(page, "two-stars-misidentified.png")
 
     # The close-up: View > IMU close-up in the docked tab.
     page.get_by_role("button", name=readout.TAB_DOCKED).click()

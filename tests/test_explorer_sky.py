@@ -195,6 +195,19 @@ def test_misidentified_star_fails_the_check_in_the_panel(session):
     assert f"crew entered {session.catalog[p.star1].code} {names[p.star1]}" in text
     assert "If nobody checked" in text
     assert session.sky.really.visible and names[12] in session.sky.really_label.text
+    # Torqued anyway: the platform ends tens of degrees off, and the caption says the drawing
+    # is capped there (60 deg drawn), not x40.
+    from explorer.worker import Action, Request
+
+    session.request(Request(Action.TORQUE, stars=True))
+    assert session.wait_idle(30)
+    assert "torqued by the unchecked solution" in session.star_readout.content
+    residual = session.star.residual
+    assert residual > 3600  # degrees off
+    used = 60 * 3600 / residual
+    assert session.sky.caption.text.endswith(
+        f"capped at 60 deg: x{used:.1f}" if used > 1 else "at true size (60 deg or more off)"
+    )
     # Back to none: the check passes again, the red star goes.
     set_values(session, misidentified=Misidentified.NONE)
     assert "**pass**" in session.star_readout.content and not session.sky.really.visible
