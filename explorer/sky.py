@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .framing import Frame
+from .framing import VIEW_DIRECTION, Frame
 from .model import Star, StarView
 
 FloatArray = npt.NDArray[np.float64]
@@ -35,6 +35,28 @@ def unit(v: FloatArray) -> FloatArray:
 def star_points(catalog: list[Star]) -> FloatArray:
     """(n, 3) world positions of every catalogue star on the celestial sphere."""
     return SKY_RADIUS * unit(np.stack([s.vector for s in catalog]))
+
+
+CLEARANCE = 1.0
+"""A catalogue star's name is left out when the framed view puts it this close (m, across
+the screen) to a highlighted star, whose own label would print over it."""
+
+
+def screen_axes(direction: FloatArray = VIEW_DIRECTION) -> tuple[FloatArray, FloatArray]:
+    """(right, up) of a camera looking along ``direction`` with +Z up."""
+    right = np.cross(direction, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    return right, np.cross(right, direction)
+
+
+def crowded(points: FloatArray, highlighted: FloatArray) -> npt.NDArray[np.bool_]:
+    """(n,) which of the sky's ``points`` the framed view puts within :data:`CLEARANCE` of
+    one of the ``highlighted`` points (not counting themselves)."""
+    right, up = screen_axes()
+    screen = np.stack([right, up])
+    p, h = points @ screen.T, highlighted @ screen.T
+    d = np.linalg.norm(p[:, None, :] - h[None, :, :], axis=-1)
+    return np.asarray(((d < CLEARANCE) & (d > 1e-9)).any(axis=1))
 
 
 def sighting_directions(view: StarView, platform: FloatArray | None = None) -> FloatArray:

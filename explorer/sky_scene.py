@@ -32,7 +32,14 @@ from .scene import (
     wxyz_along,
     wxyz_of,
 )
-from .sky import SKY_RADIUS, catalogue_directions, sighting_directions, star_points
+from .sky import (
+    SKY_RADIUS,
+    catalogue_directions,
+    crowded,
+    screen_axes,
+    sighting_directions,
+    star_points,
+)
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -169,11 +176,14 @@ class SkyScene:
             f"{Sky.REALLY.value}/label",
             "",
             position=(0.0, 0.0, 0.5),
-            anchor="bottom-right",
+            anchor="bottom-left",
             font_screen_scale=1.2,
         )
         self.caption = scene.add_label(
-            Sky.CAPTION.value, "", position=(0.0, 0.0, -SKY_RADIUS - 0.5), anchor="top-center"
+            Sky.CAPTION.value,
+            "",
+            position=tuple(-(SKY_RADIUS + 0.4) * screen_axes()[1]),  # under the sphere
+            anchor="top-center",
         )
         self.poser = {
             "present": _Poser(self.present),
@@ -196,8 +206,12 @@ class SkyScene:
         wrong = view.misidentified
         # The highlighted stars carry their own labels: their plain names would print twice.
         named = {s.code for s in (*view.stars, *view.really_sighted)}
-        for star, label in zip(self.catalog, self.star_labels, strict=True):
-            shown = star.code not in named
+        highlighted = SKY_RADIUS * np.stack(
+            [s.vector / np.linalg.norm(s.vector) for s in (*view.stars, *view.really_sighted)]
+        )
+        near = crowded(self.points, highlighted)
+        for star, label, hidden in zip(self.catalog, self.star_labels, near, strict=True):
+            shown = star.code not in named and not hidden
             if label.visible != shown:
                 label.visible = shown
         self.really.visible = wrong is not None

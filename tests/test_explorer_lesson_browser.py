@@ -14,7 +14,6 @@ import time
 import numpy as np
 from helpers.browser import RENDER_SECONDS, wait_until
 from PIL import Image
-from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from explorer import readout
 from solver.stars import STAR_ANGLE_TOL
@@ -47,11 +46,10 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
     body = page.locator("body")
-    for close in page.locator("button.mantine-Notification-closeButton").all():
-        try:
-            close.click(timeout=5000)  # the software-WebGL notice, if it still shows
-        except PlaywrightTimeout:
-            pass
+    # The test machine's "software WebGL" notice covers the scene's corner: not the page's.
+    page.evaluate(
+        "document.querySelectorAll('.mantine-Notification-root').forEach(n => n.remove())"
+    )
     settle(page, session)
     docked = canvas_pixels(page.screenshot(), width)
 

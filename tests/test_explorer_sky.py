@@ -54,6 +54,9 @@ def test_every_catalogue_star_is_on_the_sphere_and_named(server):
         np.asarray(scene.cloud.points, float), SKY_RADIUS * v, atol=1e-3
     )  # float16
     assert [label.text for label in scene.star_labels] == names
+    shown = [label.visible for label in scene.star_labels]
+    assert sum(shown) >= 30  # all but the highlighted pair and the few under their labels
+    assert not shown[Params().star1] and not shown[Params().star2]
 
 
 def test_highlighted_pair_is_the_chosen_pair_and_lines_run_to_them(server):
