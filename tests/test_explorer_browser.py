@@ -141,7 +141,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
     page.get_by_role("button", name="Torque platform").click()
     assert wait_until(lambda: "torqued by the 1972 solution" in text())
     time.sleep(RENDER_SECONDS)
-    stars = page.screenshot()  # two-stars.png: test_explorer_lesson_browser.py
+    stars = page.screenshot()  # two-stars.png: test_explorer_scenes_browser.py
     assert stars != docked
     page.get_by_role("button", name=readout.TAB_DOCKED).click()
     assert wait_until(lambda: "Torquing angles" in text())

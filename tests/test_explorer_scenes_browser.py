@@ -41,17 +41,16 @@ def settle(page, session) -> None:
 def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, screenshots):
     width, height = 1280, 800
     page = browser.new_page(viewport={"width": width, "height": height})
+    page.set_default_timeout(90_000)  # two shared cores, software WebGL: clicks can wait
     page.goto(f"http://127.0.0.1:{app.port}")
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
     body = page.locator("body")
     # The test machine's "software WebGL" notice covers the scene's corner: not the page's.
-    page.evaluate(
-        "document.querySelectorAll('.mantine-Notification-root').forEach(n => n.remove())"
-    )
+    page.add_style_tag(content=".mantine-Notification-root { display: none !important; }")
     settle(page, session)
-    docked = canvas_pixels(page.screenshot(), width)
+    docked = canvas_pixels(page.screenshot(timeout=90_000), width)
 
     # The sky, torqued: the sightings on their catalogue lines.
     page.get_by_role("button", name=readout.TAB_STARS).click()
