@@ -15,7 +15,7 @@ import numpy as np
 import solver
 from solver import DEG
 
-from . import accuracy_map, model, readout
+from . import accuracy_map, model, readout, walk_texts
 from . import plan as planning
 from .controls import Controls
 from .gimbal_rings import gimbal_pose
@@ -25,6 +25,7 @@ from .params import Noise, Params
 from .scene import StackScene, exaggerated
 from .sky_scene import SkyScene
 from .state import TabState
+from .walkthrough import tour
 
 
 class Drawing:
@@ -82,14 +83,10 @@ class Drawing:
             else state.predicted_text
         )
         self._readout(view, predicted)
-        if state.step is None:
-            self.layout.walk_text.content = WALK_IDLE
-        elif view.eigen is not None:
-            self.layout.walk_text.content = readout.walk_markdown(view, state.step)
-        else:
-            self.layout.walk_text.content = (
-                "The eigen vector method refuses this scenario: fix the geometry first."
-            )
+        self.layout.walk_text.content = (
+            WALK_IDLE if state.step is None else walk_texts.walk_markdown(view, state.step)
+        )
+        self.layout.show_walk(state.step, len(tour(view.params)))
 
     def imus(self, view: model.DockedView, p: Params) -> None:
         """The IMU close-up at the attitude the stack is drawn at, from its readings."""

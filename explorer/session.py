@@ -19,14 +19,15 @@ from solver import DEG
 
 from . import framing, gimbal_rings, model, readout, sky
 from . import plan as planning
-from .controls import PHYSICS_KEYS, Controls
+from .controls import Controls
 from .drawing import Drawing
 from .gimbal_scene import GimbalScene
-from .layout import CUSTOM, Layout
+from .layout import Layout
 from .motion import Motion
 from .params import Method, Params
-from .presets import APOLLO16, FLOWN, PRESET_NAMES, preset
+from .presets import APOLLO16, FLOWN
 from .scene import StackScene
+from .selector import PresetSelector
 from .sky_scene import SkyScene
 from .state import TabState
 from .walkthrough import Kind
@@ -64,6 +65,13 @@ class Session:
         self.sky = SkyScene(scene, self.catalog)
         self.closeup = GimbalScene(scene)
         self.layout = Layout(gui, self.controls, self.catalog, self)
+        # A preset is a scenario: the close-up stays as the student set it.
+        self.presets = PresetSelector(
+            self.layout.preset,
+            self.layout.preset_text,
+            self.controls,
+            lambda p: self.apply_params(p.with_(closeup=self.params().closeup)),
+        )
         self.draw = Drawing(
             self.stack, self.sky, self.closeup, self.layout, self.controls, self.state
         )
@@ -101,30 +109,14 @@ class Session:
     # Callbacks: record, wake the worker ------------------------------------------------------
 
     def _on_set(self, key: str) -> None:
-        if key in PHYSICS_KEYS and self.preset.value != CUSTOM:
-            if self.preset.value == APOLLO16:
-                # The flown readings cannot follow a control: say what is shown instead.
-                self.preset_text.content = readout.LEFT_FLOWN
-            self.controls.suspended += 1
-            try:
-                self.preset.value = CUSTOM
-            finally:
-                self.controls.suspended -= 1
+        self.presets.control_set(key)
         self.request()
 
     def on_preset(self) -> None:
-        name = self.preset.value
-        if name not in PRESET_NAMES:
-            if name != CUSTOM:
-                self.controls.note(f"preset: refused {readout.clip(name)}")
-                self.preset.value = CUSTOM
-            return
-        if self.controls.suspended:
-            return
-        p = preset(name)
-        self.preset_text.content = f"*{p.name}:* {p.text}"
-        # A preset is a scenario: the close-up stays as the student set it.
-        self.apply_params(p.params().with_(closeup=self.params().closeup))
+        self.presets.chosen()
+
+    def reload(self, default: bool) -> None:
+        self.presets.reload(default)
 
     def on_tab(self, name: str) -> None:
         if name not in (readout.TAB_DOCKED, readout.TAB_STARS):
@@ -233,7 +225,7 @@ class Session:
             self.controls.bump("seed")
             p = p.with_(seed=p.seed + 1)
         if action is Action.STEP:
-            state.walk(request.step, p.mode())
+            state.walk(request.step, p)
         # The flown preset shows the crew's readings as measured; any other, a simulation.
         view = state.docked(p, FLOWN if self.preset.value == APOLLO16 else None)
         self.layout.enable(p)
@@ -250,7 +242,7 @@ class Session:
             if step.kind is Kind.MANEUVER:
                 self.motion.maneuver_leg(view, step)
             elif step.kind is Kind.TORQUE:
-                self._torque(view, p, conventional=False)
+                self._torque(view, p, conventional=p.method is Method.CONVENTIONAL)
         self.draw.docked(view, p)
         self._closeup(view, p)
         self.draw.star_tab(star, p)
