@@ -35,7 +35,6 @@ class Frame:
 
 
 DOCKED = Frame((0.0, 0.0, -0.5), 10.5)
-STARS = Frame((0.0, 0.0, 0.0), 8.0)
 
 
 def camera_pose(
@@ -44,9 +43,11 @@ def camera_pose(
     height_px: float,
     fov_rad: float,
     label_px: tuple[float, float] = (0.0, 0.0),
+    direction: FloatArray = VIEW_DIRECTION,
 ) -> tuple[FloatArray, FloatArray]:
     """(position, look_at) for a camera of vertical field of view ``fov_rad`` showing the
-    whole of ``frame`` in the part of a ``width_px`` x ``height_px`` viewport left of the panel.
+    whole of ``frame`` in the part of a ``width_px`` x ``height_px`` viewport left of the panel,
+    looking along unit ``direction`` (the IMU close-up picks its own).
 
     ``label_px``: the (width, height) of the scene's widest label box.  Labels keep their
     screen size while the scene shrinks with distance, so the scene is framed in the free
@@ -62,7 +63,7 @@ def camera_pose(
     tan_v = tan_v * free_h / height_px
     half = math.atan(min(tan_v, tan_h))
     distance = frame.radius / math.sin(half)
-    d = VIEW_DIRECTION
+    d = np.asarray(direction, dtype=np.float64)
     right = np.cross(d, [0.0, 0.0, 1.0])
     right /= np.linalg.norm(right)
     # The free area's centre is panel/2 px left of the screen's: move the camera right.

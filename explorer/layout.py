@@ -17,7 +17,7 @@ from . import accuracy_map, readout
 from . import plan as planning
 from .controls import Choice, Controls
 from .model import Star
-from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Noise, Params
+from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Misidentified, Noise, Params
 from .presets import CHOICES, DEFAULT
 from .worker import Action, Request
 
@@ -227,6 +227,12 @@ class Layout:
         with self.folder("View", expand_by_default=False):
             c.checkbox("show_nb", "Navigation-base triads", "show each vehicle's NB axes")
             c.slider("exaggeration")
+            c.checkbox(
+                "closeup",
+                "IMU close-up",
+                "both IMUs as their gimbals (outer, middle, inner ring and the stable member), "
+                "large, at the attitude shown, with |MGA| gauges",
+            )
             reset = gui.add_button("Reset view", hint="put the camera back (arrow keys orbit it)")
             reset.on_click(lambda _event: self._handlers.reset_camera())
         with self.folder("Accuracy map", expand_by_default=False):
@@ -261,8 +267,20 @@ class Layout:
         self.button(
             "New sighting sample",
             Request(Action.RESEED, stars=True),
-            "draw the sighting noise again",
+            "draw the sighting noise again (its own sample: the docked tab's noise stays)",
             "reseed_stars",
+        )
+        c.dropdown(
+            "misidentified",
+            "Misidentified star",
+            Choice.of_enum(Misidentified),
+            "the crew marks another star than the one entered: which entered star is wrong",
+        )
+        c.dropdown(
+            "actual_star",
+            "Crew really sighted",
+            stars,
+            "the catalogue star the crew marked instead of the misidentified one",
         )
 
     def show_walk(self, step: int | None, count: int) -> None:
@@ -281,11 +299,13 @@ class Layout:
             p.method is Method.MODE2,
             p.attitude_count(),
             p.lsq,
+            p.ssigma > 0,
+            p.misidentified is not Misidentified.NONE,
         )
         if state == self._enabled:
             return
         self._enabled = state
-        desired, gauss, mode2, count, lsq = state
+        desired, gauss, mode2, count, lsq, sighting_noise, misidentified = state
         for j, folder in enumerate(self.attitude_folders, start=1):
             folder.visible = j <= count
         self.handles["lsq_attitudes"].disabled = not lsq
@@ -294,6 +314,9 @@ class Layout:
         self.handles["sigma"].disabled = not gauss
         self.handles[f"button:{Action.RESEED.value}"].disabled = not gauss
         self.handles["x_axis_attitude"].disabled = not mode2
+        # The two-star tab's own: its noise and its misidentification, nothing of the docked tab.
+        self.handles["button:reseed_stars"].disabled = not sighting_noise
+        self.handles["actual_star"].disabled = not misidentified
 
 
 class WalkPanel:

@@ -18,17 +18,19 @@ import viser
 
 from solver import DEG
 
-from . import framing, labels, model, readout
+from . import framing, gimbal_rings, labels, model, readout, sky
 from . import plan as planning
 from .controls import Controls
 from .drawing import Drawing
+from .gimbal_scene import GimbalScene
 from .label_layer import camera_view, default_view
 from .layout import Layout
 from .motion import Motion
 from .params import Method, Params
 from .presets import APOLLO16, FLOWN
-from .scene import StackScene, StarsScene
+from .scene import StackScene
 from .selector import PresetSelector
+from .sky_scene import SkyScene
 from .state import TabState
 from .walkthrough import Kind
 from .worker import Action, Request, Worker
@@ -63,13 +65,21 @@ class Session:
         self.last_error: str | None = None
         self._viewport: tuple[int, int] | None = None
         self._camera_pose: object = None
+        self._closeup_key: tuple[object, ...] | None = None
         self.stack = StackScene(scene)
-        self.stars = StarsScene(scene)
+        self.sky = SkyScene(scene, self.catalog)
+        self.closeup = GimbalScene(scene)
         self.layout = Layout(gui, self.controls, self.catalog, self)
+        # A preset is a scenario: the close-up stays as the student set it.
         self.presets = PresetSelector(
-            self.layout.preset, self.layout.preset_text, self.controls, self.apply_params
+            self.layout.preset,
+            self.layout.preset_text,
+            self.controls,
+            lambda p: self.apply_params(p.with_(closeup=self.params().closeup)),
         )
-        self.draw = Drawing(self.stack, self.stars, self.layout, self.controls, self.state)
+        self.draw = Drawing(
+            self.stack, self.sky, self.closeup, self.layout, self.controls, self.state
+        )
         self.worker = Worker(
             self._serve,
             idle=self._idle,
@@ -77,7 +87,7 @@ class Session:
             on_error=self._on_error,
             name="explorer-session",
         )
-        self.motion = Motion(self.stack, self.stars, self.worker.busy)
+        self.motion = Motion(self.stack, self.sky, self.closeup, self.worker.busy)
         if client is not None:
             client.camera.on_update(lambda _camera: self._on_camera())
         self.request()
@@ -118,9 +128,19 @@ class Session:
             return
         self.state.tab = name
         self.layout.show_tab(name)
-        self.stack.root.visible = name == readout.TAB_DOCKED
-        self.stars.root.visible = name == readout.TAB_STARS
+        self._show_scenes(self.params().closeup)
         self.reset_camera()
+
+    def _show_scenes(self, closeup: bool) -> None:
+        """The tab's one scene: the sky, the close-up (View > IMU close-up) or the stack."""
+        docked = self.state.tab == readout.TAB_DOCKED
+        for root, shown in (
+            (self.stack.root, docked and not closeup),
+            (self.closeup.root, docked and closeup),
+            (self.sky.root, not docked),
+        ):
+            if root.visible != shown:
+                root.visible = shown
 
     def _on_camera(self) -> None:
         """Frame the scene when the window first reports its size, and when it changes."""
@@ -152,13 +172,20 @@ class Session:
         if self.client is None:
             return
         cam = self.client.camera
-        frame = framing.STARS if self.state.tab == readout.TAB_STARS else framing.DOCKED
+        direction = framing.VIEW_DIRECTION
+        widest = (0.0, 0.0)
+        if self.state.tab == readout.TAB_STARS:
+            frame = sky.SKY_FRAME
+        elif self.closeup.root.visible and self.closeup.layout is not None:
+            frame = gimbal_rings.frame(self.closeup.layout)
+            direction = self.closeup.layout.direction
+        else:
+            frame = framing.DOCKED
+            widest = self.stack.labels.widest()
         width, height, fov = DEFAULT_VIEWPORT
         if cam.update_timestamp != 0.0 and cam.image_width > 0:
             width, height, fov = float(cam.image_width), float(cam.image_height), cam.fov
-        docked = self.state.tab == readout.TAB_DOCKED
-        widest = self.stack.labels.widest() if docked else (0.0, 0.0)
-        position, look_at = framing.camera_pose(frame, width, height, fov, widest)
+        position, look_at = framing.camera_pose(frame, width, height, fov, widest, direction)
         cam.position = tuple(position)
         cam.look_at = tuple(look_at)
         self.request()  # the labels find room for the new camera
@@ -207,7 +234,10 @@ class Session:
         if action is Action.PLAN:
             self._plan(p)
             p = self.params()
-        if action is Action.RESEED:
+        if action is Action.RESEED and request.stars:  # the sightings' own sample
+            self.controls.bump("star_seed")
+            p = p.with_(star_seed=p.star_seed + 1)
+        elif action is Action.RESEED:
             self.controls.bump("seed")
             p = p.with_(seed=p.seed + 1)
         if action is Action.STEP:
@@ -230,6 +260,7 @@ class Session:
             elif step.kind is Kind.TORQUE:
                 self._torque(view, p, conventional=p.method is Method.CONVENTIONAL)
         self.draw.docked(view, p)
+        self._closeup(view, p)
         self.draw.star_tab(star, p)
         with self._drawn:
             self.drawn += 1  # the scene and the readout's angles are up to date
@@ -242,6 +273,24 @@ class Session:
             self._export(view)
         # The predicted error and the accuracy map follow, once the controls rest.
         return state.unpredicted(view) and view.eigen is not None
+
+    def _closeup(self, view: model.DockedView, p: Params) -> None:
+        """Show the close-up (or the stack); lay it out and frame it afresh when it is turned
+        on, or the attitude or the preset changes (not while a slider moves within them)."""
+        self._show_scenes(p.closeup)
+        if not p.closeup:
+            self._closeup_key = None
+            return
+        shown = self.state.good_view or view
+        key = (p.attitude, self.preset.value, self.state.step)
+        if key != self._closeup_key:
+            self._closeup_key = key
+            r = shown.readings
+            j = min(p.attitude, len(r.csm_gimbals)) - 1
+            csm = gimbal_rings.gimbal_pose(r.csm_attitudes[j], r.csm_gimbals[j])
+            self.closeup.place(gimbal_rings.layout(csm))
+            self.reset_camera()
+        self.draw.imus(view, p)
 
     def _idle(self) -> None:
         view = self.state.view
