@@ -42,19 +42,13 @@ from .checks import (
     index_text,
     unit_vectors,
 )
-from .eigen import DEGENERATE_SIN
-from .errors import DegenerateGeometryError
-from .flags import Reason
 from .gimbals import smnb
+from .policy import DEGENERATE_SIN, SIGMA_MAX, DegenerateGeometryError, Reason
 from .rotations import skew
-from .stars import _zero_stars
+from .stars import zero_stars
 from .units import CDU_SIGMA, DEG
 
 FloatArray = npt.NDArray[np.float64]
-
-SIGMA_MAX = 1.0
-"""Largest noise sigma accepted, radians: a linear propagation of errors says nothing
-about errors of a radian, and beyond it the covariance could overflow."""
 
 
 @dataclass(frozen=True)
@@ -334,7 +328,7 @@ def star_jacobian(
     cases = Cases("raise")  # refused as star_torquing_angles refuses them
     for name, arr in (("stars_present", sp), ("stars_reference", sr)):
         cases.add(name, arr)
-        _zero_stars(name, arr, "raise")
+        zero_stars(name, arr, "raise")
     cases.add("m_r_ds", m, rotation=True)
     cases.freeze()
     sp, sr = unit_vectors(sp), unit_vectors(sr)  # any length, without overflow

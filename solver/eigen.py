@@ -35,31 +35,27 @@ from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import as_float_array, check_mode, check_nonnegative, check_on_invalid
-from .flags import Reason, Warn
 from .gimbals import extract_yzx, sin_cos, smnb_from_trig
+from .policy import (
+    DEGENERATE_SIN,
+    EDGE,
+    POOR_PHI,
+    POOR_THETA,
+    READING_ERROR_CAP,
+    ROUNDING_FLOOR,
+    SIN_GIMBAL_LOCK_WARN,
+    Reason,
+    Warn,
+    deg_text,
+    mga_message,
+    mga_where,
+    phi_degenerate_message,
+    poor_theta_range,
+    theta_z_message,
+)
 from .units import CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
-
-DEGENERATE_SIN = 1e-3
-"""sin(phi), sin(theta) or cos(theta_Z) below which the formulas are 0/0 and a case is refused."""
-POOR_PHI = 30.0 * DEG
-"""phi below this gets a warning."""
-POOR_THETA = 30.0 * DEG
-"""theta below this, or above 180 deg minus this, gets a warning."""
-GIMBAL_LOCK_WARN = 70.0 * DEG
-"""|MGA| above this gets a warning (the Apollo computer's GIMBAL LOCK light)."""
-SIN_GIMBAL_LOCK_WARN = float(np.sin(GIMBAL_LOCK_WARN + 1e-9))
-"""The same test on |sin MGA| = |SMNB(1,2)|, which every MGA representation shares."""
-ROUNDING_FLOOR = 1e-7
-"""Added to the consistency tolerances: the float64 rounding of ARCOS near 0 (radians)."""
-EDGE = 1e-9
-"""Radians of slack at the warning thresholds, so that a geometry set exactly at 30 deg
-is not flagged for the rounding of its own computation."""
-READING_ERROR_CAP = math.pi
-"""``reading_error`` is used up to this: from pi / 12 on, every consistency tolerance
-exceeds pi (no difference of angles in [0, pi] can exceed it, nothing is flagged), so
-capping changes no result and keeps 1e308 from overflowing the tolerances."""
 
 
 @dataclass(frozen=True)
@@ -356,7 +352,7 @@ def docked_torquing_angles(
     msgs = cases.describe_warnings(
         flags,
         lambda w, i: (
-            mga_message(detail(i)[0]["sin_mga_max"], detail(i)[1], where(i))
+            mga_message(float(detail(i)[0]["sin_mga_max"][detail(i)[1]]), where(i))
             if w is Warn.MGA_HIGH
             else _warning_message(w, *_swap(detail(i)), mode, err)
         ),
@@ -454,21 +450,21 @@ def _deg(x: FloatArray, i: int) -> str:
 def _warning_message(w: Warn, i: int, res: Outputs, mode: int, err: float) -> str:
     if w is Warn.PHI1_SMALL:
         return (
-            f"phi1 = {_deg(res['phi1'], i)} is below 30 deg: eigen axis 1 is sensitive to "
+            f"phi1 = {_deg(res['phi1'], i)} is below {deg_text(POOR_PHI)} deg: eigen axis 1 is sensitive to "
             "reading noise; rotate the stack further between attitudes 1 and 2"
         )
     if w is Warn.PHI2_SMALL:
         return (
-            f"phi2 = {_deg(res['phi2'], i)} is below 30 deg: eigen axis 2 is sensitive to "
+            f"phi2 = {_deg(res['phi2'], i)} is below {deg_text(POOR_PHI)} deg: eigen axis 2 is sensitive to "
             "reading noise; rotate the stack further between attitudes 2 and 3"
         )
     if w is Warn.THETA_POOR:
         return (
-            f"theta = {_deg(res['theta'], i)} is outside 30-150 deg: the axes are nearly "
+            f"theta = {_deg(res['theta'], i)} is outside {poor_theta_range()} deg: the axes are nearly "
             "parallel, so the frame's second axis is poorly defined"
         )
     if w is Warn.MGA_HIGH:
-        return mga_message(res["sin_mga_max"], i)
+        return mga_message(float(res["sin_mga_max"][i]))
     cos2 = res.get("cos_phi2")
     phi_tol, theta_tol = consistency_tolerances(
         res["cos_phi1"][i : i + 1], None if cos2 is None else cos2[i : i + 1], err
@@ -495,19 +491,6 @@ def _warning_message(w: Warn, i: int, res: Outputs, mode: int, err: float) -> st
     )
 
 
-def phi_degenerate_message(j: int, phi: float, sin_phi: float) -> tuple[str, str, float]:
-    """The refusal of rotation ``j`` (phi in radians): message, quantity and value in degrees."""
-    phi_deg = phi / DEG
-    return (
-        f"phi{j} = {phi_deg:.4f} deg (sin phi{j} = {sin_phi:.2e} < {DEGENERATE_SIN:g}): the "
-        f"stack {'barely turned' if phi_deg < 90 else 'turned nearly 180 deg'} between "
-        f"attitudes {j} and {j + 1}, so R^T - R vanishes and eigen axis {j} is 0/0; maneuver "
-        "between 30 and 150 deg",
-        f"phi{j}",
-        phi_deg,
-    )
-
-
 def _degenerate_message(reason: Reason, i: int, res: Outputs, mode: int) -> tuple[str, str, float]:
     """(message, quantity, value in degrees) for a refused case at flat index ``i``."""
     if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
@@ -519,42 +502,8 @@ def _degenerate_message(reason: Reason, i: int, res: Outputs, mode: int) -> tupl
         return (
             f"theta = {theta:.4f} deg (sin theta = {float(res['sin_theta'][i]):.2e} < "
             f"{DEGENERATE_SIN:g}): {what} are parallel, so UY = Unit[RV1 x RV2] is 0/0; "
-            "rotate about axes at least 30 deg apart",
+            f"rotate about axes at least {deg_text(POOR_THETA)} deg apart",
             "theta",
             theta,
         )
-    return theta_z_message(res, i)
-
-
-def theta_z_message(res: Outputs, i: int) -> tuple[str, str, float]:
-    """The refusal of a required theta_Z at +-90 deg, from kernel outputs torquing and cos_z."""
-    tz = float(res["torquing"][2, i]) / DEG
-    cos_z = float(res["cos_z"][i])
-    return (
-        f"theta_Z = {tz:.4f} deg (cos theta_Z = {cos_z:.2e} < {DEGENERATE_SIN:g}): the required "
-        "middle torquing angle is at +-90 deg, where Z'_D (1969 eq 13; i_Z in 1972 eq 12) is "
-        "0/0 and only theta_Y +- theta_X is determined; torque in two steps through an "
-        "intermediate REFSMMAT",
-        "theta_z",
-        tz,
-    )
-
-
-def mga_where(csm_gimbals: FloatArray, lm_gimbals: FloatArray) -> str:
-    """The vehicle and attitude of the reading with the largest |sin MGA| of one case.
-
-    ``csm_gimbals``, ``lm_gimbals``: ``(k, 3)`` (IGA, MGA, OGA) in radians, attitude 1 first.
-    """
-    sin_mga = np.abs(np.sin(np.stack([csm_gimbals[:, 1], lm_gimbals[:, 1]])))  # (2, k)
-    vehicle, attitude = np.unravel_index(int(np.argmax(sin_mga)), sin_mga.shape)
-    return f"{('CSM', 'LM')[vehicle]} at attitude {attitude + 1}"
-
-
-def mga_message(sin_mga_max: FloatArray, i: int, where: str | None = None) -> str:
-    """The gimbal-lock warning for case ``i`` from the largest |sin MGA| of its readings;
-    ``where`` names that reading ("LM at attitude 2")."""
-    mga = float(np.arcsin(min(float(sin_mga_max[i]), 1.0))) / DEG
-    return (
-        f"{where or 'a reading'}: |MGA| = {mga:.2f} deg, above 70 deg: the Apollo computer lit "
-        "GIMBAL LOCK there, so the reading is not trustworthy"
-    )
+    return theta_z_message(float(res["torquing"][2, i]), float(res["cos_z"][i]))

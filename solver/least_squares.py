@@ -42,20 +42,22 @@ import numpy.typing as npt
 from ._cases import Cases, prepare_refsmmat_option
 from .accuracy import _sigma, _unit_tangent, _vex, gimbal_axes
 from .checks import as_float_array, check_on_invalid, shown
-from .eigen import (
+from .eigen import torquing_from_a1
+from .gimbals import smnb
+from .policy import (
     DEGENERATE_SIN,
     EDGE,
     POOR_PHI,
     POOR_THETA,
     ROUNDING_FLOOR,
     SIN_GIMBAL_LOCK_WARN,
+    Reason,
+    Warn,
+    deg_text,
     mga_message,
     phi_degenerate_message,
     theta_z_message,
-    torquing_from_a1,
 )
-from .flags import Reason, Warn
-from .gimbals import smnb
 from .rotations import skew
 from .units import CDU_COUNT, DEG
 
@@ -400,18 +402,18 @@ def _warning_message(w: Warn, i: int, res: dict[str, FloatArray]) -> str:
     if w in (Warn.PHI1_SMALL, Warn.PHI2_SMALL):
         j = 1 if w is Warn.PHI1_SMALL else _first(phi[1:] < POOR_PHI - EDGE, 2)
         return (
-            f"phi{j} = {phi[j - 1] / DEG:.4f} deg is below 30 deg: eigen axis {j} is sensitive "
+            f"phi{j} = {phi[j - 1] / DEG:.4f} deg is below {deg_text(POOR_PHI)} deg: eigen axis {j} is sensitive "
             f"to reading noise and weighs little; rotate the stack further between attitudes "
             f"{j} and {j + 1}"
         )
     if w is Warn.THETA_POOR:
         return (
             f"theta = {res['theta'][i] / DEG:.4f} deg (the spread of the weighted observations) "
-            "is below 30 deg: the axes are nearly parallel, so the rotation about them is "
+            f"is below {deg_text(POOR_THETA)} deg: the axes are nearly parallel, so the rotation about them is "
             "poorly defined; rotate about axes further apart"
         )
     if w is Warn.MGA_HIGH:
-        return mga_message(res["sin_mga_max"], i)
+        return mga_message(float(res["sin_mga_max"][i]))
     if w is Warn.PHI_DISAGREE:
         j = _first(res["phi_disagree"][i], 1)
         return (
@@ -443,8 +445,8 @@ def _degenerate_message(
         return (
             f"theta = {theta:.4f} deg (sin theta = {float(res['sin_theta'][i]):.2e} < "
             f"{DEGENERATE_SIN:g}): the observations are all parallel, so the rotation about "
-            "them is undetermined; rotate about axes at least 30 deg apart",
+            f"them is undetermined; rotate about axes at least {deg_text(POOR_THETA)} deg apart",
             "theta",
             theta,
         )
-    return theta_z_message({"torquing": res["torquing"].T, "cos_z": res["cos_z"]}, i)
+    return theta_z_message(float(res["torquing"][i, 2]), float(res["cos_z"][i]))

@@ -27,23 +27,22 @@ from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish
 from .checks import as_float_array, check_nonnegative, check_on_invalid, vector_length
-from .eigen import (
+from .eigen import torquing_from_a1, two_vector_frame
+from .policy import (
     DEGENERATE_SIN,
     EDGE,
     POOR_THETA,
+    STAR_ANGLE_TOL,
+    ZERO_NORM,
+    Reason,
+    Warn,
+    deg_text,
+    poor_theta_range,
     theta_z_message,
-    torquing_from_a1,
-    two_vector_frame,
 )
-from .flags import Reason, Warn
 from .units import DEG
 
 FloatArray = npt.NDArray[np.float64]
-
-STAR_ANGLE_TOL = 0.05 * DEG
-"""Default tolerance of the star angle difference check (radians); not from the document."""
-ZERO_NORM = 1e-9
-"""A star vector shorter than this is treated as zero."""
 
 
 @dataclass(frozen=True)
@@ -154,7 +153,7 @@ def star_torquing_angles(
     cases = Cases(on_inv)
     for name, arr in (("stars_present", present), ("stars_reference", reference)):
         cases.add(name, arr)
-        cases.mark(_zero_stars(name, arr, on_inv), Reason.ZERO_VECTOR)
+        cases.mark(zero_stars(name, arr, on_inv), Reason.ZERO_VECTOR)
     m = cases.add("m_r_ds", m, rotation=True)
     cases.freeze()
     res = run_chunked(
@@ -171,7 +170,7 @@ def star_torquing_angles(
     def message(w: Warn, i: int) -> str:
         if w is Warn.THETA_POOR:
             return (
-                f"the stars are {float(ar[i]) / DEG:.4f} deg apart, outside 30-150 deg: the "
+                f"the stars are {float(ar[i]) / DEG:.4f} deg apart, outside {poor_theta_range()} deg: the "
                 "second axis of the star frame is poorly defined; pick stars further apart"
             )
         return (
@@ -194,7 +193,7 @@ def star_torquing_angles(
     )
 
 
-def _zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.bool_]:
+def zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.bool_]:
     """Per-case mask of star pairs with a zero vector; raises at the first one if asked."""
     with np.errstate(invalid="ignore"):  # NaN stars are the finiteness check's business
         length = vector_length(arr)
@@ -214,8 +213,9 @@ def _degenerate_message(reason: Reason, i: int, res: Outputs) -> tuple[str, str,
         sep = float(res["angle_present"][i]) / DEG
         return (
             f"the stars are {sep:.4f} deg apart (sin = {float(res['sin_between'][i]):.2e} < "
-            f"{DEGENERATE_SIN:g}): unit(i_1S x i_2S) is 0/0; pick two stars at least 30 deg apart",
+            f"{DEGENERATE_SIN:g}): unit(i_1S x i_2S) is 0/0; pick two stars at least "
+            f"{deg_text(POOR_THETA)} deg apart",
             "star_separation",
             sep,
         )
-    return theta_z_message(res, i)
+    return theta_z_message(float(res["torquing"][2, i]), float(res["cos_z"][i]))

@@ -30,16 +30,17 @@ from .checks import (
     check_on_invalid,
     nonfinite_cases,
 )
-from .eigen import (
+from .eigen import torquing_from_a1
+from .gimbals import gimbals_from_smnb, q3, smnb, smnb_components
+from .policy import (
     DEGENERATE_SIN,
     SIN_GIMBAL_LOCK_WARN,
+    Reason,
+    Warn,
     mga_message,
     mga_where,
     theta_z_message,
-    torquing_from_a1,
 )
-from .flags import Reason, Warn
-from .gimbals import gimbals_from_smnb, q3, smnb, smnb_components
 from .units import DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -201,7 +202,9 @@ def transfer_torquing_angles(
         sanitize=cases.sanitize,
     )
     cases.merge(res["reason"])
-    cases.raise_first(lambda reason, i: theta_z_message(res, i))
+    cases.raise_first(
+        lambda reason, i: theta_z_message(float(res["torquing"][2, i]), float(res["cos_z"][i]))
+    )
     flags = res["flags"]
 
     def where(i: int) -> str:
@@ -209,7 +212,9 @@ def transfer_torquing_angles(
         one = [x[i] if x.shape[0] > 1 else x[0] for x in rows if x is not None]
         return mga_where(*one).replace(" at attitude 1", "")  # one attitude: the vehicle
 
-    msgs = cases.describe_warnings(flags, lambda w, i: mga_message(res["sin_mga"], i, where(i)))
+    msgs = cases.describe_warnings(
+        flags, lambda w, i: mga_message(float(res["sin_mga"][i]), where(i))
+    )
     f = finish(cases, res)
     return TransferSolution(
         torquing=f("torquing", 1),
