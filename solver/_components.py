@@ -104,3 +104,11 @@ def matvec(m: FloatArray, v: FloatArray) -> FloatArray:
     for i in range(3):
         out[i] = m[i, 0] * v[0] + m[i, 1] * v[1] + m[i, 2] * v[2]
     return out
+
+
+def matvecs(m: FloatArray, v: FloatArray) -> FloatArray:
+    """``M v`` for ``(3, 3, n)`` matrices and P vectors each, ``(P, 3, n)``."""
+    out = np.empty(np.broadcast_shapes(v.shape, (1, 3, m.shape[-1])))
+    for i in range(3):
+        out[:, i] = m[i, 0] * v[:, 0] + m[i, 1] * v[:, 1] + m[i, 2] * v[:, 2]
+    return out

@@ -31,7 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _components as c
-from . import eigen, transfer
+from . import eigen, tangents, transfer
 from ._batch import Outputs, workers
 from ._workers import ProcessPool
 from .gimbals import sin_cos, smnb_from_trig
@@ -430,7 +430,7 @@ def docked_chunk(
     noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
     g = read_gimbals(pairs, noise, quantize)
     kk = len(atts)
-    res = eigen._kernel(  # batch-first views; the kernel copies them component-major
+    res = eigen.kernel(  # batch-first views; the kernel copies them component-major
         g[:, :kk].transpose(2, 1, 0),
         g[:, kk:].transpose(2, 1, 0),
         None,
@@ -487,97 +487,11 @@ def conventional_chunk(
     pairs = [(att, r_csm), (c.times(docking_matrices(mis, index), att), r_lm)]
     noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
     g = read_gimbals(pairs, noise, quantize)
-    res = transfer._kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
+    res = transfer.kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
     return _residual(res["torquing"], r_lm, r_csm, res["reason"] != 0), None
 
 
 # --- the predicted error on a chunk ---------------------------------------------------------
-
-
-def _unit_tangent(v: FloatArray, norm: FloatArray, dv: FloatArray) -> FloatArray:
-    """Tangents ``(P, 3, m)`` of ``Unit[v]`` for tangents ``dv`` (P, 3, m) of ``v`` (3, m)
-    (unit ``v`` already divided out: ``v`` is the unit vector, ``norm`` its old length)."""
-    along = dv[:, 0] * v[0] + dv[:, 1] * v[1] + dv[:, 2] * v[2]
-    return (dv - along[:, None] * v) / norm
-
-
-def _frame_sq(dux: FloatArray, du2: FloatArray, ux: FloatArray, u2: FloatArray) -> FloatArray:
-    """Sum over the P tangents of ``|omega|^2``, omega the infinitesimal rotation of the
-    two-vector frame (eqs 8-11: ``UX = ux``, ``UY = Unit[ux x u2]``, ``UZ = UX x UY``) for
-    tangents ``dux``, ``du2`` (P, 3, m) of its unit vectors ``ux``, ``u2`` (3, m).
-
-    ``d UX = omega x UX`` fixes omega across UX, ``|omega_perp| = |d UX|``; along UX,
-    ``omega . UX = d UY . UZ = (d ux x u2 + ux x d u2) . UZ / |ux x u2|``.
-    """
-    p = c.cross(ux, u2)
-    sin_t = np.sqrt(c.dot(p, p))
-    uy = p / sin_t
-    uz = c.cross(ux, uy)
-    w = c.cross(u2, uz)  # d ux . (u2 x UZ) + d u2 . (UZ x ux), and UZ x ux = UY
-    along = (
-        dux[:, 0] * w[0]
-        + dux[:, 1] * w[1]
-        + dux[:, 2] * w[2]
-        + du2[:, 0] * uy[0]
-        + du2[:, 1] * uy[1]
-        + du2[:, 2] * uy[2]
-    ) / sin_t
-    across = dux[:, 0] ** 2 + dux[:, 1] ** 2 + dux[:, 2] ** 2
-    return (across + along * along).sum(axis=0)
-
-
-def _vehicle_sq(g: FloatArray, mode: int, x_sign: float) -> FloatArray:
-    """Sum over one vehicle's 3k readings of ``|omega|^2`` per radian of reading error,
-    omega the turn of its eigen-axis frame (N or M); readings ``g`` (3, k, m)."""
-    sin, cos = sin_cos(g)
-    s = smnb_from_trig(sin, cos)  # (3, 3, k, m)
-    sm, cm, so, co = sin[1], cos[1], sin[2], cos[2]
-    # The gimbal axes (IGA, MGA, OGA) in SM coordinates at each attitude: SMNB^T of their NB
-    # axes (sm, co cm, -so cm), (0, so, co), (1, 0, 0).  t[i, :, j] for reading i at j.
-    t = np.empty((3, 3, *g.shape[1:]))
-    t[0] = sm * s[0] + (co * cm) * s[1] - (so * cm) * s[2]
-    t[1] = so * s[1] + co * s[2]
-    t[2] = s[0]
-
-    def eigen_tangents(a: int, b: int) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """RV of ``R = SMNB_a^T SMNB_b`` and its tangents for the readings at a and at b.
-
-        An error turning NB by w gives ``R -> (I + [eps]x) R``, ``eps = SMNB_a^T (w_a - w_b)``,
-        and the skew vector of ``R^T - R`` moves by ``(R - tr(R) I) eps``; at b,
-        ``SMNB_a^T w_b = R SMNB_b^T w_b``.
-        """
-        sa, sb = s[..., a, :], s[..., b, :]
-        r = c.transpose_times(sa, sb)
-        sv = np.stack([r[1, 2] - r[2, 1], r[2, 0] - r[0, 2], r[0, 1] - r[1, 0]])
-        u, norm = c.unit(sv)
-        lm = r.copy()
-        tr = r[0, 0] + r[1, 1] + r[2, 2]
-        for i in range(3):
-            lm[i, i] -= tr
-        kb = -c.times(lm, r)
-        da = np.stack([c.matvec(lm, t[i, :, a]) for i in range(3)])
-        db = np.stack([c.matvec(kb, t[i, :, b]) for i in range(3)])
-        return u, _unit_tangent(u, norm, da), _unit_tangent(u, norm, db)
-
-    zero = np.zeros((3, 3, g.shape[-1]))
-    u1, d1a, d1b = eigen_tangents(0, 1)
-    if mode == 1:
-        u2, d2a, d2b = eigen_tangents(1, 2)
-        return (
-            _frame_sq(d1a, zero, u1, u2)
-            + _frame_sq(d1b, d2a, u1, u2)
-            + _frame_sq(zero, d2b, u1, u2)
-        )
-    # Mode 2: row 1 of SMNB at attitude 1 (times the vehicle's sign); an error w turns it by
-    # -([w]x SMNB)[0] = w_Z SMNB[1] - w_Y SMNB[2].
-    row = x_sign * s[0, :, 0]
-    u2, norm2 = c.unit(row)
-    s0 = s[..., 0, :]
-    wy = np.stack([(co * cm)[0], so[0], zero[0, 0]])  # Y and Z of each gimbal axis in NB
-    wz = np.stack([-(so * cm)[0], co[0], zero[0, 0]])
-    drow = wz[:, None] * s0[1] - wy[:, None] * s0[2]
-    d2 = _unit_tangent(u2, norm2, x_sign * drow)
-    return _frame_sq(d1a, d2, u1, u2) + _frame_sq(d1b, zero, u1, u2)
 
 
 def predicted_sq(g: FloatArray, mode: int, sigma: float) -> FloatArray:
@@ -591,8 +505,8 @@ def predicted_sq(g: FloatArray, mode: int, sigma: float) -> FloatArray:
     ``tests/test_study.py`` checks it against :mod:`solver.accuracy`.
     """
     k = g.shape[1] // 2
-    total = _vehicle_sq(g[:, :k], mode, -1.0) + _vehicle_sq(g[:, k:], mode, 1.0)
-    return sigma * sigma * total
+    both = np.concatenate([g[:, :k], g[:, k:]], axis=-1)  # (3, k, 2m): CSM cases, then LM
+    return sigma * sigma * tangents.docked_error_sq(both, mode, 1)
 
 
 # --- running blocks on every core -----------------------------------------------------------

@@ -33,7 +33,10 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ._cases import Cases, prepare_refsmmat_option
+from . import _components as c
+from . import tangents
+from ._batch import Outputs, run_chunked
+from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import (
     as_float_array,
     check_mode,
@@ -42,9 +45,7 @@ from .checks import (
     index_text,
     unit_vectors,
 )
-from .gimbals import smnb
 from .policy import DEGENERATE_SIN, SIGMA_MAX, DegenerateGeometryError, Reason
-from .rotations import skew
 from .stars import zero_stars
 from .units import CDU_SIGMA, DEG
 
@@ -76,103 +77,16 @@ class PredictedError:
     jacobian: FloatArray
 
 
-def _vex(m: FloatArray) -> FloatArray:
-    """``[M32, M13, M21]`` of ``(..., 3, 3)`` matrices."""
-    return np.stack([m[..., 2, 1], m[..., 0, 2], m[..., 1, 0]], axis=-1)
-
-
-def _unit_tangent(v: FloatArray, dv: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``u = v/|v|`` of ``(..., 3)``, its tangents for ``dv`` ``(..., P, 3)``, and ``|v|``.
-
-    Where ``|v| = 0`` the results are NaN without a warning: the callers refuse those
-    cases by the norm, as the solvers do.
-    """
-    norm = np.linalg.norm(v, axis=-1, keepdims=True)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = v / norm
-        du = (dv - u[..., None, :] * np.sum(u[..., None, :] * dv, -1, keepdims=True)) / norm[
-            ..., None, :
-        ]
-    return u, du, norm[..., 0]
-
-
-def _frame_tangent(
-    v1: FloatArray, dv1: FloatArray, v2: FloatArray, dv2: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Eqs 8-11 (1972 eqs 6-7): the frame of rows UX, UY, UZ ``(..., 3, 3)``, its tangents
-    ``(..., P, 3, 3)``, and sin of the angle between the vectors ``(...)`` (0: undefined)."""
-    ux, dux, _ = _unit_tangent(v1, dv1)
-    u2, du2, _ = _unit_tangent(v2, dv2)
-    uy, duy, sin_between = _unit_tangent(
-        np.cross(ux, u2), np.cross(dux, u2[..., None, :]) + np.cross(ux[..., None, :], du2)
-    )
-    uz = np.cross(ux, uy)
-    duz = np.cross(dux, uy[..., None, :]) + np.cross(ux[..., None, :], duy)
-    return np.stack([ux, uy, uz], -2), np.stack([dux, duy, duz], -2), sin_between
-
-
 def gimbal_axes(gimbals: FloatArray) -> FloatArray:
-    """NB-frame axes of the inner, middle and outer gimbals, ``(..., 3, 3)`` (rows).
+    """NB-frame axes of the inner, middle and outer gimbals, ``(..., 3, 3)`` (rows), of
+    batch-first readings ``(..., 3)``: :func:`solver.tangents.gimbal_axes` in that layout.
 
     A reading error ``dg`` turns the navigation base relative to the platform
     by ``w = sum_i dg_i axes[i]``: ``SMNB -> (I - [w]x) SMNB``.
     """
-    mga, oga = gimbals[..., 1], gimbals[..., 2]
-    sm, cm, so, co = np.sin(mga), np.cos(mga), np.sin(oga), np.cos(oga)
-    z, o = np.zeros_like(sm), np.ones_like(sm)
-    return np.stack(
-        [np.stack([sm, co * cm, -so * cm], -1), np.stack([z, so, co], -1), np.stack([o, z, z], -1)],
-        -2,
-    )
-
-
-def _vehicle_frame(
-    g: FloatArray, mode: int, x_axis_attitude: int, x_sign: FloatArray
-) -> tuple[FloatArray, FloatArray, list[tuple[str, Reason, FloatArray, FloatArray]]]:
-    """Each vehicle's eigen-axis frame ``(..., 3, 3)`` and its tangents ``(..., 3k, 3, 3)`` for
-    its 3k readings (eqs 1-11).  ``x_sign`` (broadcast against ``g[..., 0, 0]``) is the sign
-    of row 1 of SMNB in mode 2: -1 for the CSM, +1 for the LM.
-
-    The third output lists the quantities the solver refuses on, as (name, reason,
-    sine, angle): sin(phi) of each rotation and sin(theta) of the frame, each ``(...)``.
-    """
-    k = g.shape[-2]
-    s = smnb(g)  # (..., k, 3, 3)
-    axes = gimbal_axes(g)  # (..., k, 3, 3): [j, i] is reading (j, i)'s NB axis
-    p = 3 * k
-    # w[..., q, j, :]: the NB turn of attitude j per unit error of reading q.
-    w = np.zeros((*g.shape[:-2], p, k, 3))
-    for j in range(k):
-        w[..., 3 * j : 3 * j + 3, j, :] = axes[..., j, :, :]
-
-    checks: list[tuple[str, Reason, FloatArray, FloatArray]] = []
-
-    def eigen(a: int, b: int) -> tuple[FloatArray, FloatArray]:
-        r = np.swapaxes(s[..., a, :, :], -1, -2) @ s[..., b, :, :]
-        sv = _vex(np.swapaxes(r, -1, -2) - r)
-        eps = np.einsum("...ji,...qj->...qi", s[..., a, :, :], w[..., a, :] - w[..., b, :])
-        dr = skew(eps) @ r[..., None, :, :]
-        u, du, norm = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
-        cos_phi = 0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0)
-        reason = Reason.PHI1_DEGENERATE if a == 0 else Reason.PHI2_DEGENERATE
-        checks.append((f"phi{a + 1}", reason, 0.5 * norm, np.arctan2(0.5 * norm, cos_phi)))
-        return u, du
-
-    rv1, d1 = eigen(0, 1)
-    if mode == 1:
-        rv2, d2 = eigen(1, 2)
-    else:
-        j = x_axis_attitude - 1
-        row = s[..., j, 0, :]
-        # Row 1 of (I - [w]x) SMNB changes by -([w]x SMNB)[0].
-        drow = -(skew(w[..., j, :]) @ s[..., j, None, :, :])[..., 0, :]
-        sign = x_sign[..., None]
-        rv2, d2, _ = _unit_tangent(sign * row, sign[..., None] * drow)
-    frame, dframe, sin_theta = _frame_tangent(rv1, d1, rv2, d2)
-    with np.errstate(invalid="ignore"):  # NaN axes of a degenerate rotation: refused below
-        theta = np.arctan2(sin_theta, np.sum(rv1 * rv2, -1))
-    checks.append(("theta", Reason.AXES_PARALLEL, sin_theta, theta))
-    return frame, dframe, checks
+    g = np.moveaxis(np.asarray(gimbals, dtype=np.float64), -1, 0)
+    axes = tangents.gimbal_axes(np.sin(g), np.cos(g))
+    return np.moveaxis(axes, (0, 1), (-2, -1))
 
 
 def _refuse_degenerate(
@@ -205,7 +119,7 @@ def _refuse_degenerate(
             )
 
 
-def _sigma(noise: object, name: str = "noise", cdu: bool = True) -> float:
+def noise_sigma(noise: object, name: str = "noise", cdu: bool = True) -> float:
     """The noise sigma in radians: ``"cdu"`` (if ``cdu``) or a number in [0, SIGMA_MAX]."""
     if cdu and isinstance(noise, str) and noise == "cdu":
         return CDU_SIGMA
@@ -213,8 +127,9 @@ def _sigma(noise: object, name: str = "noise", cdu: bool = True) -> float:
     return check_nonnegative(name, noise, f"'cdu' or {what}" if cdu else what, SIGMA_MAX)
 
 
-def _predicted(jac: FloatArray, sigma: float) -> PredictedError:
-    cov = sigma**2 * jac @ np.swapaxes(jac, -1, -2)
+def _predicted(jac: FloatArray, cov: FloatArray, sigma: float) -> PredictedError:
+    """From the Jacobian ``(..., 3, P)`` and ``J J^T`` ``(..., 3, 3)``."""
+    cov = sigma**2 * cov
     diag = np.diagonal(cov, axis1=-2, axis2=-1)
     return PredictedError(
         total=np.sqrt(diag.sum(-1))[()],
@@ -224,9 +139,118 @@ def _predicted(jac: FloatArray, sigma: float) -> PredictedError:
     )
 
 
-def _error_rotation(a1: FloatArray, da1: FloatArray) -> FloatArray:
-    """``e`` of ``A1' A1^T = I + [e]x`` per tangent: ``(..., P, 3, 3) -> (..., 3, P)``."""
-    return np.swapaxes(_vex(da1 @ np.swapaxes(a1, -1, -2)[..., None, :, :]), -1, -2)
+def _gram(jac: FloatArray) -> FloatArray:
+    """``J J^T`` ``(3, 3, n)`` of component-major Jacobians ``(3, P, n)``."""
+    out = np.empty((3, 3, jac.shape[-1]))
+    for i in range(3):
+        for j in range(i, 3):
+            out[i, j] = out[j, i] = np.einsum("qn,qn->n", jac[i], jac[j])
+    return out
+
+
+def _docked_kernel(
+    csm: FloatArray, lm: FloatArray, g: FloatArray | None, *, mode: int, x_axis_attitude: int
+) -> Outputs:
+    """The Jacobian ``(3, 6k, n)``, ``J J^T`` and the refusal quantities of batch-first
+    readings ``(n, k, 3)``; ``g`` the option's ``(n or 1, 3, 3)`` or None.
+
+    ``e = G (omega_N - A omega_M)``: the CSM readings' columns are ``G omega_N``, the LM's
+    ``-A1 omega_M`` (``A1 = G A``).
+    """
+    n = csm.shape[0]
+    vf = tangents.docked_frames(tangents.both_vehicles(csm, lm), mode, x_axis_attitude)
+    turns = vf.turns()  # (3k, 3, 2n)
+    frame = vf.frame.matrix()
+    a1 = c.transpose_times(frame[..., :n], frame[..., n:])  # eq 12: A = N^T M
+    if g is None:
+        j_csm = turns[..., :n]
+    else:
+        gc = np.ascontiguousarray(g.transpose(1, 2, 0))
+        a1 = c.times(gc, a1)  # section 4
+        j_csm = c.matvecs(gc, turns[..., :n])
+    j_lm = c.matvecs(a1, turns[..., n:])
+    np.negative(j_lm, out=j_lm)
+    jac = np.concatenate([j_csm, j_lm]).transpose(1, 0, 2)  # (3, 6k, n)
+    out: Outputs = {"jacobian": jac, "gram": _gram(jac)}
+    first, second = vf.axes
+    for j, axis in enumerate(vf.axes[: 2 if mode == 1 else 1]):
+        assert axis.sin_phi is not None and axis.cos_phi is not None
+        out[f"sin_phi{j + 1}"] = axis.sin_phi.reshape(2, n)
+        out[f"phi{j + 1}"] = np.arctan2(axis.sin_phi, axis.cos_phi).reshape(2, n)
+    sin_t = vf.frame.sin_between
+    out["sin_theta"] = sin_t.reshape(2, n)
+    out["theta"] = np.arctan2(sin_t, c.dot(first.u, second.u)).reshape(2, n)
+    return out
+
+
+def _docked_cases(
+    csm_gimbals: npt.ArrayLike,
+    lm_gimbals: npt.ArrayLike,
+    mode: object,
+    x_axis_attitude: object,
+    refsmmat_csm: npt.ArrayLike | None,
+    refsmmat_lm_desired: npt.ArrayLike | None,
+) -> tuple[Cases, list[FloatArray | None], int, int]:
+    """The readings checked as :func:`solver.docked_torquing_angles` checks them: the
+    cases, their batch-first rows (CSM, LM, G), the mode and the X-axis attitude."""
+    mode, x_axis_attitude = check_mode(mode, x_axis_attitude)
+    k = 3 if mode == 1 else 2
+    form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
+    csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
+    lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
+    cases = Cases("raise")
+    cases.add("csm_gimbals", csm)
+    cases.add("lm_gimbals", lm)
+    g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
+    cases.freeze()  # the batch dimensions broadcast, or a ValueError says which do not
+    rows = [_spread(cases.rows(x), cases.n) for x in (csm, lm)]
+    return cases, [*rows, cases.rows(g)], mode, x_axis_attitude
+
+
+def _spread(rows: FloatArray | None, n: int) -> FloatArray:
+    """Batch-first rows ``(n or 1, ...)`` as ``(n, ...)``: the two vehicles' cases go side by
+    side in one array, so both need the whole batch."""
+    assert rows is not None
+    return rows if rows.shape[0] == n else np.broadcast_to(rows, (n, *rows.shape[1:]))
+
+
+def _docked_run(
+    csm_gimbals: npt.ArrayLike,
+    lm_gimbals: npt.ArrayLike,
+    mode: object,
+    x_axis_attitude: object,
+    refsmmat_csm: npt.ArrayLike | None,
+    refsmmat_lm_desired: npt.ArrayLike | None,
+) -> tuple[FloatArray, FloatArray]:
+    """The Jacobian ``(..., 3, 6k)`` and ``J J^T`` ``(..., 3, 3)``, refused as the solver refuses."""
+    cases, rows, mode_, xatt = _docked_cases(
+        csm_gimbals, lm_gimbals, mode, x_axis_attitude, refsmmat_csm, refsmmat_lm_desired
+    )
+    res = run_chunked(
+        _docked_kernel, rows, cases.n, transpose=False, mode=mode_, x_axis_attitude=xatt
+    )
+    names = ["phi1", "phi2", "theta"] if mode_ == 1 else ["phi1", "theta"]
+    shape = (2, *cases.shape)
+    _refuse_degenerate(
+        [
+            (
+                name,
+                _REASONS[name],
+                res[f"sin_{name}"].reshape(shape),
+                res[name].reshape(shape),
+            )
+            for name in names
+        ]
+    )
+    f = finish(cases, res)
+    return f("jacobian", 2), f("gram", 2)
+
+
+_REASONS = {
+    "phi1": Reason.PHI1_DEGENERATE,
+    "phi2": Reason.PHI2_DEGENERATE,
+    "theta": Reason.AXES_PARALLEL,
+}
 
 
 def docked_jacobian(
@@ -242,30 +266,9 @@ def docked_jacobian(
     every reading (radians per radian); readings as for :func:`solver.docked_torquing_angles`,
     and refused as it refuses them (ValueError), or where it refuses the geometry for a
     0/0 in an eigen axis or a frame (DegenerateGeometryError)."""
-    mode, x_axis_attitude = check_mode(mode, x_axis_attitude)
-    k = 3 if mode == 1 else 2
-    form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
-    csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
-    lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
-    cases = Cases("raise")
-    cases.add("csm_gimbals", csm)
-    cases.add("lm_gimbals", lm)
-    g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
-    cases.freeze()  # the batch dimensions broadcast, or a ValueError says which do not
-    # Both vehicles through eqs 1-11 at once (the same formulas): N and M, eqs 8-9 and 10-11.
-    both = np.stack(np.broadcast_arrays(csm, lm))
-    signs = np.array([-1.0, 1.0]).reshape((2,) + (1,) * (both.ndim - 3))
-    frames, dframes, checks = _vehicle_frame(both, mode, x_axis_attitude, signs)
-    _refuse_degenerate(checks)
-    n_frame, m_frame, dn, dm = frames[0], frames[1], dframes[0], dframes[1]
-    n_t = np.swapaxes(n_frame, -1, -2)
-    a = n_t @ m_frame  # eq 12
-    da = np.concatenate(
-        [np.swapaxes(dn, -1, -2) @ m_frame[..., None, :, :], n_t[..., None, :, :] @ dm], axis=-3
-    )
-    if g is not None:
-        a, da = g @ a, g[..., None, :, :] @ da
-    return _error_rotation(a, da)
+    return _docked_run(
+        csm_gimbals, lm_gimbals, mode, x_axis_attitude, refsmmat_csm, refsmmat_lm_desired
+    )[0]
 
 
 def predicted_docked_error(
@@ -296,16 +299,11 @@ def predicted_docked_error(
         refused here: the error of the platform does not depend on how the
         angles are read off.
     """
-    sigma = _sigma(noise)
-    jac = docked_jacobian(
-        csm_gimbals,
-        lm_gimbals,
-        mode=mode,
-        x_axis_attitude=x_axis_attitude,
-        refsmmat_csm=refsmmat_csm,
-        refsmmat_lm_desired=refsmmat_lm_desired,
+    sigma = noise_sigma(noise)
+    jac, gram = _docked_run(
+        csm_gimbals, lm_gimbals, mode, x_axis_attitude, refsmmat_csm, refsmmat_lm_desired
     )
-    return _predicted(jac, sigma)
+    return _predicted(jac, gram, sigma)
 
 
 def across(v: FloatArray) -> FloatArray:
@@ -316,11 +314,14 @@ def across(v: FloatArray) -> FloatArray:
     return np.stack([p1, np.cross(v, p1)], -2)
 
 
-def star_jacobian(
+def _star_run(
     stars_present: npt.ArrayLike, stars_reference: npt.ArrayLike, m_r_ds: npt.ArrayLike
-) -> FloatArray:
-    """Analytic Jacobian ``(..., 3, 4)`` of the platform error after torquing with respect to
-    the sighting errors: star 1 then star 2, along :func:`across` each line of sight."""
+) -> tuple[FloatArray, FloatArray]:
+    """The two-star Jacobian ``(..., 3, 4)`` and ``J J^T`` ``(..., 3, 3)``.
+
+    The star frame turns by ``omega`` (:class:`solver.tangents.Frame`) and the platform error
+    of ``X_D = U_D^T U`` (eq 10) is ``e = -X_D omega``.
+    """
     form = "two star unit vectors"
     sp = as_float_array("stars_present", stars_present, (2, 3), form)
     sr = as_float_array("stars_reference", stars_reference, (2, 3), form)
@@ -331,25 +332,46 @@ def star_jacobian(
         zero_stars(name, arr, "raise")
     cases.add("m_r_ds", m, rotation=True)
     cases.freeze()
-    sp, sr = unit_vectors(sp), unit_vectors(sr)  # any length, without overflow
-    d = np.einsum("...ij,...kj->...ki", m, sr)  # eq 5
-    dirs = across(sp)  # (..., 2, 2, 3)
-    zero = np.zeros_like(dirs[..., 0, :, :])
-    dv1 = np.concatenate([dirs[..., 0, :, :], zero], -2)  # (..., 4, 3)
-    dv2 = np.concatenate([zero, dirs[..., 1, :, :]], -2)
-    u, du, sin_s = _frame_tangent(sp[..., 0, :], dv1, sp[..., 1, :], dv2)  # eq 6
-    u_d, _, sin_d = _frame_tangent(
-        d[..., 0, :], np.zeros_like(dv1), d[..., 1, :], np.zeros_like(dv1)
-    )
-    sines = np.stack(np.broadcast_arrays(sin_s, sin_d))
+    n = cases.n
+    sp_r, sr_r, m_r = (_spread(cases.rows(x), n) for x in (sp, sr, m))
+    sp_c = np.ascontiguousarray(unit_vectors(sp_r).transpose(1, 2, 0))  # any length, (2, 3, n)
+    sr_c = unit_vectors(sr_r).transpose(1, 2, 0)
+    mc = np.ascontiguousarray(m_r.transpose(1, 2, 0))
+    d1, _ = c.unit(c.matvec(mc, sr_c[0]))  # eq 5
+    d2, _ = c.unit(c.matvec(mc, sr_c[1]))
+    sighted = tangents.Frame.of(sp_c[0], sp_c[1])  # eq 6
+    desired = tangents.Frame.of(d1, d2)  # eq 7
+    sines = np.stack([sighted.sin_between, desired.sin_between])
     with np.errstate(invalid="ignore"):  # NaN frames of parallel stars: refused here
-        apart = np.arctan2(sines, np.sum(sp[..., 0, :] * sp[..., 1, :], -1))
+        apart = np.arctan2(sines, c.dot(sp_c[0], sp_c[1]))
     _refuse_degenerate(
-        [("star_separation", Reason.AXES_PARALLEL, sines, apart)],
+        [
+            (
+                "star_separation",
+                Reason.AXES_PARALLEL,
+                sines.reshape(2, *cases.shape),
+                apart.reshape(2, *cases.shape),
+            )
+        ],
         ("sighted stars", "catalogued stars"),
     )
-    u_d_t = np.swapaxes(u_d, -1, -2)
-    return _error_rotation(u_d_t @ u, u_d_t[..., None, :, :] @ du)  # eq 10
+    dirs = np.moveaxis(across(unit_vectors(sp_r)), 0, -1)  # (star, direction, 3, n)
+    omega = np.concatenate([sighted.turn(dirs[0], None), sighted.turn(None, dirs[1])])
+    xd = c.transpose_times(desired.matrix(), sighted.matrix())  # eq 10
+    jac = c.matvecs(xd, omega)
+    np.negative(jac, out=jac)
+    jac_cm = np.ascontiguousarray(jac.transpose(1, 0, 2))  # (3, 4, n)
+    res = {"jacobian": jac_cm, "gram": _gram(jac_cm)}
+    f = finish(cases, res)
+    return f("jacobian", 2), f("gram", 2)
+
+
+def star_jacobian(
+    stars_present: npt.ArrayLike, stars_reference: npt.ArrayLike, m_r_ds: npt.ArrayLike
+) -> FloatArray:
+    """Analytic Jacobian ``(..., 3, 4)`` of the platform error after torquing with respect to
+    the sighting errors: star 1 then star 2, along :func:`across` each line of sight."""
+    return _star_run(stars_present, stars_reference, m_r_ds)[0]
 
 
 def predicted_star_error(
@@ -361,5 +383,5 @@ def predicted_star_error(
 ) -> PredictedError:
     """Predicted 1-sigma platform error of the two-star solution for sighting noise ``sigma``
     (radians per axis across each line of sight)."""
-    s = _sigma(sigma, "sigma", cdu=False)
-    return _predicted(star_jacobian(stars_present, stars_reference, m_r_ds), s)
+    s = noise_sigma(sigma, "sigma", cdu=False)
+    return _predicted(*_star_run(stars_present, stars_reference, m_r_ds), s)

@@ -35,7 +35,8 @@ from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import as_float_array, check_mode, check_nonnegative, check_on_invalid
-from .gimbals import extract_yzx, sin_cos, smnb_from_trig
+from .frames import eigen_axis, torquing_from_a1, two_vector_frame
+from .gimbals import sin_cos, smnb_from_trig
 from .policy import (
     DEGENERATE_SIN,
     EDGE,
@@ -105,52 +106,7 @@ class DockedSolution:
     mode: int
 
 
-def eigen_axis(a: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Eqs 2-4 for component-major SMNBs ``a``, ``b`` of shape ``(3, 3, n)``, and eq 17's cosine.
-
-    ``R = a^T b``, ``S = R^T - R``, ``RV = Unit[S32, S13, S21]``.
-
-    Returns ``(RV, sin_phi, cos_phi)``: the unit eigen axis ``(3, n)``,
-    ``|[S32, S13, S21]| / 2 = sin(phi)`` and ``(trace R - 1) / 2 = cos(phi)``
-    (clipped to [-1, 1] against rounding); eq 17 is ``phi = ARCOS[cos_phi]``.
-    """
-    r = c.transpose_times(a, b)  # eqs 2a/2b, 5a/5b
-    v = c.alloc((3,), r[0, 0])
-    np.subtract(r[1, 2], r[2, 1], out=v[0])  # S32 = R23 - R32
-    np.subtract(r[2, 0], r[0, 2], out=v[1])  # S13 = R31 - R13
-    np.subtract(r[0, 1], r[1, 0], out=v[2])  # S21 = R12 - R21
-    rv, norm = c.unit(v)  # eqs 3, 4, 6, 7
-    cos_phi = np.clip(0.5 * (r[0, 0] + r[1, 1] + r[2, 2] - 1.0), -1.0, 1.0)
-    return rv, 0.5 * norm, cos_phi
-
-
-def two_vector_frame(v1: FloatArray, v2: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Eqs 8-11 (1972 eqs 6-7): rows ``UX, UY, UZ`` as a ``(3, 3, n)`` matrix, and ``|UX x U2|``.
-
-    ``UX = Unit[v1]``, ``UY = Unit[Unit[v1] x Unit[v2]]``, ``UZ = UX x UY``.
-    ``v1`` and ``v2`` must already be unit vectors (the eigen axes are the
-    output of a Unit[]), so the inner Unit[] are the identity and are skipped.
-    The second output is sin of the angle between the vectors; where it is 0
-    the frame is undefined (UY is then 0) and the caller refuses the case.
-    """
-    ux = v1
-    uy, sin_between = c.unit(c.cross(ux, v2))
-    frame = c.alloc((3, 3), ux[0])
-    frame[0], frame[1], frame[2] = ux, uy, c.cross(ux, uy)
-    return frame, sin_between
-
-
-def torquing_from_a1(a1: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Eqs 13-16 on a component-major ``A1`` (3, 3, n): ``((x, y, z) as (3, n), cos theta_Z)``."""
-    y, z, x, cos_z = extract_yzx(
-        a1[0, 0], a1[0, 1], a1[0, 2], a1[1, 0], a1[1, 2], a1[2, 0], a1[2, 2]
-    )
-    out = c.alloc((3,), x)
-    out[0], out[1], out[2] = x, y, z
-    return out, cos_z
-
-
-def _kernel(
+def kernel(
     csm: FloatArray,
     lm: FloatArray,
     g: FloatArray | None,
@@ -323,7 +279,7 @@ def docked_torquing_angles(
     options = {"mode": mode, "x_axis_attitude": xatt, "reading_error": err}
     keep = None if details else RESULT_KEYS
     res = run_chunked(
-        _kernel, inputs, cases.n, sanitize=cases.sanitize, keep=keep, transpose=False, **options
+        kernel, inputs, cases.n, sanitize=cases.sanitize, keep=keep, transpose=False, **options
     )
 
     @functools.cache
@@ -334,7 +290,7 @@ def docked_torquing_angles(
             return res, i
         one = [None if x is None else x[i : i + 1] if x.shape[0] > 1 else x for x in inputs]
         full = run_chunked(
-            _kernel, one, 1, sanitize=cases.sanitize, keep=None, transpose=False, **options
+            kernel, one, 1, sanitize=cases.sanitize, keep=None, transpose=False, **options
         )
         return full, 0
 

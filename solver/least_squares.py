@@ -40,9 +40,9 @@ import numpy as np
 import numpy.typing as npt
 
 from ._cases import Cases, prepare_refsmmat_option
-from .accuracy import _sigma, _unit_tangent, _vex, gimbal_axes
+from .accuracy import gimbal_axes, noise_sigma
 from .checks import as_float_array, check_on_invalid, shown
-from .eigen import torquing_from_a1
+from .frames import torquing_from_a1
 from .gimbals import smnb
 from .policy import (
     DEGENERATE_SIN,
@@ -113,6 +113,22 @@ class LeastSquaresSolution:
     reason: npt.NDArray[np.int64]
     weights: FloatArray
     x_axis_attitudes: tuple[int, ...]
+
+
+def _vex(m: FloatArray) -> FloatArray:
+    """``[M32, M13, M21]`` of ``(..., 3, 3)`` matrices."""
+    return np.stack([m[..., 2, 1], m[..., 0, 2], m[..., 1, 0]], axis=-1)
+
+
+def _unit_tangent(v: FloatArray, dv: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``u = v/|v|`` of ``(..., 3)``, its tangents for ``dv`` ``(..., P, 3)``, and ``|v|``."""
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = v / norm
+        du = (dv - u[..., None, :] * np.sum(u[..., None, :] * dv, -1, keepdims=True)) / norm[
+            ..., None, :
+        ]
+    return u, du, norm[..., 0]
 
 
 def _observations(
@@ -309,7 +325,7 @@ def docked_least_squares(
         not fix the attitude (spread with sin(theta) < 1e-3), or theta_Z at +-90 deg.
     """
     on_inv = check_on_invalid(on_invalid)
-    sigma = _sigma(noise)
+    sigma = noise_sigma(noise)
     form = "k attitudes x (IGA, MGA, OGA) in radians"
     csm = as_float_array("csm_gimbals", csm_gimbals, (None, 3), form)
     lm = as_float_array("lm_gimbals", lm_gimbals, (None, 3), form)

@@ -27,7 +27,7 @@ from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish
 from .checks import as_float_array, check_nonnegative, check_on_invalid, vector_length
-from .eigen import torquing_from_a1, two_vector_frame
+from .frames import torquing_from_a1, two_vector_frame
 from .policy import (
     DEGENERATE_SIN,
     EDGE,
@@ -76,7 +76,7 @@ def _angle(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.arctan2(np.sqrt(c.dot(x := c.cross(a, b), x)), c.dot(a, b))
 
 
-def _kernel(
+def kernel(
     present: FloatArray, reference: FloatArray, m: FloatArray, *, star_angle_tol: float
 ) -> Outputs:
     """Eqs 5-15 on component-major stars ``(2, 3, n)`` and ``M_R-DS`` ``(3, 3, n or 1)``,
@@ -157,7 +157,7 @@ def star_torquing_angles(
     m = cases.add("m_r_ds", m, rotation=True)
     cases.freeze()
     res = run_chunked(
-        _kernel,
+        kernel,
         [cases.rows(present), cases.rows(reference), cases.rows(m)],
         cases.n,
         sanitize=cases.sanitize,

@@ -30,7 +30,7 @@ from .checks import (
     check_on_invalid,
     nonfinite_cases,
 )
-from .eigen import torquing_from_a1
+from .frames import torquing_from_a1
 from .gimbals import gimbals_from_smnb, q3, smnb, smnb_components
 from .policy import (
     DEGENERATE_SIN,
@@ -99,7 +99,7 @@ def _platform_ratio(
     return rc @ np.swapaxes(rl, -1, -2)
 
 
-def _kernel(csm: FloatArray, lm: FloatArray, index: FloatArray, g: FloatArray | None) -> Outputs:
+def kernel(csm: FloatArray, lm: FloatArray, index: FloatArray, g: FloatArray | None) -> Outputs:
     """Component-major readings ``(1, 3, n)``, docking index ``(1, 1, n or 1)``, option ``g``."""
     s_csm = smnb_components(*csm[0])  # (3, 3, n)
     s_lm = smnb_components(*lm[0])
@@ -196,7 +196,7 @@ def transfer_torquing_angles(
     cases.add("docking_index", index[..., None, None])
     cases.freeze()
     res = run_chunked(
-        _kernel,
+        kernel,
         [cases.rows(csm), cases.rows(lm), cases.rows(index[..., None, None]), cases.rows(g)],
         cases.n,
         sanitize=cases.sanitize,
