@@ -506,7 +506,7 @@ def predicted_sq(g: FloatArray, mode: int, sigma: float) -> FloatArray:
     """
     k = g.shape[1] // 2
     both = np.concatenate([g[:, :k], g[:, k:]], axis=-1)  # (3, k, 2m): CSM cases, then LM
-    return sigma * sigma * tangents.docked_error_sq(both, mode, 1)
+    return sigma * sigma * tangents.docked_error_sq(both, mode, 1)[0]
 
 
 # --- running blocks on every core -----------------------------------------------------------

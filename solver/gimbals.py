@@ -244,10 +244,16 @@ def gimbals_from_smnb(m: npt.ArrayLike) -> FloatArray:
         a finite one that is not a rotation to 1e-6 is refused.
     """
     a = rotation_input("m", m, "a rotation matrix")
-    f = a.reshape(-1, 3, 3)
     with np.errstate(invalid="ignore", over="ignore"):  # NaN or inf in, NaN out
-        i, mid, o, _ = extract_yzx(
-            f[:, 0, 0], f[:, 0, 1], f[:, 0, 2], f[:, 1, 0], f[:, 1, 2], f[:, 2, 0], f[:, 2, 2]
-        )
+        return gimbals_of(a)
+
+
+def gimbals_of(m: FloatArray) -> FloatArray:
+    """:func:`gimbals_from_smnb` without the checks, for rotations the caller built itself:
+    ``(..., 3, 3)`` to ``(..., 3)``."""
+    f = m.reshape(-1, 3, 3)
+    i, mid, o, _ = extract_yzx(
+        f[:, 0, 0], f[:, 0, 1], f[:, 0, 2], f[:, 1, 0], f[:, 1, 2], f[:, 2, 0], f[:, 2, 2]
+    )
     out = np.stack([np.mod(i, 2 * np.pi), mid, np.mod(o, 2 * np.pi)], axis=-1)
-    return out.reshape((*a.shape[:-2], 3))
+    return out.reshape((*m.shape[:-2], 3))

@@ -35,13 +35,15 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from . import tangents
 from .accuracy import predicted_docked_error
 from .checks import as_float_array, check_real, shown
-from .gimbals import gimbals_from_smnb, smnb
+from .gimbals import gimbals_from_smnb, gimbals_of, smnb
 from .least_squares import docked_least_squares
+from .policy import DEGENERATE_SIN
 from .rotations import random_unit_vectors, rotation_about
 from .transfer import nominal_docking_matrix
-from .units import DEG
+from .units import CDU_SIGMA, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -185,8 +187,8 @@ def _fly(
         b = b @ np.swapaxes(rotation_about(a, ang), -1, -2)  # B_{j+1} = B_j Rot^T
         out.append(b)
     att = np.stack(out, 1)
-    csm = gimbals_from_smnb(att @ setup.rc.T)
-    lm = gimbals_from_smnb(setup.d @ att @ setup.rl.T)
+    csm = gimbals_of(att @ setup.rc.T)  # rotations built here: no checks needed
+    lm = gimbals_of(setup.d @ att @ setup.rl.T)
     return att, worst, np.stack([csm, lm])
 
 
@@ -197,7 +199,11 @@ def _score(setup: _Setup, readings: FloatArray) -> FloatArray:
         if setup.mode is PlanMode.LSQ:
             total = docked_least_squares(csm, lm, on_invalid="nan").predicted_error
         else:
-            total = predicted_docked_error(csm, lm, mode=setup.mode.value).total
+            sq, least_sin = tangents.docked_error_sq(
+                tangents.both_vehicles(csm, lm), setup.mode.value, 1
+            )
+            # predicted_docked_error's total; inf where the solver would refuse the geometry.
+            total = np.where(least_sin >= DEGENERATE_SIN, np.sqrt(CDU_SIGMA**2 * sq), np.inf)
     return np.where(np.isfinite(total), total, np.inf)
 
 

@@ -268,14 +268,21 @@ def docked_frames(both: FloatArray, mode: int, x_axis_attitude: int) -> VehicleF
     return VehicleFrame.of(both, mode, x_axis_attitude, np.repeat([-1.0, 1.0], n))
 
 
-def docked_error_sq(both: FloatArray, mode: int, x_axis_attitude: int) -> FloatArray:
+def docked_error_sq(
+    both: FloatArray, mode: int, x_axis_attitude: int
+) -> tuple[FloatArray, FloatArray]:
     """Squared predicted platform error per unit reading sigma, ``(n,)``, of the eigen vector
-    method for :func:`both_vehicles` readings ``(3, k, 2n)``: the trace of ``J J^T``.
+    method for :func:`both_vehicles` readings ``(3, k, 2n)``: the trace of ``J J^T``; and the
+    smallest of the sines the method refuses on (sin phi of each rotation and sin theta, CSM
+    or LM), ``(n,)``.
 
     The error of ``A = N^T M`` is ``omega_N - A omega_M`` (each frame's turn), and the REFSMMAT
     option only rotates it, so each reading's squared Jacobian column is the squared turn of
     its own vehicle's frame.
     """
     n = both.shape[-1] // 2
-    sq = docked_frames(both, mode, x_axis_attitude).turns_sq()
-    return sq[:n] + sq[n:]
+    vf = docked_frames(both, mode, x_axis_attitude)
+    sq = vf.turns_sq()
+    sines = [vf.frame.sin_between] + [a.sin_phi for a in vf.axes if a.sin_phi is not None]
+    least = np.minimum.reduce(sines)
+    return sq[:n] + sq[n:], np.minimum(least[:n], least[n:])
