@@ -134,7 +134,9 @@ INK = np.array([30, 30, 30], np.uint8)
 LEFT, BOTTOM, TOP, RIGHT = 46, 30, 8, 84  # margins, px
 
 
-def _text(img: npt.NDArray[np.uint8], text: str, x: int, y: int, vertical: bool = False) -> None:
+def draw_text(
+    img: npt.NDArray[np.uint8], text: str, x: int, y: int, vertical: bool = False
+) -> None:
     """Draw ``text`` with its top-left corner at (x, y); ``vertical`` reads bottom to top."""
     for k, ch in enumerate(text):
         glyph = _FONT[ch]
@@ -149,7 +151,7 @@ def _text(img: npt.NDArray[np.uint8], text: str, x: int, y: int, vertical: bool 
                 img[py : py + SCALE, px : px + SCALE] = INK
 
 
-def _width(text: str) -> int:
+def text_width(text: str) -> int:
     return (len(text) * 4 - 1) * SCALE
 
 
@@ -170,13 +172,13 @@ def framed(mode: int, marks: list[tuple[float, float]]) -> npt.NDArray[np.uint8]
     for t in TICKS_DEG:
         x = LEFT + pos(t)
         img[TOP + size : TOP + size + 5, x] = INK
-        _text(img, str(t), x - _width(str(t)) // 2, TOP + size + 7)
+        draw_text(img, str(t), x - text_width(str(t)) // 2, TOP + size + 7)
         y = TOP + size - pos(t)
         img[y, LEFT - 5 : LEFT] = INK
-        _text(img, str(t), LEFT - 7 - _width(str(t)), y - 5)
+        draw_text(img, str(t), LEFT - 7 - text_width(str(t)), y - 5)
     label = "theta (deg)"
-    _text(img, label, LEFT + (size - _width(label)) // 2, TOP + size + 19)
-    _text(img, "phi (deg)", 2, TOP + (size + _width("phi (deg)")) // 2, vertical=True)
+    draw_text(img, label, LEFT + (size - text_width(label)) // 2, TOP + size + 19)
+    draw_text(img, "phi (deg)", 2, TOP + (size + text_width("phi (deg)")) // 2, vertical=True)
     # The colour scale: a vertical bar, log from LO to HI arcsec, bad (dark) at the top.
     bx = LEFT + size + 12
     levels = np.geomspace(HI_ARCSEC, LO_ARCSEC, size)
@@ -185,6 +187,6 @@ def framed(mode: int, marks: list[tuple[float, float]]) -> npt.NDArray[np.uint8]
         f = np.log(HI_ARCSEC / v) / np.log(HI_ARCSEC / LO_ARCSEC)
         y = TOP + round(float(f * (size - 1)))
         img[y, bx + 12 : bx + 16] = INK
-        _text(img, str(v), bx + 18, y - 5)
-    _text(img, "arcsec", bx - 4, TOP + size + 7)
+        draw_text(img, str(v), bx + 18, y - 5)
+    draw_text(img, "arcsec", bx - 4, TOP + size + 7)
     return img

@@ -143,13 +143,15 @@ def mga_image(view: PlanView) -> npt.NDArray[np.uint8]:
     for t in (30, 60, 90):
         y = int(y_of(np.array(float(t))))
         img[y, LEFT : LEFT + WIDTH] = GRID_INK
-        accuracy_map._text(img, str(t), LEFT - 4 - accuracy_map._width(str(t)), y - 5)
+        accuracy_map.draw_text(img, str(t), LEFT - 4 - accuracy_map.text_width(str(t)), y - 5)
     for j in range(legs + 1):
         x = min(LEFT + round(j * per), LEFT + WIDTH - 1)
         img[TOP : TOP + HEIGHT, x] = GRID_INK
         label = str(j + 1)
-        accuracy_map._text(img, label, x - accuracy_map._width(label) // 2, TOP + HEIGHT + 6)
-    accuracy_map._text(img, "deg", 1, TOP + HEIGHT - 24)
+        accuracy_map.draw_text(
+            img, label, x - accuracy_map.text_width(label) // 2, TOP + HEIGHT + 6
+        )
+    accuracy_map.draw_text(img, "deg", 1, TOP + HEIGHT - 24)
     img[TOP + HEIGHT, LEFT : LEFT + WIDTH] = accuracy_map.INK
     img[TOP : TOP + HEIGHT + 1, LEFT - 1] = accuracy_map.INK
     limit = view.plan.max_mga_limit / DEG

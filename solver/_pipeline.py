@@ -20,8 +20,6 @@ a seed gives the same cases; only the arithmetic moved into the workers.
 
 from __future__ import annotations
 
-import ctypes
-import platform
 import threading
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, ThreadPoolExecutor
@@ -33,7 +31,7 @@ import numpy.typing as npt
 from . import _components as c
 from . import eigen, tangents, transfer
 from ._batch import Outputs, workers
-from ._workers import ProcessPool
+from ._workers import ProcessPool, keep_freed_memory
 from .gimbals import sin_cos, smnb_from_trig
 from .units import ARCSEC, CDU_COUNT, DEG
 
@@ -550,34 +548,6 @@ def run_block(
     if kept and predict is not None:
         predicted = predict(np.concatenate(kept, axis=-1))
     return BlockResult(*tally(residual), predicted)
-
-
-_MALLOC_TUNED = False
-
-
-def keep_freed_memory() -> None:
-    """Ask glibc's malloc to keep freed memory for reuse instead of returning it at once.
-
-    A chunk's temporaries are arrays of 30 to 300 kB.  By default glibc serves the larger
-    ones by mmap and gives every freed one back to the kernel, so each new chunk pays page
-    faults to get zeroed pages again: measured, a third of the pipeline's CPU time went to
-    the kernel.  With the mmap threshold at 16 MB and the trim threshold at 64 MB they are
-    reused from the heap.  Process-wide, once, and only where the C library is glibc
-    (through ctypes: nothing to compile); elsewhere it does nothing.
-    """
-    global _MALLOC_TUNED
-    if _MALLOC_TUNED:
-        return
-    _MALLOC_TUNED = True
-    if platform.system() != "Linux" or platform.libc_ver()[0] != "glibc":
-        return
-    try:
-        mallopt = ctypes.CDLL(None).mallopt
-    except (OSError, AttributeError):
-        return
-    m_trim_threshold, m_mmap_threshold = -1, -3  # <malloc.h>
-    mallopt(m_mmap_threshold, 16 << 20)
-    mallopt(m_trim_threshold, 64 << 20)
 
 
 class Pipeline:

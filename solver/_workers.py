@@ -13,8 +13,10 @@ the lock released).
 
 from __future__ import annotations
 
+import ctypes
 import os
 import pickle
+import platform
 import queue
 import subprocess
 import sys
@@ -48,10 +50,36 @@ def _receive(stream: IO[bytes]) -> bytes:
     return data
 
 
+_MALLOC_TUNED = False
+
+
+def keep_freed_memory() -> None:
+    """Ask glibc's malloc to keep freed memory for reuse instead of returning it at once.
+
+    A chunk's temporaries are arrays of 30 to 300 kB.  By default glibc serves the larger
+    ones by mmap and gives every freed one back to the kernel, so each new chunk pays page
+    faults to get zeroed pages again: measured, a third of the pipeline's CPU time went to
+    the kernel.  With the mmap threshold at 16 MB and the trim threshold at 64 MB they are
+    reused from the heap.  Process-wide, once, and only where the C library is glibc
+    (through ctypes: nothing to compile); elsewhere it does nothing.
+    """
+    global _MALLOC_TUNED
+    if _MALLOC_TUNED:
+        return
+    _MALLOC_TUNED = True
+    if platform.system() != "Linux" or platform.libc_ver()[0] != "glibc":
+        return
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    m_trim_threshold, m_mmap_threshold = -1, -3  # <malloc.h>
+    mallopt(m_mmap_threshold, 16 << 20)
+    mallopt(m_trim_threshold, 64 << 20)
+
+
 def serve() -> None:
     """A worker's loop: run each task read from stdin, write its outcome to stdout."""
-    from ._pipeline import keep_freed_memory
-
     keep_freed_memory()
     tasks = os.fdopen(os.dup(0), "rb")
     results = os.fdopen(os.dup(1), "wb")

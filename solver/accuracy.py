@@ -40,14 +40,12 @@ from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import (
     as_float_array,
     check_mode,
-    check_nonnegative,
     first_index,
     index_text,
     unit_vectors,
 )
-from .policy import DEGENERATE_SIN, SIGMA_MAX, DegenerateGeometryError, Reason
-from .stars import zero_stars
-from .units import CDU_SIGMA, DEG
+from .policy import DEGENERATE_SIN, DegenerateGeometryError, Reason, noise_sigma, zero_stars
+from .units import DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -117,14 +115,6 @@ def _refuse_degenerate(
                 index=idx,
                 reason=int(reason),
             )
-
-
-def noise_sigma(noise: object, name: str = "noise", cdu: bool = True) -> float:
-    """The noise sigma in radians: ``"cdu"`` (if ``cdu``) or a number in [0, SIGMA_MAX]."""
-    if cdu and isinstance(noise, str) and noise == "cdu":
-        return CDU_SIGMA
-    what = f"a sigma >= 0 in radians (at most {SIGMA_MAX:g})"
-    return check_nonnegative(name, noise, f"'cdu' or {what}" if cdu else what, SIGMA_MAX)
 
 
 def _predicted(jac: FloatArray, cov: FloatArray, sigma: float) -> PredictedError:

@@ -39,8 +39,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from . import tangents
 from ._cases import Cases, prepare_refsmmat_option
-from .accuracy import gimbal_axes, noise_sigma
 from .checks import as_float_array, check_on_invalid, shown
 from .frames import torquing_from_a1
 from .gimbals import smnb
@@ -55,6 +55,7 @@ from .policy import (
     Warn,
     deg_text,
     mga_message,
+    noise_sigma,
     phi_degenerate_message,
     theta_z_message,
 )
@@ -143,7 +144,8 @@ def _observations(
     """
     n, k = g.shape[:2]
     s = smnb(g)  # eq 1: (n, k, 3, 3)
-    axes = gimbal_axes(g)  # (n, k, 3, 3): the NB axes of the three gimbals of each reading
+    gt = np.moveaxis(g, -1, 0)
+    axes = np.moveaxis(tangents.gimbal_axes(np.sin(gt), np.cos(gt)), (0, 1), (-2, -1))  # NB axes
     p = 3 * k
     # w[:, q, j]: the NB turn of attitude j per unit error of reading q (SMNB -> (I - [w]x) SMNB).
     w = np.zeros((n, p, k, 3))

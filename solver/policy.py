@@ -13,9 +13,10 @@ import math
 import numpy as np
 import numpy.typing as npt
 
+from .checks import check_nonnegative, vector_length
 from .errors import DegenerateGeometryError
 from .flags import Reason, Warn, reason_names, warn_names
-from .units import DEG
+from .units import CDU_SIGMA, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -37,11 +38,13 @@ __all__ = [
     "deg_text",
     "mga_message",
     "mga_where",
+    "noise_sigma",
     "phi_degenerate_message",
     "poor_theta_range",
     "reason_names",
     "theta_z_message",
     "warn_names",
+    "zero_stars",
 ]
 
 DEGENERATE_SIN = 1e-3
@@ -126,3 +129,26 @@ def mga_message(sin_mga_max: float, where: str | None = None) -> str:
         f"{where or 'a reading'}: |MGA| = {mga:.2f} deg, above {deg_text(GIMBAL_LOCK_WARN)} deg: "
         "the Apollo computer lit GIMBAL LOCK there, so the reading is not trustworthy"
     )
+
+
+def noise_sigma(noise: object, name: str = "noise", cdu: bool = True) -> float:
+    """The noise sigma in radians: ``"cdu"`` (if ``cdu``) or a number in [0, SIGMA_MAX]."""
+    if cdu and isinstance(noise, str) and noise == "cdu":
+        return CDU_SIGMA
+    what = f"a sigma >= 0 in radians (at most {SIGMA_MAX:g})"
+    return check_nonnegative(name, noise, f"'cdu' or {what}" if cdu else what, SIGMA_MAX)
+
+
+def zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.bool_]:
+    """Per-case mask of star pairs with a zero vector; raises at the first one if asked."""
+    with np.errstate(invalid="ignore"):  # NaN stars are the finiteness check's business
+        length = vector_length(arr)
+    zero = length < ZERO_NORM
+    if on_invalid == "raise" and zero.any():
+        idx = tuple(int(i) for i in np.argwhere(zero)[0])
+        raise ValueError(
+            f"Expected `{name}` to hold nonzero star direction vectors (length >= "
+            f"{ZERO_NORM:g}), got {arr[idx].tolist()} (length {float(length[idx]):.3g}) for star "
+            f"{idx[-1] + 1}" + (f" at index {idx[:-1]}" if idx[:-1] else "")
+        )
+    return np.asarray(zero.any(axis=-1))

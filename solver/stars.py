@@ -26,19 +26,19 @@ import numpy.typing as npt
 from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish
-from .checks import as_float_array, check_nonnegative, check_on_invalid, vector_length
+from .checks import as_float_array, check_nonnegative, check_on_invalid
 from .frames import torquing_from_a1, two_vector_frame
 from .policy import (
     DEGENERATE_SIN,
     EDGE,
     POOR_THETA,
     STAR_ANGLE_TOL,
-    ZERO_NORM,
     Reason,
     Warn,
     deg_text,
     poor_theta_range,
     theta_z_message,
+    zero_stars,
 )
 from .units import DEG
 
@@ -191,21 +191,6 @@ def star_torquing_angles(
         reason=cases.reasons(),
         desired_in_present=f("desired_in_present", 2),
     )
-
-
-def zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.bool_]:
-    """Per-case mask of star pairs with a zero vector; raises at the first one if asked."""
-    with np.errstate(invalid="ignore"):  # NaN stars are the finiteness check's business
-        length = vector_length(arr)
-    zero = length < ZERO_NORM
-    if on_invalid == "raise" and zero.any():
-        idx = tuple(int(i) for i in np.argwhere(zero)[0])
-        raise ValueError(
-            f"Expected `{name}` to hold nonzero star direction vectors (length >= "
-            f"{ZERO_NORM:g}), got {arr[idx].tolist()} (length {float(length[idx]):.3g}) for star "
-            f"{idx[-1] + 1}" + (f" at index {idx[:-1]}" if idx[:-1] else "")
-        )
-    return np.asarray(zero.any(axis=-1))
 
 
 def _degenerate_message(reason: Reason, i: int, res: Outputs) -> tuple[str, str, float]:
