@@ -89,7 +89,7 @@ def in_process(updates: int) -> tuple[list[float], list[float]]:
 
 
 def over_websocket(updates: int) -> tuple[list[float], list[float]]:
-    from viser_client import Tab, wait_for
+    from helpers.viser_client import Tab, wait_for
 
     from explorer.app import App
 

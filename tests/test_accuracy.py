@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scenarios import random_scenario
+from helpers.scenarios import random_scenario
 
 import solver
 from solver import ARCSEC, CDU_COUNT, CDU_SIGMA, DEG, accuracy, study

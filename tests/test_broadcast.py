@@ -12,7 +12,7 @@ import warnings
 
 import numpy as np
 import pytest
-from scenarios import single_case
+from helpers.scenarios import single_case
 
 import solver
 from solver import ARCSEC, DEG, DegenerateGeometryError, Reason, Warn, accuracy

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_helpers import run, write
+from helpers.cli import run, write
 
 from solver import DEG
 from solver import simulate as sim

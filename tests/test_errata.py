@@ -3,10 +3,10 @@ the corrected one succeeds, against the simulator's truth."""
 
 from __future__ import annotations
 
-import literal
 import numpy as np
 import pytest
-from scenarios import single_case, wrap
+from helpers import literal
+from helpers.scenarios import single_case, wrap
 
 import solver
 from solver import DEG, docked_torquing_angles, star_torquing_angles

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import re
 
-import literal
 import numpy as np
 import pytest
-from scenarios import random_scenario, single_case
+from helpers import literal
+from helpers.scenarios import random_scenario, single_case
 
 import solver
 from solver import (

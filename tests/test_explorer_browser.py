@@ -13,8 +13,8 @@ import re
 import time
 
 import numpy as np
-from explorer_oracle import expected, quat_matrix
 from helpers.browser import RENDER_SECONDS, wait_until
+from helpers.explorer_oracle import expected, quat_matrix
 
 from explorer import readout
 from explorer.walkthrough import steps

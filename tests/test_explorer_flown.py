@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from explorer_oracle import expected, parse_readout, quat_matrix
+from helpers.explorer_oracle import expected, parse_readout, quat_matrix
 
 import solver
 import solver.cli

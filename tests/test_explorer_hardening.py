@@ -12,8 +12,8 @@ import threading
 import msgpack
 import pytest
 import viser
+from helpers.viser_client import CAMERA, Tab, wait_for
 from viser._messages import ShareUrlRequest
-from viser_client import CAMERA, Tab, wait_for
 from websockets.exceptions import InvalidStatus
 from websockets.sync.client import connect
 

@@ -13,8 +13,8 @@ import time
 
 import numpy as np
 import pytest
-from explorer_controls import record_stack_poses, set_values
-from explorer_oracle import expected, expected_lsq, parse_readout, quat_matrix
+from helpers.explorer_controls import record_stack_poses, set_values
+from helpers.explorer_oracle import expected, expected_lsq, parse_readout, quat_matrix
 from scipy.spatial.transform import Rotation
 
 import solver

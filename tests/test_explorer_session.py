@@ -9,8 +9,8 @@ import threading
 
 import numpy as np
 import pytest
-from explorer_controls import record_stack_poses, set_values
-from explorer_oracle import expected, parse_readout, quat_matrix
+from helpers.explorer_controls import record_stack_poses, set_values
+from helpers.explorer_oracle import expected, parse_readout, quat_matrix
 
 import solver
 import solver.cli

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 import pytest
-from explorer_oracle import expected, parse_readout
-from viser_client import Tab, wait_for
+from helpers.explorer_oracle import expected, parse_readout
+from helpers.viser_client import Tab, wait_for
 
 from explorer.app import App
 from explorer.params import METHODS, SPECS, Params

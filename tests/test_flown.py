@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scenarios import single_case, wrap
+from helpers.scenarios import single_case, wrap
 
 import solver
 from solver import DEG, cli
@@ -239,7 +239,7 @@ def test_apollo16_readings_through_both_methods(capsys, tmp_path):
     """Apollo 16, 095:23 and 096:02 GET: the file solves; the eigen answer is the note's own
     (tests/literal.py, section 4 line by line) and the conventional one follows from the
     published docked relations."""
-    import literal
+    from helpers import literal
 
     doc = json.loads((FLOWN / "apollo16_095.json").read_text())
     out = solve(capsys, "docked", doc, tmp_path)

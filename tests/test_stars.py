@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scenarios import wrap
+from helpers.scenarios import wrap
 
 import solver
 from solver import ARCSEC, DEG, Warn, star_torquing_angles

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scenarios import wrap
+from helpers.scenarios import wrap
 
 import solver
 from solver import DEG, transfer_lm_gimbals, transfer_torquing_angles

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scenarios import random_scenario, single_case, wrap
+from helpers.scenarios import random_scenario, single_case, wrap
 
 import solver
 from solver import ARCSEC, CDU_COUNT, DEG, Warn, docked_torquing_angles
