@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 import solver
+from solver import frames
 
 from .model import DockedView
 
@@ -90,16 +91,13 @@ class Numbers:
 
 
 def _axis(r: FloatArray) -> FloatArray:
-    s = r.T - r
-    v = np.array([s[2, 1], s[0, 2], s[1, 0]])
-    return v / np.linalg.norm(v)
+    """Eqs 3-4 for one ``R`` (3, 3): the solver's own formula, on a batch of one."""
+    return frames.eigen_axis_of(r[..., None])[0][:, 0]
 
 
 def _frame(u1: FloatArray, u2: FloatArray) -> FloatArray:
-    ux = u1 / np.linalg.norm(u1)
-    uy = np.cross(ux, u2)
-    uy /= np.linalg.norm(uy)
-    return np.stack([ux, uy, np.cross(ux, uy)])
+    """Eqs 8-11 for one pair of unit vectors: rows UX, UY, UZ (3, 3)."""
+    return frames.two_vector_frame(u1[:, None], u2[:, None])[0][..., 0]
 
 
 def numbers(view: DockedView) -> Numbers | None:
