@@ -70,6 +70,12 @@ def _chunk(
     return part
 
 
+def chunks(n: int) -> list[tuple[int, int]]:
+    """``(start, stop)`` of the chunks of a batch of ``n`` cases (one empty chunk for n = 0):
+    every batch loop of the package cuts its cases here."""
+    return [(a, min(a + CHUNK, n)) for a in range(0, max(n, 1), CHUNK)]
+
+
 def run_chunked(
     kernel: Kernel,
     inputs: Sequence[FloatArray | None],
@@ -88,7 +94,7 @@ def run_chunked(
     arrays of the full length.  ``keep`` names the outputs to return (default all):
     the others are the kernel's intermediates, not worth copying out of every chunk.
     """
-    bounds = [(a, min(a + CHUNK, n)) for a in range(0, max(n, 1), CHUNK)]
+    bounds = chunks(n)
 
     def run(bound: tuple[int, int]) -> Outputs:
         res = kernel(*(_chunk(x, *bound, sanitize, transpose) for x in inputs), **options)

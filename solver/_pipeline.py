@@ -30,7 +30,7 @@ import numpy.typing as npt
 
 from . import _components as c
 from . import eigen, tangents, transfer
-from ._batch import Outputs, workers
+from ._batch import Outputs, chunks, workers
 from ._workers import ProcessPool, keep_freed_memory
 from .gimbals import sin_cos, smnb_from_trig
 from .units import ARCSEC, CDU_COUNT, DEG
@@ -38,8 +38,6 @@ from .units import ARCSEC, CDU_COUNT, DEG
 FloatArray = npt.NDArray[np.float64]
 
 TWO_PI = 2.0 * np.pi
-CHUNK = 4096
-"""Cases per kernel call: a chunk's temporaries stay in the cache."""
 OGA_OFFSET = 300.0 * DEG
 
 
@@ -533,13 +531,12 @@ def run_block(
     keep: int = 0,
     predict: Callable[[FloatArray], FloatArray] | None = None,
 ) -> BlockResult:
-    """A block of ``n`` cases through ``chunk(lo, hi)`` in chunks of :data:`CHUNK`; the block's
+    """A block of ``n`` cases through ``chunk(lo, hi)`` in the chunks of :func:`solver._batch.chunks`; the block's
     residuals are tallied at once, as the plain study tallies a block, so the sums agree.
     ``predict(g)`` gets the readings (3, 2k, keep) of the first ``keep`` cases."""
     residual = np.empty(n)
     kept: list[FloatArray] = []
-    for lo in range(0, n, CHUNK):
-        hi = min(lo + CHUNK, n)
+    for lo, hi in chunks(n) if n else ():
         r, g = chunk(lo, hi)
         residual[lo:hi] = r
         if g is not None and lo < keep:

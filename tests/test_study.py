@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import solver
-from solver import ARCSEC, DEG, _pipeline, accuracy, study
+from solver import ARCSEC, DEG, _batch, _pipeline, accuracy, study
 from solver import simulate as sim
 from solver.rotations import random_rotations, random_unit_vectors, rotation_from_vector
 
@@ -93,7 +93,7 @@ def small_blocks(monkeypatch):
     plain simulator behind study.geometry_cases."""
     monkeypatch.setattr(study, "BLOCK", 1500)
     monkeypatch.setattr(study, "PREDICTED_SAMPLE", 1700)  # the sample spans two blocks
-    monkeypatch.setattr(_pipeline, "CHUNK", 512)
+    monkeypatch.setattr(_batch, "CHUNK", 512)
     monkeypatch.setattr(sim, "simulate_docked", plain_simulate_docked)
 
 
