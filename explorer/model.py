@@ -23,9 +23,10 @@ import numpy as np
 import numpy.typing as npt
 
 import solver
-from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, accuracy
+from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, problems
 from solver import simulate as sim
 from solver.jsonio import read_docked, read_options
+from solver.problems import DockedProblem, LeastSquaresProblem
 from solver.rotations import rotation_from_vector
 
 from .params import Method, Noise, Params
@@ -143,14 +144,22 @@ def eigen_readings(p: Params, r: sim.DockedReadings) -> tuple[FloatArray, FloatA
     return r.csm_gimbals[:k], r.lm_gimbals[:k]
 
 
-def _eigen_args(p: Params, r: sim.DockedReadings) -> dict[str, Any]:
-    """Mode, X-axis attitude and REFSMMAT option for the eigen vector method's functions."""
+def docked_problem(p: Params, r: sim.DockedReadings) -> DockedProblem:
+    """The eigen vector method's problem of this scenario: the selected mode's readings,
+    X-axis attitude and REFSMMAT option."""
     mode = p.mode()
-    return {
-        "mode": mode,
-        "x_axis_attitude": p.x_axis_attitude if mode == 2 else 1,
+    return DockedProblem(
+        *eigen_readings(p, r),
+        mode=mode,
+        x_axis_attitude=p.x_axis_attitude if mode == 2 else 1,
         **refsmmat_option(p, r),
-    }
+        docking_index=p.docking_index * DEG,
+    )
+
+
+def lsq_problem(p: Params, r: sim.DockedReadings) -> LeastSquaresProblem:
+    """The least-squares problem of this scenario: every attitude, the REFSMMAT option."""
+    return LeastSquaresProblem(r.csm_gimbals, r.lm_gimbals, **refsmmat_option(p, r))
 
 
 def reading_error(p: Params) -> float:
@@ -172,7 +181,7 @@ class Prediction:
 
     noise: Noise
     sigma_arcsec: float  # 1-sigma error of one gimbal reading
-    eigen: accuracy.PredictedError
+    eigen: solver.PredictedError
     conventional_arcsec: float
     misalignment_arcsec: float
     broken: tuple[str, ...]
@@ -215,20 +224,12 @@ def predicted_error(view: DockedView) -> Prediction | None:
     r = view.readings
     noise = Noise.GAUSSIAN if p.noise is Noise.GAUSSIAN and p.sigma > 0 else Noise.CDU
     sigma = reading_sigma(noise, p.sigma)
-    pred = accuracy.predicted_docked_error(
-        *eigen_readings(p, r),
-        **_eigen_args(p, r),
-        noise=p.sigma * ARCSEC if noise is Noise.GAUSSIAN else "cdu",
-    )
+    noise_arg: float | str = p.sigma * ARCSEC if noise is Noise.GAUSSIAN else "cdu"
+    pred = docked_problem(p, r).predicted(noise_arg)
     mis = view.misalignment_arcsec
     lsq = None
     if view.lsq is not None:
-        lsq = solver.docked_least_squares(
-            r.csm_gimbals,
-            r.lm_gimbals,
-            **refsmmat_option(p, r),
-            noise=p.sigma * ARCSEC if noise is Noise.GAUSSIAN else "cdu",
-        )
+        lsq = lsq_problem(p, r).solve(noise=noise_arg)
     return Prediction(
         noise=noise,
         sigma_arcsec=sigma,
@@ -250,28 +251,21 @@ def docked_view(p: Params) -> DockedView:
     """Simulate, solve both ways, and measure both answers against the truth."""
     r = simulate(p)
     mode = p.mode()
-    option = refsmmat_option(p, r)
+    problem = docked_problem(p, r)
     eigen = eigen_error = None
     try:
-        eigen = solver.docked_torquing_angles(
-            *eigen_readings(p, r),
-            **_eigen_args(p, r),
-            reading_error=reading_error(p),
-            details=True,
-        )
+        eigen = problem.solve(reading_error=reading_error(p), details=True)
     except DegenerateGeometryError as exc:
         eigen_error = str(exc)
     conventional = conventional_error = None
     try:
-        conventional = solver.transfer_torquing_angles(
-            r.csm_gimbals[0], r.lm_gimbals[0], docking_index=p.docking_index * DEG, **option
-        )
+        conventional = problems.conventional(problem, p.docking_index * DEG)
     except DegenerateGeometryError as exc:
         conventional_error = str(exc)
     lsq = lsq_error = None
     if p.lsq:
         try:
-            lsq = solver.docked_least_squares(r.csm_gimbals, r.lm_gimbals, **option)
+            lsq = lsq_problem(p, r).solve()
         except DegenerateGeometryError as exc:
             lsq_error = str(exc)
     axes_csm = axes_lm = None

@@ -25,7 +25,8 @@ LAYERS: list[set[str]] = [
     {"tangents"},
     {"eigen", "stars", "transfer", "least_squares", "accuracy", "simulate"},
     {"planner", "_pipeline"},
-    {"study", "jsonio"},
+    {"study", "problems"},
+    {"jsonio"},
     {"cli"},
     {"__init__", "__main__"},
 ]

@@ -1,0 +1,200 @@
+"""Problems as types: what each command of ``imu-solve`` solves, in radians.
+
+The JSON readers (:mod:`solver.jsonio`) return these, and the CLI and the explorer pass them
+to the solvers; nothing rebuilds keyword dicts.  A problem holds its inputs as the solver
+takes them (radians, (IGA, MGA, OGA)) and says which solver it is for by its type: a
+least-squares problem cannot reach :func:`solver.docked_torquing_angles`.
+
+The comparison of the eigen vector method with the conventional transfer, which the CLI
+prints and the explorer draws, is :func:`compare_conventional`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .accuracy import PredictedError, predicted_docked_error
+from .eigen import DockedSolution, docked_torquing_angles
+from .least_squares import LeastSquaresSolution, docked_least_squares
+from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
+from .platform import platform_error, torquing_matrix
+from .stars import StarSolution, star_torquing_angles
+from .transfer import TransferSolution, transfer_lm_gimbals, transfer_torquing_angles
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class DockedProblem:
+    """The eigen vector method's readings (modes 1 and 2).
+
+    ``csm_gimbals``, ``lm_gimbals`` ``(k, 3)`` radians; the REFSMMAT option's pair both or
+    neither; ``docking_index`` (radians, flown sign) only for the comparison with the
+    conventional transfer, None when not given.
+    """
+
+    csm_gimbals: FloatArray
+    lm_gimbals: FloatArray
+    mode: int = 1
+    x_axis_attitude: int = 1
+    refsmmat_csm: FloatArray | None = None
+    refsmmat_lm_desired: FloatArray | None = None
+    docking_index: float | None = None
+
+    def solve(self, **options: object) -> DockedSolution:
+        """:func:`solver.docked_torquing_angles` on these readings (``details``,
+        ``on_invalid``, ``reading_error`` as it takes them)."""
+        return docked_torquing_angles(
+            self.csm_gimbals,
+            self.lm_gimbals,
+            mode=self.mode,
+            x_axis_attitude=self.x_axis_attitude,
+            refsmmat_csm=self.refsmmat_csm,
+            refsmmat_lm_desired=self.refsmmat_lm_desired,
+            **options,  # type: ignore[arg-type]
+        )
+
+    def predicted(self, noise: float | str = "cdu") -> PredictedError:
+        """:func:`solver.predicted_docked_error` of the solution."""
+        return predicted_docked_error(
+            self.csm_gimbals,
+            self.lm_gimbals,
+            mode=self.mode,
+            x_axis_attitude=self.x_axis_attitude,
+            refsmmat_csm=self.refsmmat_csm,
+            refsmmat_lm_desired=self.refsmmat_lm_desired,
+            noise=noise,
+        )
+
+
+@dataclass(frozen=True)
+class LeastSquaresProblem:
+    """Readings at any number of attitudes for :func:`solver.docked_least_squares`."""
+
+    csm_gimbals: FloatArray
+    lm_gimbals: FloatArray
+    x_axis_attitudes: tuple[int, ...] = ()
+    refsmmat_csm: FloatArray | None = None
+    refsmmat_lm_desired: FloatArray | None = None
+    docking_index: float | None = None
+
+    def solve(self, **options: object) -> LeastSquaresSolution:
+        """:func:`solver.docked_least_squares` on these readings (``noise``, ``on_invalid``)."""
+        return docked_least_squares(
+            self.csm_gimbals,
+            self.lm_gimbals,
+            x_axis_attitudes=self.x_axis_attitudes,
+            refsmmat_csm=self.refsmmat_csm,
+            refsmmat_lm_desired=self.refsmmat_lm_desired,
+            **options,  # type: ignore[arg-type]
+        )
+
+
+@dataclass(frozen=True)
+class PlanProblem:
+    """A start for :func:`solver.plan_docked_maneuvers`; None means the planner's default."""
+
+    csm_gimbals_start: FloatArray
+    mode: PlanMode = PlanMode.MODE_1
+    attitudes: int | None = None
+    max_mga: float | None = None
+    docking_index: float | None = None
+    refsmmat_csm: FloatArray | None = None
+    refsmmat_lm: FloatArray | None = None
+
+    def solve(self) -> ManeuverPlan:
+        extra: dict[str, float] = {}
+        if self.max_mga is not None:
+            extra["max_mga"] = self.max_mga
+        if self.docking_index is not None:
+            extra["docking_index"] = self.docking_index
+        return plan_docked_maneuvers(
+            self.csm_gimbals_start,
+            attitudes=self.attitudes,
+            mode=self.mode,
+            refsmmat_csm=self.refsmmat_csm,
+            refsmmat_lm=self.refsmmat_lm,
+            **extra,
+        )
+
+
+@dataclass(frozen=True)
+class StarProblem:
+    """Two sighted stars for :func:`solver.star_torquing_angles`."""
+
+    stars_present: FloatArray
+    stars_reference: FloatArray
+    m_r_ds: FloatArray
+
+    def solve(self) -> StarSolution:
+        return star_torquing_angles(self.stars_present, self.stars_reference, self.m_r_ds)
+
+
+@dataclass(frozen=True)
+class TransferProblem:
+    """One CSM reading (and optionally the LM's) for the conventional transfer."""
+
+    csm_gimbals: FloatArray
+    docking_index: float = 0.0
+    refsmmat_csm: FloatArray | None = None
+    refsmmat_lm: FloatArray | None = None
+    lm_gimbals: FloatArray | None = None
+
+    def lm_gimbals_predicted(self) -> FloatArray:
+        """:func:`solver.transfer_lm_gimbals`: the LM readings nominal docking predicts."""
+        return transfer_lm_gimbals(
+            self.csm_gimbals,
+            docking_index=self.docking_index,
+            refsmmat_csm=self.refsmmat_csm,
+            refsmmat_lm=self.refsmmat_lm,
+        )
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The conventional transfer beside an eigen (or least-squares) solution.
+
+    ``difference``: radians between the two torqued platforms (both torque the same
+    platform, so the angle between ``T_eigen`` and ``T_conventional`` is theirs).
+    """
+
+    conventional: TransferSolution
+    difference: float
+
+
+def conventional(
+    problem: DockedProblem | LeastSquaresProblem, docking_index: float
+) -> TransferSolution:
+    """The conventional transfer from attitude 1's pair of readings, with the problem's
+    REFSMMAT option: the method the eigen vector method replaced."""
+    return transfer_torquing_angles(
+        problem.csm_gimbals[0],
+        problem.lm_gimbals[0],
+        docking_index=docking_index,
+        refsmmat_csm=problem.refsmmat_csm,
+        refsmmat_lm_desired=problem.refsmmat_lm_desired,
+    )
+
+
+def compare_conventional(
+    problem: DockedProblem | LeastSquaresProblem, torquing: npt.ArrayLike, docking_index: float
+) -> Comparison:
+    """The conventional transfer and how far its torqued platform is from ``torquing``'s."""
+    conv = conventional(problem, docking_index)
+    diff = platform_error(torquing_matrix(torquing), torquing_matrix(conv.torquing))
+    return Comparison(conv, float(diff))
+
+
+__all__ = [
+    "Comparison",
+    "DockedProblem",
+    "LeastSquaresProblem",
+    "PlanProblem",
+    "StarProblem",
+    "TransferProblem",
+    "compare_conventional",
+    "conventional",
+]
