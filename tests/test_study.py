@@ -282,3 +282,18 @@ def test_the_process_pool_returns_results_raises_errors_and_leaves_no_process():
     for pid in pids:
         with pytest.raises(ChildProcessError):
             os.waitpid(pid, os.WNOHANG)  # reaped: no zombie, no orphan
+
+
+@pytest.mark.parametrize("mode", [1, 2])
+def test_study_kernel_reads_as_the_plain_simulator_case_for_case(mode):
+    """The study's component-major simulation gives, reading for reading, what the plain
+    simulator gives on the same draws (``study.geometry_cases``), to 1e-12 rad."""
+    noise = study.Noise.parse("gauss:30")
+    n, phi, theta = 2000, 1.0, 0.9
+    d = _pipeline.draw_docked(np.random.default_rng(9), n, mode, noise.sigma)
+    _, g = _pipeline.docked_chunk(d, 0, n, mode=mode, phi=phi, theta=theta, quantize=False)
+    plain = study.geometry_cases(np.random.default_rng(9), n, phi, theta, mode, noise)
+    k = 3 if mode == 1 else 2
+    for got, want in ((g[:, :k], plain.csm_gimbals), (g[:, k:], plain.lm_gimbals)):
+        diff = np.mod(got.transpose(2, 1, 0) - want + np.pi, 2 * np.pi) - np.pi  # 0 = 2 pi
+        assert np.abs(diff).max() < 1e-12
