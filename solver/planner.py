@@ -37,7 +37,7 @@ import numpy.typing as npt
 
 from . import tangents
 from .accuracy import predicted_docked_error
-from .checks import as_float_array, check_real, shown
+from .checks import as_float_array, check_real, nonfinite_cases, not_rotation_cases, shown
 from .gimbals import gimbals_from_smnb, gimbals_of, smnb
 from .least_squares import docked_least_squares
 from .policy import DEGENERATE_SIN
@@ -237,18 +237,14 @@ def _check_count(value: object, mode: PlanMode) -> int:
 
 
 def _check_rotation(name: str, value: npt.ArrayLike | None, default: FloatArray) -> FloatArray:
+    """One rotation matrix, checked as every solver checks one (:mod:`solver.checks`)."""
     if value is None:
         return default
     m = as_float_array(name, value, (3, 3), "a rotation matrix, inertial to stable member")
     if m.shape != (3, 3):
         raise ValueError(f"Expected `{name}` to have shape (3, 3) (one plan), got {m.shape}")
-    if not np.isfinite(m).all():
-        raise ValueError(f"Expected `{name}` to be finite, got {m.tolist()}")
-    if np.abs(m @ m.T - np.eye(3)).max() > 1e-6 or np.linalg.det(m) <= 0:
-        raise ValueError(
-            f"Expected `{name}` to be a rotation matrix (orthonormal to 1e-06, determinant "
-            f"+1), got {m.tolist()}"
-        )
+    nonfinite_cases(name, m, 2, "raise")
+    not_rotation_cases(name, m, "raise")
     return m
 
 
