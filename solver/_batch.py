@@ -70,10 +70,12 @@ def _chunk(
     return part
 
 
-def chunks(n: int) -> list[tuple[int, int]]:
-    """``(start, stop)`` of the chunks of a batch of ``n`` cases (one empty chunk for n = 0):
-    every batch loop of the package cuts its cases here."""
-    return [(a, min(a + CHUNK, n)) for a in range(0, max(n, 1), CHUNK)]
+def chunks(n: int, size: int | None = None) -> list[tuple[int, int]]:
+    """``(start, stop)`` of the chunks of a batch of ``n`` cases (one empty chunk for n = 0),
+    ``size`` (default :data:`CHUNK`) cases each: every batch loop of the package cuts its
+    cases here."""
+    size = size or CHUNK
+    return [(a, min(a + size, n)) for a in range(0, max(n, 1), size)]
 
 
 def run_chunked(
@@ -84,6 +86,7 @@ def run_chunked(
     sanitize: bool = False,
     keep: frozenset[str] | None = None,
     transpose: bool = True,
+    chunk: int | None = None,
     **options: object,
 ) -> Outputs:
     """``kernel(*inputs, **options)`` over a batch of ``n`` cases in chunks.
@@ -93,8 +96,9 @@ def run_chunked(
     kernel has the batch as its last axis; the chunks' outputs are written into
     arrays of the full length.  ``keep`` names the outputs to return (default all):
     the others are the kernel's intermediates, not worth copying out of every chunk.
+    ``chunk``: cases per chunk, for a kernel whose memory per case is large.
     """
-    bounds = chunks(n)
+    bounds = chunks(n, chunk)
 
     def run(bound: tuple[int, int]) -> Outputs:
         res = kernel(*(_chunk(x, *bound, sanitize, transpose) for x in inputs), **options)
@@ -121,7 +125,7 @@ def run_chunked(
                 out[key][..., bound[0] : bound[1]] = val
 
     w = workers()
-    if n < PARALLEL_MIN or w == 1:
+    if (n < PARALLEL_MIN and len(bounds) < 4) or w == 1:
         store(bounds)
         return out
     # Interleaved groups of chunks: the calling thread takes the first (which sizes the

@@ -276,11 +276,9 @@ def docked_torquing_angles(
     csm_rows, lm_rows = cases.rows(csm), cases.rows(lm)
     assert csm_rows is not None and lm_rows is not None
     inputs = [csm_rows, lm_rows, cases.rows(g)]
-    options = {"mode": mode, "x_axis_attitude": xatt, "reading_error": err}
+    method = functools.partial(kernel, mode=mode, x_axis_attitude=xatt, reading_error=err)
     keep = None if details else RESULT_KEYS
-    res = run_chunked(
-        kernel, inputs, cases.n, sanitize=cases.sanitize, keep=keep, transpose=False, **options
-    )
+    res = run_chunked(method, inputs, cases.n, sanitize=cases.sanitize, keep=keep, transpose=False)
 
     @functools.cache
     def detail(i: int) -> tuple[Outputs, int]:
@@ -289,9 +287,7 @@ def docked_torquing_angles(
         if keep is None:
             return res, i
         one = [None if x is None else x[i : i + 1] if x.shape[0] > 1 else x for x in inputs]
-        full = run_chunked(
-            kernel, one, 1, sanitize=cases.sanitize, keep=None, transpose=False, **options
-        )
+        full = run_chunked(method, one, 1, sanitize=cases.sanitize, keep=None, transpose=False)
         return full, 0
 
     cases.nonfinite(res["nonfinite"])

@@ -39,11 +39,12 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from . import _components as c
 from . import tangents
+from ._batch import CHUNK, Outputs, run_chunked
 from ._cases import Cases, prepare_refsmmat_option
 from .checks import as_float_array, check_on_invalid, shown
 from .frames import torquing_from_a1
-from .gimbals import smnb
 from .policy import (
     DEGENERATE_SIN,
     EDGE,
@@ -59,13 +60,13 @@ from .policy import (
     phi_degenerate_message,
     theta_z_message,
 )
-from .rotations import skew
 from .units import CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
-BLOCK = 4096
-"""Cases solved at a time, so that the Jacobians of a block stay in tens of MB whatever n is."""
+CHUNK_ATTITUDES = 6 * 4096
+"""Most attitudes (cases times k) in one chunk: a chunk's memory is linear in this, so a
+case of many attitudes is solved in a chunk of fewer cases (at least one)."""
 
 
 @dataclass(frozen=True)
@@ -116,130 +117,123 @@ class LeastSquaresSolution:
     x_axis_attitudes: tuple[int, ...]
 
 
-def _vex(m: FloatArray) -> FloatArray:
-    """``[M32, M13, M21]`` of ``(..., 3, 3)`` matrices."""
-    return np.stack([m[..., 2, 1], m[..., 0, 2], m[..., 1, 0]], axis=-1)
+def _cross_add(out: FloatArray, a: FloatArray, b: FloatArray, scale: FloatArray) -> None:
+    """``out += scale (a x b)`` for ``a`` (3, n), ``b`` (P, 3, n), ``scale`` (n,)."""
+    sa = a * scale
+    out[:, 0] += sa[1] * b[:, 2] - sa[2] * b[:, 1]
+    out[:, 1] += sa[2] * b[:, 0] - sa[0] * b[:, 2]
+    out[:, 2] += sa[0] * b[:, 1] - sa[1] * b[:, 0]
 
 
-def _unit_tangent(v: FloatArray, dv: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``u = v/|v|`` of ``(..., 3)``, its tangents for ``dv`` ``(..., P, 3)``, and ``|v|``."""
-    norm = np.linalg.norm(v, axis=-1, keepdims=True)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = v / norm
-        du = (dv - u[..., None, :] * np.sum(u[..., None, :] * dv, -1, keepdims=True)) / norm[
-            ..., None, :
-        ]
-    return u, du, norm[..., 0]
+def _inverse_sym(p: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Inverse and determinant of symmetric (3, 3, n) matrices (adjugate over determinant)."""
+    adj = np.empty_like(p)
+    adj[0, 0] = p[1, 1] * p[2, 2] - p[1, 2] * p[2, 1]
+    adj[0, 1] = p[0, 2] * p[2, 1] - p[0, 1] * p[2, 2]
+    adj[0, 2] = p[0, 1] * p[1, 2] - p[0, 2] * p[1, 1]
+    adj[1, 1] = p[0, 0] * p[2, 2] - p[0, 2] * p[2, 0]
+    adj[1, 2] = p[0, 2] * p[1, 0] - p[0, 0] * p[1, 2]
+    adj[2, 2] = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
+    adj[1, 0], adj[2, 0], adj[2, 1] = adj[0, 1], adj[0, 2], adj[1, 2]
+    det = p[0, 0] * adj[0, 0] + p[0, 1] * adj[1, 0] + p[0, 2] * adj[2, 0]
+    return adj, det
 
 
-def _observations(
-    g: FloatArray, x_axes: tuple[int, ...], x_sign: float
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
-    """One vehicle's observations and their tangents, from its readings ``(n, k, 3)``.
-
-    Returns ``obs (n, m, 3)`` (unit vectors: the k - 1 eigen axes, then the X
-    axes), ``dobs (n, m, 3k, 3)`` (per radian of each reading, attitude by
-    attitude, IGA, MGA, OGA within each), ``sin_phi``, ``cos_phi`` ``(n, k - 1)``
-    and ``|sin MGA|`` of every reading ``(n, k)``.
-    """
-    n, k = g.shape[:2]
-    s = smnb(g)  # eq 1: (n, k, 3, 3)
-    gt = np.moveaxis(g, -1, 0)
-    axes = np.moveaxis(tangents.gimbal_axes(np.sin(gt), np.cos(gt)), (0, 1), (-2, -1))  # NB axes
-    p = 3 * k
-    # w[:, q, j]: the NB turn of attitude j per unit error of reading q (SMNB -> (I - [w]x) SMNB).
-    w = np.zeros((n, p, k, 3))
-    for j in range(k):
-        w[:, 3 * j : 3 * j + 3, j, :] = axes[:, j]
-    obs, dobs = [], []
-    sin_phi, cos_phi = [], []
-    for a in range(k - 1):
-        sa, sb = s[:, a], s[:, a + 1]
-        r = np.swapaxes(sa, -1, -2) @ sb  # eqs 2, 5: R = SMNB_a^T SMNB_b
-        sv = _vex(np.swapaxes(r, -1, -2) - r)  # eqs 3-4: [S32, S13, S21], |.| = 2 sin phi
-        # R -> (I + [eps]x) R with eps = SMNB_a^T (w_a - w_b) (see solver.accuracy).
-        eps = np.einsum("nji,nqj->nqi", sa, w[:, :, a] - w[:, :, a + 1])
-        dr = skew(eps) @ r[:, None]
-        norm = np.linalg.norm(sv, axis=-1)
-        # phi exactly 0 or 180 deg: the axis is 0/0; any unit vector stands in (the case is
-        # refused, and a near-degenerate axis gets no weight).
-        sv = np.where(norm[:, None] > 1e-150, sv, [1.0, 0.0, 0.0])
-        u, du, _ = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
-        obs.append(u)
-        dobs.append(du)
-        sin_phi.append(0.5 * norm)
-        cos_phi.append(np.clip(0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0))
-    for att in x_axes:
-        j = att - 1
-        row = s[:, j, 0]  # row 1 of SMNB: the NB X axis in SM coordinates
-        drow = -(skew(w[:, :, j]) @ s[:, j, None])[..., 0, :]
-        obs.append(x_sign * row)
-        dobs.append(x_sign * drow)
-    return (
-        np.stack(obs, 1),
-        np.stack(dobs, 1),
-        np.stack(sin_phi, 1),
-        np.stack(cos_phi, 1),
-        np.abs(s[:, :, 0, 1]),
-    )
+def _total(terms: FloatArray) -> FloatArray:
+    """``terms[0] + terms[1] + ...`` in that order, whatever the batch: a batch then gives
+    each case the bits it gets alone (a reduction's order may depend on the layout)."""
+    out = terms[0].copy()
+    for t in terms[1:]:
+        out += t
+    return out
 
 
-def _solve_block(
-    csm: FloatArray,
-    lm: FloatArray,
-    g: FloatArray | None,
-    x_axes: tuple[int, ...],
-    err: float,
-) -> dict[str, FloatArray]:
-    """The method on batch-first readings ``(n, k, 3)`` and option ``g`` ``(n or 1, 3, 3)``."""
-    pairs = csm.shape[1] - 1
-    u, du, sin_c, cos_c, mga_c = _observations(csm, x_axes, -1.0)
-    v, dv, sin_l, cos_l, mga_l = _observations(lm, x_axes, 1.0)
-    # Predicted variance of each observation's CSM-minus-LM mismatch, per unit sigma^2.
-    var = np.sum(du**2, axis=(-2, -1)) + np.sum(dv**2, axis=(-2, -1))
+def _outer_sum(w: FloatArray, u: FloatArray, v: FloatArray) -> FloatArray:
+    """``sum_m w_m u_m v_m^T`` (3, 3, n) of weights (m, n) and vectors (m, 3, n)."""
+    out = np.empty((3, 3, w.shape[-1]))
+    wu = w[:, None] * u
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = _total(wu[:, i] * v[:, j])
+    return out
+
+
+def kernel(
+    csm: FloatArray, lm: FloatArray, g: FloatArray | None, *, x_axes: tuple[int, ...], err: float
+) -> Outputs:
+    """The method on batch-first readings ``(n, k, 3)`` and option ``g`` ``(n or 1, 3, 3)``,
+    component-major inside: both vehicles' observations through :mod:`solver.tangents` at
+    once, each with the tangents of only the readings it uses.  Outputs batch-last."""
+    n, k = csm.shape[0], csm.shape[1]
+    pairs = k - 1
+    both = tangents.both_vehicles(csm, lm)
+    rd = tangents.Readings.of(both)
+    sign = np.repeat([-1.0, 1.0], n)
+    obs = [tangents.eigen_axis_tangents(rd, a, a + 1) for a in range(pairs)]
+    obs += [tangents.x_axis_tangents(rd, j - 1, sign) for j in x_axes]
+    m = len(obs)
+    u_all = np.stack([o.u for o in obs])  # (m, 3, 2n)
+    u, v = u_all[..., :n], u_all[..., n:]
+    var = np.zeros((m, 2 * n))
+    for i, o in enumerate(obs):
+        for d in o.d.values():
+            var[i] += _total((d * d).reshape(9, -1))
+    var = var[:, :n] + var[:, n:]
     weights = 1.0 / np.maximum(var, 1e-300)
-    # A refused (degenerate) eigen axis would otherwise dominate with a huge weight or a 0/0.
-    sin_pair = np.minimum(sin_c, sin_l)
-    usable = np.ones_like(weights, dtype=bool)
-    usable[:, :pairs] = sin_pair >= DEGENERATE_SIN
-    weights = np.where(usable, weights, 0.0)
-    weights /= np.maximum(weights.sum(-1, keepdims=True), 1e-300)
+    sin_phi = np.stack([o.sin_phi for o in obs[:pairs] if o.sin_phi is not None])  # (pairs, 2n)
+    cos_phi = np.stack([o.cos_phi for o in obs[:pairs] if o.cos_phi is not None])
+    sin_pair = np.minimum(sin_phi[:, :n], sin_phi[:, n:])
+    weights[:pairs] = np.where(sin_pair >= DEGENERATE_SIN, weights[:pairs], 0.0)
+    weights /= np.maximum(_total(weights), 1e-300)
     # Weighted Wahba: B = sum w u v^T, A = U diag(1, 1, det U det V) V^T.
-    b = np.einsum("nm,nmi,nmj->nij", weights, u, v)
-    uu, _, vt = np.linalg.svd(b)
-    d = np.linalg.det(uu) * np.linalg.det(vt)
-    a = uu @ (np.stack([np.ones_like(d), np.ones_like(d), d], -1)[..., None] * vt)
-    a1 = a if g is None else g @ a  # section 4: A1 = REFSMMAT_LM,des REFSMMAT_CSM^T A
-    torquing, cos_z = torquing_from_a1(np.ascontiguousarray(np.moveaxis(a1, 0, -1)))
-    # Spread of the observations: the two largest eigenvalues of the weighted scatter.
-    scatter = np.einsum("nm,nmi,nmj->nij", weights, u, u)
-    lam = np.linalg.eigvalsh(scatter)  # ascending
+    b = _outer_sum(weights, u, v)
+    uu, _, vt = np.linalg.svd(np.moveaxis(b, -1, 0))
+    dd = np.linalg.det(uu) * np.linalg.det(vt)
+    a_bf = uu @ (np.stack([np.ones_like(dd), np.ones_like(dd), dd], -1)[..., None] * vt)
+    a = np.ascontiguousarray(np.moveaxis(a_bf, 0, -1))  # (3, 3, n)
+    gc = None if g is None else np.ascontiguousarray(g.transpose(1, 2, 0))
+    a1 = a if gc is None else c.times(gc, a)
+    torquing, cos_z = torquing_from_a1(a1)
+    scatter = _outer_sum(weights, u, u)
+    lam = np.linalg.eigvalsh(np.moveaxis(scatter, -1, 0))
     theta = 2.0 * np.arctan(np.sqrt(np.maximum(lam[:, 1], 0.0) / np.maximum(lam[:, 2], 1e-300)))
-    # Linearized fit: delta = P^-1 sum w u x r, r = du - A dv; columns CSM readings then LM's.
-    r = np.concatenate([du, -np.einsum("nij,nmqj->nmqi", a, dv)], axis=2)  # (n, m, 6k, 3)
-    info = np.eye(3) * weights.sum(-1)[:, None, None] - scatter  # sum w (I - u u^T)
-    rhs = np.einsum("nm,nmqi->nqi", weights, np.cross(u[:, :, None], r))  # (n, 6k, 3)
-    ok_info = np.abs(np.linalg.det(info)) > 1e-12
-    safe_info = np.where(ok_info[:, None, None], info, np.eye(3))
-    delta = np.linalg.solve(safe_info[:, None], rhs[..., None])[..., 0]  # (n, 6k, 3)
-    jac = np.swapaxes(delta, -1, -2)  # (n, 3, 6k)
-    if g is not None:
-        jac = g @ jac
-    cov = jac @ np.swapaxes(jac, -1, -2)
-    # Fit residuals against what reading errors can explain (consistency of the vehicles).
-    res = u - np.einsum("nij,nmj->nmi", a, v)
-    bound = np.empty_like(weights)  # per-vehicle bound on each observation's error
-    half = np.sqrt(np.maximum(0.5 * (1.0 - cos_c), 1e-24))
-    bound[:, :pairs] = 3.0 * err / half
-    bound[:, pairs:] = 3.0 * err
-    res_w = np.sum(weights * np.sum(res**2, -1), -1)
-    # ||(I - H) r||_W <= ||r||_W <= ||2 bound||_W; doubled against the linearization.
-    tol_w = np.sum(weights * (4.0 * bound) ** 2, -1) + ROUNDING_FLOOR**2
-    phi_c = np.arccos(cos_c)
-    phi_l = np.arccos(cos_l)
+    # Linearized fit: delta_q = P^-1 sum_i w_i u_i x r_iq, r = du (CSM readings), -A dv (LM's).
+    per = np.zeros((2, k, 3, 3, n))  # (vehicle, attitude, gimbal, component, case)
+    for i, o in enumerate(obs):
+        for j, d in o.d.items():
+            _cross_add(per[0, j], u[i], d[..., :n], weights[i])
+            _cross_add(per[1, j], u[i], c.matvecs(a, d[..., n:]), -weights[i])
+    rhs = per.reshape(6 * k, 3, n)
+    info = -scatter
+    wsum = _total(weights)
+    for i in range(3):
+        info[i, i] += wsum
+    adj, det = _inverse_sym(info)
+    ok_info = np.abs(det) > 1e-12
+    inv = adj * (1.0 / np.where(ok_info, det, 1.0))
+    # cov = G P^-1 (sum_q rhs_q rhs_q^T) P^-1 G^T
+    s = np.empty((3, 3, n))
+    for i in range(3):
+        for j in range(i, 3):
+            s[i, j] = s[j, i] = _total(rhs[:, i] * rhs[:, j])
+    cov = c.times(inv, c.times(s, inv))
+    if gc is not None:  # the torqued platform turns by G delta
+        cov = c.times(c.times(gc, cov), np.ascontiguousarray(gc.transpose(1, 0, 2)))
+    # Fit residuals against what reading errors can explain.
+    av = np.stack([c.matvec(a, v[i]) for i in range(m)])
+    res = u - av
+    res_w = _total(weights * (res[:, 0] ** 2 + res[:, 1] ** 2 + res[:, 2] ** 2))
+    bound = np.empty((m, n))
+    half = np.sqrt(np.maximum(0.5 * (1.0 - cos_phi[:, :n]), 1e-24))
+    bound[:pairs] = 3.0 * err / half
+    bound[pairs:] = 3.0 * err
+    tol_w = _total(weights * (4.0 * bound) ** 2) + ROUNDING_FLOOR**2
+    phi_c = np.arccos(cos_phi[:, :n])
+    phi_l = np.arccos(cos_phi[:, n:])
     phi_tol = 12.0 * err + ROUNDING_FLOOR
+    sin_mga = np.abs(rd.s[0, 1]).reshape(k, 2, n).max(axis=(0, 1))
     return {
-        "torquing": np.moveaxis(torquing, 0, -1),
+        "torquing": torquing,
         "cos_z": cos_z,
         "cov": cov,
         "phi": phi_c,
@@ -251,22 +245,9 @@ def _solve_block(
         "res_w": res_w,
         "tol_w": tol_w,
         "weights": weights,
-        "sin_mga_max": np.maximum(mga_c.max(-1), mga_l.max(-1)),
+        "sin_mga_max": sin_mga,
         "info_ok": ok_info,
     }
-
-
-def _block(rows: FloatArray | None, start: int, stop: int, sanitize: bool) -> FloatArray:
-    """Cases ``start:stop`` of batch-first rows (a batch of one broadcasts)."""
-    assert rows is not None
-    part = (
-        np.broadcast_to(rows, (stop - start, *rows.shape[1:]))
-        if rows.shape[0] == 1
-        else (rows[start:stop])
-    )
-    if sanitize:  # refused cases' NaN and inf become 0, so that no formula warns about them
-        part = np.where(np.isfinite(part), part, 0.0)
-    return np.ascontiguousarray(part, dtype=np.float64)
 
 
 def _check_x_axes(value: object, k: int) -> tuple[int, ...]:
@@ -352,13 +333,17 @@ def docked_least_squares(
     g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
     cases.freeze()
     rows = [cases.rows(csm), cases.rows(lm), cases.rows(g)]
-    parts: list[dict[str, FloatArray]] = []
-    for start in range(0, max(cases.n, 1), BLOCK):
-        stop = min(start + BLOCK, cases.n)
-        csm_b, lm_b = (_block(x, start, stop, cases.sanitize) for x in rows[:2])
-        g_b = None if rows[2] is None else _block(rows[2], start, stop, cases.sanitize)
-        parts.append(_solve_block(csm_b, lm_b, g_b, x_axes, err))
-    res = {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+    out = run_chunked(
+        kernel,
+        rows,
+        cases.n,
+        sanitize=cases.sanitize,
+        transpose=False,
+        chunk=max(1, min(CHUNK, CHUNK_ATTITUDES // k)),
+        x_axes=x_axes,
+        err=err,
+    )
+    res = {key: np.moveaxis(val, -1, 0) for key, val in out.items()}  # batch-first
 
     pairs = k - 1
     degenerate = res["sin_phi"] < DEGENERATE_SIN
