@@ -10,8 +10,8 @@ Timed in this one process, interleaved, best of ``--repeats``:
   draws through the plain simulator, ``docked_torquing_angles``, ``torque_platform``,
   ``platform_error``, ``accuracy.predicted_docked_error``) on one mode-1 and one mode-2
   cell, cases/s: what the pipeline replaced;
-- **simulate_docked**: a large batch through ``solver.simulate.simulate_docked`` against
-  the plain matrix-product simulator it replaced (``plain_simulate_docked`` below).
+- **simulate_docked**: a large batch through ``solver.simulate.simulate_docked``, the plain
+  ground-truth simulator (batch-first matrix products), for scale.
 
 Then, in a child process, the 10^7-case study (``imu-solve accuracy --cases 10000000
 --json``): its peak resident memory (the process and its workers together, sampled from
@@ -44,33 +44,7 @@ import throughput
 import solver
 from solver import DEG, _batch, _pipeline, accuracy, study
 from solver import simulate as sim
-from solver.rotations import random_rotations, rotation_from_vector
-
-
-def plain_simulate_docked(
-    b_csm: np.ndarray,
-    *,
-    refsmmat_csm: np.ndarray,
-    refsmmat_lm: np.ndarray,
-    misalignment: np.ndarray,
-    docking_index: np.ndarray,
-    quantize_readings: bool,
-) -> tuple[np.ndarray, np.ndarray]:
-    """The simulator as matrix products over batch-first arrays (the code the pipeline
-    replaced): CSM and LM readings ``(n, k, 3)``."""
-    docking = np.swapaxes(rotation_from_vector(misalignment), -1, -2) @ sim.nominal_docking(
-        docking_index
-    )
-    b_lm = docking[..., None, :, :] @ b_csm
-    out = []
-    for b, r in ((b_csm, refsmmat_csm), (b_lm, refsmmat_lm)):
-        g = sim.gimbal_angles(b @ np.swapaxes(r, -1, -2)[..., None, :, :])
-        if quantize_readings:
-            g = sim.quantize(g)
-        g[..., 0] = np.mod(g[..., 0], 2 * np.pi)
-        g[..., 2] = np.mod(g[..., 2], 2 * np.pi)
-        out.append(g)
-    return out[0], out[1]
+from solver.rotations import random_rotations
 
 
 def plain_cell(rng: np.random.Generator, cases: int, phi: float, theta: float, mode: int) -> float:
@@ -92,7 +66,7 @@ def plain_cell(rng: np.random.Generator, cases: int, phi: float, theta: float, m
         att = sim.maneuver(start, axes, angles)
         r_csm, r_lm = random_rotations(rng, (n,)), random_rotations(rng, (n,))
         index = rng.uniform(-np.pi, np.pi, n)
-        csm, lm = plain_simulate_docked(
+        plain = sim.simulate_docked(
             att,
             refsmmat_csm=r_csm,
             refsmmat_lm=r_lm,
@@ -100,6 +74,7 @@ def plain_cell(rng: np.random.Generator, cases: int, phi: float, theta: float, m
             docking_index=index,
             quantize_readings=True,
         )
+        csm, lm = plain.csm_gimbals, plain.lm_gimbals
         sol = solver.docked_torquing_angles(csm, lm, mode=mode, on_invalid="nan")
         err = solver.platform_error(solver.torque_platform(r_lm, sol.torquing), r_csm)
         if count == 0:
@@ -203,16 +178,11 @@ def main() -> None:
         "docking_index": rng.uniform(-np.pi, np.pi, n_sim),
         "quantize_readings": True,
     }
-    new = sim.simulate_docked(att, **sim_kw)
-    old_csm, old_lm = plain_simulate_docked(att, **sim_kw)
-    # Quantized readings agree exactly, but for a reading within rounding of a count boundary.
-    agree = np.mean(np.concatenate([new.csm_gimbals == old_csm, new.lm_gimbals == old_lm]))
 
     t_solver: list[float] = []
     t_study: list[float] = []
     t_plain: list[float] = []
     t_sim: list[float] = []
-    t_sim_plain: list[float] = []
     for _ in range(args.repeats):  # interleaved: drifts of a shared machine hit all alike
         t_solver.append(timed(lambda: solver.docked_torquing_angles(csm, lm)))
         t_study.append(timed(lambda: study.run(args.cases, noise)))
@@ -225,7 +195,6 @@ def main() -> None:
             )
         )
         t_sim.append(timed(lambda: sim.simulate_docked(att, **sim_kw)))
-        t_sim_plain.append(timed(lambda: plain_simulate_docked(att, **sim_kw)))
     # The same two with one worker thread each (the study's calling thread still draws): the
     # work per case, less exposed to whether the second core is free at the moment.
     t_solver1: list[float] = []
@@ -242,7 +211,6 @@ def main() -> None:
     rate_study = args.cases / best(t_study)
     rate_plain = 2 * args.plain_cases / best(t_plain)
     rate_sim = n_sim / best(t_sim)
-    rate_sim_plain = n_sim / best(t_sim_plain)
 
     print(
         f"machine: {platform.machine()}, {os.cpu_count()} cores, {cpu_name()}, "
@@ -255,13 +223,10 @@ def main() -> None:
     print(f"  study end to end       {rate_study:12,.0f} cases/s ({args.cases:,} cases)")
     print(f"  plain study            {rate_plain:12,.0f} cases/s (two cells)")
     print(f"  simulate_docked        {rate_sim:12,.0f} cases/s ({n_sim:,} cases, mode 1)")
-    print(f"  plain simulator        {rate_sim_plain:12,.0f} cases/s")
     print(f"  study / batch solver       {rate_study / rate_solver:8.2f}  (target >= 0.4)")
     one = (args.cases / best(t_study1)) / (args.solver_cases / best(t_solver1))
     print(f"  study / batch solver, one worker thread each {one:8.2f}")
     print(f"  study / plain study        {rate_study / rate_plain:8.2f}")
-    print(f"  simulate_docked / plain    {rate_sim / rate_sim_plain:8.2f}")
-    print(f"  quantized readings equal to the plain simulator's: {agree:.8f}")
     mb, wall = memory_run(args.memory_cases)
     print(
         f"  {args.memory_cases:,}-case study in a child: peak resident {mb:.0f} MB "

@@ -1,13 +1,13 @@
 """Simulate, solve and measure in one pass over a batch: the Monte Carlo pipeline.
 
-The accuracy study and large batches of :func:`solver.simulate.simulate_docked`
-run through here.  Like the solvers' kernels (:mod:`solver._components`,
+The accuracy study runs through here.  Like the solvers' kernels (:mod:`solver._components`,
 :mod:`solver._batch`) everything is component-major: a batch of 3-vectors is
 ``(3, m)``, of 3x3 matrices ``(3, 3, m)``, so each formula is one numpy pass
 over a chunk of a few thousand cases, and chunks run on every core.
 
 The simulation here is the ground-truth simulator's (``solver.simulate``), the
-same formulas written component-major: random rotations from normalized
+same physics written component-major (``tests/test_study.py`` checks it against the
+plain simulator reading for reading): random rotations from normalized
 Gaussian quaternions, rotations by Rodrigues' formula, the nominal docking
 ``Q_X(-(300 deg + index)) diag(-1, 1, -1)`` turned by the misalignment, and
 gimbal readings read back with atan2 of other matrix elements than the 1969
@@ -30,7 +30,7 @@ import numpy.typing as npt
 
 from . import _components as c
 from . import eigen, tangents, transfer
-from ._batch import Outputs, chunks, workers
+from ._batch import chunks, workers
 from ._workers import ProcessPool, keep_freed_memory
 from .gimbals import sin_cos, smnb_from_trig
 from .units import ARCSEC, CDU_COUNT, DEG
@@ -206,97 +206,6 @@ def _attitudes(start: FloatArray, turns: list[tuple[FloatArray, float, float]]) 
         for i in range(3):
             nxt[i] = turn(b[i], u, cos, sin)
         out.append(nxt)
-    return out
-
-
-# --- simulate_docked on a chunk -------------------------------------------------------------
-
-
-def simulate_kernel(
-    b_csm: FloatArray,
-    r_csm: FloatArray,
-    r_lm: FloatArray,
-    mis: FloatArray,
-    index: FloatArray,
-    flex: FloatArray | None,
-    noise_csm: FloatArray | None,
-    noise_lm: FloatArray | None,
-    r_des: FloatArray | None = None,
-    *,
-    csm: bool = True,
-    lm: bool = True,
-    quantize: bool,
-) -> Outputs:
-    """:func:`solver.simulate.simulate_docked` on a component-major chunk.
-
-    ``b_csm`` (k, 3, 3, m), ``r_*`` (3, 3, m), ``mis`` (3, m), ``index`` (m,), ``flex``
-    (k, 3, m), noises (k, 3, m); a batch of 1 broadcasts.  ``csm`` and ``lm``: which
-    vehicles' readings to produce.  Outputs ``csm`` and ``lm`` (k, 3, m) readings and
-    ``lm_attitudes`` (k, 3, 3, m); with ``r_des`` (3, 3, m) also ``true_torquing`` (3, m), as
-    :func:`solver.simulate.true_torquing_angles` reads it.
-    """
-    given = (b_csm, r_csm, r_lm, mis, index, flex, noise_csm, noise_lm)
-    m = max(x.shape[-1] for x in given if x is not None)
-    k = b_csm.shape[0]
-    b_csm = np.broadcast_to(b_csm, (*b_csm.shape[:-1], m))
-    pairs: list[tuple[FloatArray, FloatArray]] = []
-    noises: list[FloatArray] = []
-    out: Outputs = {}
-    if csm:
-        r = np.broadcast_to(r_csm, (3, 3, m))
-        pairs += [(b_csm[j], r) for j in range(k)]
-        if noise_csm is not None:
-            noises.append(np.broadcast_to(noise_csm, (k, 3, m)))
-    if lm:
-        d = docking_matrices(np.broadcast_to(mis, (3, m)), np.broadcast_to(index, (m,)))
-        b_lm = np.empty((k, 3, 3, m))
-        for j in range(k):
-            b_lm[j] = c.times(d, b_csm[j])
-            if flex is not None:
-                f = rotation_matrices(np.broadcast_to(flex[j], (3, m)))
-                b_lm[j] = c.transpose_times(f, b_lm[j])
-        r = np.broadcast_to(r_lm, (3, 3, m))
-        pairs += [(b_lm[j], r) for j in range(k)]
-        out["lm_attitudes"] = b_lm
-        if noise_lm is not None:
-            noises.append(np.broadcast_to(noise_lm, (k, 3, m)))
-    if r_des is not None:
-        out["true_torquing"] = true_torquing(
-            np.broadcast_to(r_lm, (3, 3, m)), np.broadcast_to(r_des, (3, 3, m))
-        )
-    noise = None
-    if noises:
-        noise = np.concatenate(noises, axis=0).transpose(1, 0, 2)
-    g = read_gimbals(pairs, noise, quantize).transpose(1, 0, 2)  # (L, 3, m)
-    if csm:
-        out["csm"] = g[:k]
-    if lm:
-        out["lm"] = g[-k:]
-    return out
-
-
-def true_torquing(r: FloatArray, r_des: FloatArray) -> FloatArray:
-    """Torquing angles (x, y, z) ``(3, m)`` taking platforms ``r`` onto ``r_des`` (3, 3, m):
-    ``T = r_des r^T = Q3(x) Q2(z) Q1(y)`` read like a gimbal triple (atan2, as the simulator
-    reads readings), x and y wrapped to [-pi, pi)."""
-    t = np.empty((5, r.shape[-1]))
-    for slot, (i, q) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (2, 1))):
-        o = t[slot]
-        np.multiply(r_des[i, 0], r[q, 0], out=o)
-        o += r_des[i, 1] * r[q, 1]
-        o += r_des[i, 2] * r[q, 2]
-    out = np.empty((3, r.shape[-1]))
-    h = np.sqrt(t[0] * t[0] + t[2] * t[2])
-    np.arctan2(-t[2], t[0], out=out[1])  # y, the inner angle
-    np.arctan2(t[1], h, out=out[2])  # z, the middle
-    np.arctan2(-t[4], t[3], out=out[0])  # x, the outer
-    for row in (out[0], out[1]):  # mod(mod(a, 2 pi) + pi, 2 pi) - pi, the same numbers
-        wrap_turn(row, checked=False)
-        row += np.pi
-        wrap_turn(row, checked=False)
-        row -= np.pi
-    out[2] += np.pi  # in [pi/2, 3 pi/2]: the mod leaves it
-    out[2] -= np.pi
     return out
 
 

@@ -5,7 +5,9 @@ navigation-base misalignment, plus tunnel flex) and the true attitudes, and
 produces the gimbal readings.  It shares nothing with the methods under test
 apart from the gimbal model itself (1969 eq 1, ``SMNB = B REFSMMAT^T``): it
 builds rotations by Rodrigues' formula and reads gimbal angles back with atan2
-of other matrix elements than eqs 13-16 use.
+of other matrix elements than eqs 13-16 use.  It is plain on purpose, batch-first
+matrix products a reader can check line by line; the accuracy study's fast
+component-major copy of it (:mod:`solver._pipeline`) is tested against it.
 
 Frames: ``B`` (3x3) maps inertial to navigation-base (NB) coordinates, so its
 rows are the NB axes in inertial coordinates; a REFSMMAT maps inertial to
@@ -14,16 +16,13 @@ stable-member (SM) coordinates.  Angles are radians.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
-from . import _pipeline
-from ._batch import run_chunked
 from .gimbals import smnb
-from .rotations import rotation_about
+from .rotations import rotation_about, rotation_from_vector
 from .units import CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -178,129 +177,43 @@ def simulate_docked(
     rng : numpy Generator
         Needed when ``noise_sigma > 0``.
 
-    The batch runs through :mod:`solver._pipeline` (component-major, in chunks, on every
-    core); every case is computed by the same operations whatever the batch, so a batch
-    equals a loop over singles.
+    Plain matrix products over batch-first arrays, one line per physical step; the
+    batch broadcasts as the products do.  The CSM readings have the batch of the
+    attitudes and the CSM platform, the LM's that of everything.
     """
     b_csm = np.asarray(csm_attitudes, dtype=np.float64)
     r_csm = np.asarray(refsmmat_csm, dtype=np.float64)
     r_lm = np.asarray(refsmmat_lm, dtype=np.float64)
     r_des = r_csm if refsmmat_lm_desired is None else np.asarray(refsmmat_lm_desired, float)
-    mis = np.asarray(misalignment, dtype=np.float64)
-    index = np.asarray(docking_index, dtype=np.float64)
-    fl = None if flex is None else np.asarray(flex, dtype=np.float64)
     if noise_sigma > 0.0 and rng is None:
         raise ValueError("Expected `rng` (a numpy Generator) with noise_sigma > 0, got None")
-    k = b_csm.shape[-3]
-    # The CSM readings have the batch of the attitudes and the CSM platform; the LM's that of
-    # everything (as the plain matrix products broadcast).
-    csm_batch = np.broadcast_shapes(b_csm.shape[:-3], r_csm.shape[:-2])
-    lm_batch = np.broadcast_shapes(
-        b_csm.shape[:-3],
-        r_lm.shape[:-2],
-        mis.shape[:-1],
-        index.shape,
-        *(() if fl is None else (fl.shape[:-2],)),
-    )
-    noise_csm = noise_lm = None
-    if noise_sigma > 0.0:
-        assert rng is not None
-        noise_csm = rng.normal(0.0, noise_sigma, (*csm_batch, k, 3))  # CSM first, then LM
-        noise_lm = rng.normal(0.0, noise_sigma, (*lm_batch, k, 3))
-    opts = quantize_readings
-    # The truth in the kernel too when it has the LM readings' batch (else the plain way).
-    truth_here = np.broadcast_shapes(r_lm.shape[:-2], r_des.shape[:-2]) == lm_batch
-    des = r_des if truth_here else None
-    if csm_batch == lm_batch:
-        res = _simulate(
-            lm_batch,
-            b_csm,
-            r_csm,
-            r_lm,
-            mis,
-            index,
-            fl,
-            noise_csm,
-            noise_lm,
-            (True, True),
-            opts,
-            des,
-        )
-        csm_g = res["csm"]
-    else:
-        # The CSM readings over their own batch: the LM's inputs do not enter them.
-        no_lm = (r_csm, np.zeros(3), np.zeros(()), None)
-        csm_g = _simulate(csm_batch, b_csm, r_csm, *no_lm, noise_csm, None, (True, False), opts)[
-            "csm"
-        ]
-        res = _simulate(
-            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, None, noise_lm, (False, True), opts, des
-        )
+    # The LM NB: nominal docking, turned by the misalignment (in LM NB axes), then the flex.
+    mis = rotation_from_vector(misalignment)
+    docking = np.swapaxes(mis, -1, -2) @ nominal_docking(docking_index)  # CSM NB to LM NB
+    b_lm = docking[..., None, :, :] @ b_csm
+    if flex is not None:
+        b_lm = np.swapaxes(rotation_from_vector(flex), -1, -2) @ b_lm
+    readings = []
+    for b, r in ((b_csm, r_csm), (b_lm, r_lm)):  # CSM first, then LM: the noise's order
+        g = gimbal_angles(b @ np.swapaxes(r, -1, -2)[..., None, :, :])  # SMNB = B REFSMMAT^T
+        if noise_sigma > 0.0:
+            assert rng is not None
+            g = g + rng.normal(0.0, noise_sigma, g.shape)
+        if quantize_readings:
+            g = quantize(g)
+        g[..., 0] = np.mod(g[..., 0], 2 * np.pi)
+        g[..., 2] = np.mod(g[..., 2], 2 * np.pi)
+        readings.append(g)
+    lm_batch = readings[1].shape[:-2]
     return DockedReadings(
-        csm_gimbals=_batch_first(csm_g, csm_batch),
-        lm_gimbals=_batch_first(res["lm"], lm_batch),
+        csm_gimbals=readings[0],
+        lm_gimbals=readings[1],
         csm_attitudes=b_csm,
-        lm_attitudes=_batch_first(res["lm_attitudes"], lm_batch),
+        lm_attitudes=np.broadcast_to(b_lm, (*lm_batch, *b_lm.shape[-3:])).copy(),
         refsmmat_csm=r_csm,
         refsmmat_lm=r_lm,
         refsmmat_lm_desired=r_des,
-        true_torquing=_batch_first(res["true_torquing"], lm_batch)
-        if truth_here
-        else true_torquing_angles(r_lm, r_des),
-    )
-
-
-def _rows(x: FloatArray | None, batch: tuple[int, ...], tail: int) -> FloatArray | None:
-    """``x`` (..., *tail) batch-first as ``(n, *tail)`` over ``batch``, or ``(1, *tail)``
-    when it has no batch (it then broadcasts in the kernel)."""
-    if x is None:
-        return None
-    t = x.shape[x.ndim - tail :]
-    if math.prod(x.shape[: x.ndim - tail]) == 1:
-        return x.reshape(1, *t)
-    return np.broadcast_to(x, (*batch, *t)).reshape(-1, *t)
-
-
-def _batch_first(x: FloatArray, batch: tuple[int, ...]) -> FloatArray:
-    """A kernel output ``(*tail, n)`` as a C-ordered ``(*batch, *tail)``."""
-    out = np.ascontiguousarray(np.moveaxis(x, -1, 0))
-    return out.reshape(*batch, *x.shape[:-1])
-
-
-def _simulate(
-    batch: tuple[int, ...],
-    b_csm: FloatArray,
-    r_csm: FloatArray,
-    r_lm: FloatArray,
-    mis: FloatArray,
-    index: FloatArray,
-    flex: FloatArray | None,
-    noise_csm: FloatArray | None,
-    noise_lm: FloatArray | None,
-    vehicles: tuple[bool, bool],
-    quantize: bool,
-    r_des: FloatArray | None = None,
-) -> dict[str, FloatArray]:
-    """The readings over ``batch`` by :func:`solver._pipeline.simulate_kernel`, chunk by chunk
-    on every core (component-major, like the solvers)."""
-    inputs = [
-        _rows(b_csm, batch, 3),
-        _rows(r_csm, batch, 2),
-        _rows(r_lm, batch, 2),
-        _rows(mis, batch, 1),
-        _rows(index, batch, 0),
-        _rows(flex, batch, 2),
-        _rows(noise_csm, batch, 2),
-        _rows(noise_lm, batch, 2),
-        _rows(r_des, batch, 2),
-    ]
-    return run_chunked(
-        _pipeline.simulate_kernel,
-        inputs,
-        math.prod(batch),
-        csm=vehicles[0],
-        lm=vehicles[1],
-        quantize=quantize,
+        true_torquing=true_torquing_angles(r_lm, r_des),
     )
 
 

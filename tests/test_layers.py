@@ -97,24 +97,21 @@ def test_solver_never_imports_explorer() -> None:
     assert not [m for m, deps in graph().items() if {"<explorer>", "<viser>"} & deps]
 
 
-SIMULATOR_PENDING = pytest.mark.xfail(
-    strict=True, reason="simulate_docked still runs through _pipeline (issue 17 item 2)"
-)
-
-
-@SIMULATOR_PENDING
 def test_simulator_imports_no_method() -> None:
-    assert not reachable("simulate") & (METHODS | {"_pipeline", "frames", "tangents"})
+    assert not reachable("simulate") & (METHODS | {"_pipeline", "_batch", "frames", "tangents"})
+    # It shares eq 1 (gimbals.smnb) with the methods, and nothing else of theirs.
+    assert {d for d in graph()["simulate"] if not d.startswith("<")} <= {
+        "gimbals",
+        "rotations",
+        "units",
+    }
 
 
 def test_two_star_method_imports_no_docked_module() -> None:
     assert not reachable("stars") & DOCKED
 
 
-@pytest.mark.parametrize(
-    "module",
-    [pytest.param(m, marks=SIMULATOR_PENDING) if m == "simulate" else m for m in sorted(RANK)],
-)
+@pytest.mark.parametrize("module", sorted(RANK))
 def test_layers_point_down(module: str) -> None:
     up = {d for d in graph()[module] if not d.startswith("<") and RANK[d] >= RANK[module]}
     assert not up, f"{module} (layer {RANK[module]}) imports {sorted(up)} from its layer or above"

@@ -16,52 +16,7 @@ import pytest
 import solver
 from solver import ARCSEC, DEG, _batch, _pipeline, accuracy, study
 from solver import simulate as sim
-from solver.rotations import random_rotations, random_unit_vectors, rotation_from_vector
-
-
-def plain_simulate_docked(
-    csm_attitudes,
-    *,
-    refsmmat_csm,
-    refsmmat_lm,
-    refsmmat_lm_desired=None,
-    misalignment=(0.0, 0.0, 0.0),
-    docking_index=0.0,
-    flex=None,
-    noise_sigma=0.0,
-    quantize_readings=False,
-    rng=None,
-):
-    """The simulator as matrix products over batch-first arrays."""
-    b_csm = np.asarray(csm_attitudes, dtype=np.float64)
-    r_csm = np.asarray(refsmmat_csm, dtype=np.float64)
-    r_lm = np.asarray(refsmmat_lm, dtype=np.float64)
-    r_des = r_csm if refsmmat_lm_desired is None else np.asarray(refsmmat_lm_desired, float)
-    mis = rotation_from_vector(misalignment)
-    docking = np.swapaxes(mis, -1, -2) @ sim.nominal_docking(docking_index)
-    b_lm = docking[..., None, :, :] @ b_csm
-    if flex is not None:
-        b_lm = np.swapaxes(rotation_from_vector(flex), -1, -2) @ b_lm
-    readings = []
-    for b, r in ((b_csm, r_csm), (b_lm, r_lm)):
-        g = sim.gimbal_angles(b @ np.swapaxes(r, -1, -2)[..., None, :, :])
-        if noise_sigma > 0.0:
-            g = g + rng.normal(0.0, noise_sigma, g.shape)
-        if quantize_readings:
-            g = sim.quantize(g)
-        g[..., 0] = np.mod(g[..., 0], 2 * np.pi)
-        g[..., 2] = np.mod(g[..., 2], 2 * np.pi)
-        readings.append(g)
-    return sim.DockedReadings(
-        readings[0],
-        readings[1],
-        b_csm,
-        b_lm,
-        r_csm,
-        r_lm,
-        r_des,
-        sim.true_torquing_angles(r_lm, r_des),
-    )
+from solver.rotations import random_rotations, random_unit_vectors
 
 
 def plain_cell(rng, cases, phi_deg, theta_deg, mode, noise):
@@ -89,12 +44,10 @@ def plain_cell(rng, cases, phi_deg, theta_deg, mode, noise):
 
 @pytest.fixture
 def small_blocks(monkeypatch):
-    """Blocks and chunks small enough that a few thousand cases cross both boundaries, and the
-    plain simulator behind study.geometry_cases."""
+    """Blocks and chunks small enough that a few thousand cases cross both boundaries."""
     monkeypatch.setattr(study, "BLOCK", 1500)
     monkeypatch.setattr(study, "PREDICTED_SAMPLE", 1700)  # the sample spans two blocks
     monkeypatch.setattr(_batch, "CHUNK", 512)
-    monkeypatch.setattr(sim, "simulate_docked", plain_simulate_docked)
 
 
 @pytest.mark.parametrize(
@@ -120,7 +73,7 @@ def test_conventional_row_equals_the_plain_computation(small_blocks, noise):
     for b in study._blocks(3000):
         mis = random_unit_vectors(rng, (b,)) * 0.3 * DEG
         index = rng.uniform(-np.pi, np.pi, b)
-        r = plain_simulate_docked(
+        r = sim.simulate_docked(
             random_rotations(rng, (b, 1)),
             refsmmat_csm=random_rotations(rng, (b,)),
             refsmmat_lm=random_rotations(rng, (b,)),
@@ -175,42 +128,32 @@ def _scenario(rng, n, k):
     }
 
 
-@pytest.mark.parametrize("k", [1, 2, 3])
-def test_simulate_docked_equals_the_plain_simulator(rng, k):
-    att, kw = _scenario(rng, 5000, k)
-    new = sim.simulate_docked(att, **kw)
-    old = plain_simulate_docked(att, **kw)
-    for name in ("csm_gimbals", "lm_gimbals", "lm_attitudes", "true_torquing"):
-        a, b = getattr(new, name), getattr(old, name)
-        assert a.shape == b.shape
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-13, err_msg=name)
-    # Quantized, every reading is the same whole count (none lies within rounding of a boundary).
-    qn = sim.simulate_docked(att, quantize_readings=True, **kw)
-    qo = plain_simulate_docked(att, quantize_readings=True, **kw)
-    assert np.array_equal(qn.csm_gimbals, qo.csm_gimbals)
-    assert np.array_equal(qn.lm_gimbals, qo.lm_gimbals)
-    # Noise: the same draws, in the same order (CSM, then LM).
-    nn = sim.simulate_docked(att, noise_sigma=1e-4, rng=np.random.default_rng(3), **kw)
-    no = plain_simulate_docked(att, noise_sigma=1e-4, rng=np.random.default_rng(3), **kw)
-    np.testing.assert_allclose(nn.lm_gimbals, no.lm_gimbals, rtol=0, atol=1e-13)
-
-
-def test_simulate_docked_broadcasts_as_the_plain_simulator(rng):
+def test_simulate_docked_broadcasts_as_matrix_products_do(rng):
     att, _ = _scenario(rng, 40, 3)
     # Shared CSM platform and one docking index; misalignment per case and LM platform per
     # (4, 40): the LM readings take the larger batch, the CSM readings their own.
+    rl = random_rotations(rng, (4, 40))
     kw = {
         "refsmmat_csm": np.eye(3),
-        "refsmmat_lm": random_rotations(rng, (4, 40)),
         "misalignment": rng.normal(0, 0.1, (40, 3)),
         "docking_index": 0.3,
     }
-    new = sim.simulate_docked(att, noise_sigma=1e-5, rng=np.random.default_rng(1), **kw)
-    old = plain_simulate_docked(att, noise_sigma=1e-5, rng=np.random.default_rng(1), **kw)
-    assert new.csm_gimbals.shape == old.csm_gimbals.shape == (40, 3, 3)
-    assert new.lm_gimbals.shape == old.lm_gimbals.shape == (4, 40, 3, 3)
-    np.testing.assert_allclose(new.csm_gimbals, old.csm_gimbals, rtol=0, atol=1e-13)
-    np.testing.assert_allclose(new.lm_gimbals, old.lm_gimbals, rtol=0, atol=1e-13)
+    new = sim.simulate_docked(
+        att, refsmmat_lm=rl, noise_sigma=1e-5, rng=np.random.default_rng(1), **kw
+    )
+    assert new.csm_gimbals.shape == (40, 3, 3)
+    assert new.lm_gimbals.shape == new.lm_attitudes.shape[:-1] == (4, 40, 3, 3)
+    exact = sim.simulate_docked(att, refsmmat_lm=rl, **kw)
+    for j in (0, 3):  # each LM platform of the batch as a simulation of its own
+        one = sim.simulate_docked(att, refsmmat_lm=rl[j], **kw)
+        np.testing.assert_array_equal(exact.lm_gimbals[j], one.lm_gimbals)
+        np.testing.assert_array_equal(exact.csm_gimbals, one.csm_gimbals)
+    # Noise: the CSM readings' draws first, then the LM's, each in its own batch shape.
+    g = np.random.default_rng(1)
+    noise_csm, noise_lm = g.normal(0, 1e-5, (40, 3, 3)), g.normal(0, 1e-5, (4, 40, 3, 3))
+    wrap = lambda x: np.mod(x + np.pi, 2 * np.pi) - np.pi  # noqa: E731
+    np.testing.assert_allclose(wrap(new.csm_gimbals - exact.csm_gimbals - noise_csm), 0, atol=1e-13)
+    np.testing.assert_allclose(wrap(new.lm_gimbals - exact.lm_gimbals - noise_lm), 0, atol=1e-13)
     one = sim.simulate_docked(att[0], refsmmat_csm=np.eye(3), refsmmat_lm=np.eye(3))
     assert one.csm_gimbals.shape == (3, 3)
 
