@@ -332,8 +332,8 @@ def _star_run(
     sighted = tangents.Frame.of(sp_c[0], sp_c[1])  # eq 6
     desired = tangents.Frame.of(d1, d2)  # eq 7
     sines = np.stack([sighted.sin_between, desired.sin_between])
-    with np.errstate(invalid="ignore"):  # NaN frames of parallel stars: refused here
-        apart = np.arctan2(sines, c.dot(sp_c[0], sp_c[1]))
+    cosines = np.stack([c.dot(sp_c[0], sp_c[1]), c.dot(d1, d2)])
+    apart = np.arctan2(sines, cosines)  # each pair's own angle
     _refuse_degenerate(
         [
             (

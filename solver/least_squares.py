@@ -67,6 +67,9 @@ FloatArray = npt.NDArray[np.float64]
 CHUNK_ATTITUDES = 6 * 4096
 """Most attitudes (cases times k) in one chunk: a chunk's memory is linear in this, so a
 case of many attitudes is solved in a chunk of fewer cases (at least one)."""
+MAX_ATTITUDES = 10_000
+"""Most attitudes of one case.  Memory is linear in k (about 10 kB per attitude), but a
+crew takes a handful of readings: thousands are a generated file, refused beyond this."""
 
 
 @dataclass(frozen=True)
@@ -324,6 +327,10 @@ def docked_least_squares(
         raise ValueError(
             f"Expected at least {need} attitudes in `csm_gimbals` and `lm_gimbals`"
             f"{' with x_axis_attitudes' if x_axes else ' (or 2 with x_axis_attitudes)'}, got {k}"
+        )
+    if k > MAX_ATTITUDES:
+        raise ValueError(
+            f"Expected at most {MAX_ATTITUDES} attitudes in `csm_gimbals` and `lm_gimbals`, got {k}"
         )
     err = CDU_COUNT / 2  # the consistency bound of one reading, as in mode 1
 

@@ -104,6 +104,8 @@ def kernel(
         "angle_present": ap,
         "angle_reference": ar,
         "sin_between": sin_between,
+        "sin_present": sin_s,
+        "sin_reference": sin_d,
         "cos_z": cos_z,
         "reason": reason.astype(np.int64),
         "flags": flags.astype(np.int64),
@@ -195,11 +197,19 @@ def star_torquing_angles(
 
 def _degenerate_message(reason: Reason, i: int, res: Outputs) -> tuple[str, str, float]:
     if reason is Reason.AXES_PARALLEL:
-        sep = float(res["angle_present"][i]) / DEG
+        # Name the pair that is degenerate, with its own angle and sine: the sighted pair
+        # (eq 6, i_1S x i_2S) or the catalogued one (eq 7, the desired-SM stars).
+        sighted = float(res["sin_present"][i]) < DEGENERATE_SIN
+        which, key, eq = (
+            ("sighted", "present", "i_1S x i_2S")
+            if sighted
+            else ("catalogued", "reference", "i_1DS x i_2DS")
+        )
+        sep = float(res[f"angle_{key}"][i]) / DEG
         return (
-            f"the stars are {sep:.4f} deg apart (sin = {float(res['sin_between'][i]):.2e} < "
-            f"{DEGENERATE_SIN:g}): unit(i_1S x i_2S) is 0/0; pick two stars at least "
-            f"{deg_text(POOR_THETA)} deg apart",
+            f"the {which} stars are {sep:.4f} deg apart (sin = "
+            f"{float(res[f'sin_{key}'][i]):.2e} < {DEGENERATE_SIN:g}): unit({eq}) is 0/0; "
+            f"pick two stars at least {deg_text(POOR_THETA)} deg apart",
             "star_separation",
             sep,
         )

@@ -277,7 +277,20 @@ def test_stars_degenerate(capsys, tmp_path):
     assert_one_line_error(
         *run(capsys, "stars", write(tmp_path, doc)),
         3,
-        "degenerate geometry: the stars are 0.0000 deg apart",
+        "degenerate geometry: the sighted stars are 0.0000 deg apart",
+    )
+    # Sighted 90 deg apart, catalogued 0.05 deg apart: the catalogued pair is named, with
+    # its own angle and sine (it was reported with the sighted pair's 90 deg).
+    sin = float(np.sin(np.radians(0.05)))
+    doc = {
+        **doc,
+        "stars_present": [[0, 0, 1], [0, 1, 0]],
+        "stars_reference": [[1, 0, 0], [1, sin, 0]],
+    }
+    assert_one_line_error(
+        *run(capsys, "stars", write(tmp_path, doc)),
+        3,
+        "degenerate geometry: the catalogued stars are 0.0500 deg apart (sin = 8.73e-04 < 0.001)",
     )
 
 
@@ -341,12 +354,12 @@ def test_accuracy_command_table_plot_and_gauss(capsys, tmp_path):
             2,
             "--noise: Expected the noise to be 'cdu' or 'gauss:SIGMA_ARCSEC'",
         ),
-        (["accuracy", "--cases", "0"], 2, "expected at least 1 case, got 0"),
+        (["accuracy", "--cases", "0"], 2, "expected 1 to 1,000,000,000 cases, got 0"),
         (["accuracy", "--cases", "many"], 2, "expected a whole number of cases"),
         (
             ["accuracy", "--cases", "47", "--plot", "/nonexistent/dir/x.png"],
-            1,
-            "cannot write /nonexistent/dir/x.png",
+            2,
+            "argument --plot: cannot write /nonexistent/dir/x.png",
         ),
     ],
 )

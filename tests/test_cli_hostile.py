@@ -41,6 +41,7 @@ def check_line(err: str, out: str = "") -> str:
     assert line.startswith("imu-solve: ")
     assert not any(ord(ch) < 0x20 or 0x7F <= ord(ch) < 0xA0 for ch in line), repr(line)
     assert "Traceback" not in line and "Warning" not in line
+    assert "inhomogeneous" not in line and "setting an array element" not in line  # numpy's
     return line
 
 
@@ -125,6 +126,41 @@ TABLE = [
         json.dumps({**DOCKED, "lm_gimbals_deg": [[1.25, 2.5, 3.75]] * 100_000}),
         1,
         "got a list of 100000 (a list of 3 (float), ...)",
+    ),
+    (
+        "lsq-too-many-attitudes",
+        "docked",
+        json.dumps({"mode": "lsq", "csm_gimbals_deg": [[1, 2, 3]] * 10_001, "lm_gimbals_deg": []}),
+        1,
+        "Expected at most 10000 attitudes in `csm_gimbals_deg`",
+    ),
+    (
+        "plan-max-mga-90",
+        "plan",
+        json.dumps({"csm_gimbals_deg": [12, 8, 35], "max_mga_deg": 90}),
+        1,
+        "Expected `max_mga_deg` to be an angle in (0, 90) degrees, got 90",
+    ),
+    (
+        "plan-start-beyond-limit",
+        "plan",
+        json.dumps({"csm_gimbals_deg": [12, 8, 35], "max_mga_deg": 5}),
+        1,
+        "Expected the start attitude within `max_mga_deg` = 5.00 deg",
+    ),
+    (
+        "stars-catalogued-parallel",
+        "stars",
+        json.dumps({**STARS, "stars_reference": [[1, 0, 0], [1, 8.7e-4, 0]]}),
+        3,
+        "the catalogued stars are 0.0498 deg apart",
+    ),
+    (
+        "stars-ragged",
+        "stars",
+        json.dumps({**STARS, "m_r_ds": [[1, 0, 0], [0, 1], [0, 0, 1]]}),
+        1,
+        "m_r_ds",
     ),
     ("not-utf8-name", "docked", "", 1, "is not valid JSON"),
     ("lone-surrogate", "docked", json.dumps({**DOCKED, "mode": "\ud800"}), 1, r'got "\ud800"'),
@@ -253,6 +289,13 @@ def test_long_star_vectors_solve_as_their_directions(capsys, tmp_path):
         (["--plot", "/tmp"], 2, "got '/tmp'"),
         (["--plot", "noext"], 2, "argument --plot"),
         (["--cases", "x" * 100_000], 2, "expected a whole number of cases"),
+        (["--cases", "0"], 2, "expected 1 to 1,000,000,000 cases, got 0"),
+        (["--cases", str(10**9 + 1)], 2, "expected 1 to 1,000,000,000 cases, got 1000000001"),
+        (["--cases", "9" * 4000], 2, "argument --cases: expected 1 to 1,000,000,000 cases"),
+        # os.access passes these; only creating the file tells.
+        (["--plot", "/proc/x.png"], 2, "argument --plot: cannot write /proc/x.png"),
+        (["--plot", "/sys/x.svg"], 2, "argument --plot: cannot write /sys/x.svg"),
+        (["--plot", "/dev/null/x.pdf"], 2, "Not a directory"),
     ],
 )
 def test_accuracy_flags_are_checked_before_the_study_runs(
@@ -272,13 +315,31 @@ def test_plot_writes_exactly_the_path_given(capsys, tmp_path, monkeypatch):
     named_like_a_png = tmp_path / "dir.png"
     named_like_a_png.mkdir()
     status, line = run(capsys, "accuracy", "--plot", str(named_like_a_png))
-    assert status == 1 and line.endswith("it is a directory")
+    assert status == 2 and line.endswith("it is a directory")
     status, line = run(capsys, "accuracy", "--plot", str(tmp_path / "no" / "x.svg"))
-    assert status == 1 and "cannot write" in line and "no directory" in line
+    assert status == 2 and "cannot write" in line and "No such file or directory" in line
     assert sorted(p.name for p in tmp_path.iterdir()) == ["dir.png", "figs"]
     with pytest.raises(ValueError, match=r"Expected `path` to end in \.png, \.pdf or \.svg"):
         study.plot(None, str(folder))  # type: ignore[arg-type]  # refused before drawing
     assert not (tmp_path / "figs.png").exists()
+
+
+def test_plot_file_is_created_before_the_study_and_an_old_one_kept(capsys, tmp_path, monkeypatch):
+    seen: list[bool] = []
+    target = tmp_path / "new.png"
+
+    def study_run(*args: object, **kwargs: object) -> None:
+        seen.append(target.exists())
+        raise KeyboardInterrupt  # stop here, as a Ctrl-C would
+
+    monkeypatch.setattr(study, "run", study_run)
+    status, line = run(capsys, "accuracy", "--plot", str(target))
+    assert status == cli.EXIT_INTERRUPTED and line == "imu-solve: interrupted"
+    assert seen == [False] and not target.exists()  # created, then removed again
+    old = tmp_path / "old.svg"
+    old.write_bytes(b"<svg/>")
+    status, _ = run(capsys, "accuracy", "--plot", str(old))
+    assert status == cli.EXIT_INTERRUPTED and old.read_bytes() == b"<svg/>"
 
 
 def test_usage_errors_are_clipped(capsys):
@@ -315,6 +376,7 @@ def test_help_lists_every_exit_status(capsys):
     for status in ("0 solved", "1 input refused", "2 bad command line", "3 degenerate"):
         assert status in text
     assert "70 internal error" in text and "74 the result could not be written" in text
+    assert "130 interrupted" in text and "143 terminated" in text
     assert "10 MiB" in text
 
 
@@ -351,9 +413,13 @@ def test_process_stdin_closed():
 
 def test_process_stdout_closed_and_full():
     example = str(EXAMPLES / "docked_mode1.json")
-    p = sh(f'"$EXE" docked {example} >&-')
-    assert p.returncode == cli.EXIT_OUTPUT
-    assert check_line(p.stderr) == "imu-solve: error: cannot write the result: stdout is closed"
+    for exe in ('"$EXE"', f'"{sys.executable}" -m solver'):
+        for argv in (f"docked {example}", f"docked {example} --json", "accuracy --cases 47"):
+            p = sh(f"{exe} {argv} >&-", cwd=ROOT)
+            assert p.returncode == cli.EXIT_OUTPUT, (exe, argv, p.stderr)
+            assert check_line(p.stderr) == (
+                "imu-solve: error: cannot write the result: stdout is closed"
+            )
     with open("/dev/full", "w") as full:
         for argv in (f"docked {example}", "--help"):
             p = sh(f'"$EXE" {argv}', stdout=full)
@@ -429,7 +495,19 @@ def test_readme_states_the_limits_the_code_enforces():
     assert cli.MAX_INPUT_BYTES == 10 * 2**20
     assert f"The line is at most {cli.LINE_CHARS} characters" in readme
     assert f"nest at most {MAX_DEPTH} deep" in readme
-    for status in (cli.EXIT_INPUT, cli.EXIT_USAGE, cli.EXIT_DEGENERATE, 70, cli.EXIT_OUTPUT):
+    for status in (
+        cli.EXIT_INPUT,
+        cli.EXIT_USAGE,
+        cli.EXIT_DEGENERATE,
+        70,
+        cli.EXIT_OUTPUT,
+        cli.EXIT_INTERRUPTED,
+        cli.EXIT_TERMINATED,
+    ):
         assert f"| {status} |" in readme
+    assert f"N is from 1 to {cli.MAX_CASES:,}" in readme
+    from solver.least_squares import MAX_ATTITUDES
+
+    assert f"At most {MAX_ATTITUDES:,} attitudes** a case" in readme
     sigma = f"SIGMA_ARCSEC is from {cli.MIN_SIGMA_ARCSEC:g} to {cli.MAX_SIGMA_ARCSEC:g}"
     assert sigma.replace("1e-06", "1e-6") in readme

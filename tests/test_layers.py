@@ -99,8 +99,10 @@ def test_solver_never_imports_explorer() -> None:
 
 def test_simulator_imports_no_method() -> None:
     assert not reachable("simulate") & (METHODS | {"_pipeline", "_batch", "frames", "tangents"})
-    # It shares eq 1 (gimbals.smnb) with the methods, and nothing else of theirs.
+    # It shares eq 1 (gimbals.smnb) with the methods, and nothing else of theirs but the
+    # input checks.
     assert {d for d in graph()["simulate"] if not d.startswith("<")} <= {
+        "checks",
         "gimbals",
         "rotations",
         "units",
