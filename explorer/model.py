@@ -25,7 +25,7 @@ import numpy.typing as npt
 import solver
 from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, problems
 from solver import simulate as sim
-from solver.jsonio import read_docked, read_options
+from solver.jsonio import read_docked
 from solver.problems import DockedProblem, LeastSquaresProblem
 from solver.rotations import rotation_from_vector
 
@@ -327,18 +327,19 @@ def load_flown() -> FlownCase:
     them (``solver.jsonio``, Noun 20 order)."""
     path = next(p for p in FLOWN_PATHS if p.exists())
     doc = json.loads(path.read_text())
-    kw = read_docked(doc)
-    index = read_options(doc).docking_index
+    problem = read_docked(doc)
+    assert isinstance(problem, DockedProblem), "the flown case is for the eigen vector method"
+    index = problem.docking_index
     assert index is not None, "the flown case gives the docking index the crew read"
     about = doc["about"]
     return FlownCase(
         mission=str(about["mission"]),
         get=tuple(about["get"]),
         source=str(about["source"]),
-        mode=int(kw["mode"]),
-        x_axis_attitude=int(kw.get("x_axis_attitude", 1)),
-        csm_gimbals=np.asarray(kw["csm_gimbals"], dtype=np.float64),
-        lm_gimbals=np.asarray(kw["lm_gimbals"], dtype=np.float64),
+        mode=problem.mode,
+        x_axis_attitude=problem.x_axis_attitude,
+        csm_gimbals=np.asarray(problem.csm_gimbals, dtype=np.float64),
+        lm_gimbals=np.asarray(problem.lm_gimbals, dtype=np.float64),
         docking_index=float(index),
     )
 

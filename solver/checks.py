@@ -235,3 +235,17 @@ def unit_vectors(v: FloatArray) -> FloatArray:
     """``v / |v|`` of ``(..., 3)`` nonzero finite vectors of any length, without overflow."""
     scaled = v * power_of_two_scale(np.abs(v).max(axis=-1))[..., None]
     return scaled / np.sqrt(np.sum(scaled * scaled, axis=-1, keepdims=True))
+
+
+def attitude_numbers(value: object, k: int) -> tuple[int, ...] | None:
+    """Distinct whole attitude numbers 1 to ``k`` (1-based) as a tuple, or None where
+    ``value`` is not that: the one rule for ``x_axis_attitudes``, whichever caller words
+    the refusal."""
+    if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
+        return None
+    out: list[int] = []
+    for item in value:
+        if isinstance(item, bool) or not isinstance(item, int | np.integer) or not 1 <= item <= k:
+            return None
+        out.append(int(item))
+    return tuple(out) if len(set(out)) == len(out) else None

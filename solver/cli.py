@@ -27,8 +27,6 @@ import numpy as np
 import numpy.typing as npt
 
 from . import __version__
-from .accuracy import predicted_docked_error
-from .eigen import docked_torquing_angles
 from .errors import DegenerateGeometryError
 from .jsonio import (
     GimbalOrder,
@@ -43,16 +41,14 @@ from .jsonio import (
     read_plan,
     read_stars,
     read_transfer,
-    read_transfer_lm,
     stars_output,
     torquing_output,
     transfer_output,
 )
-from .least_squares import LeastSquaresSolution, docked_least_squares
-from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
-from .platform import platform_error, torquing_matrix
-from .stars import star_torquing_angles
-from .transfer import transfer_lm_gimbals, transfer_torquing_angles
+from .least_squares import LeastSquaresSolution
+from .planner import ManeuverPlan, PlanMode
+from .problems import DockedProblem, LeastSquaresProblem, compare_conventional
+from .transfer import transfer_torquing_angles
 from .units import ARCSEC, DEG
 
 EXIT_INPUT = 1
@@ -303,77 +299,60 @@ def show_docked_lsq(
 
 
 def _conventional(
-    kwargs: dict[str, Any], docking_index: float, eigen: npt.ArrayLike
+    problem: DockedProblem | LeastSquaresProblem, docking_index: float, eigen: npt.ArrayLike
 ) -> dict[str, Any]:
     """The conventional transfer from attitude 1's pair, beside an eigen solution: the
-    comparison the explorer shows."""
-    conv = transfer_torquing_angles(
-        kwargs["csm_gimbals"][0],
-        kwargs["lm_gimbals"][0],
-        docking_index=docking_index,
-        refsmmat_csm=kwargs.get("refsmmat_csm"),
-        refsmmat_lm_desired=kwargs.get("refsmmat_lm_desired"),
-    )
-    # Both torque the same platform, so the angle between T_eigen and T_conv is theirs.
-    diff = platform_error(torquing_matrix(eigen), torquing_matrix(conv.torquing))
+    comparison the explorer shows (:func:`solver.problems.compare_conventional`)."""
+    comparison = compare_conventional(problem, eigen, docking_index)
     return {
-        "torquing_deg": torquing_output(conv.torquing),
-        "difference_arcsec": float(diff) / ARCSEC,
-        "warnings": list(conv.warnings),
+        "torquing_deg": torquing_output(comparison.conventional.torquing),
+        "difference_arcsec": comparison.difference / ARCSEC,
+        "warnings": list(comparison.conventional.warnings),
     }
 
 
 def _docked(doc: Any) -> tuple[dict[str, Any], str]:
-    kwargs = read_docked(doc)
-    index = read_options(doc).docking_index
+    problem = read_docked(doc)
+    index = problem.docking_index
     index_deg = None if index is None else index / DEG
-    if kwargs["mode"] == "lsq":
-        lsq_kwargs = {key: v for key, v in kwargs.items() if key != "mode"}
-        lsq = docked_least_squares(**lsq_kwargs)
+    if isinstance(problem, LeastSquaresProblem):
+        lsq = problem.solve()
         out = lsq_output(lsq)
         if index is not None:
-            out["conventional"] = _conventional(lsq_kwargs, index, lsq.torquing)
+            out["conventional"] = _conventional(problem, index, lsq.torquing)
         return out, show_docked_lsq(out, lsq, index_deg)
-    sol = docked_torquing_angles(**kwargs)
+    sol = problem.solve()
     out = docked_output(sol)
     if index is not None:
-        out["conventional"] = _conventional(kwargs, index, sol.torquing)
-    predicted = predicted_docked_error(
-        kwargs["csm_gimbals"],
-        kwargs["lm_gimbals"],
-        mode=kwargs["mode"],
-        x_axis_attitude=kwargs.get("x_axis_attitude", 1),
-        refsmmat_csm=kwargs.get("refsmmat_csm"),
-        refsmmat_lm_desired=kwargs.get("refsmmat_lm_desired"),
-    )
-    return out, show_docked(out, kwargs["mode"], float(predicted.total) / ARCSEC, index_deg)
+        out["conventional"] = _conventional(problem, index, sol.torquing)
+    predicted = problem.predicted()
+    return out, show_docked(out, problem.mode, float(predicted.total) / ARCSEC, index_deg)
 
 
 def _stars(doc: Any) -> tuple[dict[str, Any], str]:
-    out = stars_output(star_torquing_angles(**read_stars(doc)))
+    out = stars_output(read_stars(doc).solve())
     return out, show_stars(out)
 
 
 def _transfer(doc: Any) -> tuple[dict[str, Any], str]:
-    kwargs = read_transfer(doc)
-    lm_read = read_transfer_lm(doc)
+    problem = read_transfer(doc)
     order = read_options(doc).gimbal_order
     torquing = None
     warnings: list[str] = []
-    if lm_read is not None:
+    if problem.lm_gimbals is not None:
         # The LM platform goes to the one the predicted angles assume: refsmmat_lm (or common).
         sol = transfer_torquing_angles(
-            kwargs["csm_gimbals"],
-            lm_read,
-            docking_index=kwargs["docking_index"],
-            refsmmat_csm=kwargs.get("refsmmat_csm"),
-            refsmmat_lm_desired=kwargs.get("refsmmat_lm"),
+            problem.csm_gimbals,
+            problem.lm_gimbals,
+            docking_index=problem.docking_index,
+            refsmmat_csm=problem.refsmmat_csm,
+            refsmmat_lm_desired=problem.refsmmat_lm,
         )
         torquing, warnings = sol.torquing, list(sol.warnings)
-    out = transfer_output(transfer_lm_gimbals(**kwargs), torquing, order)
-    if lm_read is not None:
+    out = transfer_output(problem.lm_gimbals_predicted(), torquing, order)
+    if problem.lm_gimbals is not None:
         out["warnings"] = warnings
-    return out, show_transfer(out, kwargs["docking_index"] / DEG, order)
+    return out, show_transfer(out, problem.docking_index / DEG, order)
 
 
 def show_plan(out: dict[str, Any], plan: ManeuverPlan) -> str:
@@ -412,7 +391,7 @@ def show_plan(out: dict[str, Any], plan: ManeuverPlan) -> str:
 
 
 def _plan(doc: Any) -> tuple[dict[str, Any], str]:
-    plan = plan_docked_maneuvers(**read_plan(doc))
+    plan = read_plan(doc).solve()
     out = plan_output(plan)
     return out, show_plan(out, plan)
 

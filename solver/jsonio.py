@@ -20,9 +20,11 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from .checks import attitude_numbers
 from .eigen import DockedSolution
 from .least_squares import MAX_ATTITUDES, LeastSquaresSolution
-from .planner import ManeuverPlan
+from .planner import ManeuverPlan, PlanMode
+from .problems import DockedProblem, LeastSquaresProblem, PlanProblem, StarProblem, TransferProblem
 from .stars import StarSolution
 from .units import ARCSEC, DEG
 
@@ -316,10 +318,11 @@ def _refsmmat_pair(doc: dict[str, Any], a: str, b: str) -> dict[str, FloatArray]
     return {a: numbers(a, doc[a], (3, 3), MATRIX_FORM), b: numbers(b, doc[b], (3, 3), MATRIX_FORM)}
 
 
-def read_docked(doc: object) -> dict[str, Any]:
-    """Keyword arguments for :func:`solver.docked_torquing_angles` from the docked JSON form."""
+def read_docked(doc: object) -> DockedProblem | LeastSquaresProblem:
+    """The problem of the docked JSON form: the eigen vector method's (modes 1 and 2), or with
+    ``"mode": "lsq"`` the least squares'."""
     if isinstance(doc, dict) and doc.get("mode") == "lsq":
-        return {"mode": "lsq", **read_docked_lsq(doc)}
+        return read_docked_lsq(doc)
     d = _object(doc, DOCKED_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked")
     mode = d.get("mode", 1)
     if mode not in (1, 2) or isinstance(mode, bool) or not isinstance(mode, int):
@@ -330,7 +333,7 @@ def read_docked(doc: object) -> dict[str, Any]:
     for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
         form = f"a list of {k} attitudes [IGA, MGA, OGA] in degrees for mode {mode}"
         out[key.removesuffix("_deg")] = _triples(d, key, (k, 3), form, order)
-    _degrees(d, "docking_index_deg", None)  # checked with the rest; see read_options
+    out["docking_index"] = _degrees(d, "docking_index_deg", None)
     if "x_axis_attitude" in d:
         xa = d["x_axis_attitude"]
         if mode != 2:
@@ -339,7 +342,7 @@ def read_docked(doc: object) -> dict[str, Any]:
             raise ValueError(f"Expected `x_axis_attitude` to be 1 or 2, got {json.dumps(xa)}")
         out["x_axis_attitude"] = xa
     out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm_desired"))
-    return out
+    return DockedProblem(**out)
 
 
 def _scaled_down(v: FloatArray) -> FloatArray:
@@ -363,9 +366,9 @@ def _list_of_triples(d: dict[str, Any], key: str, what: str, order: GimbalOrder)
     return _triples(d, key, (len(value), 3), form, order)
 
 
-def read_docked_lsq(doc: object) -> dict[str, Any]:
-    """Keyword arguments for :func:`solver.docked_least_squares` from the docked JSON form
-    with ``"mode": "lsq"``: any k >= 3 attitudes (k >= 2 with ``x_axis_attitudes``)."""
+def read_docked_lsq(doc: object) -> LeastSquaresProblem:
+    """The least-squares problem of the docked JSON form with ``"mode": "lsq"``: any k >= 3
+    attitudes (k >= 2 with ``x_axis_attitudes``)."""
     d = _object(doc, LSQ_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked least-squares")
     for key in ("csm_gimbals_deg", "lm_gimbals_deg"):  # before any is converted
         if isinstance(d[key], list) and len(d[key]) > MAX_ATTITUDES:
@@ -377,7 +380,7 @@ def read_docked_lsq(doc: object) -> dict[str, Any]:
     order = gimbal_order(d)
     for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
         out[key.removesuffix("_deg")] = _list_of_triples(d, key, "k >= 3 attitudes", order)
-    _degrees(d, "docking_index_deg", None)  # checked with the rest; see read_options
+    out["docking_index"] = _degrees(d, "docking_index_deg", None)
     k_csm, k_lm = len(out["csm_gimbals"]), len(out["lm_gimbals"])
     if k_csm != k_lm:
         raise ValueError(
@@ -386,15 +389,13 @@ def read_docked_lsq(doc: object) -> dict[str, Any]:
         )
     if "x_axis_attitudes" in d:
         xa = d["x_axis_attitudes"]
-        ok = isinstance(xa, list) and all(
-            isinstance(a, int) and not isinstance(a, bool) and 1 <= a <= k_csm for a in xa
-        )
-        if not ok or len(set(xa)) != len(xa):
+        numbers_ = attitude_numbers(xa, k_csm) if isinstance(xa, list) else None
+        if numbers_ is None:
             raise ValueError(
                 f"Expected `x_axis_attitudes` to be a list of distinct attitude numbers 1 to "
                 f"{k_csm}, got {json.dumps(xa)}"
             )
-        out["x_axis_attitudes"] = tuple(xa)
+        out["x_axis_attitudes"] = numbers_
     need = 2 if out.get("x_axis_attitudes") else 3
     if k_csm < need:
         raise ValueError(
@@ -402,7 +403,7 @@ def read_docked_lsq(doc: object) -> dict[str, Any]:
             f"{'' if need == 2 else ' (2 with x_axis_attitudes)'}, got {k_csm}"
         )
     out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm_desired"))
-    return out
+    return LeastSquaresProblem(**out)
 
 
 LIBRARY_NAMES = {
@@ -424,8 +425,8 @@ def in_json_words(message: str) -> str:
     return message
 
 
-def read_plan(doc: object) -> dict[str, Any]:
-    """Keyword arguments for :func:`solver.plan_docked_maneuvers` from the plan JSON form."""
+def read_plan(doc: object) -> PlanProblem:
+    """The :class:`solver.problems.PlanProblem` of the plan JSON form."""
     d = _object(doc, PLAN_KEYS, ("csm_gimbals_deg",), "plan")
     out: dict[str, Any] = {
         "csm_gimbals_start": numbers(
@@ -436,7 +437,7 @@ def read_plan(doc: object) -> dict[str, Any]:
     mode = d.get("mode", 1)
     if mode not in (1, 2, "lsq") or isinstance(mode, bool) or isinstance(mode, float):
         raise ValueError(f'Expected `mode` to be 1, 2 or "lsq", got {json.dumps(mode)}')
-    out["mode"] = mode
+    out["mode"] = PlanMode.parse(mode)
     if "attitudes" in d:
         k = d["attitudes"]
         if isinstance(k, bool) or not isinstance(k, int):
@@ -455,7 +456,7 @@ def read_plan(doc: object) -> dict[str, Any]:
     for key in ("refsmmat_csm", "refsmmat_lm"):
         if key in d:
             out[key] = numbers(key, d[key], (3, 3), MATRIX_FORM)
-    return out
+    return PlanProblem(**out)
 
 
 def plan_output(plan: ManeuverPlan) -> dict[str, Any]:
@@ -470,30 +471,32 @@ def plan_output(plan: ManeuverPlan) -> dict[str, Any]:
     }
 
 
-def read_stars(doc: object) -> dict[str, Any]:
-    """Positional arguments for :func:`solver.star_torquing_angles`, as a dict."""
+def read_stars(doc: object) -> StarProblem:
+    """The :class:`solver.problems.StarProblem` of the stars JSON form."""
     d = _object(doc, STARS_KEYS, STARS_KEYS[:3], "stars")
     form = "two star vectors as a list of 2 lists of 3 numbers"
-    return {
-        "stars_present": _scaled_down(numbers("stars_present", d["stars_present"], (2, 3), form)),
-        "stars_reference": _scaled_down(
+    return StarProblem(
+        stars_present=_scaled_down(numbers("stars_present", d["stars_present"], (2, 3), form)),
+        stars_reference=_scaled_down(
             numbers("stars_reference", d["stars_reference"], (2, 3), form)
         ),
-        "m_r_ds": numbers("m_r_ds", d["m_r_ds"], (3, 3), MATRIX_FORM),
-    }
+        m_r_ds=numbers("m_r_ds", d["m_r_ds"], (3, 3), MATRIX_FORM),
+    )
 
 
-def read_transfer(doc: object) -> dict[str, Any]:
-    """Keyword arguments for :func:`solver.transfer_lm_gimbals` from the transfer JSON form."""
+def read_transfer(doc: object) -> TransferProblem:
+    """The :class:`solver.problems.TransferProblem` of the transfer JSON form (with the LM's
+    readings when given: :func:`read_transfer_lm`)."""
     d = _object(doc, TRANSFER_KEYS, ("csm_gimbals_deg",), "transfer")
     order = gimbal_order(d)
     form = "[IGA, MGA, OGA] in degrees"
     out: dict[str, Any] = {
         "csm_gimbals": _triples(d, "csm_gimbals_deg", (3,), form, order),
         "docking_index": _degrees(d, "docking_index_deg", 0.0),
+        "lm_gimbals": read_transfer_lm(d),
     }
     out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm"))
-    return out
+    return TransferProblem(**out)
 
 
 def read_transfer_lm(doc: object) -> FloatArray | None:

@@ -43,7 +43,7 @@ from . import _components as c
 from . import tangents
 from ._batch import CHUNK, Outputs, run_chunked
 from ._cases import Cases, prepare_refsmmat_option
-from .checks import as_float_array, check_on_invalid, shown
+from .checks import as_float_array, attitude_numbers, check_on_invalid, shown
 from .frames import torquing_from_a1
 from .policy import (
     DEGENERATE_SIN,
@@ -254,17 +254,16 @@ def kernel(
 
 
 def _check_x_axes(value: object, k: int) -> tuple[int, ...]:
-    form = f"a sequence of distinct attitude numbers 1 to {k} (1-based)"
-    if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
-        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(value)}")
-    out: list[int] = []
-    for item in value:
-        if isinstance(item, bool) or not isinstance(item, int | np.integer) or not 1 <= item <= k:
-            raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(list(value))}")
-        out.append(int(item))
-    if len(set(out)) != len(out):
-        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(list(value))}")
-    return tuple(out)
+    out = attitude_numbers(value, k)
+    if out is None:
+        form = f"a sequence of distinct attitude numbers 1 to {k} (1-based)"
+        what = (
+            list(value)
+            if isinstance(value, Sequence | np.ndarray) and not isinstance(value, str | bytes)
+            else value
+        )
+        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(what)}")
+    return out
 
 
 def docked_least_squares(

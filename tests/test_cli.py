@@ -372,8 +372,8 @@ def test_docked_display_carries_the_predicted_error(capsys):
     from solver.jsonio import read_docked
 
     status, out, _ = run(capsys, "docked", str(EXAMPLES / "docked_mode1.json"))
-    kw = read_docked(DOCKED_MODE1)
-    pred = predicted_docked_error(kw["csm_gimbals"], kw["lm_gimbals"])
+    problem = read_docked(DOCKED_MODE1)
+    pred = predicted_docked_error(problem.csm_gimbals, problem.lm_gimbals)
     m = re.search(
         r"PREDICTED 1-SIGMA PLATFORM ERROR +([\d.]+) ARCSEC \(CDU-QUANTIZED READINGS\)", out
     )

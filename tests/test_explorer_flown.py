@@ -23,6 +23,7 @@ from explorer.params import METHODS
 from explorer.presets import APOLLO16, FLOWN
 from solver import ARCSEC, DEG, accuracy
 from solver.jsonio import read_docked, read_options
+from solver.problems import DockedProblem
 
 ROOT = Path(__file__).resolve().parents[1]
 FILE = ROOT / "assets" / "flown" / "apollo16_095.json"
@@ -32,11 +33,12 @@ ATOL_DEG = 6e-5  # the readout prints 4 decimals
 @pytest.fixture(scope="module")
 def oracle():
     doc = json.loads(FILE.read_text())
-    kw = read_docked(doc)
+    problem = read_docked(doc)
     index = read_options(doc).docking_index
-    csm, lm = kw["csm_gimbals"], kw["lm_gimbals"]
+    assert isinstance(problem, DockedProblem)
+    csm, lm = problem.csm_gimbals, problem.lm_gimbals
     eigen = solver.docked_torquing_angles(
-        csm, lm, mode=kw["mode"], x_axis_attitude=kw["x_axis_attitude"], details=True
+        csm, lm, mode=problem.mode, x_axis_attitude=problem.x_axis_attitude, details=True
     )
     conv = solver.transfer_torquing_angles(csm[0], lm[0], docking_index=index)
     return {"csm": csm, "lm": lm, "eigen": eigen, "conventional": conv, "index": index}
