@@ -153,7 +153,8 @@ def path_max_sin(r: FloatArray, y: FloatArray, axis: FloatArray, phi: FloatArray
         return np.abs(p + q * np.cos(t) + s * np.sin(t))
 
     inner = np.maximum(np.where(t1 <= phi, f(t1), 0.0), np.where(t2 <= phi, f(t2), 0.0))
-    return np.maximum(np.maximum(f(np.zeros_like(phi)), f(phi)), inner)
+    start = np.abs(p + q)  # f(0), exactly: cos 0 = 1 and sin 0 = 0
+    return np.maximum(np.maximum(start, f(phi)), inner)
 
 
 @dataclass(frozen=True)
@@ -177,13 +178,13 @@ def _fly(
     b = np.broadcast_to(setup.b1, (n, 3, 3))
     out = [b]
     worst = np.zeros(n)
-    y_csm, y_lm = setup.rc[1], setup.rl[1]
+    y = np.stack([setup.rc[1], setup.rl[1]])[:, None]  # the CSM's platform Y, the LM's
     for j in range(m):
         a, ang = axes[:, j], phi[:, j]
         x_csm = b[:, 0]
         x_lm = np.einsum("i,nij->nj", setup.d[0], b)  # row 1 of D B: the LM NB X axis
-        worst = np.maximum(worst, path_max_sin(x_csm, y_csm, a, ang))
-        worst = np.maximum(worst, path_max_sin(x_lm, y_lm, a, ang))
+        both = path_max_sin(np.stack([x_csm, x_lm]), y, a, ang)  # the two IMUs in one pass
+        worst = np.maximum(worst, both.max(axis=0))
         b = b @ np.swapaxes(rotation_about(a, ang), -1, -2)  # B_{j+1} = B_j Rot^T
         out.append(b)
     att = np.stack(out, 1)
