@@ -24,6 +24,10 @@ ROOT = Path(__file__).resolve().parents[1]
         ("least_squares.py", ["lsq5 / mode1", "lsq3 / mode1", "worst predicted/observed"]),
         ("least_squares_memory.py", ["peak RSS MB", "address-space cap"]),
         ("planner.py", ["MC RMS mean / max", "path |MGA| max", "targets (mode 1)"]),
+        (
+            "layers_speed.py",
+            ["least squares, 5 attitudes", "mode-1 plan", "predicted_docked_error"],
+        ),
     ],
 )
 def test_benchmark_smoke(script, expect):
