@@ -1,13 +1,13 @@
 """Simulate, solve and measure in one pass over a batch: the Monte Carlo pipeline.
 
-The accuracy study and large batches of :func:`solver.simulate.simulate_docked`
-run through here.  Like the solvers' kernels (:mod:`solver._components`,
+The accuracy study runs through here.  Like the solvers' kernels (:mod:`solver._components`,
 :mod:`solver._batch`) everything is component-major: a batch of 3-vectors is
 ``(3, m)``, of 3x3 matrices ``(3, 3, m)``, so each formula is one numpy pass
 over a chunk of a few thousand cases, and chunks run on every core.
 
 The simulation here is the ground-truth simulator's (``solver.simulate``), the
-same formulas written component-major: random rotations from normalized
+same physics written component-major (``tests/test_study.py`` checks it against the
+plain simulator reading for reading): random rotations from normalized
 Gaussian quaternions, rotations by Rodrigues' formula, the nominal docking
 ``Q_X(-(300 deg + index)) diag(-1, 1, -1)`` turned by the misalignment, and
 gimbal readings read back with atan2 of other matrix elements than the 1969
@@ -20,8 +20,6 @@ a seed gives the same cases; only the arithmetic moved into the workers.
 
 from __future__ import annotations
 
-import ctypes
-import platform
 import threading
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, ThreadPoolExecutor
@@ -31,17 +29,15 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _components as c
-from . import eigen, transfer
-from ._batch import Outputs, workers
-from ._workers import ProcessPool
+from . import eigen, tangents, transfer
+from ._batch import chunks, workers
+from ._workers import ProcessPool, keep_freed_memory
 from .gimbals import sin_cos, smnb_from_trig
 from .units import ARCSEC, CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
 TWO_PI = 2.0 * np.pi
-CHUNK = 4096
-"""Cases per kernel call: a chunk's temporaries stay in the cache."""
 OGA_OFFSET = 300.0 * DEG
 
 
@@ -213,97 +209,6 @@ def _attitudes(start: FloatArray, turns: list[tuple[FloatArray, float, float]]) 
     return out
 
 
-# --- simulate_docked on a chunk -------------------------------------------------------------
-
-
-def simulate_kernel(
-    b_csm: FloatArray,
-    r_csm: FloatArray,
-    r_lm: FloatArray,
-    mis: FloatArray,
-    index: FloatArray,
-    flex: FloatArray | None,
-    noise_csm: FloatArray | None,
-    noise_lm: FloatArray | None,
-    r_des: FloatArray | None = None,
-    *,
-    csm: bool = True,
-    lm: bool = True,
-    quantize: bool,
-) -> Outputs:
-    """:func:`solver.simulate.simulate_docked` on a component-major chunk.
-
-    ``b_csm`` (k, 3, 3, m), ``r_*`` (3, 3, m), ``mis`` (3, m), ``index`` (m,), ``flex``
-    (k, 3, m), noises (k, 3, m); a batch of 1 broadcasts.  ``csm`` and ``lm``: which
-    vehicles' readings to produce.  Outputs ``csm`` and ``lm`` (k, 3, m) readings and
-    ``lm_attitudes`` (k, 3, 3, m); with ``r_des`` (3, 3, m) also ``true_torquing`` (3, m), as
-    :func:`solver.simulate.true_torquing_angles` reads it.
-    """
-    given = (b_csm, r_csm, r_lm, mis, index, flex, noise_csm, noise_lm)
-    m = max(x.shape[-1] for x in given if x is not None)
-    k = b_csm.shape[0]
-    b_csm = np.broadcast_to(b_csm, (*b_csm.shape[:-1], m))
-    pairs: list[tuple[FloatArray, FloatArray]] = []
-    noises: list[FloatArray] = []
-    out: Outputs = {}
-    if csm:
-        r = np.broadcast_to(r_csm, (3, 3, m))
-        pairs += [(b_csm[j], r) for j in range(k)]
-        if noise_csm is not None:
-            noises.append(np.broadcast_to(noise_csm, (k, 3, m)))
-    if lm:
-        d = docking_matrices(np.broadcast_to(mis, (3, m)), np.broadcast_to(index, (m,)))
-        b_lm = np.empty((k, 3, 3, m))
-        for j in range(k):
-            b_lm[j] = c.times(d, b_csm[j])
-            if flex is not None:
-                f = rotation_matrices(np.broadcast_to(flex[j], (3, m)))
-                b_lm[j] = c.transpose_times(f, b_lm[j])
-        r = np.broadcast_to(r_lm, (3, 3, m))
-        pairs += [(b_lm[j], r) for j in range(k)]
-        out["lm_attitudes"] = b_lm
-        if noise_lm is not None:
-            noises.append(np.broadcast_to(noise_lm, (k, 3, m)))
-    if r_des is not None:
-        out["true_torquing"] = true_torquing(
-            np.broadcast_to(r_lm, (3, 3, m)), np.broadcast_to(r_des, (3, 3, m))
-        )
-    noise = None
-    if noises:
-        noise = np.concatenate(noises, axis=0).transpose(1, 0, 2)
-    g = read_gimbals(pairs, noise, quantize).transpose(1, 0, 2)  # (L, 3, m)
-    if csm:
-        out["csm"] = g[:k]
-    if lm:
-        out["lm"] = g[-k:]
-    return out
-
-
-def true_torquing(r: FloatArray, r_des: FloatArray) -> FloatArray:
-    """Torquing angles (x, y, z) ``(3, m)`` taking platforms ``r`` onto ``r_des`` (3, 3, m):
-    ``T = r_des r^T = Q3(x) Q2(z) Q1(y)`` read like a gimbal triple (atan2, as the simulator
-    reads readings), x and y wrapped to [-pi, pi)."""
-    t = np.empty((5, r.shape[-1]))
-    for slot, (i, q) in enumerate(((0, 0), (0, 1), (0, 2), (1, 1), (2, 1))):
-        o = t[slot]
-        np.multiply(r_des[i, 0], r[q, 0], out=o)
-        o += r_des[i, 1] * r[q, 1]
-        o += r_des[i, 2] * r[q, 2]
-    out = np.empty((3, r.shape[-1]))
-    h = np.sqrt(t[0] * t[0] + t[2] * t[2])
-    np.arctan2(-t[2], t[0], out=out[1])  # y, the inner angle
-    np.arctan2(t[1], h, out=out[2])  # z, the middle
-    np.arctan2(-t[4], t[3], out=out[0])  # x, the outer
-    for row in (out[0], out[1]):  # mod(mod(a, 2 pi) + pi, 2 pi) - pi, the same numbers
-        wrap_turn(row, checked=False)
-        row += np.pi
-        wrap_turn(row, checked=False)
-        row -= np.pi
-    out[2] += np.pi  # in [pi/2, 3 pi/2]: the mod leaves it
-    out[2] -= np.pi
-    return out
-
-
 # --- the study's cases on a chunk -----------------------------------------------------------
 
 
@@ -430,7 +335,7 @@ def docked_chunk(
     noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
     g = read_gimbals(pairs, noise, quantize)
     kk = len(atts)
-    res = eigen._kernel(  # batch-first views; the kernel copies them component-major
+    res = eigen.kernel(  # batch-first views; the kernel copies them component-major
         g[:, :kk].transpose(2, 1, 0),
         g[:, kk:].transpose(2, 1, 0),
         None,
@@ -487,97 +392,11 @@ def conventional_chunk(
     pairs = [(att, r_csm), (c.times(docking_matrices(mis, index), att), r_lm)]
     noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
     g = read_gimbals(pairs, noise, quantize)
-    res = transfer._kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
+    res = transfer.kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
     return _residual(res["torquing"], r_lm, r_csm, res["reason"] != 0), None
 
 
 # --- the predicted error on a chunk ---------------------------------------------------------
-
-
-def _unit_tangent(v: FloatArray, norm: FloatArray, dv: FloatArray) -> FloatArray:
-    """Tangents ``(P, 3, m)`` of ``Unit[v]`` for tangents ``dv`` (P, 3, m) of ``v`` (3, m)
-    (unit ``v`` already divided out: ``v`` is the unit vector, ``norm`` its old length)."""
-    along = dv[:, 0] * v[0] + dv[:, 1] * v[1] + dv[:, 2] * v[2]
-    return (dv - along[:, None] * v) / norm
-
-
-def _frame_sq(dux: FloatArray, du2: FloatArray, ux: FloatArray, u2: FloatArray) -> FloatArray:
-    """Sum over the P tangents of ``|omega|^2``, omega the infinitesimal rotation of the
-    two-vector frame (eqs 8-11: ``UX = ux``, ``UY = Unit[ux x u2]``, ``UZ = UX x UY``) for
-    tangents ``dux``, ``du2`` (P, 3, m) of its unit vectors ``ux``, ``u2`` (3, m).
-
-    ``d UX = omega x UX`` fixes omega across UX, ``|omega_perp| = |d UX|``; along UX,
-    ``omega . UX = d UY . UZ = (d ux x u2 + ux x d u2) . UZ / |ux x u2|``.
-    """
-    p = c.cross(ux, u2)
-    sin_t = np.sqrt(c.dot(p, p))
-    uy = p / sin_t
-    uz = c.cross(ux, uy)
-    w = c.cross(u2, uz)  # d ux . (u2 x UZ) + d u2 . (UZ x ux), and UZ x ux = UY
-    along = (
-        dux[:, 0] * w[0]
-        + dux[:, 1] * w[1]
-        + dux[:, 2] * w[2]
-        + du2[:, 0] * uy[0]
-        + du2[:, 1] * uy[1]
-        + du2[:, 2] * uy[2]
-    ) / sin_t
-    across = dux[:, 0] ** 2 + dux[:, 1] ** 2 + dux[:, 2] ** 2
-    return (across + along * along).sum(axis=0)
-
-
-def _vehicle_sq(g: FloatArray, mode: int, x_sign: float) -> FloatArray:
-    """Sum over one vehicle's 3k readings of ``|omega|^2`` per radian of reading error,
-    omega the turn of its eigen-axis frame (N or M); readings ``g`` (3, k, m)."""
-    sin, cos = sin_cos(g)
-    s = smnb_from_trig(sin, cos)  # (3, 3, k, m)
-    sm, cm, so, co = sin[1], cos[1], sin[2], cos[2]
-    # The gimbal axes (IGA, MGA, OGA) in SM coordinates at each attitude: SMNB^T of their NB
-    # axes (sm, co cm, -so cm), (0, so, co), (1, 0, 0).  t[i, :, j] for reading i at j.
-    t = np.empty((3, 3, *g.shape[1:]))
-    t[0] = sm * s[0] + (co * cm) * s[1] - (so * cm) * s[2]
-    t[1] = so * s[1] + co * s[2]
-    t[2] = s[0]
-
-    def eigen_tangents(a: int, b: int) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """RV of ``R = SMNB_a^T SMNB_b`` and its tangents for the readings at a and at b.
-
-        An error turning NB by w gives ``R -> (I + [eps]x) R``, ``eps = SMNB_a^T (w_a - w_b)``,
-        and the skew vector of ``R^T - R`` moves by ``(R - tr(R) I) eps``; at b,
-        ``SMNB_a^T w_b = R SMNB_b^T w_b``.
-        """
-        sa, sb = s[..., a, :], s[..., b, :]
-        r = c.transpose_times(sa, sb)
-        sv = np.stack([r[1, 2] - r[2, 1], r[2, 0] - r[0, 2], r[0, 1] - r[1, 0]])
-        u, norm = c.unit(sv)
-        lm = r.copy()
-        tr = r[0, 0] + r[1, 1] + r[2, 2]
-        for i in range(3):
-            lm[i, i] -= tr
-        kb = -c.times(lm, r)
-        da = np.stack([c.matvec(lm, t[i, :, a]) for i in range(3)])
-        db = np.stack([c.matvec(kb, t[i, :, b]) for i in range(3)])
-        return u, _unit_tangent(u, norm, da), _unit_tangent(u, norm, db)
-
-    zero = np.zeros((3, 3, g.shape[-1]))
-    u1, d1a, d1b = eigen_tangents(0, 1)
-    if mode == 1:
-        u2, d2a, d2b = eigen_tangents(1, 2)
-        return (
-            _frame_sq(d1a, zero, u1, u2)
-            + _frame_sq(d1b, d2a, u1, u2)
-            + _frame_sq(zero, d2b, u1, u2)
-        )
-    # Mode 2: row 1 of SMNB at attitude 1 (times the vehicle's sign); an error w turns it by
-    # -([w]x SMNB)[0] = w_Z SMNB[1] - w_Y SMNB[2].
-    row = x_sign * s[0, :, 0]
-    u2, norm2 = c.unit(row)
-    s0 = s[..., 0, :]
-    wy = np.stack([(co * cm)[0], so[0], zero[0, 0]])  # Y and Z of each gimbal axis in NB
-    wz = np.stack([-(so * cm)[0], co[0], zero[0, 0]])
-    drow = wz[:, None] * s0[1] - wy[:, None] * s0[2]
-    d2 = _unit_tangent(u2, norm2, x_sign * drow)
-    return _frame_sq(d1a, d2, u1, u2) + _frame_sq(d1b, zero, u1, u2)
 
 
 def predicted_sq(g: FloatArray, mode: int, sigma: float) -> FloatArray:
@@ -591,8 +410,8 @@ def predicted_sq(g: FloatArray, mode: int, sigma: float) -> FloatArray:
     ``tests/test_study.py`` checks it against :mod:`solver.accuracy`.
     """
     k = g.shape[1] // 2
-    total = _vehicle_sq(g[:, :k], mode, -1.0) + _vehicle_sq(g[:, k:], mode, 1.0)
-    return sigma * sigma * total
+    both = np.concatenate([g[:, :k], g[:, k:]], axis=-1)  # (3, k, 2m): CSM cases, then LM
+    return sigma * sigma * tangents.docked_error_sq(both, mode, 1)[0]
 
 
 # --- running blocks on every core -----------------------------------------------------------
@@ -621,13 +440,12 @@ def run_block(
     keep: int = 0,
     predict: Callable[[FloatArray], FloatArray] | None = None,
 ) -> BlockResult:
-    """A block of ``n`` cases through ``chunk(lo, hi)`` in chunks of :data:`CHUNK`; the block's
+    """A block of ``n`` cases through ``chunk(lo, hi)`` in the chunks of :func:`solver._batch.chunks`; the block's
     residuals are tallied at once, as the plain study tallies a block, so the sums agree.
     ``predict(g)`` gets the readings (3, 2k, keep) of the first ``keep`` cases."""
     residual = np.empty(n)
     kept: list[FloatArray] = []
-    for lo in range(0, n, CHUNK):
-        hi = min(lo + CHUNK, n)
+    for lo, hi in chunks(n) if n else ():
         r, g = chunk(lo, hi)
         residual[lo:hi] = r
         if g is not None and lo < keep:
@@ -636,34 +454,6 @@ def run_block(
     if kept and predict is not None:
         predicted = predict(np.concatenate(kept, axis=-1))
     return BlockResult(*tally(residual), predicted)
-
-
-_MALLOC_TUNED = False
-
-
-def keep_freed_memory() -> None:
-    """Ask glibc's malloc to keep freed memory for reuse instead of returning it at once.
-
-    A chunk's temporaries are arrays of 30 to 300 kB.  By default glibc serves the larger
-    ones by mmap and gives every freed one back to the kernel, so each new chunk pays page
-    faults to get zeroed pages again: measured, a third of the pipeline's CPU time went to
-    the kernel.  With the mmap threshold at 16 MB and the trim threshold at 64 MB they are
-    reused from the heap.  Process-wide, once, and only where the C library is glibc
-    (through ctypes: nothing to compile); elsewhere it does nothing.
-    """
-    global _MALLOC_TUNED
-    if _MALLOC_TUNED:
-        return
-    _MALLOC_TUNED = True
-    if platform.system() != "Linux" or platform.libc_ver()[0] != "glibc":
-        return
-    try:
-        mallopt = ctypes.CDLL(None).mallopt
-    except (OSError, AttributeError):
-        return
-    m_trim_threshold, m_mmap_threshold = -1, -3  # <malloc.h>
-    mallopt(m_mmap_threshold, 16 << 20)
-    mallopt(m_trim_threshold, 64 << 20)
 
 
 class Pipeline:

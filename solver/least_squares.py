@@ -35,38 +35,38 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
+from . import _components as c
+from . import tangents
+from ._batch import CHUNK, Outputs, run_chunked
 from ._cases import Cases, prepare_refsmmat_option
-from .accuracy import _sigma, _unit_tangent, _vex, gimbal_axes
-from .checks import as_float_array, check_on_invalid, shown
-from .eigen import (
+from .checks import as_float_array, attitude_numbers, check_on_invalid, shown
+from .frames import torquing_from_a1
+from .policy import (
     DEGENERATE_SIN,
     EDGE,
     POOR_PHI,
     POOR_THETA,
     ROUNDING_FLOOR,
     SIN_GIMBAL_LOCK_WARN,
+    Reason,
+    Warn,
+    deg_text,
     mga_message,
+    noise_sigma,
     phi_degenerate_message,
     theta_z_message,
-    torquing_from_a1,
 )
-from .flags import Reason, Warn
-from .gimbals import smnb
-from .rotations import skew
 from .units import CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
-BLOCK = 4096
-"""Most cases solved at a time, so that the Jacobians of a block stay in tens of MB whatever n is."""
-BLOCK_ATTITUDES = 6 * BLOCK
-"""Most attitudes (cases times k) in one block: a block's memory is linear in this, so a
-case of many attitudes is solved in a block of fewer cases (at least one)."""
+CHUNK_ATTITUDES = 6 * 4096
+"""Most attitudes (cases times k) in one chunk: a chunk's memory is linear in this, so a
+case of many attitudes is solved in a chunk of fewer cases (at least one)."""
 MAX_ATTITUDES = 10_000
 """Most attitudes of one case.  Memory is linear in k (about 10 kB per attitude), but a
 crew takes a handful of readings: thousands are a generated file, refused beyond this."""
@@ -132,156 +132,132 @@ class LeastSquaresSolution:
     a: FloatArray | None = None
 
 
-DETAIL_KEYS = ("obs_csm", "obs_lm", "b", "a")
-"""The block outputs kept only with ``details=True``."""
+def _cross_add(out: FloatArray, a: FloatArray, b: FloatArray, scale: FloatArray) -> None:
+    """``out += scale (a x b)`` for ``a`` (3, n), ``b`` (P, 3, n), ``scale`` (n,)."""
+    sa = a * scale
+    out[:, 0] += sa[1] * b[:, 2] - sa[2] * b[:, 1]
+    out[:, 1] += sa[2] * b[:, 0] - sa[0] * b[:, 2]
+    out[:, 2] += sa[0] * b[:, 1] - sa[1] * b[:, 0]
 
 
-class _Observations(NamedTuple):
-    """One vehicle's observations, with the tangents of each for only the readings it uses.
-
-    An eigen axis depends on the 6 readings of its two attitudes and an X axis on the 3
-    of its one, so the tangents are kept per observation (linear in k); the full
-    Jacobian over all 3k readings would be k times larger, almost all zeros.
-    """
-
-    obs: FloatArray
-    """(n, m, 3) unit vectors: the k - 1 eigen axes, then the X axes."""
-    d_pair: FloatArray
-    """(n, k - 1, 6, 3): eigen axis a per radian of attitude a's IGA, MGA, OGA, then a+1's."""
-    d_x: FloatArray
-    """(n, len(x_axes), 3, 3): each X axis per radian of its attitude's IGA, MGA, OGA."""
-    sin_phi: FloatArray
-    """(n, k - 1)"""
-    cos_phi: FloatArray
-    """(n, k - 1)"""
-    sin_mga: FloatArray
-    """(n, k): ``|sin MGA|`` of every reading."""
+def _inverse_sym(p: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Inverse and determinant of symmetric (3, 3, n) matrices (adjugate over determinant)."""
+    adj = np.empty_like(p)
+    adj[0, 0] = p[1, 1] * p[2, 2] - p[1, 2] * p[2, 1]
+    adj[0, 1] = p[0, 2] * p[2, 1] - p[0, 1] * p[2, 2]
+    adj[0, 2] = p[0, 1] * p[1, 2] - p[0, 2] * p[1, 1]
+    adj[1, 1] = p[0, 0] * p[2, 2] - p[0, 2] * p[2, 0]
+    adj[1, 2] = p[0, 2] * p[1, 0] - p[0, 0] * p[1, 2]
+    adj[2, 2] = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
+    adj[1, 0], adj[2, 0], adj[2, 1] = adj[0, 1], adj[0, 2], adj[1, 2]
+    det = p[0, 0] * adj[0, 0] + p[0, 1] * adj[1, 0] + p[0, 2] * adj[2, 0]
+    return adj, det
 
 
-def _observations(g: FloatArray, x_axes: tuple[int, ...], x_sign: float) -> _Observations:
-    """One vehicle's observations and their tangents, from its readings ``(n, k, 3)``."""
-    s = smnb(g)  # eq 1: (n, k, 3, 3)
-    # The NB turn per unit error of each reading (SMNB -> (I - [w]x) SMNB): (n, k, 3, 3).
-    axes = gimbal_axes(g)
-    sa, sb = s[:, :-1], s[:, 1:]
-    r = np.swapaxes(sa, -1, -2) @ sb  # eqs 2, 5: R = SMNB_a^T SMNB_b, all pairs at once
-    sv = _vex(np.swapaxes(r, -1, -2) - r)  # eqs 3-4: [S32, S13, S21], |.| = 2 sin phi
-    # R -> (I + [eps]x) R with eps = SMNB_a^T (w_a - w_b) (see solver.accuracy): attitude
-    # a's readings turn it by +w_a, attitude a+1's by -w_b.
-    local = np.concatenate([axes[:, :-1], -axes[:, 1:]], axis=2)  # (n, k-1, 6, 3)
-    eps = np.einsum("npji,npqj->npqi", sa, local)
-    dr = skew(eps) @ r[:, :, None]
-    norm = np.linalg.norm(sv, axis=-1)
-    # phi exactly 0 or 180 deg: the axis is 0/0; any unit vector stands in (the case is
-    # refused, and a near-degenerate axis gets no weight).
-    sv = np.where(norm[..., None] > 1e-150, sv, [1.0, 0.0, 0.0])
-    u, du, _ = _unit_tangent(sv, _vex(np.swapaxes(dr, -1, -2) - dr))
-    cos_phi = np.clip(0.5 * (np.trace(r, axis1=-2, axis2=-1) - 1.0), -1.0, 1.0)
-    j = np.asarray(x_axes, dtype=np.intp) - 1
-    row = s[:, j, 0]  # row 1 of SMNB: the NB X axis in SM coordinates, (n, nx, 3)
-    d_row = -(skew(axes[:, j]) @ s[:, j, None])[..., 0, :]  # (n, nx, 3, 3)
-    return _Observations(
-        obs=np.concatenate([u, x_sign * row], axis=1),
-        d_pair=du,
-        d_x=x_sign * d_row,
-        sin_phi=0.5 * norm,
-        cos_phi=cos_phi,
-        sin_mga=np.abs(s[:, :, 0, 1]),
-    )
+def _total(terms: FloatArray) -> FloatArray:
+    """``terms[0] + terms[1] + ...`` in that order, whatever the batch: a batch then gives
+    each case the bits it gets alone (a reduction's order may depend on the layout)."""
+    out = terms[0].copy()
+    for t in terms[1:]:
+        out += t
+    return out
 
 
-def _spread(per_obs: FloatArray, x_axes: tuple[int, ...], pairs: int, k: int) -> FloatArray:
-    """Per-observation contributions ``(n, m, 6 or 3, 3)`` summed onto the readings they
-    came from: ``(n, 3k, 3)``, attitude-major (IGA, MGA, OGA of attitude 1 first)."""
-    n = per_obs.shape[0]
-    out = np.zeros((n, k, 3, 3))
-    out[:, :-1] += per_obs[:, :pairs, :3]  # eigen axis a: attitude a's readings ...
-    out[:, 1:] += per_obs[:, :pairs, 3:6]  # ... and attitude a + 1's
-    if x_axes:
-        out[:, np.asarray(x_axes, dtype=np.intp) - 1] += per_obs[:, pairs:, :3]  # distinct
-    return out.reshape(n, 3 * k, 3)
+def _outer_sum(w: FloatArray, u: FloatArray, v: FloatArray) -> FloatArray:
+    """``sum_m w_m u_m v_m^T`` (3, 3, n) of weights (m, n) and vectors (m, 3, n)."""
+    out = np.empty((3, 3, w.shape[-1]))
+    wu = w[:, None] * u
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = _total(wu[:, i] * v[:, j])
+    return out
 
 
-def _solve_block(
+def kernel(
     csm: FloatArray,
     lm: FloatArray,
     g: FloatArray | None,
+    *,
     x_axes: tuple[int, ...],
     err: float,
-) -> dict[str, FloatArray]:
-    """The method on batch-first readings ``(n, k, 3)`` and option ``g`` ``(n or 1, 3, 3)``."""
-    k = csm.shape[1]
+    details: bool = False,
+) -> Outputs:
+    """The method on batch-first readings ``(n, k, 3)`` and option ``g`` ``(n or 1, 3, 3)``,
+    component-major inside: both vehicles' observations through :mod:`solver.tangents` at
+    once, each with the tangents of only the readings it uses.  Outputs batch-last; with
+    ``details`` also the observations, ``B`` and ``A`` (the fit step by step)."""
+    n, k = csm.shape[0], csm.shape[1]
     pairs = k - 1
-    c = _observations(csm, x_axes, -1.0)
-    lm_obs = _observations(lm, x_axes, 1.0)
-    u, v = c.obs, lm_obs.obs
-    sin_c, cos_c, cos_l = c.sin_phi, c.cos_phi, lm_obs.cos_phi
-    # Predicted variance of each observation's CSM-minus-LM mismatch, per unit sigma^2.
-    var = np.concatenate(
-        [
-            np.sum(c.d_pair**2, axis=(-2, -1)) + np.sum(lm_obs.d_pair**2, axis=(-2, -1)),
-            np.sum(c.d_x**2, axis=(-2, -1)) + np.sum(lm_obs.d_x**2, axis=(-2, -1)),
-        ],
-        axis=1,
-    )
+    both = tangents.both_vehicles(csm, lm)
+    rd = tangents.Readings.of(both)
+    sign = np.repeat([-1.0, 1.0], n)
+    obs = [tangents.eigen_axis_tangents(rd, a, a + 1) for a in range(pairs)]
+    obs += [tangents.x_axis_tangents(rd, j - 1, sign) for j in x_axes]
+    m = len(obs)
+    u_all = np.stack([o.u for o in obs])  # (m, 3, 2n)
+    u, v = u_all[..., :n], u_all[..., n:]
+    var = np.zeros((m, 2 * n))
+    for i, o in enumerate(obs):
+        for d in o.d.values():
+            var[i] += _total((d * d).reshape(9, -1))
+    var = var[:, :n] + var[:, n:]
     weights = 1.0 / np.maximum(var, 1e-300)
-    # A refused (degenerate) eigen axis would otherwise dominate with a huge weight or a 0/0.
-    sin_pair = np.minimum(sin_c, lm_obs.sin_phi)
-    usable = np.ones_like(weights, dtype=bool)
-    usable[:, :pairs] = sin_pair >= DEGENERATE_SIN
-    weights = np.where(usable, weights, 0.0)
-    weights /= np.maximum(weights.sum(-1, keepdims=True), 1e-300)
+    sin_phi = np.stack([o.sin_phi for o in obs[:pairs] if o.sin_phi is not None])  # (pairs, 2n)
+    cos_phi = np.stack([o.cos_phi for o in obs[:pairs] if o.cos_phi is not None])
+    sin_pair = np.minimum(sin_phi[:, :n], sin_phi[:, n:])
+    weights[:pairs] = np.where(sin_pair >= DEGENERATE_SIN, weights[:pairs], 0.0)
+    weights /= np.maximum(_total(weights), 1e-300)
     # Weighted Wahba: B = sum w u v^T, A = U diag(1, 1, det U det V) V^T.
-    b = np.einsum("nm,nmi,nmj->nij", weights, u, v)
-    uu, _, vt = np.linalg.svd(b)
-    d = np.linalg.det(uu) * np.linalg.det(vt)
-    a = uu @ (np.stack([np.ones_like(d), np.ones_like(d), d], -1)[..., None] * vt)
-    a1 = a if g is None else g @ a  # section 4: A1 = REFSMMAT_LM,des REFSMMAT_CSM^T A
-    torquing, cos_z = torquing_from_a1(np.ascontiguousarray(np.moveaxis(a1, 0, -1)))
-    # Spread of the observations: the two largest eigenvalues of the weighted scatter.
-    scatter = np.einsum("nm,nmi,nmj->nij", weights, u, u)
-    lam = np.linalg.eigvalsh(scatter)  # ascending
+    b = _outer_sum(weights, u, v)
+    uu, _, vt = np.linalg.svd(np.moveaxis(b, -1, 0))
+    dd = np.linalg.det(uu) * np.linalg.det(vt)
+    a_bf = uu @ (np.stack([np.ones_like(dd), np.ones_like(dd), dd], -1)[..., None] * vt)
+    a = np.ascontiguousarray(np.moveaxis(a_bf, 0, -1))  # (3, 3, n)
+    gc = None if g is None else np.ascontiguousarray(g.transpose(1, 2, 0))
+    a1 = a if gc is None else c.times(gc, a)
+    torquing, cos_z = torquing_from_a1(a1)
+    scatter = _outer_sum(weights, u, u)
+    lam = np.linalg.eigvalsh(np.moveaxis(scatter, -1, 0))
     theta = 2.0 * np.arctan(np.sqrt(np.maximum(lam[:, 1], 0.0) / np.maximum(lam[:, 2], 1e-300)))
-    # Linearized fit: delta = P^-1 sum w u x r with r = du - A dv; columns the CSM readings,
-    # then the LM's.  Each observation adds only to the readings it uses.
-    wu = weights[..., None] * u  # (n, m, 3)
-    wu_pair, wu_x = wu[:, :pairs, None], wu[:, pairs:, None]
-
-    def turned(d_pair: FloatArray, d_x: FloatArray, sign: float, rotate: bool) -> FloatArray:
-        if rotate:  # r = -A dv for the LM's readings
-            d_pair = np.einsum("nij,npqj->npqi", a, d_pair)
-            d_x = np.einsum("nij,npqj->npqi", a, d_x)
-        per_obs = np.zeros((*u.shape[:2], 6, 3))
-        per_obs[:, :pairs] = sign * np.cross(wu_pair, d_pair)
-        per_obs[:, pairs:, :3] = sign * np.cross(wu_x, d_x)
-        return _spread(per_obs, x_axes, pairs, k)
-
-    rhs = np.concatenate(
-        [turned(c.d_pair, c.d_x, 1.0, False), turned(lm_obs.d_pair, lm_obs.d_x, -1.0, True)],
-        axis=1,
-    )  # (n, 6k, 3)
-    info = np.eye(3) * weights.sum(-1)[:, None, None] - scatter  # sum w (I - u u^T)
-    ok_info = np.abs(np.linalg.det(info)) > 1e-12
-    safe_info = np.where(ok_info[:, None, None], info, np.eye(3))
-    delta = np.linalg.solve(safe_info[:, None], rhs[..., None])[..., 0]  # (n, 6k, 3)
-    jac = np.swapaxes(delta, -1, -2)  # (n, 3, 6k)
-    if g is not None:
-        jac = g @ jac
-    cov = jac @ np.swapaxes(jac, -1, -2)
-    # Fit residuals against what reading errors can explain (consistency of the vehicles).
-    res = u - np.einsum("nij,nmj->nmi", a, v)
-    bound = np.empty_like(weights)  # per-vehicle bound on each observation's error
-    half = np.sqrt(np.maximum(0.5 * (1.0 - cos_c), 1e-24))
-    bound[:, :pairs] = 3.0 * err / half
-    bound[:, pairs:] = 3.0 * err
-    res_w = np.sum(weights * np.sum(res**2, -1), -1)
-    # ||(I - H) r||_W <= ||r||_W <= ||2 bound||_W; doubled against the linearization.
-    tol_w = np.sum(weights * (4.0 * bound) ** 2, -1) + ROUNDING_FLOOR**2
-    phi_c = np.arccos(cos_c)
-    phi_l = np.arccos(cos_l)
+    # Linearized fit: delta_q = P^-1 sum_i w_i u_i x r_iq, r = du (CSM readings), -A dv (LM's).
+    per = np.zeros((2, k, 3, 3, n))  # (vehicle, attitude, gimbal, component, case)
+    for i, o in enumerate(obs):
+        for j, d in o.d.items():
+            _cross_add(per[0, j], u[i], d[..., :n], weights[i])
+            _cross_add(per[1, j], u[i], c.matvecs(a, d[..., n:]), -weights[i])
+    rhs = per.reshape(6 * k, 3, n)
+    info = -scatter
+    wsum = _total(weights)
+    for i in range(3):
+        info[i, i] += wsum
+    adj, det = _inverse_sym(info)
+    ok_info = np.abs(det) > 1e-12
+    inv = adj * (1.0 / np.where(ok_info, det, 1.0))
+    # cov = G P^-1 (sum_q rhs_q rhs_q^T) P^-1 G^T
+    s = np.empty((3, 3, n))
+    for i in range(3):
+        for j in range(i, 3):
+            s[i, j] = s[j, i] = _total(rhs[:, i] * rhs[:, j])
+    cov = c.times(inv, c.times(s, inv))
+    if gc is not None:  # the torqued platform turns by G delta
+        cov = c.times(c.times(gc, cov), np.ascontiguousarray(gc.transpose(1, 0, 2)))
+    # Fit residuals against what reading errors can explain.
+    av = np.stack([c.matvec(a, v[i]) for i in range(m)])
+    res = u - av
+    res_w = _total(weights * (res[:, 0] ** 2 + res[:, 1] ** 2 + res[:, 2] ** 2))
+    bound = np.empty((m, n))
+    half = np.sqrt(np.maximum(0.5 * (1.0 - cos_phi[:, :n]), 1e-24))
+    bound[:pairs] = 3.0 * err / half
+    bound[pairs:] = 3.0 * err
+    tol_w = _total(weights * (4.0 * bound) ** 2) + ROUNDING_FLOOR**2
+    phi_c = np.arccos(cos_phi[:, :n])
+    phi_l = np.arccos(cos_phi[:, n:])
     phi_tol = 12.0 * err + ROUNDING_FLOOR
+    sin_mga = np.abs(rd.s[0, 1]).reshape(k, 2, n).max(axis=(0, 1))
+    shown = {"obs_csm": u, "obs_lm": v, "b": b, "a": a}  # (m, 3, n), (3, 3, n)
     return {
-        "torquing": np.moveaxis(torquing, 0, -1),
+        **(shown if details else {}),
+        "torquing": torquing,
         "cos_z": cos_z,
         "cov": cov,
         "phi": phi_c,
@@ -293,40 +269,22 @@ def _solve_block(
         "res_w": res_w,
         "tol_w": tol_w,
         "weights": weights,
-        "sin_mga_max": np.maximum(c.sin_mga.max(-1), lm_obs.sin_mga.max(-1)),
+        "sin_mga_max": sin_mga,
         "info_ok": ok_info,
-        "obs_csm": u,
-        "obs_lm": v,
-        "b": b,
-        "a": a,
     }
 
 
-def _block(rows: FloatArray | None, start: int, stop: int, sanitize: bool) -> FloatArray:
-    """Cases ``start:stop`` of batch-first rows (a batch of one broadcasts)."""
-    assert rows is not None
-    part = (
-        np.broadcast_to(rows, (stop - start, *rows.shape[1:]))
-        if rows.shape[0] == 1
-        else (rows[start:stop])
-    )
-    if sanitize:  # refused cases' NaN and inf become 0, so that no formula warns about them
-        part = np.where(np.isfinite(part), part, 0.0)
-    return np.ascontiguousarray(part, dtype=np.float64)
-
-
 def _check_x_axes(value: object, k: int) -> tuple[int, ...]:
-    form = f"a sequence of distinct attitude numbers 1 to {k} (1-based)"
-    if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
-        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(value)}")
-    out: list[int] = []
-    for item in value:
-        if isinstance(item, bool) or not isinstance(item, int | np.integer) or not 1 <= item <= k:
-            raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(list(value))}")
-        out.append(int(item))
-    if len(set(out)) != len(out):
-        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(list(value))}")
-    return tuple(out)
+    out = attitude_numbers(value, k)
+    if out is None:
+        form = f"a sequence of distinct attitude numbers 1 to {k} (1-based)"
+        what = (
+            list(value)
+            if isinstance(value, Sequence | np.ndarray) and not isinstance(value, str | bytes)
+            else value
+        )
+        raise ValueError(f"Expected `x_axis_attitudes` to be {form}, got {shown(what)}")
+    return out
 
 
 def docked_least_squares(
@@ -376,7 +334,7 @@ def docked_least_squares(
         not fix the attitude (spread with sin(theta) < 1e-3), or theta_Z at +-90 deg.
     """
     on_inv = check_on_invalid(on_invalid)
-    sigma = _sigma(noise)
+    sigma = noise_sigma(noise)
     form = "k attitudes x (IGA, MGA, OGA) in radians"
     csm = as_float_array("csm_gimbals", csm_gimbals, (None, 3), form)
     lm = as_float_array("lm_gimbals", lm_gimbals, (None, 3), form)
@@ -405,15 +363,18 @@ def docked_least_squares(
     g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
     cases.freeze()
     rows = [cases.rows(csm), cases.rows(lm), cases.rows(g)]
-    parts: list[dict[str, FloatArray]] = []
-    block = max(1, min(BLOCK, BLOCK_ATTITUDES // k))
-    for start in range(0, max(cases.n, 1), block):
-        stop = min(start + block, cases.n)
-        csm_b, lm_b = (_block(x, start, stop, cases.sanitize) for x in rows[:2])
-        g_b = None if rows[2] is None else _block(rows[2], start, stop, cases.sanitize)
-        parts.append(_solve_block(csm_b, lm_b, g_b, x_axes, err))
-    keys = [key for key in parts[0] if details or key not in DETAIL_KEYS]
-    res = {key: np.concatenate([p[key] for p in parts]) for key in keys}
+    out = run_chunked(
+        kernel,
+        rows,
+        cases.n,
+        sanitize=cases.sanitize,
+        transpose=False,
+        chunk=max(1, min(CHUNK, CHUNK_ATTITUDES // k)),
+        x_axes=x_axes,
+        err=err,
+        details=details,
+    )
+    res = {key: np.moveaxis(val, -1, 0) for key, val in out.items()}  # batch-first
 
     pairs = k - 1
     degenerate = res["sin_phi"] < DEGENERATE_SIN
@@ -450,15 +411,10 @@ def docked_least_squares(
         reason=cases.reasons(),
         weights=shaped("weights"),
         x_axis_attitudes=x_axes,
-        **{
-            name: shaped(key) if details else None
-            for name, key in (
-                ("observations_csm", "obs_csm"),
-                ("observations_lm", "obs_lm"),
-                ("b", "b"),
-                ("a", "a"),
-            )
-        },
+        observations_csm=shaped("obs_csm") if details else None,
+        observations_lm=shaped("obs_lm") if details else None,
+        b=shaped("b") if details else None,
+        a=shaped("a") if details else None,
     )
 
 
@@ -484,18 +440,18 @@ def _warning_message(w: Warn, i: int, res: dict[str, FloatArray]) -> str:
     if w in (Warn.PHI1_SMALL, Warn.PHI2_SMALL):
         j = 1 if w is Warn.PHI1_SMALL else _first(phi[1:] < POOR_PHI - EDGE, 2)
         return (
-            f"phi{j} = {phi[j - 1] / DEG:.4f} deg is below 30 deg: eigen axis {j} is sensitive "
+            f"phi{j} = {phi[j - 1] / DEG:.4f} deg is below {deg_text(POOR_PHI)} deg: eigen axis {j} is sensitive "
             f"to reading noise and weighs little; rotate the stack further between attitudes "
             f"{j} and {j + 1}"
         )
     if w is Warn.THETA_POOR:
         return (
             f"theta = {res['theta'][i] / DEG:.4f} deg (the spread of the weighted observations) "
-            "is below 30 deg: the axes are nearly parallel, so the rotation about them is "
+            f"is below {deg_text(POOR_THETA)} deg: the axes are nearly parallel, so the rotation about them is "
             "poorly defined; rotate about axes further apart"
         )
     if w is Warn.MGA_HIGH:
-        return mga_message(res["sin_mga_max"], i)
+        return mga_message(float(res["sin_mga_max"][i]))
     if w is Warn.PHI_DISAGREE:
         j = _first(res["phi_disagree"][i], 1)
         return (
@@ -527,8 +483,8 @@ def _degenerate_message(
         return (
             f"theta = {theta:.4f} deg (sin theta = {float(res['sin_theta'][i]):.2e} < "
             f"{DEGENERATE_SIN:g}): the observations are all parallel, so the rotation about "
-            "them is undetermined; rotate about axes at least 30 deg apart",
+            f"them is undetermined; rotate about axes at least {deg_text(POOR_THETA)} deg apart",
             "theta",
             theta,
         )
-    return theta_z_message({"torquing": res["torquing"].T, "cos_z": res["cos_z"]}, i)
+    return theta_z_message(float(res["torquing"][i, 2]), float(res["cos_z"][i]))

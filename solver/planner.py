@@ -35,13 +35,15 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from . import tangents
 from .accuracy import predicted_docked_error
-from .checks import as_float_array, check_real, shown
-from .gimbals import gimbals_from_smnb, smnb
+from .checks import as_float_array, check_real, nonfinite_cases, not_rotation_cases, shown
+from .gimbals import gimbals_from_smnb, gimbals_of, smnb
 from .least_squares import docked_least_squares
+from .policy import DEGENERATE_SIN
 from .rotations import random_unit_vectors, rotation_about
 from .transfer import nominal_docking_matrix
-from .units import DEG
+from .units import CDU_SIGMA, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -151,7 +153,8 @@ def path_max_sin(r: FloatArray, y: FloatArray, axis: FloatArray, phi: FloatArray
         return np.abs(p + q * np.cos(t) + s * np.sin(t))
 
     inner = np.maximum(np.where(t1 <= phi, f(t1), 0.0), np.where(t2 <= phi, f(t2), 0.0))
-    return np.maximum(np.maximum(f(np.zeros_like(phi)), f(phi)), inner)
+    start = np.abs(p + q)  # f(0), exactly: cos 0 = 1 and sin 0 = 0
+    return np.maximum(np.maximum(start, f(phi)), inner)
 
 
 @dataclass(frozen=True)
@@ -175,18 +178,18 @@ def _fly(
     b = np.broadcast_to(setup.b1, (n, 3, 3))
     out = [b]
     worst = np.zeros(n)
-    y_csm, y_lm = setup.rc[1], setup.rl[1]
+    y = np.stack([setup.rc[1], setup.rl[1]])[:, None]  # the CSM's platform Y, the LM's
     for j in range(m):
         a, ang = axes[:, j], phi[:, j]
         x_csm = b[:, 0]
         x_lm = np.einsum("i,nij->nj", setup.d[0], b)  # row 1 of D B: the LM NB X axis
-        worst = np.maximum(worst, path_max_sin(x_csm, y_csm, a, ang))
-        worst = np.maximum(worst, path_max_sin(x_lm, y_lm, a, ang))
+        both = path_max_sin(np.stack([x_csm, x_lm]), y, a, ang)  # the two IMUs in one pass
+        worst = np.maximum(worst, both.max(axis=0))
         b = b @ np.swapaxes(rotation_about(a, ang), -1, -2)  # B_{j+1} = B_j Rot^T
         out.append(b)
     att = np.stack(out, 1)
-    csm = gimbals_from_smnb(att @ setup.rc.T)
-    lm = gimbals_from_smnb(setup.d @ att @ setup.rl.T)
+    csm = gimbals_of(att @ setup.rc.T)  # rotations built here: no checks needed
+    lm = gimbals_of(setup.d @ att @ setup.rl.T)
     return att, worst, np.stack([csm, lm])
 
 
@@ -197,7 +200,11 @@ def _score(setup: _Setup, readings: FloatArray) -> FloatArray:
         if setup.mode is PlanMode.LSQ:
             total = docked_least_squares(csm, lm, on_invalid="nan").predicted_error
         else:
-            total = predicted_docked_error(csm, lm, mode=setup.mode.value).total
+            sq, least_sin = tangents.docked_error_sq(
+                tangents.both_vehicles(csm, lm), setup.mode.value, 1
+            )
+            # predicted_docked_error's total; inf where the solver would refuse the geometry.
+            total = np.where(least_sin >= DEGENERATE_SIN, np.sqrt(CDU_SIGMA**2 * sq), np.inf)
     return np.where(np.isfinite(total), total, np.inf)
 
 
@@ -231,18 +238,14 @@ def _check_count(value: object, mode: PlanMode) -> int:
 
 
 def _check_rotation(name: str, value: npt.ArrayLike | None, default: FloatArray) -> FloatArray:
+    """One rotation matrix, checked as every solver checks one (:mod:`solver.checks`)."""
     if value is None:
         return default
     m = as_float_array(name, value, (3, 3), "a rotation matrix, inertial to stable member")
     if m.shape != (3, 3):
         raise ValueError(f"Expected `{name}` to have shape (3, 3) (one plan), got {m.shape}")
-    if not np.isfinite(m).all():
-        raise ValueError(f"Expected `{name}` to be finite, got {m.tolist()}")
-    if np.abs(m @ m.T - np.eye(3)).max() > 1e-6 or np.linalg.det(m) <= 0:
-        raise ValueError(
-            f"Expected `{name}` to be a rotation matrix (orthonormal to 1e-06, determinant "
-            f"+1), got {m.tolist()}"
-        )
+    nonfinite_cases(name, m, 2, "raise")
+    not_rotation_cases(name, m, "raise")
     return m
 
 

@@ -5,7 +5,9 @@ navigation-base misalignment, plus tunnel flex) and the true attitudes, and
 produces the gimbal readings.  It shares nothing with the methods under test
 apart from the gimbal model itself (1969 eq 1, ``SMNB = B REFSMMAT^T``): it
 builds rotations by Rodrigues' formula and reads gimbal angles back with atan2
-of other matrix elements than eqs 13-16 use.
+of other matrix elements than eqs 13-16 use.  It is plain on purpose, batch-first
+matrix products a reader can check line by line; the accuracy study's fast
+component-major copy of it (:mod:`solver._pipeline`) is tested against it.
 
 Frames: ``B`` (3x3) maps inertial to navigation-base (NB) coordinates, so its
 rows are the NB axes in inertial coordinates; a REFSMMAT maps inertial to
@@ -20,8 +22,6 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from . import _pipeline
-from ._batch import run_chunked
 from .checks import (
     as_float_array,
     batch_shape,
@@ -31,7 +31,7 @@ from .checks import (
     shown,
 )
 from .gimbals import smnb
-from .rotations import rotation_about
+from .rotations import rotation_about, rotation_from_vector
 from .units import CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -90,7 +90,11 @@ def nominal_docking(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
     ``OGA_LM = 300 + index - OGA_CSM`` (degrees; Apollo 13 and 17 coarse aligns).
     The 1968 memo 68-PA-T-134A writes ``300 - ring``: its ring angle is ``-index``.
     """
-    index = _angles("docking_index", docking_index, (), "the docking index in radians")
+    return _docking(_angles("docking_index", docking_index, (), "the docking index in radians"))
+
+
+def _docking(index: FloatArray) -> FloatArray:
+    """:func:`nominal_docking` of a checked index."""
     roll = -(300.0 * DEG + index)
     return rotation_about(_X, roll) @ _HALF_TURN_Y
 
@@ -101,7 +105,12 @@ def gimbal_angles(smnb_matrix: npt.ArrayLike) -> FloatArray:
     From ``SMNB = Q3(o) Q2(m) Q1(i)``: ``m = atan2(S12, hypot(S11, S13))``,
     ``i = atan2(-S13, S11)``, ``o = atan2(-S32, S22)``.  IGA and OGA in [0, 2 pi).
     """
-    m = _rotations("smnb_matrix", smnb_matrix, (3, 3), "SM-to-NB rotation matrices")
+    return _gimbals(_rotations("smnb_matrix", smnb_matrix, (3, 3), "SM-to-NB rotation matrices"))
+
+
+def _gimbals(m: FloatArray) -> FloatArray:
+    """:func:`gimbal_angles` of matrices built here from checked rotations (a product of
+    rotations each orthonormal to 1e-6 may not be to 1e-6 itself: no second check)."""
     mga = np.arctan2(m[..., 0, 1], np.hypot(m[..., 0, 0], m[..., 0, 2]))
     iga = np.arctan2(-m[..., 0, 2], m[..., 0, 0])
     oga = np.arctan2(-m[..., 2, 1], m[..., 1, 1])
@@ -263,9 +272,9 @@ def simulate_docked(
     rng : numpy Generator
         Needed when ``noise_sigma > 0``.
 
-    The batch runs through :mod:`solver._pipeline` (component-major, in chunks, on every
-    core); every case is computed by the same operations whatever the batch, so a batch
-    equals a loop over singles.
+    Plain matrix products over batch-first arrays, one line per physical step; the
+    batch broadcasts as the products do.  The CSM readings have the batch of the
+    attitudes and the CSM platform, the LM's that of everything.
     """
     rot = "inertial-to-SM rotation matrices"
     b_csm = _rotations("csm_attitudes", csm_attitudes, (None, 3, 3), "inertial-to-CSM-NB attitudes")
@@ -319,105 +328,31 @@ def simulate_docked(
             refsmmat_lm_desired=r_des,
             true_torquing=np.zeros((*lm_batch, 3)),
         )
-    noise_csm = noise_lm = None
-    if noise_sigma > 0.0:
-        assert rng is not None
-        noise_csm = rng.normal(0.0, noise_sigma, (*csm_batch, k, 3))  # CSM first, then LM
-        noise_lm = rng.normal(0.0, noise_sigma, (*lm_batch, k, 3))
-    opts = quantize_readings
-    # The truth in the kernel too when it has the LM readings' batch (else the plain way).
-    truth_here = np.broadcast_shapes(r_lm.shape[:-2], r_des.shape[:-2]) == lm_batch
-    des = r_des if truth_here else None
-    if csm_batch == lm_batch:
-        res = _simulate(
-            lm_batch,
-            b_csm,
-            r_csm,
-            r_lm,
-            mis,
-            index,
-            fl,
-            noise_csm,
-            noise_lm,
-            (True, True),
-            opts,
-            des,
-        )
-        csm_g = res["csm"]
-    else:
-        # The CSM readings over their own batch: the LM's inputs do not enter them.
-        no_lm = (r_csm, np.zeros(3), np.zeros(()), None)
-        csm_g = _simulate(csm_batch, b_csm, r_csm, *no_lm, noise_csm, None, (True, False), opts)[
-            "csm"
-        ]
-        res = _simulate(
-            lm_batch, b_csm, r_csm, r_lm, mis, index, fl, None, noise_lm, (False, True), opts, des
-        )
+    # The LM NB: nominal docking, turned by the misalignment (in LM NB axes), then the flex.
+    docking = np.swapaxes(rotation_from_vector(mis), -1, -2) @ _docking(index)  # CSM to LM NB
+    b_lm = docking[..., None, :, :] @ b_csm
+    if fl is not None:
+        b_lm = np.swapaxes(rotation_from_vector(fl), -1, -2) @ b_lm
+    readings = []
+    for b, r in ((b_csm, r_csm), (b_lm, r_lm)):  # CSM first, then LM: the noise's order
+        g = _gimbals(b @ np.swapaxes(r, -1, -2)[..., None, :, :])  # SMNB = B REFSMMAT^T
+        if noise_sigma > 0.0:
+            assert rng is not None
+            g = g + rng.normal(0.0, noise_sigma, g.shape)
+        if quantize_readings:
+            g = quantize(g)
+        g[..., 0] = np.mod(g[..., 0], 2 * np.pi)
+        g[..., 2] = np.mod(g[..., 2], 2 * np.pi)
+        readings.append(g)
     return DockedReadings(
-        csm_gimbals=_batch_first(csm_g, csm_batch),
-        lm_gimbals=_batch_first(res["lm"], lm_batch),
+        csm_gimbals=readings[0],
+        lm_gimbals=readings[1],
         csm_attitudes=b_csm,
-        lm_attitudes=_batch_first(res["lm_attitudes"], lm_batch),
+        lm_attitudes=np.broadcast_to(b_lm, (*lm_batch, *b_lm.shape[-3:])).copy(),
         refsmmat_csm=r_csm,
         refsmmat_lm=r_lm,
         refsmmat_lm_desired=r_des,
-        true_torquing=_batch_first(res["true_torquing"], lm_batch)
-        if truth_here
-        else true_torquing_angles(r_lm, r_des),
-    )
-
-
-def _rows(x: FloatArray | None, batch: tuple[int, ...], tail: int) -> FloatArray | None:
-    """``x`` (..., *tail) batch-first as ``(n, *tail)`` over ``batch``, or ``(1, *tail)``
-    when it has no batch (it then broadcasts in the kernel)."""
-    if x is None:
-        return None
-    t = x.shape[x.ndim - tail :]
-    if math.prod(x.shape[: x.ndim - tail]) == 1:
-        return x.reshape(1, *t)
-    return np.broadcast_to(x, (*batch, *t)).reshape(-1, *t)
-
-
-def _batch_first(x: FloatArray, batch: tuple[int, ...]) -> FloatArray:
-    """A kernel output ``(*tail, n)`` as a C-ordered ``(*batch, *tail)``."""
-    out = np.ascontiguousarray(np.moveaxis(x, -1, 0))
-    return out.reshape(*batch, *x.shape[:-1])
-
-
-def _simulate(
-    batch: tuple[int, ...],
-    b_csm: FloatArray,
-    r_csm: FloatArray,
-    r_lm: FloatArray,
-    mis: FloatArray,
-    index: FloatArray,
-    flex: FloatArray | None,
-    noise_csm: FloatArray | None,
-    noise_lm: FloatArray | None,
-    vehicles: tuple[bool, bool],
-    quantize: bool,
-    r_des: FloatArray | None = None,
-) -> dict[str, FloatArray]:
-    """The readings over ``batch`` by :func:`solver._pipeline.simulate_kernel`, chunk by chunk
-    on every core (component-major, like the solvers)."""
-    inputs = [
-        _rows(b_csm, batch, 3),
-        _rows(r_csm, batch, 2),
-        _rows(r_lm, batch, 2),
-        _rows(mis, batch, 1),
-        _rows(index, batch, 0),
-        _rows(flex, batch, 2),
-        _rows(noise_csm, batch, 2),
-        _rows(noise_lm, batch, 2),
-        _rows(r_des, batch, 2),
-    ]
-    return run_chunked(
-        _pipeline.simulate_kernel,
-        inputs,
-        math.prod(batch),
-        csm=vehicles[0],
-        lm=vehicles[1],
-        quantize=quantize,
+        true_torquing=true_torquing_angles(r_lm, r_des),
     )
 
 

@@ -26,24 +26,23 @@ import numpy.typing as npt
 from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish
-from .checks import as_float_array, check_nonnegative, check_on_invalid, vector_length
-from .eigen import (
+from .checks import as_float_array, check_nonnegative, check_on_invalid
+from .frames import torquing_from_a1, two_vector_frame
+from .policy import (
     DEGENERATE_SIN,
     EDGE,
     POOR_THETA,
+    STAR_ANGLE_TOL,
+    Reason,
+    Warn,
+    deg_text,
+    poor_theta_range,
     theta_z_message,
-    torquing_from_a1,
-    two_vector_frame,
+    zero_stars,
 )
-from .flags import Reason, Warn
 from .units import DEG
 
 FloatArray = npt.NDArray[np.float64]
-
-STAR_ANGLE_TOL = 0.05 * DEG
-"""Default tolerance of the star angle difference check (radians); not from the document."""
-ZERO_NORM = 1e-9
-"""A star vector shorter than this is treated as zero."""
 
 
 @dataclass(frozen=True)
@@ -77,7 +76,7 @@ def _angle(a: FloatArray, b: FloatArray) -> FloatArray:
     return np.arctan2(np.sqrt(c.dot(x := c.cross(a, b), x)), c.dot(a, b))
 
 
-def _kernel(
+def kernel(
     present: FloatArray, reference: FloatArray, m: FloatArray, *, star_angle_tol: float
 ) -> Outputs:
     """Eqs 5-15 on component-major stars ``(2, 3, n)`` and ``M_R-DS`` ``(3, 3, n or 1)``,
@@ -156,11 +155,11 @@ def star_torquing_angles(
     cases = Cases(on_inv)
     for name, arr in (("stars_present", present), ("stars_reference", reference)):
         cases.add(name, arr)
-        cases.mark(_zero_stars(name, arr, on_inv), Reason.ZERO_VECTOR)
+        cases.mark(zero_stars(name, arr, on_inv), Reason.ZERO_VECTOR)
     m = cases.add("m_r_ds", m, rotation=True)
     cases.freeze()
     res = run_chunked(
-        _kernel,
+        kernel,
         [cases.rows(present), cases.rows(reference), cases.rows(m)],
         cases.n,
         sanitize=cases.sanitize,
@@ -173,7 +172,7 @@ def star_torquing_angles(
     def message(w: Warn, i: int) -> str:
         if w is Warn.THETA_POOR:
             return (
-                f"the stars are {float(ar[i]) / DEG:.4f} deg apart, outside 30-150 deg: the "
+                f"the stars are {float(ar[i]) / DEG:.4f} deg apart, outside {poor_theta_range()} deg: the "
                 "second axis of the star frame is poorly defined; pick stars further apart"
             )
         return (
@@ -196,21 +195,6 @@ def star_torquing_angles(
     )
 
 
-def _zero_stars(name: str, arr: FloatArray, on_invalid: str) -> npt.NDArray[np.bool_]:
-    """Per-case mask of star pairs with a zero vector; raises at the first one if asked."""
-    with np.errstate(invalid="ignore"):  # NaN stars are the finiteness check's business
-        length = vector_length(arr)
-    zero = length < ZERO_NORM
-    if on_invalid == "raise" and zero.any():
-        idx = tuple(int(i) for i in np.argwhere(zero)[0])
-        raise ValueError(
-            f"Expected `{name}` to hold nonzero star direction vectors (length >= "
-            f"{ZERO_NORM:g}), got {arr[idx].tolist()} (length {float(length[idx]):.3g}) for star "
-            f"{idx[-1] + 1}" + (f" at index {idx[:-1]}" if idx[:-1] else "")
-        )
-    return np.asarray(zero.any(axis=-1))
-
-
 def _degenerate_message(reason: Reason, i: int, res: Outputs) -> tuple[str, str, float]:
     if reason is Reason.AXES_PARALLEL:
         # Name the pair that is degenerate, with its own angle and sine: the sighted pair
@@ -225,8 +209,8 @@ def _degenerate_message(reason: Reason, i: int, res: Outputs) -> tuple[str, str,
         return (
             f"the {which} stars are {sep:.4f} deg apart (sin = "
             f"{float(res[f'sin_{key}'][i]):.2e} < {DEGENERATE_SIN:g}): unit({eq}) is 0/0; "
-            "pick two stars at least 30 deg apart",
+            f"pick two stars at least {deg_text(POOR_THETA)} deg apart",
             "star_separation",
             sep,
         )
-    return theta_z_message(res, i)
+    return theta_z_message(float(res["torquing"][2, i]), float(res["cos_z"][i]))

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from explorer_oracle import quat_matrix
+from helpers.explorer_oracle import quat_matrix
 from scipy.spatial.transform import Rotation
 
 from explorer import model

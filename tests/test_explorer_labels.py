@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from explorer_oracle import quat_matrix
+from helpers.explorer_oracle import quat_matrix
 from PIL import ImageFont
 
 from explorer import animations, framing, labels

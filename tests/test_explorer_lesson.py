@@ -8,8 +8,8 @@ import re
 
 import numpy as np
 import pytest
-from explorer_controls import set_values
-from explorer_oracle import expected, expected_lsq, parse_readout
+from helpers.explorer_controls import set_values
+from helpers.explorer_oracle import expected, expected_lsq, parse_readout
 
 import solver
 from explorer import animations

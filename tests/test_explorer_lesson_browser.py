@@ -15,8 +15,8 @@ import re
 import time
 
 import numpy as np
-from explorer_oracle import expected, expected_lsq
 from helpers.browser import RENDER_SECONDS, wait_until
+from helpers.explorer_oracle import expected, expected_lsq
 
 from explorer import animations
 from explorer.params import Method, Params

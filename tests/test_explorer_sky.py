@@ -10,7 +10,7 @@ import csv
 from pathlib import Path
 
 import numpy as np
-from explorer_oracle import quat_matrix
+from helpers.explorer_oracle import quat_matrix
 from scipy.spatial.transform import Rotation
 
 import solver
