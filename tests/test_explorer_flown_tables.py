@@ -52,7 +52,7 @@ def check_apollo13(text: str) -> None:
     """The Apollo 13 table shows the file's numbers and the solver's transfer."""
     doc = json.loads(APOLLO13_FILE.read_text())
     kw = read_transfer(doc)
-    want = n20(solver.transfer_lm_gimbals(kw["csm_gimbals"], docking_index=kw["docking_index"]))
+    want = n20(solver.transfer_lm_gimbals(kw.csm_gimbals, docking_index=kw.docking_index))
     rows = apollo13_rows(text)
     assert sorted(rows) == ["R1", "R2", "R3"], text
     got = np.array([rows[k] for k in ("R1", "R2", "R3")])
@@ -74,14 +74,14 @@ def check_apollo16(text: str) -> None:
         )
     kw = read_docked(doc)
     pred = accuracy.predicted_docked_error(
-        kw["csm_gimbals"],
-        kw["lm_gimbals"],
-        mode=kw["mode"],
-        x_axis_attitude=kw["x_axis_attitude"],
+        kw.csm_gimbals,
+        kw.lm_gimbals,
+        mode=kw.mode,
+        x_axis_attitude=kw.x_axis_attitude,
         noise="cdu",
     )
     sol = solver.docked_torquing_angles(
-        kw["csm_gimbals"], kw["lm_gimbals"], mode=kw["mode"], x_axis_attitude=kw["x_axis_attitude"]
+        kw.csm_gimbals, kw.lm_gimbals, mode=kw.mode, x_axis_attitude=kw.x_axis_attitude
     )
     m = re.search(
         r"phi = ([\d.]+) deg between the readings, .*predicted error is (\d+) arcsec", text
