@@ -26,8 +26,8 @@ from enum import Enum
 import numpy as np
 import numpy.typing as npt
 
-from solver.policy import GIMBAL_LOCK_WARN
 from solver.gimbals import gimbals_from_smnb, q1, q2, q3
+from solver.policy import GIMBAL_LOCK_WARN
 from solver.units import DEG
 
 from .framing import Frame

@@ -34,7 +34,7 @@ from .gimbal_rings import (
     label_ends,
     lock_angle,
 )
-from .scene import _Poser, wxyz_of
+from .scene import Poser, wxyz_of
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -183,8 +183,8 @@ class _ImuNodes:
         self.gauge_label = scene.add_label(
             f"{g}/value", "", position=(0.0, -0.2, 0.0), anchor="top-center"
         )
-        self.poser = {ring: _Poser(node) for ring, node in self.rings.items()}
-        self.case_poser = _Poser(self.case)
+        self.poser = {ring: Poser(node) for ring, node in self.rings.items()}
+        self.case_poser = Poser(self.case)
         self._texts: dict[int, str] = {}
 
     def text(self, label: Any, text: str) -> None:

@@ -669,15 +669,15 @@ def map_caption(mode: int, at: float, this_case: float, label: str, two: bool) -
 # "Walk through the method" -----------------------------------------------------------------
 
 
-def _mat(m: FloatArray) -> str:
+def matrix_text(m: FloatArray) -> str:
     return "\n".join("  ".join(f"{v:+.5f}" for v in row) for row in m)
 
 
-def _vec(v: FloatArray) -> str:
+def vector_text(v: FloatArray) -> str:
     return "(" + ", ".join(f"{x:+.5f}" for x in v) + ")"
 
 
-def _gimbals(g: FloatArray) -> str:
+def gimbals_text(g: FloatArray) -> str:
     iga, mga, oga = (float(x) / DEG for x in g)
     return f"IGA {iga:.3f}, MGA {mga:.3f}, OGA {oga:.3f} deg"
 
@@ -708,9 +708,9 @@ def walk_markdown(view: DockedView, index: int) -> str:
         ]
         for v in (0, 1):
             body += [
-                f"{vehicles[v]}: {_gimbals(n.gimbals[v, j])}",
+                f"{vehicles[v]}: {gimbals_text(n.gimbals[v, j])}",
                 "",
-                f"```\nSMNB{step.index} {vehicles[v]} =\n{_mat(n.smnb[v, j])}\n```",
+                f"```\nSMNB{step.index} {vehicles[v]} =\n{matrix_text(n.smnb[v, j])}\n```",
             ]
         return "\n".join(body)
     if step.kind is Kind.AXIS:
@@ -727,8 +727,8 @@ def walk_markdown(view: DockedView, index: int) -> str:
         ]
         for v in (0, 1):
             body += [
-                f"```\nR{step.index} {vehicles[v]} =\n{_mat(n.r[v, j])}\n```",
-                f"RV{step.index} {vehicles[v]} = {_vec(n.rv[v, j])}",
+                f"```\nR{step.index} {vehicles[v]} =\n{matrix_text(n.r[v, j])}\n```",
+                f"RV{step.index} {vehicles[v]} = {vector_text(n.rv[v, j])}",
                 "",
             ]
         body.append(f"phi{step.index} = {float(n.phi[j]) / DEG:.3f} deg (eq 17).")
@@ -743,9 +743,9 @@ def walk_markdown(view: DockedView, index: int) -> str:
                 f"RV2 CSM = -(row 1 of SMNB{xa} CSM), RV2 LM = +(row 1 of SMNB{xa} LM) (eqs "
                 f"{eqs}). This assumes the X axes really are antiparallel.",
                 "",
-                f"RV2 CSM = {_vec(n.rv[0, 1])}",
+                f"RV2 CSM = {vector_text(n.rv[0, 1])}",
                 "",
-                f"RV2 LM = {_vec(n.rv[1, 1])}",
+                f"RV2 LM = {vector_text(n.rv[1, 1])}",
             ]
         )
     if step.kind is Kind.FRAMES:
@@ -756,7 +756,7 @@ def walk_markdown(view: DockedView, index: int) -> str:
                 "(eqs 10-11). Both are the same inertial frame (the dark triad), written in "
                 "two platforms' coordinates.",
                 "",
-                f"```\nN =\n{_mat(n.frames[0])}\nM =\n{_mat(n.frames[1])}\n```",
+                f"```\nN =\n{matrix_text(n.frames[0])}\nM =\n{matrix_text(n.frames[1])}\n```",
                 f"theta = {n.theta / DEG:.3f} deg (eq 18, the angle between the axes; near 0 or "
                 "180 the frame is poorly defined).",
             ]
@@ -766,14 +766,14 @@ def walk_markdown(view: DockedView, index: int) -> str:
             head + "A = N^T M (eq 12): the CSM platform's axes in the LM platform's "
             "coordinates, which is what the LM platform must be turned onto.",
             "",
-            f"```\nA =\n{_mat(n.a)}\n```",
+            f"```\nA =\n{matrix_text(n.a)}\n```",
         ]
         if view.params.desired_on:
             body += [
                 "With the desired-REFSMMAT option, A1 = REFSMMAT_LM,desired "
                 "REFSMMAT_CSM^T A (section 4) replaces A:",
                 "",
-                f"```\nA1 =\n{_mat(n.a1)}\n```",
+                f"```\nA1 =\n{matrix_text(n.a1)}\n```",
             ]
         return "\n".join(body)
     e = view.eigen
@@ -842,7 +842,7 @@ def plan_markdown(view: PlanView, *, stale: bool = False) -> str:
             if p.method.name == "CONVENTIONAL"
             else ""
         )
-    start = _gimbals(plan.csm_gimbals[0])
+    start = gimbals_text(plan.csm_gimbals[0])
     lines = [
         *(
             [

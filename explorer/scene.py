@@ -159,7 +159,7 @@ def wxyz_along(u: FloatArray) -> tuple[float, float, float, float]:
     return wxyz_of(np.array([[x, vx, w[0]], [y, vy, w[1]], [z, vz, w[2]]]))
 
 
-class _Poser:
+class Poser:
     """Sets a node's pose only when it changed: viser's own check costs far more."""
 
     def __init__(self, node: Any) -> None:
@@ -186,7 +186,7 @@ def _triad_points(length: float) -> FloatArray:
     )
 
 
-def _solid_triad(
+def solid_triad(
     scene: viser.SceneApi,
     name: str,
     length: float,
@@ -335,10 +335,10 @@ class StackScene:
         )
         self.lm_platform = scene.add_frame("/docked/platform/lm", axes_length=3.6, axes_radius=0.1)
         self.lm_desired = _dashed_triad(scene, "/docked/platform/lm_desired", 4.6, DESIRED)
-        self.eigen_result, _ = _solid_triad(
+        self.eigen_result, _ = solid_triad(
             scene, "/docked/platform/eigen_result", 5.2, EIGEN_RESULT, None
         )
-        self.conventional_result, _ = _solid_triad(
+        self.conventional_result, _ = solid_triad(
             scene, "/docked/platform/conventional_result", 5.2, CONVENTIONAL_RESULT, None
         )
         self.csm_nb = scene.add_frame(
@@ -361,7 +361,7 @@ class StackScene:
             )
             self.eigen[arrow.obj] = node
         # The eigen frame (eqs 8-11): X along RV1, Y along RV1 x RV2, at the tunnel.
-        self.frame, _ = _solid_triad(scene, "/docked/eigen/frame", 8.0, (40, 40, 40), None)
+        self.frame, _ = solid_triad(scene, "/docked/eigen/frame", 8.0, (40, 40, 40), None)
         self.caption = scene.add_frame("/docked/caption", show_axes=False)
         # The labels, in the order they get the best places on screen.
         for key, parent in (
@@ -393,9 +393,9 @@ class StackScene:
             **self.eigen,
             Obj.FRAME: self.frame,
         }
-        self.poser = {obj: _Poser(node) for obj, node in self.objects.items()}
+        self.poser = {obj: Poser(node) for obj, node in self.objects.items()}
         self.vehicle_poser = {
-            v: _Poser(node)
+            v: Poser(node)
             for v, node in (
                 (Vehicle.CSM, self.csm),
                 (Vehicle.LM, self.lm),

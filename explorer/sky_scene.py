@@ -25,10 +25,10 @@ from .scene import (
     CATALOG_LINE,
     DESIRED,
     SIGHTED_LINE,
-    _Poser,
-    _solid_triad,
+    Poser,
     exaggerated,
     exaggerated_axis,
+    solid_triad,
     wxyz_along,
     wxyz_of,
 )
@@ -120,7 +120,7 @@ class SkyScene:
         self.present_label = scene.add_label(
             "/stars/present/label", "present platform", position=(0.0, 0.0, 2.9)
         )
-        self.desired, _ = _solid_triad(
+        self.desired, _ = solid_triad(
             scene, "/stars/desired", 3.2, DESIRED, "desired platform", (3.4, 0.0, -0.5)
         )
         self.entered: list[Any] = []
@@ -186,8 +186,8 @@ class SkyScene:
             anchor="top-center",
         )
         self.poser = {
-            "present": _Poser(self.present),
-            **{f"sighted{i}": _Poser(n) for i, n in enumerate(self.sighted)},
+            "present": Poser(self.present),
+            **{f"sighted{i}": Poser(n) for i, n in enumerate(self.sighted)},
         }
         self._view: StarView | None = None
         self._exaggeration = 1.0

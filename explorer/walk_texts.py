@@ -15,7 +15,7 @@ from solver import DEG
 from . import readout
 from .model import DockedView
 from .params import Method
-from .readout import NO_TRUTH, _gimbals, _mat, _vec
+from .readout import NO_TRUTH, gimbals_text, matrix_text, vector_text
 from .state import walk_refusal
 from .walkthrough import TITLES, Kind, Step, tour, transfer_numbers
 
@@ -69,7 +69,7 @@ def _lsq(view: DockedView, step: Step, head: str) -> str:
             "|:--|:--|:--|",
         ]
         lines += [
-            f"| {j + 1} | {_gimbals(r.csm_gimbals[j])} | {_gimbals(r.lm_gimbals[j])} |"
+            f"| {j + 1} | {gimbals_text(r.csm_gimbals[j])} | {gimbals_text(r.lm_gimbals[j])} |"
             for j in range(k)
         ]
         return "\n".join(lines)
@@ -84,7 +84,9 @@ def _lsq(view: DockedView, step: Step, head: str) -> str:
             "|:--|--:|:--|:--|",
         ]
         for i, (u, v) in enumerate(zip(s.observations_csm, s.observations_lm, strict=True)):
-            lines.append(f"| {i + 1} | {float(s.phi[i]) / DEG:.2f} | {_vec(u)} | {_vec(v)} |")
+            lines.append(
+                f"| {i + 1} | {float(s.phi[i]) / DEG:.2f} | {vector_text(u)} | {vector_text(v)} |"
+            )
         return "\n".join(lines)
     if step.kind is Kind.WEIGHTS:
         lines = [
@@ -111,8 +113,8 @@ def _lsq(view: DockedView, step: Step, head: str) -> str:
                 "det U det V) V^T, the note's A = N^T M found from all the observations at "
                 "once.",
                 "",
-                f"```\nB =\n{_mat(s.b)}\nU =\n{_mat(u)}\nS = {_vec(sv)}\nV^T =\n{_mat(vt)}\n"
-                f"det U det V = {d:+.0f}\nA =\n{_mat(s.a)}\n```",
+                f"```\nB =\n{matrix_text(s.b)}\nU =\n{matrix_text(u)}\nS = {vector_text(sv)}\nV^T =\n{matrix_text(vt)}\n"
+                f"det U det V = {d:+.0f}\nA =\n{matrix_text(s.a)}\n```",
             ]
         )
     if step.kind is Kind.ANGLES:
@@ -150,9 +152,9 @@ def _conventional(view: DockedView, step: Step, head: str) -> str:
                 head + "One attitude is enough: read both IMUs at attitude 1, at the same "
                 "moment, and the docking index in the tunnel.",
                 "",
-                f"CSM: {_gimbals(n.csm)}",
+                f"CSM: {gimbals_text(n.csm)}",
                 "",
-                f"LM: {_gimbals(n.lm)}",
+                f"LM: {gimbals_text(n.lm)}",
                 "",
                 f"Docking index: {view.params.docking_index:+.2f} deg.",
             ]
@@ -164,7 +166,7 @@ def _conventional(view: DockedView, step: Step, head: str) -> str:
                 "LM's +X along the CSM's -X, turned about it by 300 deg plus the docking "
                 "index. That is the matrix D from the CSM's navigation base to the LM's:",
                 "",
-                f"```\nD = Q3(300 deg + index) diag(-1, 1, -1) =\n{_mat(n.docking)}\n```",
+                f"```\nD = Q3(300 deg + index) diag(-1, 1, -1) =\n{matrix_text(n.docking)}\n```",
                 "Any misalignment of the real docking (the Docking sliders) is not in D, "
                 "and it goes straight into the answer.",
             ]
@@ -175,15 +177,15 @@ def _conventional(view: DockedView, step: Step, head: str) -> str:
                 head + "Through D, the CSM's reading says what the LM's gimbals would read if "
                 "its platform were on the desired one:",
                 "",
-                f"expected LM: {_gimbals(n.lm_predicted)}",
+                f"expected LM: {gimbals_text(n.lm_predicted)}",
                 "",
-                f"read LM: {_gimbals(n.lm)}",
+                f"read LM: {gimbals_text(n.lm)}",
                 "",
                 "The difference is the LM platform's error (as far as D is right). In "
                 "matrices: A1 = SMNB_CSM^T D^T SMNB_LM (with the REFSMMAT option, times "
                 "REFSMMAT_LM,desired REFSMMAT_CSM^T):",
                 "",
-                f"```\nA1 =\n{_mat(n.a1)}\n```",
+                f"```\nA1 =\n{matrix_text(n.a1)}\n```",
             ]
         )
     if step.kind is Kind.ANGLES:

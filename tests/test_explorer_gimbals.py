@@ -130,8 +130,8 @@ def test_pose_in_flight_reads_the_gimbals_the_simulator_would(rng):
 def test_view_closeup_shows_both_imus_at_the_attitude_shown(session):
     """View > IMU close-up: the stack makes way for the gimbals, which follow the readings of
     the attitude shown (composed: scipy's SMNB of the simulator's readings)."""
-    from explorer_controls import set_values
-    from explorer_oracle import expected
+    from helpers.explorer_controls import set_values
+    from helpers.explorer_oracle import expected
 
     assert not session.closeup.root.visible and session.stack.root.visible
     set_values(session, closeup=True)
@@ -158,7 +158,7 @@ def test_view_closeup_shows_both_imus_at_the_attitude_shown(session):
 
 
 def test_gimbal_lock_preset_in_the_close_up_says_how_far_apart_the_axes_are(session):
-    from explorer_controls import set_values
+    from helpers.explorer_controls import set_values
 
     set_values(session, closeup=True)
     session.preset.value = "Gimbal lock danger"

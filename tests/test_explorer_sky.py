@@ -153,7 +153,7 @@ def test_new_sighting_sample_works_whatever_the_docked_noise(session):
     """Enabled under every docked noise setting (disabled only with no sighting noise); it
     redraws the sightings and leaves the docked readings; "New noise sample" is enabled only
     with Gaussian reading noise, and leaves the sightings."""
-    from explorer_controls import set_values
+    from helpers.explorer_controls import set_values
 
     from explorer.params import Noise
     from explorer.worker import Action, Request
@@ -181,7 +181,7 @@ def test_new_sighting_sample_works_whatever_the_docked_noise(session):
 
 
 def test_misidentified_star_fails_the_check_in_the_panel(session):
-    from explorer_controls import set_values
+    from helpers.explorer_controls import set_values
 
     names, v = catalogue()
     assert session.handles["actual_star"].disabled
@@ -217,7 +217,7 @@ def test_misidentified_star_fails_the_check_in_the_panel(session):
 
 
 def test_torque_moves_the_sightings_onto_the_catalogue_lines(session):
-    from explorer_controls import set_values
+    from helpers.explorer_controls import set_values
 
     from explorer.worker import Action, Request
 
