@@ -13,7 +13,7 @@ import re
 import time
 
 import numpy as np
-from helpers.browser import RENDER_SECONDS, wait_until
+from helpers.browser import RENDER_SECONDS, resize, wait_until
 from helpers.explorer_oracle import expected, quat_matrix
 
 from explorer import readout
@@ -82,20 +82,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
 
     # The three window sizes: the stack is framed beside the panel at each.
     for width, height in SIZES:
-        page.set_viewport_size({"width": width, "height": height})
-
-        # The page reports its new size with its next camera message; moving the
-        # camera asks for one.  The size is the canvas's render size, which viser
-        # scales down when frames are slow: compare the shape, not the pixels.
-        def arrived(aspect: float = width / height) -> bool:
-            v = session._viewport
-            return v is not None and abs(v[0] / v[1] - aspect) < 0.02
-
-        for _ in range(5):
-            session.reset_camera()
-            if wait_until(arrived, 8):
-                break
-        assert arrived(), session._viewport
+        resize(page, session, width, height)
         session.reset_camera()
         page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
         time.sleep(RENDER_SECONDS)

@@ -17,7 +17,7 @@ import re
 import time
 
 import numpy as np
-from helpers.browser import RENDER_SECONDS, wait_until
+from helpers.browser import RENDER_SECONDS, resize, wait_until
 from test_explorer_flown_tables import check_apollo13, check_apollo16
 
 from explorer import readout
@@ -148,17 +148,7 @@ def test_labels_stay_on_screen_and_apart_in_every_preset_and_size(app, browser, 
     page, session, reported = open_page(app, browser, *SIZES[0])
     body = page.locator("body")
     for width, height in SIZES:
-        page.set_viewport_size({"width": width, "height": height})
-
-        def arrived(aspect: float = width / height) -> bool:
-            v = session._viewport
-            return v is not None and abs(v[0] / v[1] - aspect) < 0.02
-
-        for _ in range(5):
-            session.reset_camera()
-            if wait_until(arrived, 8):
-                break
-        assert arrived(), session._viewport
+        resize(page, session, width, height)
         for name in PRESET_NAMES:
             session.preset.value = name
             assert session.wait_idle(30)
