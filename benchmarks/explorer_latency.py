@@ -75,7 +75,7 @@ def in_process(updates: int) -> tuple[list[float], list[float]]:
 
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:
-        session = Session(server.gui, server.scene)
+        session = Session(server.gui, server.scene, atomic=server.atomic)  # as the app's tabs
         session.wait_idle()
 
         def send(key: str, value: float) -> None:

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -63,6 +63,10 @@ class DockedView:
     lsq_error: str | None = None
     residual_mode1: float | None = None
     """Least squares: mode 1's residual on attitudes 1-3, arcsec (beside the least squares')."""
+    _torqued: dict[bool, FloatArray | None] = field(default_factory=dict, compare=False, repr=False)
+    """:meth:`torqued` by method, computed once: the scene and the readout ask each draw
+    (shared by ``replace(view, params=...)`` copies, whose readings and solutions are the
+    same)."""
 
     @property
     def lsq_selected(self) -> bool:
@@ -93,7 +97,9 @@ class DockedView:
             t = self.eigen_torquing
         if t is None:
             return None
-        return solver.torque_platform(self.readings.refsmmat_lm, t)
+        if conventional not in self._torqued:
+            self._torqued[conventional] = solver.torque_platform(self.readings.refsmmat_lm, t)
+        return self._torqued[conventional]
 
     @property
     def misalignment_arcsec(self) -> float:
@@ -240,9 +246,12 @@ def predicted_error(view: DockedView) -> Prediction | None:
     )
 
 
-def residual_arcsec(r: sim.DockedReadings, torquing: FloatArray) -> float:
-    """Platform error left after torquing the actual LM platform, arcsec."""
-    new = solver.torque_platform(r.refsmmat_lm, torquing)
+def residual_arcsec(
+    r: sim.DockedReadings, torquing: FloatArray, torqued: FloatArray | None = None
+) -> float:
+    """Platform error left after torquing the actual LM platform, arcsec (``torqued``: that
+    platform, if already computed)."""
+    new = solver.torque_platform(r.refsmmat_lm, torquing) if torqued is None else torqued
     return float(solver.platform_error(new, r.refsmmat_lm_desired)) / ARCSEC
 
 
@@ -280,6 +289,18 @@ def docked_view(p: Params) -> DockedView:
         assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
         axes_csm = np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm
         axes_lm = np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm
+    # Each method's torqued platform, once: the residuals below and every draw use it.
+    selected = lsq if p.lsq else eigen
+    torqued: dict[bool, FloatArray | None] = {
+        False: None
+        if selected is None
+        else solver.torque_platform(r.refsmmat_lm, selected.torquing),
+        True: (
+            None
+            if conventional is None
+            else solver.torque_platform(r.refsmmat_lm, conventional.torquing)
+        ),
+    }
     return DockedView(
         params=p,
         readings=r,
@@ -290,13 +311,14 @@ def docked_view(p: Params) -> DockedView:
         conventional_error=conventional_error,
         truth=r.true_torquing,
         residual_eigen=(
-            (None if lsq is None else residual_arcsec(r, lsq.torquing))
-            if p.lsq
-            else (None if eigen is None else residual_arcsec(r, eigen.torquing))
+            None if selected is None else residual_arcsec(r, selected.torquing, torqued[False])
         ),
         residual_conventional=(
-            None if conventional is None else residual_arcsec(r, conventional.torquing)
+            None
+            if conventional is None
+            else residual_arcsec(r, conventional.torquing, torqued[True])
         ),
+        _torqued=torqued,
         axes_csm=axes_csm,
         axes_lm=axes_lm,
         lsq=lsq,

@@ -10,8 +10,11 @@ update is shown as a message and the tab keeps running.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
+from collections.abc import Callable
+from contextlib import AbstractContextManager
 
 import viser
 
@@ -45,9 +48,14 @@ class Session:
         *,
         client: viser.ClientHandle | None = None,
         catalog: list[model.Star] | None = None,
+        atomic: Callable[[], AbstractContextManager[None]] | None = None,
     ) -> None:
         self.gui = gui
         self.client = client
+        self._atomic = atomic or (client.atomic if client is not None else contextlib.nullcontext)
+        """viser's ``atomic()`` of whoever receives this tab's messages (the client's, or the
+        server's in tests): one wake-up of viser's event loop per draw instead of one per
+        message.  Only the drawing goes inside it, never the solver."""
         self.catalog = catalog if catalog is not None else model.load_catalog()
         self.controls = Controls(gui, self._on_set)
         self.handles = self.controls.handles
@@ -198,9 +206,10 @@ class Session:
             state.walk(request.step, p)
         # The flown preset shows the crew's readings as measured; any other, a simulation.
         view = state.docked(p, FLOWN if self.preset.value == APOLLO16 else None)
-        self.layout.enable(p)
-        self.draw.plan_staleness(p)
         star = state.stars(p, self.catalog)
+        with self._atomic():
+            self.layout.enable(p)
+            self.draw.plan_staleness(p)
         if action is Action.TORQUE and request.stars:
             self.draw.star_moved()
             if self.motion.torque_stars(star):
@@ -213,8 +222,9 @@ class Session:
                 self.motion.maneuver_leg(view, step)
             elif step.kind is Kind.TORQUE:
                 self._torque(view, p, conventional=p.method is Method.CONVENTIONAL)
-        self.draw.docked(view, p)
-        self.draw.star_tab(star, p)
+        with self._atomic():
+            self.draw.docked(view, p)
+            self.draw.star_tab(star, p)
         with self._drawn:
             self.drawn += 1  # the scene and the readout's angles are up to date
             self._drawn.notify_all()

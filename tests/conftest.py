@@ -40,7 +40,7 @@ def session(server):
     """One tab's explorer Session on ``server``, idle."""
     from explorer.session import Session
 
-    s = Session(server.gui, server.scene)
+    s = Session(server.gui, server.scene, atomic=server.atomic)
     assert s.wait_idle()
     yield s
     s.close()
