@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import time
+from typing import Any
 
 import numpy as np
 
@@ -23,6 +24,12 @@ from .params import Noise, Params
 from .scene import StackScene, StarsScene, exaggerated
 from .state import TabState
 from .walkthrough import tour
+
+
+def set_text(markdown: Any, text: str) -> None:
+    """Set a markdown's content only when it changed: viser parses it again at every set."""
+    if markdown.content != text:
+        markdown.content = text
 
 
 class Drawing:
@@ -78,17 +85,21 @@ class Drawing:
             else state.predicted_text
         )
         self._readout(view, predicted)
-        self.layout.walk_text.content = (
-            WALK_IDLE if state.step is None else walk_texts.walk_markdown(view, state.step)
+        set_text(
+            self.layout.walk_text,
+            WALK_IDLE if state.step is None else walk_texts.walk_markdown(view, state.step),
         )
         self.layout.show_walk(state.step, len(tour(view.params)))
 
     def _readout(self, view: model.DockedView, predicted: str) -> None:
-        self.layout.readout.content = readout.docked_markdown(
-            view,
-            torqued=self.state.torqued(view),
-            notes=self.controls.notes(),
-            predicted=predicted,
+        set_text(
+            self.layout.readout,
+            readout.docked_markdown(
+                view,
+                torqued=self.state.torqued(view),
+                notes=self.controls.notes(),
+                predicted=predicted,
+            ),
         )
 
     def star_tab(self, star: model.StarView, p: Params) -> None:

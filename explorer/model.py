@@ -13,6 +13,7 @@ are the CSM's attitude in inertial space.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import dataclass, field
@@ -108,20 +109,38 @@ class DockedView:
         return math.sqrt(p.mis_x**2 + p.mis_y**2 + p.mis_z**2) * 3600.0
 
 
+def _frozen(a: FloatArray) -> FloatArray:
+    a.flags.writeable = False  # shared by the cache below: nobody may change it
+    return a
+
+
+# A slider moves one parameter at a time, so most of a scenario's inputs are the same as
+# at the last update: these two are cached by their inputs (a few entries suffice).
+@functools.lru_cache(maxsize=8)
+def _platform(angles_deg: tuple[float, float, float]) -> FloatArray:
+    """REFSMMAT of a platform torqued by ``angles_deg`` (x, y, z) from the CSM's."""
+    return _frozen(solver.torquing_matrix(np.array(angles_deg) * DEG) @ REFSMMAT_CSM)
+
+
+@functools.lru_cache(maxsize=8)
+def _nav_base(gimbals_deg: tuple[tuple[float, ...], ...]) -> FloatArray:
+    """The navigation base's attitudes for the CSM gimbal angles of each attitude."""
+    return _frozen(sim.nav_base_attitudes(np.array(gimbals_deg) * DEG, REFSMMAT_CSM))
+
+
 def _platforms(p: Params) -> tuple[FloatArray, FloatArray]:
     """(REFSMMAT_LM actual, REFSMMAT_LM desired)."""
-    lm = solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG) @ REFSMMAT_CSM
+    lm = _platform((p.lmp_x, p.lmp_y, p.lmp_z))
     if not p.desired_on:
         return lm, REFSMMAT_CSM
-    des = solver.torquing_matrix(np.array([p.des_x, p.des_y, p.des_z]) * DEG) @ REFSMMAT_CSM
-    return lm, des
+    return lm, _platform((p.des_x, p.des_y, p.des_z))
 
 
 def simulate(p: Params) -> sim.DockedReadings:
     """The readings both IMUs would show for scenario ``p``."""
     r_lm, r_des = _platforms(p)
     k = p.attitude_count()
-    attitudes = sim.nav_base_attitudes(np.array(p.csm_gimbals_deg(k)) * DEG, REFSMMAT_CSM)
+    attitudes = _nav_base(tuple(tuple(g) for g in p.csm_gimbals_deg(k)))
     return sim.simulate_docked(
         attitudes,
         refsmmat_csm=REFSMMAT_CSM,

@@ -207,9 +207,6 @@ class Session:
         # The flown preset shows the crew's readings as measured; any other, a simulation.
         view = state.docked(p, FLOWN if self.preset.value == APOLLO16 else None)
         star = state.stars(p, self.catalog)
-        with self._atomic():
-            self.layout.enable(p)
-            self.draw.plan_staleness(p)
         if action is Action.TORQUE and request.stars:
             self.draw.star_moved()
             if self.motion.torque_stars(star):
@@ -222,7 +219,9 @@ class Session:
                 self.motion.maneuver_leg(view, step)
             elif step.kind is Kind.TORQUE:
                 self._torque(view, p, conventional=p.method is Method.CONVENTIONAL)
-        with self._atomic():
+        with self._atomic():  # one wake-up of viser's event loop for the whole draw
+            self.layout.enable(p)
+            self.draw.plan_staleness(p)
             self.draw.docked(view, p)
             self.draw.star_tab(star, p)
         with self._drawn:
