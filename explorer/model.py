@@ -13,9 +13,10 @@ are the CSM's attitude in inertial space.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -65,6 +66,10 @@ class DockedView:
     lsq_error: str | None = None
     residual_mode1: float | None = None
     """Least squares: mode 1's residual on attitudes 1-3, arcsec (beside the least squares')."""
+    _torqued: dict[bool, FloatArray | None] = field(default_factory=dict, compare=False, repr=False)
+    """:meth:`torqued` by method, computed once: the scene and the readout ask each draw
+    (shared by ``replace(view, params=...)`` copies, whose readings and solutions are the
+    same)."""
 
     @property
     def lsq_selected(self) -> bool:
@@ -95,7 +100,9 @@ class DockedView:
             t = self.eigen_torquing
         if t is None:
             return None
-        return solver.torque_platform(self.readings.refsmmat_lm, t)
+        if conventional not in self._torqued:
+            self._torqued[conventional] = solver.torque_platform(self.readings.refsmmat_lm, t)
+        return self._torqued[conventional]
 
     @property
     def misalignment_arcsec(self) -> float:
@@ -104,20 +111,38 @@ class DockedView:
         return math.sqrt(p.mis_x**2 + p.mis_y**2 + p.mis_z**2) * 3600.0
 
 
+def _frozen(a: FloatArray) -> FloatArray:
+    a.flags.writeable = False  # shared by the cache below: nobody may change it
+    return a
+
+
+# A slider moves one parameter at a time, so most of a scenario's inputs are the same as
+# at the last update: these two are cached by their inputs (a few entries suffice).
+@functools.lru_cache(maxsize=8)
+def _platform(angles_deg: tuple[float, float, float]) -> FloatArray:
+    """REFSMMAT of a platform torqued by ``angles_deg`` (x, y, z) from the CSM's."""
+    return _frozen(solver.torquing_matrix(np.array(angles_deg) * DEG) @ REFSMMAT_CSM)
+
+
+@functools.lru_cache(maxsize=8)
+def _nav_base(gimbals_deg: tuple[tuple[float, ...], ...]) -> FloatArray:
+    """The navigation base's attitudes for the CSM gimbal angles of each attitude."""
+    return _frozen(sim.nav_base_attitudes(np.array(gimbals_deg) * DEG, REFSMMAT_CSM))
+
+
 def _platforms(p: Params) -> tuple[FloatArray, FloatArray]:
     """(REFSMMAT_LM actual, REFSMMAT_LM desired)."""
-    lm = solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG) @ REFSMMAT_CSM
+    lm = _platform((p.lmp_x, p.lmp_y, p.lmp_z))
     if not p.desired_on:
         return lm, REFSMMAT_CSM
-    des = solver.torquing_matrix(np.array([p.des_x, p.des_y, p.des_z]) * DEG) @ REFSMMAT_CSM
-    return lm, des
+    return lm, _platform((p.des_x, p.des_y, p.des_z))
 
 
 def simulate(p: Params) -> sim.DockedReadings:
     """The readings both IMUs would show for scenario ``p``."""
     r_lm, r_des = _platforms(p)
     k = p.attitude_count()
-    attitudes = sim.nav_base_attitudes(np.array(p.csm_gimbals_deg(k)) * DEG, REFSMMAT_CSM)
+    attitudes = _nav_base(tuple(tuple(g) for g in p.csm_gimbals_deg(k)))
     return sim.simulate_docked(
         attitudes,
         refsmmat_csm=REFSMMAT_CSM,
@@ -242,9 +267,12 @@ def predicted_error(view: DockedView) -> Prediction | None:
     )
 
 
-def residual_arcsec(r: sim.DockedReadings, torquing: FloatArray) -> float:
-    """Platform error left after torquing the actual LM platform, arcsec."""
-    new = solver.torque_platform(r.refsmmat_lm, torquing)
+def residual_arcsec(
+    r: sim.DockedReadings, torquing: FloatArray, torqued: FloatArray | None = None
+) -> float:
+    """Platform error left after torquing the actual LM platform, arcsec (``torqued``: that
+    platform, if already computed)."""
+    new = solver.torque_platform(r.refsmmat_lm, torquing) if torqued is None else torqued
     return float(solver.platform_error(new, r.refsmmat_lm_desired)) / ARCSEC
 
 
@@ -275,6 +303,18 @@ def docked_view(p: Params) -> DockedView:
         assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
         axes_csm = np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm
         axes_lm = np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm
+    # Each method's torqued platform, once: the residuals below and every draw use it.
+    selected = lsq if p.lsq else eigen
+    torqued: dict[bool, FloatArray | None] = {
+        False: None
+        if selected is None
+        else solver.torque_platform(r.refsmmat_lm, selected.torquing),
+        True: (
+            None
+            if conventional is None
+            else solver.torque_platform(r.refsmmat_lm, conventional.torquing)
+        ),
+    }
     return DockedView(
         params=p,
         readings=r,
@@ -285,13 +325,14 @@ def docked_view(p: Params) -> DockedView:
         conventional_error=conventional_error,
         truth=r.true_torquing,
         residual_eigen=(
-            (None if lsq is None else residual_arcsec(r, lsq.torquing))
-            if p.lsq
-            else (None if eigen is None else residual_arcsec(r, eigen.torquing))
+            None if selected is None else residual_arcsec(r, selected.torquing, torqued[False])
         ),
         residual_conventional=(
-            None if conventional is None else residual_arcsec(r, conventional.torquing)
+            None
+            if conventional is None
+            else residual_arcsec(r, conventional.torquing, torqued[True])
         ),
+        _torqued=torqued,
         axes_csm=axes_csm,
         axes_lm=axes_lm,
         lsq=lsq,

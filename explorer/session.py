@@ -10,8 +10,11 @@ update is shown as a message and the tab keeps running.
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
+from collections.abc import Callable
+from contextlib import AbstractContextManager
 
 import numpy as np
 import viser
@@ -51,9 +54,14 @@ class Session:
         *,
         client: viser.ClientHandle | None = None,
         catalog: list[model.Star] | None = None,
+        atomic: Callable[[], AbstractContextManager[None]] | None = None,
     ) -> None:
         self.gui = gui
         self.client = client
+        self._atomic = atomic or (client.atomic if client is not None else contextlib.nullcontext)
+        """viser's ``atomic()`` of whoever receives this tab's messages (the client's, or the
+        server's in tests): one wake-up of viser's event loop per draw instead of one per
+        message.  Only the drawing goes inside it, never the solver."""
         self.catalog = catalog if catalog is not None else model.load_catalog()
         self.controls = Controls(gui, self._on_set)
         self.handles = self.controls.handles
@@ -244,8 +252,6 @@ class Session:
             state.walk(request.step, p)
         # The flown preset shows the crew's readings as measured; any other, a simulation.
         view = state.docked(p, FLOWN if self.preset.value == APOLLO16 else None)
-        self.layout.enable(p)
-        self.draw.plan_staleness(p)
         star = state.stars(p, self.catalog)
         if action is Action.TORQUE and request.stars:
             self.draw.star_moved()
@@ -259,13 +265,17 @@ class Session:
                 self.motion.maneuver_leg(view, step)
             elif step.kind is Kind.TORQUE:
                 self._torque(view, p, conventional=p.method is Method.CONVENTIONAL)
-        self.draw.docked(view, p)
-        self._closeup(view, p)
-        self.draw.star_tab(star, p)
+        with self._atomic():  # one wake-up of viser's event loop for the whole draw
+            self.layout.enable(p)
+            self.draw.plan_staleness(p)
+            self.draw.docked(view, p)
+            self._closeup(view, p)
+            self.draw.star_tab(star, p)
         with self._drawn:
             self.drawn += 1  # the scene and the readout's angles are up to date
             self._drawn.notify_all()
-        self.stack.labels.place(self.label_view())  # then the labels find room on screen
+        with self._atomic():  # then the labels find room on screen, in one wake-up too
+            self.stack.labels.place(self.label_view())
         if action is Action.PLAY and view.eigen is not None:
             self.motion.play(view)
             self.draw.docked(view, p)  # back to the shown attitude, torque state and all
