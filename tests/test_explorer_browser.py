@@ -80,6 +80,12 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
     )
     thumb.blur()
 
+    # Back to the page as it opens (the README's pictures show the Default preset).
+    page.get_by_role("button", name="Reset to default").click()
+    assert wait_until(lambda: session.params().iga1 != 22.5)
+    assert session.wait_idle()
+    assert wait_until(lambda: "(custom)" not in text())
+
     # The three window sizes: the stack is framed beside the panel at each.
     for width, height in SIZES:
         resize(page, session, width, height)
