@@ -115,7 +115,16 @@ def frame(page, session, reported: list) -> None:
     session.reset_camera()
     want = np.asarray(session.client.camera.position)
     if not np.allclose(before, want, atol=1e-3):  # moved: wait for the page to report it
-        assert wait_until(lambda: reported and np.allclose(reported[-1], want, atol=1e-3), 30)
+
+        def heard() -> bool:
+            return bool(reported) and np.allclose(reported[-1], want, atol=1e-3)
+
+        # A slow software-WebGL page can miss one camera update: send it again, as resize does.
+        for _ in range(3):
+            if wait_until(heard, 20):
+                break
+            session.reset_camera()
+        assert heard(), (reported[-1:], want)
     assert session.wait_idle(30)
 
 
