@@ -16,7 +16,7 @@ import ipaddress
 import socket
 from dataclasses import dataclass
 
-from solver.jsonio import clip
+from solver.echo import clip
 
 DEFAULT_PORT = 8080
 PORT_TRIES = 1000

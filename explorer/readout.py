@@ -13,7 +13,7 @@ import numpy as np
 import numpy.typing as npt
 
 import solver
-from solver import ARCSEC, DEG, accuracy
+from solver import ARCSEC, DEG, accuracy, echo
 from solver.jsonio import docked_input
 
 from .model import (
@@ -138,35 +138,17 @@ ECHO_CHARS = 40
 
 
 def clip(value: object, limit: int = ECHO_CHARS) -> str:
-    """A client's value as the readout may echo it: at most ``limit`` characters.
+    """A client's value as the readout may echo it: at most ``limit`` characters, as a code span.
 
-    A string is quoted, its control (non-printable) characters escaped as in
-    ``repr``, and cut to a prefix with an ellipsis and its length: a 10 MB
-    string sent to a dropdown makes a one-line note, not a 10 MB readout.
-    Anything else is shown by its ``repr``, cut the same way.
+    A string is quoted, its non-printable characters escaped, and cut to a prefix with an
+    ellipsis and its length: a 10 MB string sent to a dropdown makes a one-line note, not a
+    10 MB readout.  Anything else is shown by its ``repr``, cut the same way
+    (:mod:`solver.echo` holds the rule).
     """
-    if isinstance(value, str):
-        text, total = value[: limit + 1], len(value)
-    else:
-        try:
-            text = repr(value)
-        except Exception:  # e.g. an int too long to print
-            text = f"<{type(value).__name__}>"
-        total = len(text)
-    out: list[str] = []
-    used = 0
-    cut = total > limit
-    for ch in text[:limit]:
-        shown = ch if ch.isprintable() else repr(ch)[1:-1]
-        if used + len(shown) > limit:
-            cut = True
-            break
-        out.append(shown)
-        used += len(shown)
-    body = "".join(out) + ("…" if cut else "")
     if not isinstance(value, str):
-        return code(body)
-    return code(f"'{body}'") + (f" ({total} characters)" if cut else "")
+        return code(echo.clipped(echo.safe_repr(value), limit + 1, "…")[0])
+    body, cut = echo.clipped(value, limit + 1, "…")
+    return code(f"'{body}'") + (f" ({len(value)} characters)" if cut else "")
 
 
 def code(text: str) -> str:

@@ -13,6 +13,8 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from .echo import shown
+
 FloatArray = npt.NDArray[np.float64]
 OnInvalid = Literal["raise", "nan"]
 
@@ -64,19 +66,6 @@ def batch_shape(inputs: Sequence[tuple[str, FloatArray, int]]) -> tuple[int, ...
         raise ValueError(
             f"Expected the batch (leading) dimensions of the inputs to broadcast, got {shapes}"
         ) from None
-
-
-SHOWN_CHARS = 80
-"""Longest text of a refused value a message quotes (a 10 MB string is not echoed)."""
-
-
-def shown(value: object) -> str:
-    """``repr(value)``, cut to :data:`SHOWN_CHARS` characters."""
-    try:
-        text = repr(value)
-    except Exception:  # a hostile __repr__ must not replace the ValueError
-        text = f"<{type(value).__name__}>"
-    return text if len(text) <= SHOWN_CHARS else text[: SHOWN_CHARS - 3] + "..."
 
 
 def check_on_invalid(on_invalid: object) -> OnInvalid:

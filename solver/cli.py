@@ -27,10 +27,10 @@ import numpy as np
 import numpy.typing as npt
 
 from . import __version__
+from .echo import clip
 from .errors import DegenerateGeometryError
 from .jsonio import (
     GimbalOrder,
-    clip,
     docked_output,
     in_json_words,
     loads,

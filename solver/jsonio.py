@@ -21,6 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .checks import attitude_numbers
+from .echo import clip
 from .eigen import DockedSolution
 from .least_squares import MAX_ATTITUDES, LeastSquaresSolution
 from .planner import ManeuverPlan, PlanMode
@@ -87,24 +88,7 @@ RETIRED_KEYS = {
 
 MAX_DEPTH = 32
 """Deepest nesting of arrays and objects that :func:`loads` reads (the forms need 3)."""
-VALUE_CHARS = 60
-"""Longest echo of a value (a key, a number) in an error message; longer ones are cut."""
-
-_CONTROL = re.compile(
-    r"[\x00-\x1f\x7f-\x9f\u200b-\u200f\u2028-\u202e\u2066-\u2069\ufeff\ud800-\udfff]"
-)
 _STRING = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')
-
-
-def clip(text: str, limit: int = VALUE_CHARS) -> str:
-    """``text`` made safe to echo in a one-line message: control characters (and the
-    invisible ones that reorder a terminal line) escaped, cut to ``limit`` characters
-    with ``...``.  Cuts before escaping, so a 50 MB value costs nothing."""
-    cut = len(text) > limit
-    text = _CONTROL.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text[:limit])
-    if cut or len(text) > limit:
-        return text[: max(limit - 3, 0)] + "..."
-    return text
 
 
 def _reject_constant(name: str) -> float:

@@ -43,7 +43,8 @@ from . import _components as c
 from . import tangents
 from ._batch import CHUNK, Outputs, run_chunked
 from ._cases import Cases, prepare_refsmmat_option
-from .checks import as_float_array, attitude_numbers, check_on_invalid, shown
+from .checks import as_float_array, attitude_numbers, check_on_invalid
+from .echo import shown
 from .frames import torquing_from_a1
 from .policy import (
     DEGENERATE_SIN,

@@ -37,7 +37,8 @@ import numpy.typing as npt
 
 from . import tangents
 from .accuracy import predicted_docked_error
-from .checks import as_float_array, check_real, nonfinite_cases, not_rotation_cases, shown
+from .checks import as_float_array, check_real, nonfinite_cases, not_rotation_cases
+from .echo import shown
 from .gimbals import gimbals_from_smnb, gimbals_of, smnb
 from .least_squares import docked_least_squares
 from .policy import DEGENERATE_SIN

@@ -19,7 +19,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SOLVER = ROOT / "solver"
 
 LAYERS: list[set[str]] = [
-    {"units", "errors", "flags", "rotations", "checks", "_workers"},
+    {"units", "errors", "flags", "rotations", "echo", "_workers"},
+    {"checks"},
     {"_components", "gimbals", "policy", "_batch"},
     {"frames", "_cases", "platform"},
     {"tangents"},
