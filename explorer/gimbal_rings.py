@@ -27,15 +27,13 @@ import numpy as np
 import numpy.typing as npt
 
 from solver.gimbals import gimbals_from_smnb, q1, q2, q3
-from solver.policy import GIMBAL_LOCK_WARN
+from solver.policy import COARSE_ALIGN_MGA, GIMBAL_LOCK_WARN
 from solver.units import DEG
 
 from .framing import Frame
 
 FloatArray = npt.NDArray[np.float64]
 
-COARSE_ALIGN_MGA = 85.0 * DEG
-"""|MGA| above which the Apollo computer forced a coarse align (the gauge's red mark)."""
 MGA_MARKS = (GIMBAL_LOCK_WARN, COARSE_ALIGN_MGA)
 """The gauge's marks: the GIMBAL LOCK light (70 deg) and the forced coarse align (85 deg)."""
 

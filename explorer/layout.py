@@ -124,7 +124,7 @@ class Layout:
             "Plan maneuvers",
             Request(Action.PLAN),
             "set attitudes 2.. to the planner's: the smallest predicted error for the "
-            "method, |MGA| of both IMUs within 70 deg all along the maneuvers",
+            f"method, |MGA| of both IMUs within {planning.MAX_MGA_DEG:.0f} deg all along the maneuvers",
         )
         self.button(
             "Start the walk-through",

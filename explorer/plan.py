@@ -20,13 +20,14 @@ import numpy.typing as npt
 import solver
 from solver import DEG
 from solver import simulate as sim
+from solver.policy import GIMBAL_LOCK_WARN
 from solver.rotations import rotation_from_vector, rotation_vector
 
 from .params import Method, Params
 
 FloatArray = npt.NDArray[np.float64]
 
-MAX_MGA_DEG = 70.0
+MAX_MGA_DEG = GIMBAL_LOCK_WARN / DEG
 """Where the Apollo computer lit GIMBAL LOCK: the plan keeps both IMUs within it."""
 SAMPLES = 601
 """Points along each maneuver where the plot and the readout read the gimbals (0.25 deg

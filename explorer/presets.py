@@ -15,6 +15,7 @@ import numpy.typing as npt
 
 from solver import DEG
 from solver import simulate as sim
+from solver.policy import COARSE_ALIGN_MGA, GIMBAL_LOCK_WARN
 
 from .model import FlownCase, ReadUp, load_flown, load_read_up
 from .params import Method, Noise, Params
@@ -151,7 +152,8 @@ PRESETS: tuple[Preset, ...] = (
     Preset(
         "Gimbal lock danger",
         "At attitude 2 (shown) the middle gimbals read 75 deg. The Apollo computer lit GIMBAL "
-        "LOCK above 70 deg and forced a coarse align above 85: the formulas still work, but "
+        f"LOCK above {GIMBAL_LOCK_WARN / DEG:.0f} deg and forced a coarse align above "
+        f"{COARSE_ALIGN_MGA / DEG:.0f}: the formulas still work, but "
         "such a reading is not one to trust, and the warning names it.",
         {
             **attitudes((20.0, 45.0, 30.0), ((0, 0, 1.0), (1.0, 0, 0)), (38.0, 50.0)),

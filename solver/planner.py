@@ -41,7 +41,7 @@ from .checks import as_float_array, check_real, nonfinite_cases, not_rotation_ca
 from .echo import shown
 from .gimbals import gimbals_from_smnb, gimbals_of, smnb
 from .least_squares import docked_least_squares
-from .policy import DEGENERATE_SIN
+from .policy import DEGENERATE_SIN, GIMBAL_LOCK_WARN
 from .rotations import random_unit_vectors, rotation_about
 from .transfer import nominal_docking_matrix
 from .units import CDU_SIGMA, DEG
@@ -255,7 +255,7 @@ def plan_docked_maneuvers(
     *,
     attitudes: int | None = None,
     mode: PlanMode | int | str = PlanMode.MODE_1,
-    max_mga: float = 70.0 * DEG,
+    max_mga: float = GIMBAL_LOCK_WARN,
     docking_index: float = 0.0,
     refsmmat_csm: npt.ArrayLike | None = None,
     refsmmat_lm: npt.ArrayLike | None = None,

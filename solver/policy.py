@@ -55,6 +55,8 @@ POOR_THETA = 30.0 * DEG
 """theta below this, or above 180 deg minus this, gets a warning."""
 GIMBAL_LOCK_WARN = 70.0 * DEG
 """|MGA| above this gets a warning (the Apollo computer's GIMBAL LOCK light)."""
+COARSE_ALIGN_MGA = 85.0 * DEG
+"""|MGA| above which the Apollo computer forced a coarse align (shown, never refused here)."""
 SIN_GIMBAL_LOCK_WARN = float(np.sin(GIMBAL_LOCK_WARN + 1e-9))
 """The same test on |sin MGA| = |SMNB(1,2)|, which every MGA representation shares."""
 ROUNDING_FLOOR = 1e-7
