@@ -46,15 +46,18 @@ def as_float_array(name: str, value: object, tail: tuple[int | None, ...], form:
             f"Expected `{name}` to be an array of real numbers of shape {shape_text(tail)} "
             f"({form}), got dtype {arr.dtype}"
         )
-    ok = arr.ndim >= len(tail) and all(
-        t is None or s == t for s, t in zip(arr.shape[arr.ndim - len(tail) :], tail, strict=True)
+    got = arr.shape[arr.ndim - len(tail) :]
+    ok = arr.ndim >= len(tail) and (
+        got == tail or all(t is None or s == t for s, t in zip(got, tail, strict=True))
     )
     if not ok:
         raise ValueError(
             f"Expected `{name}` to have shape {shape_text(tail)} ({form}), got {arr.shape}"
         )
+    if arr.dtype == np.float64:
+        return arr
     with np.errstate(over="ignore"):  # a long double beyond float64 is inf: refused later
-        return arr.astype(np.float64, copy=False)
+        return arr.astype(np.float64)
 
 
 def batch_shape(inputs: Sequence[tuple[str, FloatArray, int]]) -> tuple[int, ...]:
@@ -160,12 +163,26 @@ def nonfinite_cases(
     """
     bad_elem = ~np.isfinite(arr)
     lead = arr.shape[: arr.ndim - n_tail]
+    if not bad_elem.any():  # the usual case, in one pass
+        return np.zeros(lead, dtype=bool)
     # The tail's size spelled out, not -1: an empty batch has no size to infer it from.
     bad = np.asarray(bad_elem.reshape(*lead, math.prod(arr.shape[arr.ndim - n_tail :])).any(-1))
     if on_invalid == "raise" and bad.any():
         idx = first_index(bad_elem)
         raise ValueError(f"Expected `{name}` to be finite, got {arr[idx]} at element {idx}")
     return bad
+
+
+_EYE = np.eye(3)
+
+
+def det3(m: FloatArray) -> FloatArray:
+    """Determinants of ``(..., 3, 3)`` matrices by cofactors along the first row: the sign
+    test of a rotation needs no LU, and this is about twice as fast on a batch."""
+    c0 = m[..., 1, 1] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 1]
+    c1 = m[..., 1, 2] * m[..., 2, 0] - m[..., 1, 0] * m[..., 2, 2]
+    c2 = m[..., 1, 0] * m[..., 2, 1] - m[..., 1, 1] * m[..., 2, 0]
+    return np.asarray(m[..., 0, 0] * c0 + m[..., 0, 1] * c1 + m[..., 0, 2] * c2)
 
 
 def not_rotation_cases(
@@ -178,8 +195,10 @@ def not_rotation_cases(
     """
     # Huge entries (1e308) overflow M M^T: inf is a fine verdict, the warning is not.
     with np.errstate(all="ignore"):
-        err = np.abs(m @ np.swapaxes(m, -1, -2) - np.eye(3)).max(axis=(-2, -1))
-        det = np.linalg.det(m) if m.size else np.ones(m.shape[:-2])
+        g = m @ np.swapaxes(m, -1, -2)
+        g -= _EYE
+        err = np.abs(g, out=g).reshape((*g.shape[:-2], 9)).max(-1)
+        det = det3(m)
     bad = ~(err <= ORTHONORMAL_TOL) | ~(det > 0.0)
     if finite is not None:
         bad &= finite
