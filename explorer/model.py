@@ -303,18 +303,20 @@ def docked_view(p: Params) -> DockedView:
         assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
         axes_csm = np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm
         axes_lm = np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm
-    # Each method's torqued platform, once: the residuals below and every draw use it.
+    # Each method's torqued platform, once, and both in one batched call (the solver's
+    # input checks cost more than its arithmetic on one 3x3): the residuals below and
+    # every draw use them.
     selected = lsq if p.lsq else eigen
-    torqued: dict[bool, FloatArray | None] = {
-        False: None
-        if selected is None
-        else solver.torque_platform(r.refsmmat_lm, selected.torquing),
-        True: (
-            None
-            if conventional is None
-            else solver.torque_platform(r.refsmmat_lm, conventional.torquing)
-        ),
-    }
+    answers = {c: s for c, s in ((False, selected), (True, conventional)) if s is not None}
+    torqued: dict[bool, FloatArray | None] = {False: None, True: None}
+    residuals: dict[bool, float | None] = {False: None, True: None}
+    if answers:
+        platforms = solver.torque_platform(
+            r.refsmmat_lm, np.stack([s.torquing for s in answers.values()])
+        )
+        errors = solver.platform_error(platforms, r.refsmmat_lm_desired) / ARCSEC
+        for i, c in enumerate(answers):
+            torqued[c], residuals[c] = platforms[i], float(errors[i])
     return DockedView(
         params=p,
         readings=r,
@@ -324,14 +326,8 @@ def docked_view(p: Params) -> DockedView:
         conventional=conventional,
         conventional_error=conventional_error,
         truth=r.true_torquing,
-        residual_eigen=(
-            None if selected is None else residual_arcsec(r, selected.torquing, torqued[False])
-        ),
-        residual_conventional=(
-            None
-            if conventional is None
-            else residual_arcsec(r, conventional.torquing, torqued[True])
-        ),
+        residual_eigen=residuals[False],
+        residual_conventional=residuals[True],
         _torqued=torqued,
         axes_csm=axes_csm,
         axes_lm=axes_lm,

@@ -2,9 +2,9 @@
 
 The default page teaches its point (the conventional residual is at least 10 times the
 eigen residual, read from the page), the tab is titled with the app's name, the legend
-is there, the tabs switch what is drawn, the walk-through steps run, and the torqued
-platform survives Play.  Screenshots are taken at three window sizes and one per
-walk-through step (``pytest --update-screenshots`` writes them into docs/ for the README).
+is there, the tabs switch what is drawn, and the torqued platform survives Play.
+Screenshots are taken at three window sizes (``pytest --update-screenshots`` writes them
+into docs/); the walk-through is test_explorer_lesson_browser.py's.
 """
 
 from __future__ import annotations
@@ -13,12 +13,10 @@ import re
 import time
 
 import numpy as np
-from helpers.browser import RENDER_SECONDS, resize, wait_until
+from helpers.browser import resize, settle, wait_until
 from helpers.explorer_oracle import expected, quat_matrix
 
-from explorer import readout
-from explorer.params import Method
-from explorer.walkthrough import steps
+from explorer import animations, readout
 from solver import DEG
 
 SIZES = ((1280, 800), (1024, 700), (800, 600))
@@ -41,7 +39,9 @@ def eigen_angles(text: str) -> np.ndarray | None:
     return None if m is None else np.array([float(m[i]) for i in (2, 3, 4)])
 
 
-def test_explorer_in_headless_chromium(app, browser, screenshots):
+def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
+    monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.4)  # Play and Torque: no waiting
+    monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.4)
     page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
     page.goto(f"http://127.0.0.1:{app.port}")
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
@@ -92,7 +92,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
         resize(page, session, width, height)
         session.reset_camera()
         page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
-        time.sleep(RENDER_SECONDS)
+        settle(page)
         screenshots.take(page, f"explorer-{width}x{height}.png")
     page.set_viewport_size({"width": SIZES[0][0], "height": SIZES[0][1]})
 
@@ -109,26 +109,10 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
     drawn = quat_matrix(np.asarray(torqued)).T
     assert np.abs(drawn - r.refsmmat_lm).max() > 1e-3  # not the untorqued platform
 
-    # The walk-through: every step says where it is and shows its numbers.
-    tour = steps(Method.MODE1)
-    for i in range(len(tour)):
-        page.get_by_role("button", name="Next", exact=True).click()
-        assert wait_until(lambda i=i: f"Step {i + 1} of {len(tour)}, mode 1" in text())
-        assert session.wait_idle(30)
-        page.get_by_text(f"Step {i + 1} of {len(tour)}").scroll_into_view_if_needed()
-        time.sleep(RENDER_SECONDS)
-        if i in (2, 5, 8):  # the README's three; every step of every method: lesson_browser
-            screenshots.take(page, f"walkthrough-{i + 1}.png")
-    assert "RV1 CSM = (" in session.walk_text.content or i > 0
-    page.get_by_role("button", name="Back", exact=True).click()
-    assert wait_until(lambda: f"Step {len(tour) - 1} of {len(tour)}" in text())
-    page.get_by_role("button", name="End the walk-through").click()
-    assert wait_until(lambda: session.step is None)
-
     # Two tabs, two scenes: the switch changes what is drawn and what the panel says.
     assert session.wait_idle()
     page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
-    time.sleep(RENDER_SECONDS)
+    settle(page)
     docked = page.screenshot()
     page.get_by_role("button", name=readout.TAB_STARS).click()
     assert wait_until(lambda: "Two-star fine alignment (Shuttle, 1972)" in text())
@@ -136,7 +120,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
     assert "Torquing angles" not in text()
     page.get_by_role("button", name="Torque platform").click()
     assert wait_until(lambda: "torqued by the 1972 solution" in text())
-    time.sleep(RENDER_SECONDS)
+    settle(page)
     stars = page.screenshot()  # two-stars.png: test_explorer_scenes_browser.py
     assert stars != docked
     page.get_by_role("button", name=readout.TAB_DOCKED).click()
@@ -162,7 +146,7 @@ def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):
     body = page.locator("body")
     assert wait_until(lambda: "Largest |MGA| along each maneuver" in body.inner_text())
     page.get_by_text("|MGA| along the path").last.scroll_into_view_if_needed()
-    time.sleep(RENDER_SECONDS)
+    settle(page)
     screenshots.take(page, "explorer-plan.png")
     p = session.params()
     for key, value in plan.changes.items():

@@ -5,10 +5,9 @@
 from __future__ import annotations
 
 import re
-import time
 
 import numpy as np
-from helpers.browser import RENDER_SECONDS, wait_until
+from helpers.browser import settle, wait_until
 from test_explorer_browser import eigen_angles
 
 import solver
@@ -39,5 +38,5 @@ def test_the_apollo16_preset_in_headless_chromium(app, browser, screenshots):
         close.click()
     session.reset_camera()
     page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
-    time.sleep(RENDER_SECONDS)
+    settle(page)
     screenshots.take(page, "apollo16.png")

@@ -15,11 +15,10 @@ from __future__ import annotations
 
 import os
 import re
-import time
 
 import numpy as np
 import pytest
-from helpers.browser import RENDER_SECONDS, resize, wait_until
+from helpers.browser import resize, settle, wait_until
 from test_explorer_flown_tables import check_apollo13, check_apollo16
 
 from explorer import readout
@@ -91,7 +90,7 @@ def page_boxes(page, session) -> tuple[dict, list[float], list[float]]:
         )
 
     assert wait_until(caught_up, 90)
-    time.sleep(1.0)  # and has drawn a frame with the poses
+    settle(page)  # and has drawn a frame with the poses
     got = page.evaluate(BOXES_JS, [items, LABEL_FONT])
     boxes = {k: v["box"] for k, v in got["out"].items() if v is not None and v["visible"]}
     return boxes, got["panel"], got["window"]
@@ -181,7 +180,7 @@ def test_labels_stay_on_screen_and_apart_in_every_preset_and_size(app, browser, 
                     page.get_by_text("Noun 20", exact=False).first.scroll_into_view_if_needed()
                     text = body.inner_text()
                     (check_apollo13 if name == APOLLO13 else check_apollo16)(text)
-                time.sleep(RENDER_SECONDS)
+                settle(page)
                 screenshots.take(page, f"preset-{slug(name)}.png")
 
 
@@ -198,7 +197,7 @@ def test_plots_use_real_fonts_of_12_px_or_more(app, browser, screenshots):
     assert "theta, deg" in words and "phi, deg" in words and "arcsec" in words
     assert min(px for _, px in sizes) >= 12, sizes
     page.eval_on_selector(".imu-accuracy-map", "e => e.scrollIntoView({block: 'center'})")
-    time.sleep(RENDER_SECONDS)
+    settle(page)
     screenshots.take(page, "accuracy-map.png")
     # The plan's |MGA| plot: viser's uPlot, its legend in the page's font, its axes' fonts.
     session.request("plan")  # as the button does (the button is tested elsewhere)
@@ -218,6 +217,6 @@ def test_plots_use_real_fonts_of_12_px_or_more(app, browser, screenshots):
     height = page.eval_on_selector(".uplot canvas", "e => e.getBoundingClientRect().height")
     assert height >= 250, height
     page.eval_on_selector(".uplot", "e => e.scrollIntoView({block: 'center'})")
-    time.sleep(RENDER_SECONDS)
+    settle(page)
     screenshots.take(page, "explorer-plan.png")
     assert readout.APP_NAME == page.title()

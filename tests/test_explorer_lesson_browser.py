@@ -12,10 +12,9 @@ of every method at 1280x800: ``walkthrough-<method>-<n>.png``.
 from __future__ import annotations
 
 import re
-import time
 
 import numpy as np
-from helpers.browser import RENDER_SECONDS, wait_until
+from helpers.browser import settle, wait_until
 from helpers.explorer_oracle import expected, expected_lsq
 
 from explorer import animations
@@ -102,11 +101,22 @@ def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots
                     i == 0
                 )
                 if width == SIZES[0][0]:
-                    time.sleep(RENDER_SECONDS)
-                    screenshots.take(page, f"walkthrough-{SHORT[method]}-{i + 1}.png")
+                    settle(page)
+                    png = screenshots.take(page, f"walkthrough-{SHORT[method]}-{i + 1}.png")
+                    if method is Method.MODE1 and i in (2, 5, 8):  # the README's three
+                        screenshots.keep(png, f"walkthrough-{i + 1}.png")
                 if i < len(tour) - 1:
                     click_at(page, nxt)
             assert page.locator(f"[id='{h['button:next']._impl.uuid}']").is_disabled()
+            if method is Method.MODE1 and width == SIZES[0][0]:  # Back, then Next again
+                click_at(page, box(page, h["button:back"]))
+                head = f"Step {len(tour) - 1} of {len(tour)}"
+                assert wait_until(lambda head=head: head in body.inner_text())
+                assert session.wait_idle(30)
+                click_at(page, box(page, h["button:next"]))
+                head = f"Step {len(tour)} of {len(tour)}"
+                assert wait_until(lambda head=head: head in body.inner_text())
+                assert session.wait_idle(30)
             m = ANGLES.findall(session.walk_text.content)
             assert m, session.walk_text.content
             y, z, x = (float(v) for v in m[-1])

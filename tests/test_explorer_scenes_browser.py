@@ -9,10 +9,9 @@ and the close-up render (the canvas changes, and their nodes are shown); screens
 from __future__ import annotations
 
 import io
-import time
 
 import numpy as np
-from helpers.browser import RENDER_SECONDS, wait_until
+from helpers.browser import settle, wait_until
 from PIL import Image
 
 from explorer import readout
@@ -32,10 +31,10 @@ def choose(page, label: str, option: str) -> None:
     page.get_by_role("option", name=option, exact=True).click()
 
 
-def settle(page, session) -> None:
+def at_rest(page, session) -> None:
     assert session.wait_idle(30)
     page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
-    time.sleep(RENDER_SECONDS)
+    settle(page)
 
 
 def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, screenshots):
@@ -49,7 +48,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     body = page.locator("body")
     # The test machine's "software WebGL" notice covers the scene's corner: not the page's.
     page.add_style_tag(content=".mantine-Notification-root { display: none !important; }")
-    settle(page, session)
+    at_rest(page, session)
     docked = canvas_pixels(page.screenshot(timeout=90_000), width)
 
     # The sky, torqued: the sightings on their catalogue lines.
@@ -59,7 +58,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     assert tolerance in body.inner_text()
     page.get_by_role("button", name="Torque platform").click()
     assert wait_until(lambda: "torqued by the 1972 solution" in body.inner_text())
-    settle(page, session)
+    at_rest(page, session)
     sky = canvas_pixels(screenshots.take(page, "two-stars.png"), width)
     assert np.abs(sky - docked).mean() > 2.0, "the sky must replace the stack"
     assert (sky < 120).sum() > 2000, "the sky draws stars, lines and labels"
@@ -74,7 +73,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     view = session.state.star
     assert view is not None and view.check is not None and not view.check.passed
     assert session.sky.really.visible
-    settle(page, session)
+    at_rest(page, session)
     screenshots.take(page, "two-stars-misidentified.png")  # the sighting runs to the red star
     page.get_by_role("button", name="Torque platform").click()
     assert wait_until(lambda: "torqued by the unchecked solution" in body.inner_text())
@@ -85,7 +84,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     page.get_by_text("View", exact=True).click()
     page.get_by_label("IMU close-up", exact=True).check()
     assert wait_until(lambda: session.closeup.root.visible and not session.stack.root.visible)
-    settle(page, session)
+    at_rest(page, session)
     closeup = canvas_pixels(screenshots.take(page, "imu-closeup.png"), width)
     assert np.abs(closeup - docked).mean() > 2.0, "the close-up must replace the stack"
     assert (closeup < 150).sum() > 2000
@@ -94,5 +93,5 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     session.preset.value = "Gimbal lock danger"  # as the dropdown sets it (tested in-process)
     assert wait_until(lambda: "Near gimbal lock" in session.closeup.lock_caption.text)
     session.reset_camera()
-    settle(page, session)
+    at_rest(page, session)
     screenshots.take(page, "imu-closeup-gimbal-lock.png")

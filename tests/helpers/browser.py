@@ -40,6 +40,12 @@ ARGS = [
     "--disable-sync",
 ]
 RENDER_SECONDS = 2.5  # software WebGL draws a few frames a second
+SETTLE_SECONDS = 0.25
+"""Time for the server's last scene messages to reach the page before frames are counted."""
+FRAMES_JS = """n => new Promise((done) => {
+  const next = (k) => (k ? requestAnimationFrame(() => next(k - 1)) : done());
+  next(n);
+})"""
 MIN_SCREENSHOT_BYTES = 20_000  # a blank or unrendered page compresses far below this
 
 LOOKED_FOR = (
@@ -104,6 +110,15 @@ def launched(executable: str) -> Iterator[Any]:
             browser.close()
 
 
+def settle(page: Any, frames: int = 2) -> None:
+    """Let ``page`` draw what the server last sent: a short pause for the websocket, then
+    ``frames`` animation frames.  Under software WebGL one frame takes 0.1 s on an idle
+    machine and over 5 s on a loaded one, so counting frames is both faster and surer
+    than sleeping a fixed time before a screenshot."""
+    time.sleep(SETTLE_SECONDS)
+    page.evaluate(FRAMES_JS, frames)
+
+
 def wait_until(cond: Callable[[], object], timeout: float = 30.0) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -123,11 +138,15 @@ class Screenshots:
         """The PNG of ``page`` as ``name`` (e.g. ``"explorer-1280x800.png"``)."""
         png: bytes = page.screenshot()
         assert len(png) > MIN_SCREENSHOT_BYTES, f"{name}: {len(png)} bytes, the page did not draw"
+        self.keep(png, name)
+        return png
+
+    def keep(self, png: bytes, name: str) -> None:
+        """Keep a screenshot already taken under ``name`` too (one picture, two pages)."""
         ARTIFACTS.mkdir(parents=True, exist_ok=True)
         (ARTIFACTS / name).write_bytes(png)
         if self.update_docs:
             (DOCS / name).write_bytes(png)
-        return png
 
 
 def resize(page: Any, session: Any, width: int, height: int) -> None:
