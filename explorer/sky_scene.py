@@ -182,7 +182,8 @@ class SkyScene:
         self.caption = scene.add_label(
             Sky.CAPTION.value,
             "",
-            position=tuple(-(SKY_RADIUS + 0.4) * screen_axes()[1]),  # under the sphere
+            # under the sphere, below the stars near its rim (Fomalhaut, Peacock)
+            position=tuple(-(SKY_RADIUS + 1.1) * screen_axes()[1]),
             anchor="top-center",
         )
         self.poser = {

@@ -52,6 +52,12 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         action="store_true",
         help="write the browser tests' screenshots into docs/ (a plain run never touches docs/)",
     )
+    parser.addoption(
+        "--all-screenshots",
+        action="store_true",
+        help="take every screenshot of the browser tests (each walk-through step of each "
+        "method), not only the docs' front pictures; implied by --update-screenshots",
+    )
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
@@ -84,4 +90,7 @@ def browser(chromium_executable):
 
 @pytest.fixture
 def screenshots(request) -> Screenshots:
-    return Screenshots(update_docs=request.config.getoption("--update-screenshots"))
+    update = request.config.getoption("--update-screenshots")
+    return Screenshots(
+        update_docs=update, every=update or request.config.getoption("--all-screenshots")
+    )

@@ -6,7 +6,8 @@ after a change, and Reset to default and choosing a preset again bring the scena
 
 At 1024x700 and 800x600 only mode 1 is walked (the longest tour; the buttons' place does
 not depend on the method), to keep the test to a few minutes.  Screenshots of every step
-of every method at 1280x800: ``walkthrough-<method>-<n>.png``.
+of every method at 1280x800 (``walkthrough-<method>-<n>.png``) with ``--all-screenshots``;
+a plain run takes mode 1's steps 3, 6 and 9, the README's.
 """
 
 from __future__ import annotations
@@ -100,10 +101,11 @@ def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots
                 assert page.locator(f"[id='{h['button:back']._impl.uuid}']").is_disabled() == (
                     i == 0
                 )
-                if width == SIZES[0][0]:
+                front = method is Method.MODE1 and i in (2, 5, 8)  # the README's three
+                if width == SIZES[0][0] and (front or screenshots.every):
                     settle(page)
                     png = screenshots.take(page, f"walkthrough-{SHORT[method]}-{i + 1}.png")
-                    if method is Method.MODE1 and i in (2, 5, 8):  # the README's three
+                    if front:
                         screenshots.keep(png, f"walkthrough-{i + 1}.png")
                 if i < len(tour) - 1:
                     click_at(page, nxt)

@@ -10,7 +10,9 @@ fail instead, so CI can never skip them silently.
 Screenshots are always taken (the tests check that the page drew) and written to
 ``tests/artifacts/screenshots/`` (ignored by git) for a look; they replace the
 tracked ones in ``docs/`` only with ``pytest --update-screenshots``, so a plain
-run leaves ``git status`` clean.
+run leaves ``git status`` clean.  A plain run takes the docs' front pictures; the
+picture of every walk-through step of every method is taken with
+``--all-screenshots`` (implied by ``--update-screenshots``).
 """
 
 from __future__ import annotations
@@ -131,8 +133,11 @@ def wait_until(cond: Callable[[], object], timeout: float = 30.0) -> bool:
 class Screenshots:
     """Takes a page's screenshot, checks it drew, and keeps it where it was asked to go."""
 
-    def __init__(self, update_docs: bool) -> None:
+    def __init__(self, update_docs: bool, every: bool = False) -> None:
         self.update_docs = update_docs
+        # Every step's picture too (--all-screenshots): each costs frames and a capture of
+        # a software-WebGL page, seconds on a loaded machine.
+        self.every = every
 
     def take(self, page: Any, name: str) -> bytes:
         """The PNG of ``page`` as ``name`` (e.g. ``"explorer-1280x800.png"``)."""
