@@ -24,6 +24,7 @@ import platform
 import statistics
 import sys
 import time
+from inspect import signature
 from pathlib import Path
 from typing import Any
 
@@ -75,7 +76,10 @@ def in_process(updates: int) -> tuple[list[float], list[float]]:
 
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:
-        session = Session(server.gui, server.scene, atomic=server.atomic)  # as the app's tabs
+        # As the app's tabs do; the code before issue 15 (13a08f6, run side by side for the
+        # README) had no `atomic`.
+        kwargs = {"atomic": server.atomic} if "atomic" in signature(Session).parameters else {}
+        session = Session(server.gui, server.scene, **kwargs)
         session.wait_idle()
 
         def send(key: str, value: float) -> None:
