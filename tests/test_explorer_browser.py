@@ -13,7 +13,7 @@ import re
 import time
 
 import numpy as np
-from helpers.browser import resize, settle, wait_until
+from helpers.browser import close_notifications, resize, settle, wait_until
 from helpers.explorer_oracle import expected, quat_matrix
 
 from explorer import animations, readout
@@ -63,8 +63,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     assert "Legend" in text()
     for name in ("desired", "eigen result", "conventional result", "RV1", "RV2"):
         assert name in text()
-    for close in page.locator("button.mantine-Notification-closeButton").all():
-        close.click()
+    close_notifications(page)
 
     # A slider moved with the keyboard changes the readout to the solver's answer.
     thumb = page.locator(f"[id='{session.handles['iga1']._impl.uuid}'] [role=slider]")
@@ -136,8 +135,7 @@ def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
-    for close in page.locator("button.mantine-Notification-closeButton").all():
-        close.click()
+    close_notifications(page)
     page.get_by_role("button", name="Plan maneuvers").click()
     assert wait_until(lambda: session.plan is not None)
     assert session.wait_idle(30)

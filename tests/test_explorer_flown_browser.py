@@ -7,7 +7,7 @@ from __future__ import annotations
 import re
 
 import numpy as np
-from helpers.browser import settle, wait_until
+from helpers.browser import close_notifications, settle, wait_until
 from test_explorer_browser import eigen_angles
 
 import solver
@@ -34,8 +34,7 @@ def test_the_apollo16_preset_in_headless_chromium(app, browser, screenshots):
     shown = eigen_angles(text)
     assert shown is not None
     np.testing.assert_allclose(shown, want / DEG, atol=6e-5)
-    for close in page.locator("button.mantine-Notification-closeButton").all():
-        close.click()
+    close_notifications(page)
     session.reset_camera()
     page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
     settle(page)

@@ -18,7 +18,7 @@ import re
 
 import numpy as np
 import pytest
-from helpers.browser import resize, settle, wait_until
+from helpers.browser import close_notifications, resize, settle, wait_until
 from test_explorer_flown_tables import check_apollo13, check_apollo16
 
 from explorer import readout
@@ -145,10 +145,7 @@ def open_page(app, browser, width: int, height: int):
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
-    page.evaluate(
-        "document.querySelectorAll('button.mantine-Notification-closeButton')"
-        ".forEach((b) => b.click())"
-    )
+    close_notifications(page)
     reported: list = []
     session.client.camera.on_update(lambda cam: reported.append(np.asarray(cam.position)))
     return page, session, reported

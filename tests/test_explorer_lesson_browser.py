@@ -15,7 +15,7 @@ from __future__ import annotations
 import re
 
 import numpy as np
-from helpers.browser import settle, wait_until
+from helpers.browser import close_notifications, settle, wait_until
 from helpers.explorer_oracle import expected, expected_lsq
 
 from explorer import animations
@@ -70,8 +70,7 @@ def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
-    for close in page.locator("button.mantine-Notification-closeButton").all():
-        close.click()
+    close_notifications(page)
     body = page.locator("body")
     selector = page.locator(f"[id='{session.preset._impl.uuid}']")
     h = session.handles

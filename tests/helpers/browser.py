@@ -112,6 +112,15 @@ def launched(executable: str) -> Iterator[Any]:
             browser.close()
 
 
+def close_notifications(page: Any) -> None:
+    """Close viser's notifications with a DOM click: playwright's click waits for the
+    element to stop moving, which a page drawing a frame every few seconds may never do."""
+    page.evaluate(
+        "document.querySelectorAll('button.mantine-Notification-closeButton')"
+        ".forEach((b) => b.click())"
+    )
+
+
 def settle(page: Any, frames: int = 2) -> None:
     """Let ``page`` draw what the server last sent: a short pause for the websocket, then
     ``frames`` animation frames.  Under software WebGL one frame takes 0.1 s on an idle
