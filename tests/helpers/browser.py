@@ -42,6 +42,10 @@ ARGS = [
     "--disable-sync",
 ]
 RENDER_SECONDS = 2.5  # software WebGL draws a few frames a second
+PAGE_TIMEOUT_MS = 120_000
+"""Every page's default timeout.  Playwright clicks only an element whose box is the same
+two animation frames running, and software WebGL on a loaded machine draws a frame every
+few seconds: its default 30 s is not enough there."""
 SETTLE_SECONDS = 0.25
 """Time for the server's last scene messages to reach the page before frames are counted."""
 FRAMES_JS = """n => new Promise((done) => {
@@ -106,6 +110,14 @@ def launched(executable: str) -> Iterator[Any]:
 
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=executable, args=ARGS)
+        new_page = browser.new_page
+
+        def patient_page(*args: Any, **kwargs: Any) -> Any:
+            page = new_page(*args, **kwargs)
+            page.set_default_timeout(PAGE_TIMEOUT_MS)
+            return page
+
+        browser.new_page = patient_page
         try:
             yield browser
         finally:
