@@ -5,7 +5,7 @@
 - :func:`docked_least_squares`: the same observations at any number of attitudes,
   weighted and solved as a Wahba problem, with its predicted error.
 - :func:`plan_docked_maneuvers`: the attitudes to fly for the smallest predicted
-  error, with |MGA| of both IMUs within a limit all along the maneuvers.
+  error, with ``|MGA|`` of both IMUs within a limit all along the maneuvers.
 - :func:`star_torquing_angles`: the 1972 Shuttle two-star fine alignment.
 - :func:`transfer_lm_gimbals`, :func:`transfer_torquing_angles`: the conventional
   docked transfer that assumes nominal docking.

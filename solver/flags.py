@@ -38,7 +38,7 @@ class Warn(enum.IntFlag):
     THETA_POOR = enum.auto()
     """theta below 30 or above 150 deg: the second axis of the frame is poorly defined."""
     MGA_HIGH = enum.auto()
-    """A reading has |MGA| above 70 deg (the Apollo computer lit GIMBAL LOCK there)."""
+    """A reading has ``|MGA|`` above 70 deg (the Apollo computer lit GIMBAL LOCK there)."""
     PHI_DISAGREE = enum.auto()
     """CSM and LM disagree on a rotation angle by more than reading errors explain."""
     THETA_DISAGREE = enum.auto()

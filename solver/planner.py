@@ -120,7 +120,7 @@ class ManeuverPlan:
     predicted_error : float
         Predicted 1-sigma platform error after torquing, CDU-quantized readings.
     max_mga : float
-        Largest |MGA| of either IMU anywhere along the maneuvers.
+        Largest ``|MGA|`` of either IMU anywhere along the maneuvers.
     max_mga_limit : float
         The limit the plan was made for.
     """
@@ -272,7 +272,7 @@ def plan_docked_maneuvers(
     mode : PlanMode, or 1, 2, "lsq"
         The method the readings are for.
     max_mga : float
-        Largest |MGA| allowed for either IMU anywhere along the maneuvers, radians
+        Largest ``|MGA|`` allowed for either IMU anywhere along the maneuvers, radians
         (default 70 deg, where the Apollo computer lit GIMBAL LOCK), in (0, 90) deg.
     docking_index : float
         Docking index (flown sign), radians: with the LM platform estimate it gives

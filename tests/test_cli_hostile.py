@@ -489,8 +489,9 @@ def test_process_overflowing_refsmmat_prints_no_numpy_warning(tmp_path):
     assert "Expected `refsmmat_lm_desired` to be a rotation matrix" in check_line(p.stderr)
 
 
-def test_readme_states_the_limits_the_code_enforces():
-    readme = " ".join((ROOT / "README.md").read_text().split())
+def test_the_docs_state_the_limits_the_code_enforces():
+    pages = [ROOT / "docs" / "cli.md", ROOT / "docs" / "least-squares.md"]
+    readme = " ".join(" ".join(p.read_text() for p in pages).split())
     assert f"at most 10 MiB ({cli.MAX_INPUT_BYTES:,} bytes)" in readme
     assert cli.MAX_INPUT_BYTES == 10 * 2**20
     assert f"The line is at most {cli.LINE_CHARS} characters" in readme

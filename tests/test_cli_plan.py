@@ -93,8 +93,8 @@ def test_bad_input_is_one_line(capsys, tmp_path, change, text):
         ("## Least squares", ["docked", str(ROOT / "assets" / "examples" / "docked_lsq.json")]),
     ],
 )
-def test_readme_displays_are_what_the_cli_prints(capsys, section, argv):
-    readme = (ROOT / "README.md").read_text()
+def test_documented_displays_are_what_the_cli_prints(capsys, section, argv):
+    readme = (ROOT / "docs" / "least-squares.md").read_text()
     block = readme.split(section, 1)[1].split("\n## ", 1)[0]
     shown = block.split("```sh\n", 1)[1].split("```\n\n```\n", 1)[1].split("```", 1)[0]
     status, out, _ = run(capsys, *argv)

@@ -1,24 +1,16 @@
-"""The README's code and commands are the ones that work."""
+"""The README is a front door: short, the two commands, and a way to every docs page.
+
+Its examples run in tests/test_docs.py with the pages'.
+"""
 
 from __future__ import annotations
 
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
-
-
-def test_python_blocks_run(monkeypatch, capsys):
-    monkeypatch.chdir(ROOT)
-    blocks = re.findall(r"```python\n(.*?)```", README, re.S)
-    assert blocks
-    for code in blocks:
-        exec(compile(code, "README.md", "exec"), {})
-    out = capsys.readouterr().out
-    assert "RMS platform error" in out
 
 
 def test_quick_start_is_the_explorer_and_the_tests():
@@ -28,29 +20,19 @@ def test_quick_start_is_the_explorer_and_the_tests():
     assert (ROOT / "docs" / "explorer-1280x800.png").stat().st_size > 20_000
 
 
-def assert_display_is_what_the_cli_prints(section: str, command: str, display: str) -> None:
-    """The first ``uv run imu-solve COMMAND ...`` block of ``section`` and the display shown
-    after it, starting with ``display``: the CLI prints exactly that."""
-    block = README.split(f"## {section}", 1)[1].split("\n## ", 1)[0]
-    cmd = re.findall(rf"```sh\n(uv run imu-solve {command}.*?)```", block, re.S)[0].strip()
-    shown = re.findall(rf"```\n({display}.*?)```", block, re.S)[0]
-    p = subprocess.run(
-        [sys.executable, "-m", "solver", *cmd.split()[3:]],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=60,
-    )
-    assert p.returncode == 0
-    assert p.stdout == shown
+def test_readme_is_at_most_200_lines_and_links_every_page():
+    assert len(README.splitlines()) <= 200
+    pages = {p.name for p in (ROOT / "docs").glob("*.md")} - {"index.md"}
+    linked = set(re.findall(r"\]\(docs/([\w-]+\.md)", README))
+    assert pages <= linked, pages - linked  # a new page: add its row to "Where things are"
+    assert "(docs/api.rst)" in README
 
 
-def test_cli_example_output_is_what_the_cli_prints():
-    assert_display_is_what_the_cli_prints("Quick start", "docked", "LM IMU")
-
-
-def test_apollo13_display_is_what_the_cli_prints():
-    assert_display_is_what_the_cli_prints("Apollo's own numbers", "transfer", "LM GIMBAL")
+def test_readme_says_how_to_build_the_docs():
+    ci = (ROOT / ".ci" / "run").read_text()
+    build = re.findall(r"^uv run (sphinx-build .*)$", README, re.M)
+    assert build and build[0] in ci
+    assert "docs/_build/html/index.html" in README
 
 
 def test_nothing_points_at_the_shared_folder():

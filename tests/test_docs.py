@@ -1,0 +1,139 @@
+"""The documentation's examples run and print what they show; the API reference is complete.
+
+Three kinds of example, all compared with their printed output:
+
+- the Examples section of every docstring in ``solver`` (doctest, one test per docstring);
+- every ``pycon`` block of the README and of the pages in ``docs/`` (doctest, one session
+  per page, run from the repository root so that ``assets/...`` paths work);
+- every ``uv run imu-solve ...`` command followed by a bare code block: the CLI prints
+  exactly that block.
+
+The site itself is built by ``.ci/run`` (``sphinx-build -W``), not here.
+"""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import inspect
+import pkgutil
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import solver
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+PAGES = [ROOT / "README.md", *sorted(DOCS.glob("*.md")), DOCS / "api.rst"]
+FLAGS = doctest.NORMALIZE_WHITESPACE | doctest.ELLIPSIS
+PUBLIC = [
+    n for n in solver.__all__ if inspect.isclass(getattr(solver, n)) or callable(getattr(solver, n))
+]
+
+
+def page_id(path: Path) -> str:
+    return str(path.relative_to(ROOT))
+
+
+def pycon_blocks(text: str) -> list[tuple[int, str]]:
+    """(line, code) of every pycon block: Markdown fences and reST code-block directives."""
+    blocks = [
+        (text[: m.start()].count("\n") + 2, m.group(1))
+        for m in re.finditer(r"^```pycon\n(.*?)^```", text, re.S | re.M)
+    ]
+    for m in re.finditer(r"^\.\. code-block:: pycon\n\n((?:   .*\n|\n)+)", text, re.M):
+        code = "\n".join(line[3:] for line in m.group(1).splitlines())
+        blocks.append((text[: m.start()].count("\n") + 3, code.strip("\n") + "\n"))
+    return blocks
+
+
+def run_doctests(tests: list[doctest.DocTest]) -> None:
+    runner = doctest.DocTestRunner(optionflags=FLAGS)
+    out: list[str] = []
+    for t in tests:
+        runner.run(t, out=out.append)
+    assert runner.failures == 0, "".join(out)
+
+
+@pytest.mark.parametrize("page", PAGES, ids=page_id)
+def test_pycon_examples_print_what_they_show(page, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    parser = doctest.DocTestParser()
+    globs: dict[str, object] = {}  # one session per page: later blocks use earlier names
+    tests = [
+        parser.get_doctest(code, globs, f"{page_id(page)} block", page_id(page), line)
+        for line, code in pycon_blocks(page.read_text())
+    ]
+    if page.name == "README.md":
+        assert tests, "the README shows a library example"
+    run_doctests(tests)
+
+
+def cli_examples(text: str) -> list[tuple[str, str]]:
+    """(command, shown output) of every ``uv run imu-solve ...`` block followed by a bare one."""
+    pattern = r"^```sh\n(uv run imu-solve [^\n]*)\n```\n\n```\n(.*?)^```"
+    return [(m.group(1), m.group(2)) for m in re.finditer(pattern, text, re.S | re.M)]
+
+
+@pytest.mark.parametrize("page", PAGES, ids=page_id)
+def test_cli_examples_print_what_they_show(page):
+    for command, shown in cli_examples(page.read_text()):
+        p = subprocess.run(
+            [sys.executable, "-m", "solver", *shlex.split(command)[3:]],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+        assert p.returncode == 0, (command, p.stderr)
+        assert p.stdout == shown, command
+
+
+def test_the_pages_show_cli_examples():
+    shown = {c for page in PAGES for c, _ in cli_examples(page.read_text())}
+    for command in ("docked", "transfer", "plan", "stars"):  # a regex typo must not pass all
+        assert any(c.startswith(f"uv run imu-solve {command} ") for c in shown), command
+
+
+def solver_docstring_tests() -> list[doctest.DocTest]:
+    finder = doctest.DocTestFinder()
+    tests: list[doctest.DocTest] = []
+    for info in pkgutil.iter_modules(solver.__path__):
+        if info.name == "__main__":
+            continue  # importing it runs the CLI
+        module = importlib.import_module(f"solver.{info.name}")
+        tests += [t for t in finder.find(module) if t.examples]
+    tests += [t for t in finder.find(solver) if t.examples]
+    return sorted(tests, key=lambda t: t.name)
+
+
+DOCSTRING_TESTS = solver_docstring_tests()
+
+
+@pytest.mark.parametrize("test", DOCSTRING_TESTS, ids=lambda t: t.name)
+def test_docstring_examples_print_what_they_show(test, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    run_doctests([test])
+
+
+def api_reference_names() -> set[str]:
+    text = (DOCS / "api.rst").read_text()
+    entries = re.findall(r"^\.\. autosummary::\n(?:   :.*\n)*\n((?:   \w+\n)+)", text, re.M)
+    names = {n.strip() for block in entries for n in block.split()}
+    return names | set(re.findall(r"^\.\. data:: (\w+)", text, re.M))
+
+
+def test_every_public_name_is_in_the_api_reference():
+    assert api_reference_names() == set(solver.__all__)
+
+
+def test_the_constants_have_an_example():
+    blocks = "".join(code for _, code in pycon_blocks((DOCS / "api.rst").read_text()))
+    for name in solver.__all__:
+        if name not in PUBLIC:
+            assert f"solver.{name}" in blocks, name
