@@ -67,6 +67,17 @@ class PredictedError:
         the CSM readings then the LM readings, attitude by attitude, (IGA,
         MGA, OGA) within each; for the stars, star 1 then star 2, two
         directions across each line of sight.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> stars = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    >>> pred = solver.predicted_star_error(stars, stars, np.eye(3), sigma=10 * solver.ARCSEC)
+    >>> pred.per_axis.shape, pred.covariance.shape, pred.jacobian.shape
+    ((3,), (3, 3), (3, 4))
+    >>> bool(np.isclose(pred.total, np.sqrt(np.trace(pred.covariance))))
+    True
     """
 
     total: FloatArray
@@ -288,6 +299,27 @@ def predicted_docked_error(
         error could be predicted.  A required theta_Z near 90 deg is not
         refused here: the error of the platform does not depend on how the
         angles are read off.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> from solver.rotations import rotation_from_vector
+    >>> # The docked stack at three attitudes: turned 60 deg about inertial Z, then 70 about X.
+    >>> attitudes = sim.maneuver(np.eye(3), [[0, 0, 1], [1, 0, 0]], np.radians([60.0, 70.0]))
+    >>> lm_platform = rotation_from_vector(np.radians([1.0, -2.0, 0.5]))
+    >>> truth = sim.simulate_docked(attitudes, refsmmat_csm=np.eye(3), refsmmat_lm=lm_platform)
+    >>> pred = solver.predicted_docked_error(truth.csm_gimbals, truth.lm_gimbals)
+    >>> print(f"{pred.total / solver.ARCSEC:.1f} arcsec 1-sigma for CDU-quantized readings")
+    39.9 arcsec 1-sigma for CDU-quantized readings
+    >>> print((pred.per_axis / solver.ARCSEC).round(1))
+    [22.8 22.8 23.4]
+    >>> # Gaussian reading errors of 10 arcsec instead; the error scales with the noise.
+    >>> noise = 10 * solver.ARCSEC
+    >>> pred10 = solver.predicted_docked_error(truth.csm_gimbals, truth.lm_gimbals, noise=noise)
+    >>> print(f"{pred10.total / solver.ARCSEC:.1f} arcsec")
+    34.9 arcsec
     """
     sigma = noise_sigma(noise)
     jac, gram = _docked_run(
@@ -372,6 +404,17 @@ def predicted_star_error(
     sigma: float,
 ) -> PredictedError:
     """Predicted 1-sigma platform error of the two-star solution for sighting noise ``sigma``
-    (radians per axis across each line of sight)."""
+    (radians per axis across each line of sight).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> # Two stars 90 deg apart, sighted with 10 arcsec of noise per axis: sqrt(3) times that.
+    >>> stars = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    >>> pred = solver.predicted_star_error(stars, stars, np.eye(3), sigma=10 * solver.ARCSEC)
+    >>> print(f"{pred.total / solver.ARCSEC:.2f} arcsec, sqrt(3) x 10 = {np.sqrt(3) * 10:.2f}")
+    17.32 arcsec, sqrt(3) x 10 = 17.32
+    """
     s = noise_sigma(sigma, "sigma", cdu=False)
     return _predicted(*_star_run(stars_present, stars_reference, m_r_ds), s)

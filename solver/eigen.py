@@ -88,6 +88,25 @@ class DockedSolution:
         ``details=True`` only.
     mode : int
         1 or 2.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> from solver.rotations import rotation_from_vector
+    >>> # The docked stack at three attitudes: turned 60 deg about inertial Z, then 70 about X.
+    >>> attitudes = sim.maneuver(np.eye(3), [[0, 0, 1], [1, 0, 0]], np.radians([60.0, 70.0]))
+    >>> lm_platform = rotation_from_vector(np.radians([1.0, -2.0, 0.5]))
+    >>> truth = sim.simulate_docked(attitudes, refsmmat_csm=np.eye(3), refsmmat_lm=lm_platform)
+    >>> sol = solver.docked_torquing_angles(truth.csm_gimbals, truth.lm_gimbals, details=True)
+    >>> sol.mode, bool(sol.valid), int(sol.warning_flags)
+    (1, True, 0)
+    >>> print(sol.rv1_csm.round(6) + 0.0, sol.rv1_lm.shape, sol.a1.shape)
+    [0. 0. 1.] (3,) (3, 3)
+    >>> # Without details=True the eigen axes are not kept (a large batch stays lean).
+    >>> solver.docked_torquing_angles(truth.csm_gimbals, truth.lm_gimbals).rv1_csm is None
+    True
     """
 
     torquing: FloatArray
@@ -259,6 +278,31 @@ def docked_torquing_angles(
     solver.DegenerateGeometryError
         phi within sin(phi) < 1e-3 of 0 or 180 deg, eigen axes parallel to
         sin(theta) < 1e-3, or a required theta_Z within cos < 1e-3 of +-90 deg.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> from solver.rotations import rotation_from_vector
+    >>> # The docked stack at three attitudes: turned 60 deg about inertial Z, then 70 about X.
+    >>> attitudes = sim.maneuver(np.eye(3), [[0, 0, 1], [1, 0, 0]], np.radians([60.0, 70.0]))
+    >>> lm_platform = rotation_from_vector(np.radians([1.0, -2.0, 0.5]))
+    >>> truth = sim.simulate_docked(attitudes, refsmmat_csm=np.eye(3), refsmmat_lm=lm_platform)
+    >>> sol = solver.docked_torquing_angles(truth.csm_gimbals, truth.lm_gimbals)
+    >>> print(np.degrees(sol.torquing).round(6))  # (x, y, z): torque Y, then Z, then X
+    [ 1.008547 -2.004309  0.482421]
+    >>> print(np.degrees(truth.true_torquing).round(6))  # the simulator's truth
+    [ 1.008547 -2.004309  0.482421]
+    >>> print(np.degrees([sol.phi1, sol.phi2, sol.theta]).round(3), sol.warnings)
+    [60. 70. 90.] ()
+    >>> # A batch: leading dimensions are cases, here two LM platforms.
+    >>> platforms = np.stack([lm_platform, np.eye(3)])
+    >>> batch = sim.simulate_docked(attitudes, refsmmat_csm=np.eye(3), refsmmat_lm=platforms)
+    >>> both = solver.docked_torquing_angles(batch.csm_gimbals, batch.lm_gimbals)
+    >>> print(np.degrees(both.torquing).round(6) + 0.0)
+    [[ 1.008547 -2.004309  0.482421]
+     [ 0.        0.        0.      ]]
     """
     on_inv = check_on_invalid(on_invalid)
     mode, xatt = check_mode(mode, x_axis_attitude)

@@ -16,6 +16,18 @@ class DegenerateGeometryError(ValueError):
         Batch index of the first offending case; ``()`` for a single case.
     reason:
         The :class:`solver.flags.Reason` flag for this failure.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> # Three readings at one attitude: no rotation, no eigen axis.
+    >>> g = np.radians([[20.0, 10.0, 30.0]] * 3)
+    >>> try:
+    ...     solver.docked_torquing_angles(g, g + [np.pi, 0.0, 0.0])
+    ... except solver.DegenerateGeometryError as e:
+    ...     print(e.quantity, e.reason == solver.Reason.PHI1_DEGENERATE, isinstance(e, ValueError))
+    phi1 True True
     """
 
     def __init__(

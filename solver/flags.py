@@ -10,7 +10,19 @@ import enum
 
 
 class Reason(enum.IntFlag):
-    """Why a case has no solution (``valid`` is False and its outputs are NaN)."""
+    """Why a case has no solution (``valid`` is False and its outputs are NaN).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> g = np.radians([[20.0, 10.0, 30.0]] * 3)
+    >>> sol = solver.docked_torquing_angles(g, g + [np.pi, 0.0, 0.0], on_invalid="nan")
+    >>> bool(sol.valid), bool(sol.reason & solver.Reason.PHI1_DEGENERATE)
+    (False, True)
+    >>> print(sol.torquing)
+    [nan nan nan]
+    """
 
     NONFINITE_INPUT = enum.auto()
     """A gimbal angle, star component or matrix element is NaN or infinite."""
@@ -29,7 +41,22 @@ class Reason(enum.IntFlag):
 
 
 class Warn(enum.IntFlag):
-    """Usable but poor geometry; the solution is returned with these set."""
+    """Usable but poor geometry; the solution is returned with these set.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> # Rotations of 20 and 70 deg: usable, but the first is small.
+    >>> attitudes = sim.maneuver(np.eye(3), [[0, 0, 1], [1, 0, 0]], np.radians([20.0, 70.0]))
+    >>> truth = sim.simulate_docked(attitudes, refsmmat_csm=np.eye(3), refsmmat_lm=np.eye(3))
+    >>> sol = solver.docked_torquing_angles(truth.csm_gimbals, truth.lm_gimbals)
+    >>> solver.Warn(int(sol.warning_flags))
+    <Warn.PHI1_SMALL: 1>
+    >>> print(sol.warnings[0].split(":")[0])
+    phi1 = 20.0000 deg is below 30 deg
+    """
 
     PHI1_SMALL = enum.auto()
     """phi1 below 30 deg: eigen axis 1 is sensitive to reading noise."""

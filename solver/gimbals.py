@@ -32,7 +32,19 @@ def _trig(name: str, angle: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
 
 
 def q1(iga: npt.ArrayLike) -> FloatArray:
-    """Eq 1a: rotation of the inner gimbal about SM Y, shape ``(..., 3, 3)``."""
+    """Eq 1a: rotation of the inner gimbal about SM Y, shape ``(..., 3, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> print(solver.q1(np.radians(90.0)).round(6) + 0.0)  # about SM Y
+    [[ 0.  0. -1.]
+     [ 0.  1.  0.]
+     [ 1.  0.  0.]]
+    >>> solver.q1(np.zeros(5)).shape
+    (5, 3, 3)
+    """
     c, s = _trig("iga", iga)
     z, o = np.zeros_like(c), np.ones_like(c)
     return np.stack(
@@ -41,7 +53,17 @@ def q1(iga: npt.ArrayLike) -> FloatArray:
 
 
 def q2(mga: npt.ArrayLike) -> FloatArray:
-    """Eq 1b: rotation of the middle gimbal about Z, shape ``(..., 3, 3)``."""
+    """Eq 1b: rotation of the middle gimbal about Z, shape ``(..., 3, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> print(solver.q2(np.radians(90.0)).round(6) + 0.0)  # about Z
+    [[ 0.  1.  0.]
+     [-1.  0.  0.]
+     [ 0.  0.  1.]]
+    """
     c, s = _trig("mga", mga)
     z, o = np.zeros_like(c), np.ones_like(c)
     return np.stack(
@@ -50,7 +72,17 @@ def q2(mga: npt.ArrayLike) -> FloatArray:
 
 
 def q3(oga: npt.ArrayLike) -> FloatArray:
-    """Eq 1c: rotation of the outer gimbal about X, shape ``(..., 3, 3)``."""
+    """Eq 1c: rotation of the outer gimbal about X, shape ``(..., 3, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> print(solver.q3(np.radians(90.0)).round(6) + 0.0)  # about X
+    [[ 1.  0.  0.]
+     [ 0.  0.  1.]
+     [ 0. -1.  0.]]
+    """
     c, s = _trig("oga", oga)
     z, o = np.zeros_like(c), np.ones_like(c)
     return np.stack(
@@ -150,6 +182,19 @@ def smnb(gimbals: npt.ArrayLike) -> FloatArray:
         ``Q3(OGA) Q2(MGA) Q1(IGA)``; equal to scipy's
         ``Rotation.from_euler('YZX', [IGA, MGA, OGA]).as_matrix().T``.  NaN or inf
         angles give NaN (no warning): a refused case's NaN carries through.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> g = np.radians([30.0, 20.0, 10.0])  # (IGA, MGA, OGA)
+    >>> m = solver.smnb(g)
+    >>> bool(np.allclose(m, solver.q3(g[2]) @ solver.q2(g[1]) @ solver.q1(g[0])))
+    True
+    >>> print(m.round(4) + 0.0)
+    [[ 0.8138  0.342  -0.4698]
+     [-0.2049  0.9254  0.3188]
+     [ 0.5438 -0.1632  0.8232]]
     """
     g = as_float_array("gimbals", gimbals, (3,), "(IGA, MGA, OGA) in radians")
     flat = g.reshape(-1, 3)
@@ -159,7 +204,18 @@ def smnb(gimbals: npt.ArrayLike) -> FloatArray:
 
 
 def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
-    """:func:`_arctrig` for any input: NaN or inf give NaN without a warning."""
+    """:func:`_arctrig` for any input: NaN or inf give NaN without a warning.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> a = np.radians([30.0, 150.0, -120.0])
+    >>> print(np.degrees(solver.arctrig(np.sin(a), np.cos(a))).round(6))
+    [  30.  150. -120.]
+    >>> print(solver.arctrig(np.nan, 1.0))  # NaN in, NaN out, no warning
+    nan
+    """
     s_arr = as_float_array("s", s, (), "a sine")
     c_arr = as_float_array("c", c, (), "a cosine")
     batch_shape([("s", s_arr, 0), ("c", c_arr, 0)])
@@ -242,6 +298,15 @@ def gimbals_from_smnb(m: npt.ArrayLike) -> FloatArray:
         [-pi/2, pi/2].  At MGA = +-90 deg (gimbal lock) only IGA -+ OGA is
         determined; OGA is then reported as the whole of it.  A NaN matrix gives NaN;
         a finite one that is not a rotation to 1e-6 is refused.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> g = np.radians([[30.0, 20.0, 10.0], [350.0, -45.0, 200.0]])  # a batch of two
+    >>> print(np.degrees(solver.gimbals_from_smnb(solver.smnb(g))).round(6))
+    [[ 30.  20.  10.]
+     [350. -45. 200.]]
     """
     a = rotation_input("m", m, "a rotation matrix")
     with np.errstate(invalid="ignore", over="ignore"):  # NaN or inf in, NaN out

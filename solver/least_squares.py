@@ -113,6 +113,23 @@ class LeastSquaresSolution:
     a : (..., 3, 3)
         The fitted ``A = U diag(1, 1, det U det V) V^T`` (before the REFSMMAT
         option); ``details=True`` only.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> axes = [[0, 0, 1], [1, 0, 0], [0, 1, 0]]
+    >>> attitudes = sim.maneuver(np.eye(3), axes, np.radians([60.0, 70.0, 10.0]))
+    >>> truth = sim.simulate_docked(attitudes, refsmmat_csm=np.eye(3), refsmmat_lm=np.eye(3))
+    >>> sol = solver.docked_least_squares(truth.csm_gimbals, truth.lm_gimbals)
+    >>> print(np.degrees(sol.phi).round(3))
+    [60. 70. 10.]
+    >>> # The 10 deg rotation's eigen axis is the least certain: it weighs least.
+    >>> print(sol.weights.round(3), sol.covariance.shape)
+    [0.469 0.517 0.015] (3, 3)
+    >>> solver.Warn(int(sol.warning_flags))  # phi3 is small: PHI2_SMALL stands for any after phi1
+    <Warn.PHI2_SMALL: 2>
     """
 
     torquing: FloatArray
@@ -332,6 +349,27 @@ def docked_least_squares(
     solver.DegenerateGeometryError
         A rotation within sin(phi) < 1e-3 of 0 or 180 deg, observations that do
         not fix the attitude (spread with sin(theta) < 1e-3), or theta_Z at +-90 deg.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> from solver.rotations import rotation_from_vector
+    >>> # Five attitudes, four rotations of 60-90 deg; readings quantized to whole CDU counts.
+    >>> axes = [[0, 0, 1], [1, 0, 0], [0, 1, 0], [0.6, 0.0, 0.8]]
+    >>> attitudes = sim.maneuver(np.eye(3), axes, np.radians([60.0, 70.0, 80.0, 90.0]))
+    >>> lm_platform = rotation_from_vector(np.radians([1.0, -2.0, 0.5]))
+    >>> truth = sim.simulate_docked(
+    ...     attitudes, refsmmat_csm=np.eye(3), refsmmat_lm=lm_platform, quantize_readings=True
+    ... )
+    >>> sol = solver.docked_least_squares(truth.csm_gimbals, truth.lm_gimbals)
+    >>> torqued = solver.torque_platform(lm_platform, sol.torquing)
+    >>> error = solver.platform_error(torqued, truth.refsmmat_lm_desired)
+    >>> print(f"residual {error / solver.ARCSEC:.1f} arcsec")
+    residual 24.0 arcsec
+    >>> print(f"predicted 1-sigma {sol.predicted_error / solver.ARCSEC:.1f} arcsec")
+    predicted 1-sigma 22.9 arcsec
     """
     on_inv = check_on_invalid(on_invalid)
     sigma = noise_sigma(noise)

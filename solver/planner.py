@@ -69,7 +69,16 @@ SCALES = (0.35, 0.18, 0.09, 0.045, 0.02)
 
 
 class PlanMode(enum.Enum):
-    """The method a plan is for."""
+    """The method a plan is for.
+
+    Examples
+    --------
+    >>> import solver
+    >>> solver.PlanMode(1), solver.PlanMode("lsq")
+    (<PlanMode.MODE_1: 1>, <PlanMode.LSQ: 'lsq'>)
+    >>> [m.value for m in solver.PlanMode]
+    [1, 2, 'lsq']
+    """
 
     MODE_1 = 1
     """Three attitudes, two eigen axes (the 1969 note's mode 1)."""
@@ -123,6 +132,16 @@ class ManeuverPlan:
         Largest ``|MGA|`` of either IMU anywhere along the maneuvers.
     max_mga_limit : float
         The limit the plan was made for.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> plan = solver.plan_docked_maneuvers(np.radians([12.0, 8.0, 35.0]), mode="lsq", attitudes=4)
+    >>> plan.mode, plan.csm_gimbals.shape, plan.lm_gimbals.shape, plan.axes.shape
+    (<PlanMode.LSQ: 'lsq'>, (4, 3), (4, 3), (3, 3))
+    >>> print(np.degrees(plan.phi).round(1), f"{np.degrees(plan.max_mga_limit):.0f}")
+    [149.8 150.  149.7] 70
     """
 
     mode: PlanMode
@@ -289,6 +308,21 @@ def plan_docked_maneuvers(
     ------
     ValueError
         Malformed input, a start already beyond ``max_mga``, or no plan found within it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> # The stack at CSM gimbals (IGA, MGA, OGA) = (12, 8, 35) deg: which two attitudes next?
+    >>> plan = solver.plan_docked_maneuvers(np.radians([12.0, 8.0, 35.0]))
+    >>> print(np.degrees(plan.csm_gimbals).round(2))
+    [[ 12.     8.    35.  ]
+     [261.57 -30.07 237.36]
+     [149.5  -56.02 285.37]]
+    >>> print(f"{plan.predicted_error / solver.ARCSEC:.1f} arcsec")
+    19.1 arcsec
+    >>> print(f"|MGA| at most {np.degrees(plan.max_mga):.2f} deg along the maneuvers")
+    |MGA| at most 56.35 deg along the maneuvers
     """
     plan_mode = PlanMode.parse(mode)
     k = _check_count(attitudes, plan_mode)

@@ -25,13 +25,38 @@ def torquing_matrix(torquing: npt.ArrayLike) -> FloatArray:
     """``Q3(x) Q2(z) Q1(y)`` of torquing angles ``(..., 3)`` in the order (x, y, z), radians.
 
     Rows are the torqued platform's axes in the old platform's coordinates.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> t = np.radians([1.0, 2.0, 3.0])  # (x, y, z)
+    >>> m = solver.torquing_matrix(t)
+    >>> bool(np.allclose(m, solver.q3(t[0]) @ solver.q2(t[2]) @ solver.q1(t[1])))
+    True
+    >>> print(f"{np.degrees(solver.platform_error(m, np.eye(3))):.4f} deg")
+    3.7555 deg
     """
     t = as_float_array("torquing", torquing, (3,), "(theta_X, theta_Y, theta_Z) in radians")
     return smnb(t[..., [1, 2, 0]])  # the gimbal order (inner Y, middle Z, outer X)
 
 
 def torque_platform(refsmmat: npt.ArrayLike, torquing: npt.ArrayLike) -> FloatArray:
-    """The REFSMMAT after torquing: ``torquing_matrix(torquing) @ refsmmat``, ``(..., 3, 3)``."""
+    """The REFSMMAT after torquing: ``torquing_matrix(torquing) @ refsmmat``, ``(..., 3, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> from solver.rotations import rotation_from_vector
+    >>> present = rotation_from_vector(np.radians([1.0, -2.0, 0.5]))
+    >>> angles = sim.true_torquing_angles(present, np.eye(3))
+    >>> print(solver.torque_platform(present, angles).round(12) + 0.0)
+    [[1. 0. 0.]
+     [0. 1. 0.]
+     [0. 0. 1.]]
+    """
     r = rotation_input("refsmmat", refsmmat, "a rotation matrix, inertial to SM")
     t = torquing_matrix(torquing)
     batch_shape([("refsmmat", r, 2), ("torquing", t, 2)])
@@ -40,7 +65,18 @@ def torque_platform(refsmmat: npt.ArrayLike, torquing: npt.ArrayLike) -> FloatAr
 
 
 def platform_error(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLike) -> FloatArray:
-    """Angle in radians ``(...)`` of the rotation between two platform orientations."""
+    """Angle in radians ``(...)`` of the rotation between two platform orientations.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> a = solver.q3(np.radians(0.01))
+    >>> print(f"{solver.platform_error(a, np.eye(3)) / solver.ARCSEC:.1f} arcsec")
+    36.0 arcsec
+    >>> print(solver.platform_error(np.full((3, 3), np.nan), np.eye(3)))  # a refused case's NaN
+    nan
+    """
     a = rotation_input("refsmmat", refsmmat, "a rotation matrix, inertial to SM")
     b = rotation_input("refsmmat_desired", refsmmat_desired, "a rotation matrix")
     batch_shape([("refsmmat", a, 2), ("refsmmat_desired", b, 2)])

@@ -59,6 +59,19 @@ class StarSolution:
         As in :class:`solver.DockedSolution`.
     desired_in_present : (..., 3, 3)
         Rows ``x_D, y_D, z_D``: the desired SM axes in present SM coordinates.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> stars = np.array([[1.0, 0.0, 0.0], [0.0, 0.6, 0.8]])
+    >>> # Star 2 sighted 0.2 deg from where it should be: the star angle check fails.
+    >>> sighted = np.array([[1.0, 0.0, 0.0], [np.sin(np.radians(0.2)), 0.6, 0.8]])
+    >>> sol = solver.star_torquing_angles(sighted, stars, np.eye(3))
+    >>> solver.Warn(int(sol.warning_flags)), sol.desired_in_present.shape
+    (<Warn.STAR_ANGLE_DIFFERENCE: 64>, (3, 3))
+    >>> print(sol.warnings[0].split(" (")[0])
+    star angle difference -0.2000 deg
     """
 
     torquing: FloatArray
@@ -145,6 +158,24 @@ def star_torquing_angles(
     solver.DegenerateGeometryError
         The stars are parallel (sin of their separation < 1e-3) or the
         required theta_Z is within cos < 1e-3 of +-90 deg.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> from solver.rotations import rotation_from_vector
+    >>> # Two catalogue stars, sighted on a platform 0.1 deg off the desired one about each axis.
+    >>> stars = np.array([[1.0, 0.0, 0.0], [0.0, 0.6, 0.8]])
+    >>> present = rotation_from_vector(np.radians([0.1, 0.1, 0.1]))
+    >>> sol = solver.star_torquing_angles(sim.simulate_stars(stars, present), stars, np.eye(3))
+    >>> print(np.degrees(sol.torquing).round(5))
+    [0.09991 0.09991 0.10009]
+    >>> print(np.degrees(sim.true_torquing_angles(present, np.eye(3))).round(5))
+    [0.09991 0.09991 0.10009]
+    >>> # The star angle check: the sighted and catalogue separations agree.
+    >>> print(f"{np.degrees(sol.star_angle_present):.4f} {np.degrees(sol.star_angle_reference):.4f}")
+    90.0000 90.0000
     """
     on_inv = check_on_invalid(on_invalid)
     tol = check_nonnegative("star_angle_tol", star_angle_tol)

@@ -56,6 +56,16 @@ class TransferSolution:
     ``torquing`` (..., 3) is (theta_X, theta_Y, theta_Z), applied Y, Z, X;
     ``a1`` (..., 3, 3) the desired SM axes in present LM SM coordinates as the
     method estimates them.  The other fields are as in :class:`solver.DockedSolution`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> csm = np.radians([20.0, 10.0, 30.0])
+    >>> lm = solver.transfer_lm_gimbals(csm)  # what the LM reads when docked exactly as designed
+    >>> sol = solver.transfer_torquing_angles(csm, lm)
+    >>> print(np.degrees(sol.torquing).round(9) + 0.0, sol.a1.shape, sol.warnings)
+    [0. 0. 0.] (3, 3) ()
     """
 
     torquing: FloatArray
@@ -67,7 +77,20 @@ class TransferSolution:
 
 
 def nominal_docking_matrix(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
-    """``D = Q3(300 deg + docking_index) diag(-1, 1, -1)``, CSM NB to LM NB, ``(..., 3, 3)``."""
+    """``D = Q3(300 deg + docking_index) diag(-1, 1, -1)``, CSM NB to LM NB, ``(..., 3, 3)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> print(solver.nominal_docking_matrix(0.0).round(3) + 0.0)
+    [[-1.     0.     0.   ]
+     [ 0.     0.5    0.866]
+     [ 0.     0.866 -0.5  ]]
+    >>> # LM +X is antiparallel to CSM +X, whatever the docking index.
+    >>> print(solver.nominal_docking_matrix(np.radians(-3.5))[0].round(3) + 0.0)
+    [-1.  0.  0.]
+    """
     return _docking(_index(docking_index, check_finite=True))
 
 
@@ -143,6 +166,18 @@ def transfer_lm_gimbals(
         LM (IGA, MGA, OGA) in radians (IGA, OGA in [0, 2 pi)):
         ``SMNB_LM = D SMNB_CSM REFSMMAT_CSM REFSMMAT_LM^T``.  With a common
         REFSMMAT this is ``(IGA + 180, -MGA, 300 + index - OGA)`` degrees.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> # Apollo 13 at 058:02 GET: CSM roll, pitch, yaw 355.57, 167.78, 351.87 (OGA, IGA, MGA)
+    >>> # and the docking index read in the tunnel as "minus 2.0".
+    >>> csm = np.radians([167.78, 351.87, 355.57])  # (IGA, MGA, OGA)
+    >>> lm = solver.transfer_lm_gimbals(csm, docking_index=np.radians(-2.0))
+    >>> # The crew entered roll, pitch, yaw 302.43, 347.78, 008.13.
+    >>> print(np.degrees(lm).round(2))  # (IGA, MGA, OGA)
+    [347.78   8.13 302.43]
     """
     g = as_float_array("csm_gimbals", csm_gimbals, (3,), "(IGA, MGA, OGA) in radians")
     Cases("raise").add("csm_gimbals", g[..., None, :])
@@ -183,6 +218,27 @@ def transfer_torquing_angles(
         Both or neither, as in :func:`solver.docked_torquing_angles`.
     on_invalid : {"raise", "nan"}
         As in :func:`solver.docked_torquing_angles`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import solver
+    >>> from solver import simulate as sim
+    >>> from solver.rotations import rotation_from_vector
+    >>> # One attitude; the LM navigation base 0.3 deg off its nominal docked orientation.
+    >>> attitude = sim.maneuver(np.eye(3), np.zeros((0, 3)), np.zeros(0))
+    >>> lm_platform = rotation_from_vector(np.radians([1.0, -2.0, 0.5]))
+    >>> truth = sim.simulate_docked(
+    ...     attitude,
+    ...     refsmmat_csm=np.eye(3),
+    ...     refsmmat_lm=lm_platform,
+    ...     misalignment=np.radians([0.3, 0.0, 0.0]),
+    ... )
+    >>> sol = solver.transfer_torquing_angles(truth.csm_gimbals[0], truth.lm_gimbals[0])
+    >>> error = solver.platform_error(solver.torque_platform(lm_platform, sol.torquing), np.eye(3))
+    >>> # The conventional transfer is off by the misalignment it assumes away.
+    >>> print(f"{np.degrees(error):.3f} deg")
+    0.300 deg
     """
     on_inv = check_on_invalid(on_invalid)
     form = "(IGA, MGA, OGA) in radians"

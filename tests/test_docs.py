@@ -132,6 +132,15 @@ def test_every_public_name_is_in_the_api_reference():
     assert api_reference_names() == set(solver.__all__)
 
 
+@pytest.mark.parametrize("name", PUBLIC)
+def test_every_public_function_and_class_has_examples(name):
+    doc = inspect.getdoc(getattr(solver, name)) or ""
+    assert re.search(r"^Examples\n--------\n", doc, re.M), f"{name}: no Examples section"
+    examples = doc.split("Examples\n--------\n", 1)[1]
+    assert ">>>" in examples, f"{name}: the Examples section has no example"
+    assert any(t.name.endswith(f".{name}") for t in DOCSTRING_TESTS), name
+
+
 def test_the_constants_have_an_example():
     blocks = "".join(code for _, code in pycon_blocks((DOCS / "api.rst").read_text()))
     for name in solver.__all__:
