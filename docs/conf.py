@@ -29,6 +29,8 @@ extensions = [
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
+# A bare code block is program output (a CLI display), not Python: no colours in it.
+highlight_language = "none"
 # The screenshots live beside the pages (tests write them here with --update-screenshots).
 exclude_patterns = ["_build", "_templates", "**/.ipynb_checkpoints"]
 templates_path = ["_templates"]
@@ -59,3 +61,5 @@ html_theme_options = {
     "footer_end": [],
 }
 html_show_sourcelink = False
+# The Markdown pages have no sub-pages: no empty left sidebar on them (the API pages keep it).
+html_sidebars = {page.stem: [] for page in Path(__file__).parent.glob("*.md")}
