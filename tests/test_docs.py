@@ -19,11 +19,10 @@ import inspect
 import pkgutil
 import re
 import shlex
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from helpers.cli import run
 
 import solver
 
@@ -81,17 +80,14 @@ def cli_examples(text: str) -> list[tuple[str, str]]:
 
 
 @pytest.mark.parametrize("page", PAGES, ids=page_id)
-def test_cli_examples_print_what_they_show(page):
+def test_cli_examples_print_what_they_show(page, capsys, monkeypatch):
+    monkeypatch.chdir(ROOT)  # the examples name files relative to the repository
     for command, shown in cli_examples(page.read_text()):
-        p = subprocess.run(
-            [sys.executable, "-m", "solver", *shlex.split(command)[3:]],
-            cwd=ROOT,
-            capture_output=True,
-            text=True,
-            timeout=120,
-        )
-        assert p.returncode == 0, (command, p.stderr)
-        assert p.stdout == shown, command
+        status, out, err = run(
+            capsys, *shlex.split(command)[3:]
+        )  # in-process, as tests/test_cli.py
+        assert status == 0, (command, err)
+        assert out == shown, command
 
 
 def test_the_pages_show_cli_examples():
