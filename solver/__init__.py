@@ -9,6 +9,7 @@
 - :func:`star_torquing_angles`: the 1972 Shuttle two-star fine alignment.
 - :func:`transfer_lm_gimbals`, :func:`transfer_torquing_angles`: the conventional
   docked transfer that assumes nominal docking.
+- :func:`dispersion`: Monte Carlo of a planned alignment, on one core or a Dask cluster.
 - :mod:`solver.simulate`: an independent ground-truth simulator.
 
 Radians throughout; gimbal triples are (IGA, MGA, OGA); torquing angles are
@@ -16,6 +17,7 @@ Radians throughout; gimbal triples are (IGA, MGA, OGA); torquing angles are
 """
 
 from .accuracy import PredictedError, predicted_docked_error, predicted_star_error
+from .dispersion import Dispersion, dispersion
 from .eigen import DockedSolution, docked_torquing_angles
 from .errors import DegenerateGeometryError
 from .flags import Reason, Warn
@@ -23,6 +25,7 @@ from .gimbals import arctrig, gimbals_from_smnb, q1, q2, q3, smnb
 from .least_squares import LeastSquaresSolution, docked_least_squares
 from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
 from .platform import platform_error, torque_platform, torquing_matrix
+from .problems import DispersionProblem, Method
 from .stars import StarSolution, star_torquing_angles
 from .transfer import (
     TransferSolution,
@@ -40,9 +43,12 @@ __all__ = [
     "CDU_SIGMA",
     "DEG",
     "DegenerateGeometryError",
+    "Dispersion",
+    "DispersionProblem",
     "DockedSolution",
     "LeastSquaresSolution",
     "ManeuverPlan",
+    "Method",
     "PlanMode",
     "PredictedError",
     "Reason",
@@ -51,6 +57,7 @@ __all__ = [
     "Warn",
     "__version__",
     "arctrig",
+    "dispersion",
     "docked_least_squares",
     "docked_torquing_angles",
     "gimbals_from_smnb",

@@ -274,6 +274,19 @@ def kernel(
     }
 
 
+def refusals(res: Outputs) -> npt.NDArray[np.int64]:
+    """Reason bits of the cases the fit cannot serve, from the kernel's outputs batch-first
+    (``sin_phi`` ``(n, k - 1)``, ``sin_theta``, ``info_ok``, ``cos_z`` ``(n,)``)."""
+    degenerate = res["sin_phi"] < DEGENERATE_SIN
+    reason = np.where(degenerate[:, 0], int(Reason.PHI1_DEGENERATE), 0)
+    if degenerate.shape[1] > 1:
+        reason |= np.where(degenerate[:, 1:].any(-1), int(Reason.PHI2_DEGENERATE), 0)
+    spread_bad = (res["sin_theta"] < DEGENERATE_SIN) | ~res["info_ok"]
+    reason |= np.where(spread_bad, int(Reason.AXES_PARALLEL), 0)
+    reason |= np.where(res["cos_z"] < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
+    return reason.astype(np.int64)
+
+
 def _check_x_axes(value: object, k: int) -> tuple[int, ...]:
     out = attitude_numbers(value, k)
     if out is None:
@@ -377,14 +390,7 @@ def docked_least_squares(
     res = {key: np.moveaxis(val, -1, 0) for key, val in out.items()}  # batch-first
 
     pairs = k - 1
-    degenerate = res["sin_phi"] < DEGENERATE_SIN
-    reason = np.where(degenerate[:, 0], int(Reason.PHI1_DEGENERATE), 0)
-    if pairs > 1:
-        reason |= np.where(degenerate[:, 1:].any(-1), int(Reason.PHI2_DEGENERATE), 0)
-    spread_bad = (res["sin_theta"] < DEGENERATE_SIN) | ~res["info_ok"]
-    reason |= np.where(spread_bad, int(Reason.AXES_PARALLEL), 0)
-    reason |= np.where(res["cos_z"] < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
-    cases.merge(reason.astype(np.int64))
+    cases.merge(refusals(res))
     cases.raise_first(lambda why, i: _degenerate_message(why, i, res))
 
     flags = _warnings(res, pairs)

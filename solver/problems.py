@@ -11,7 +11,8 @@ prints and the explorer draws, is :func:`compare_conventional`.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import enum
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -23,6 +24,7 @@ from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
 from .platform import platform_error, torquing_matrix
 from .stars import StarSolution, star_torquing_angles
 from .transfer import TransferSolution, transfer_lm_gimbals, transfer_torquing_angles
+from .units import ARCSEC, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -153,6 +155,66 @@ class TransferProblem:
         )
 
 
+class Method(enum.Enum):
+    """A method a dispersion study runs on the simulated readings."""
+
+    MODE1 = "mode1"
+    """The eigen vector method, mode 1 (three attitudes)."""
+    MODE2 = "mode2"
+    """The eigen vector method, mode 2 (two attitudes and the docked X axis)."""
+    LSQ = "lsq"
+    """Least squares over the attitudes (:func:`solver.docked_least_squares`)."""
+    CONVENTIONAL = "conventional"
+    """The conventional transfer from attitude 1, nominal docking and the read index assumed."""
+
+    def fits(self, attitudes: int) -> bool:
+        """Whether the method runs on this many attitudes (least squares on two uses the
+        docked X axis at ``x_axis_attitude``, as mode 2 does)."""
+        if self is Method.MODE1:
+            return attitudes == 3
+        if self is Method.MODE2:
+            return attitudes == 2
+        if self is Method.LSQ:
+            return 2 <= attitudes <= 6
+        return attitudes >= 1
+
+
+@dataclass(frozen=True)
+class DispersionProblem:
+    """A planned alignment and the dispersions of everything it does not control, for
+    :func:`solver.dispersion`.  Radians.
+
+    ``csm_gimbals`` ``(k, 3)``: the CSM (IGA, MGA, OGA) at each attitude to fly, as
+    :func:`solver.plan_docked_maneuvers` gives them.  ``methods``: those to run (default all
+    that fit k).  ``misalignment_sigma`` ``(3,)``: Gaussian 1-sigma of the navigation-base
+    misalignment per LM NB axis.  ``lm_platform_offset``: the LM platform's offset from the
+    CSM's before torquing, uniform within +- this about each axis.  ``noise``: ``"cdu"`` or a
+    Gaussian reading sigma.  ``flex_sigma``: tunnel flex at each attitude, 1-sigma per axis.
+    ``docking_index`` and ``docking_index_sigma``: the index as read, and the 1-sigma error of
+    that reading (the conventional transfer assumes the reading).  ``thresholds``: the
+    residuals whose exceedance is counted.
+    """
+
+    csm_gimbals: FloatArray
+    methods: tuple[Method, ...] = ()
+    x_axis_attitude: int = 1
+    misalignment_sigma: FloatArray = field(default_factory=lambda: np.full(3, 0.1 * DEG))
+    lm_platform_offset: float = 5.0 * DEG
+    noise: float | str = "cdu"
+    flex_sigma: float = 0.0
+    docking_index: float = 0.0
+    docking_index_sigma: float = 0.1 * DEG
+    thresholds: tuple[float, ...] = (30.0 * ARCSEC, 60.0 * ARCSEC, 120.0 * ARCSEC)
+
+    @property
+    def attitudes(self) -> int:
+        return int(self.csm_gimbals.shape[0])
+
+    def chosen_methods(self) -> tuple[Method, ...]:
+        """The methods to run: those given, or every one that fits the attitudes."""
+        return self.methods or tuple(m for m in Method if m.fits(self.attitudes))
+
+
 @dataclass(frozen=True)
 class Comparison:
     """The conventional transfer beside an eigen (or least-squares) solution.
@@ -190,8 +252,10 @@ def compare_conventional(
 
 __all__ = [
     "Comparison",
+    "DispersionProblem",
     "DockedProblem",
     "LeastSquaresProblem",
+    "Method",
     "PlanProblem",
     "StarProblem",
     "TransferProblem",

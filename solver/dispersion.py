@@ -1,0 +1,474 @@
+"""Dispersion study of a planned docked alignment: how good will the LM platform be?
+
+Given the attitudes to fly (``imu-solve plan`` writes them), every case draws what the plan
+does not control, simulates both IMUs' readings with the ground-truth simulator
+(:func:`solver.simulate.simulate_docked`), solves them with each method through its public
+function (``on_invalid="nan"``: a refusal is counted by its reason, not raised) and measures
+the torqued LM platform against the desired one (:func:`solver.platform_error`).
+
+A case draws, in this order:
+
+- the CSM's true gimbal angles at each attitude: the plan's, missed by a uniform draw within
+  +- half a CDU count per gimbal (the stack holds an attitude far less tightly than a count,
+  so where a reading falls within its count is uniform, as the CDU noise model assumes);
+- the LM platform's offset from the CSM's (the desired one), a rotation vector uniform
+  within +- ``lm_platform_offset`` per axis;
+- the navigation-base misalignment, Gaussian per LM NB axis;
+- the tunnel flex at each attitude (if its sigma is not 0), Gaussian per axis;
+- the error of the docking index's reading (if its sigma is not 0), Gaussian;
+- then the simulator's reading noise (Gaussian noise only; CDU readings are rounded).
+
+The CSM platform is the inertial frame (REFSMMAT_CSM = I: only relative orientations count).
+
+Cases run in blocks of :data:`BLOCK`.  Block ``i`` draws its numbers from
+``SeedSequence(seed).spawn(blocks)[i]``, made in the worker as
+``SeedSequence(seed, spawn_key=(i,))`` (the same sequence), so a task is a few numbers and a
+block's cases do not depend on where it runs.  A block returns its :class:`solver.tally.Tally`
+per method; the calling process merges them in block order, holding at most ``in_flight``
+blocks' tallies, so the result is the same to the last bit on one thread, on worker
+processes or on a cluster, and its memory does not grow with the number of cases.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Callable
+from concurrent.futures import Executor, Future, ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _components as _c
+from . import _pipeline, eigen, least_squares, transfer
+from ._batch import CHUNK, chunks, workers
+from ._workers import ProcessPool, keep_freed_memory
+from .accuracy import predicted_docked_error
+from .errors import DegenerateGeometryError
+from .flags import Reason, reason_names
+from .gimbals import sin_cos, smnb, smnb_from_trig
+from .least_squares import docked_least_squares
+from .policy import noise_sigma
+from .problems import DispersionProblem, Method
+from .simulate import simulate_docked
+from .tally import Tally, wilson
+from .units import ARCSEC, CDU_COUNT, CDU_SIGMA, DEG
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.int64]
+
+BLOCK = 32_768
+"""Cases per block: it fixes which random numbers each case gets, so a seed's cases."""
+PROCESS_CASES = 400_000
+"""From this many cases on, without an executor, the blocks run in worker processes (one
+per core) rather than threads: the per-case Python work holds the interpreter lock."""
+MAX_K = 6
+"""Most attitudes a study flies (the planner's most, for least squares)."""
+PERCENTILES = (("p50_arcsec", 500), ("p90_arcsec", 900), ("p99_arcsec", 990), ("p999_arcsec", 999))
+"""The percentiles reported, in thousandths."""
+
+
+# --- one block of cases, in a worker ----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Draws:
+    """A chunk's random numbers (batch-first, radians), in the order they are drawn."""
+
+    truth: FloatArray
+    """(m, k, 3) the CSM's true gimbal angles."""
+    offset: FloatArray
+    """(m, 3) the LM platform's offset, a rotation vector."""
+    misalignment: FloatArray
+    flex: FloatArray | None
+    index_error: FloatArray | None
+    noise_csm: FloatArray | None
+    noise_lm: FloatArray | None
+
+
+def draw(p: DispersionProblem, rng: np.random.Generator, m: int) -> Draws:
+    """``m`` cases' numbers in the order of the module's docstring (the noise last, CSM
+    then LM, as :func:`solver.simulate.simulate_docked` draws it)."""
+    k = p.attitudes
+    truth = p.csm_gimbals + rng.uniform(-0.5, 0.5, (m, k, 3)) * CDU_COUNT
+    offset = rng.uniform(-p.lm_platform_offset, p.lm_platform_offset, (m, 3))
+    mis = rng.standard_normal((m, 3)) * p.misalignment_sigma
+    flex = rng.standard_normal((m, k, 3)) * p.flex_sigma if p.flex_sigma > 0 else None
+    index_err = (
+        rng.standard_normal(m) * p.docking_index_sigma if p.docking_index_sigma > 0 else None
+    )
+    noise_csm = noise_lm = None
+    if p.noise != "cdu" and float(p.noise) > 0:
+        noise_csm = rng.normal(0.0, float(p.noise), (m, k, 3))
+        noise_lm = rng.normal(0.0, float(p.noise), (m, k, 3))
+    return Draws(truth, offset, mis, flex, index_err, noise_csm, noise_lm)
+
+
+@dataclass(frozen=True)
+class Readings:
+    """A chunk's simulated readings, component-major ``(3, k, m)``, the true LM platform
+    ``(3, 3, m)`` and the docking index as read ``(m,)``."""
+
+    csm: FloatArray
+    lm: FloatArray
+    refsmmat_lm: FloatArray
+    index_read: FloatArray
+
+
+def simulate(p: DispersionProblem, d: Draws) -> Readings:
+    """The readings of drawn cases: :func:`solver.simulate.simulate_docked` with
+    REFSMMAT_CSM = I (only relative orientations count), written component-major with the
+    building blocks of the study's pipeline (:mod:`solver._pipeline`, tested against the
+    plain simulator; ``tests/test_dispersion.py`` checks this against it too)."""
+    m, k = d.truth.shape[0], p.attitudes
+    truth = np.ascontiguousarray(d.truth.transpose(2, 1, 0))  # (3, k, m)
+    csm_att = [smnb_from_trig(*sin_cos(truth[:, j])) for j in range(k)]  # B = SMNB with R = I
+    dock = _pipeline.docking_matrices(
+        np.ascontiguousarray(d.misalignment.T), np.full(m, float(p.docking_index))
+    )
+    lm_att = [_c.times(dock, b) for b in csm_att]
+    if d.flex is not None:  # LM NB turned further by the flex: Rot(flex)^T B
+        for j in range(k):
+            turn = _pipeline.rotation_matrices(np.ascontiguousarray(d.flex[:, j].T))
+            lm_att[j] = _c.transpose_times(turn, lm_att[j])
+    r_lm = _pipeline.rotation_matrices(np.ascontiguousarray(d.offset.T))
+    eye = np.broadcast_to(np.eye(3)[..., None], (3, 3, m))
+    pairs = [(b, eye) for b in csm_att] + [(b, r_lm) for b in lm_att]
+    noise = None
+    if d.noise_csm is not None and d.noise_lm is not None:
+        noise = np.concatenate([d.noise_csm.transpose(2, 1, 0), d.noise_lm.transpose(2, 1, 0)], 1)
+    g = _pipeline.read_gimbals(pairs, noise, quantize=p.noise == "cdu")
+    index = np.full(m, float(p.docking_index))
+    if d.index_error is not None:
+        index = index + d.index_error
+    return Readings(g[:, :k], g[:, k:], r_lm, index)
+
+
+def solve(method: Method, p: DispersionProblem, r: Readings) -> tuple[FloatArray, IntArray]:
+    """The method's kernel on the readings, as its public function runs it: torquing angles
+    ``(3, m)`` and the reason bits ``(m,)`` of the cases it refuses."""
+    csm = r.csm.transpose(2, 1, 0)  # batch-first views (m, k, 3)
+    lm = r.lm.transpose(2, 1, 0)
+    if method is Method.MODE1 or method is Method.MODE2:
+        mode = 1 if method is Method.MODE1 else 2
+        res = eigen.kernel(
+            csm, lm, None, mode=mode, x_axis_attitude=p.x_axis_attitude, reading_error=CDU_COUNT / 2
+        )
+        reason = np.where(res["nonfinite"], int(Reason.NONFINITE_INPUT), res["reason"])
+        return res["torquing"], reason.astype(np.int64)
+    if method is Method.LSQ:
+        xa = () if p.attitudes >= 3 else (p.x_axis_attitude,)
+        res = least_squares.kernel(csm, lm, None, x_axes=xa, err=CDU_COUNT / 2)
+        batch_first = {key: np.moveaxis(v, -1, 0) for key, v in res.items()}
+        return res["torquing"], least_squares.refusals(batch_first)
+    res = transfer.kernel(r.csm[None, :, 0], r.lm[None, :, 0], r.index_read[None, None], None)
+    return res["torquing"], res["reason"]
+
+
+def _refusals(reason: npt.NDArray[np.int64]) -> dict[str, int]:
+    """Refused cases by their reasons (a case refused for two counts once, under both names
+    joined by ``+``)."""
+    codes, counts = np.unique(reason[reason != 0], return_counts=True)
+    return {"+".join(reason_names(int(c))): int(n) for c, n in zip(codes, counts, strict=True)}
+
+
+@dataclass(frozen=True)
+class BlockTallies:
+    """What a block sends back: its index and one tally per method, in the problem's order."""
+
+    index: int
+    tallies: tuple[Tally, ...]
+
+
+def block_seed(seed: int, index: int) -> np.random.SeedSequence:
+    """Block ``index``'s seed: ``SeedSequence(seed).spawn(...)[index]``, without the others."""
+    return np.random.SeedSequence(seed, spawn_key=(index,))
+
+
+def run_block(problem: DispersionProblem, seed: int, index: int, n: int) -> BlockTallies:
+    """Block ``index`` of a study (``n`` cases): draw, simulate, solve, tally; in a worker."""
+    keep_freed_memory()
+    rng = np.random.default_rng(block_seed(seed, index))
+    methods = problem.chosen_methods()
+    thresholds = tuple(t / ARCSEC for t in problem.thresholds)
+    tallies = tuple(Tally(thresholds) for _ in methods)
+    eye = np.broadcast_to(np.eye(3)[..., None], (3, 3, CHUNK))
+    size = max(1, min(CHUNK, least_squares.CHUNK_ATTITUDES // problem.attitudes))
+    with np.errstate(all="ignore"):
+        for lo, hi in chunks(n, size):
+            readings = simulate(problem, draw(problem, rng, hi - lo))
+            for tally, method in zip(tallies, methods, strict=True):
+                torquing, reason = solve(method, problem, readings)
+                err = _pipeline._residual(
+                    torquing, readings.refsmmat_lm, eye[..., : hi - lo], reason != 0
+                )
+                tally.add(err)
+                tally.refuse(_refusals(reason))
+    return BlockTallies(index, tallies)
+
+
+# --- the prediction at the nominal case ------------------------------------------------------
+
+
+def nominal_lm_gimbals(problem: DispersionProblem) -> FloatArray:
+    """The LM readings ``(k, 3)`` of the nominal case: no misalignment, flex or offset, exact
+    readings."""
+    r = simulate_docked(
+        smnb(problem.csm_gimbals),
+        refsmmat_csm=np.eye(3),
+        refsmmat_lm=np.eye(3),
+        docking_index=problem.docking_index,
+    )
+    return r.lm_gimbals
+
+
+def predicted(problem: DispersionProblem, method: Method) -> float | None:
+    """The method's predicted 1-sigma platform error (radians) at the nominal case, from the
+    reading noise (and for the conventional transfer the misalignment, the flex at attitude 1
+    and the index's reading error too); None where the solver refuses the nominal geometry.
+
+    The conventional transfer's error is its reading errors' (``sigma sqrt(6)``, as in
+    :func:`solver.study.conventional_row`) and every turn of the LM NB it assumes away, in
+    quadrature."""
+    csm, lm = problem.csm_gimbals, nominal_lm_gimbals(problem)
+    try:
+        if method is Method.MODE1:
+            return float(predicted_docked_error(csm, lm, mode=1, noise=problem.noise).total)
+        if method is Method.MODE2:
+            pe = predicted_docked_error(
+                csm, lm, mode=2, x_axis_attitude=problem.x_axis_attitude, noise=problem.noise
+            )
+            return float(pe.total)
+        if method is Method.LSQ:
+            xa = () if problem.attitudes >= 3 else (problem.x_axis_attitude,)
+            sol = docked_least_squares(csm, lm, x_axis_attitudes=xa, noise=problem.noise)
+            return float(sol.predicted_error)
+    except DegenerateGeometryError:
+        return None
+    sigma = CDU_SIGMA if problem.noise == "cdu" else float(problem.noise)
+    assumed = (
+        float(np.sum(problem.misalignment_sigma**2))
+        + 3.0 * problem.flex_sigma**2
+        + problem.docking_index_sigma**2
+    )
+    return math.sqrt(6.0 * sigma * sigma + assumed)
+
+
+# --- the study --------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Exceedance:
+    threshold: float
+    """Radians."""
+    p: float
+    ci95: tuple[float, float]
+    """Wilson score interval."""
+
+
+@dataclass(frozen=True)
+class MethodDispersion:
+    """One method's residual platform error over the cases it solved (radians), read from
+    its tally, and its refusals."""
+
+    method: Method
+    solved: int
+    rms: float
+    mean: float
+    percentiles: tuple[tuple[str, float], ...]
+    max: float
+    exceed: tuple[Exceedance, ...]
+    predicted: float | None
+    refused: tuple[tuple[str, int], ...]
+    tally: Tally
+
+
+@dataclass(frozen=True)
+class Dispersion:
+    """A study's result: the cases, the seed and each method's dispersion."""
+
+    problem: DispersionProblem
+    cases: int
+    seed: int
+    methods: tuple[MethodDispersion, ...]
+
+
+def _method_result(problem: DispersionProblem, method: Method, t: Tally) -> MethodDispersion:
+    exceed = tuple(
+        Exceedance(
+            thr,
+            over / t.n if t.n else math.nan,
+            wilson(over, t.n),
+        )
+        for thr, over in zip(problem.thresholds, t.over, strict=True)
+    )
+    return MethodDispersion(
+        method=method,
+        solved=t.n,
+        rms=t.rms() * ARCSEC,
+        mean=t.mean() * ARCSEC,
+        percentiles=tuple((name, t.percentile(q) * ARCSEC) for name, q in PERCENTILES),
+        max=t.max * ARCSEC,
+        exceed=exceed,
+        predicted=predicted(problem, method),
+        refused=tuple(sorted(t.refused.items())),
+        tally=t,
+    )
+
+
+def block_sizes(cases: int) -> list[int]:
+    """The cases of each block (only its length and last entry vary with ``cases``)."""
+    full, rest = divmod(cases, BLOCK)
+    return [BLOCK] * full + ([rest] if rest else [])
+
+
+def check_problem(problem: object) -> DispersionProblem:
+    """``problem`` if it is a :class:`DispersionProblem` the study can run; ValueError
+    saying what is wrong otherwise."""
+    if not isinstance(problem, DispersionProblem):
+        raise ValueError(f"Expected a DispersionProblem, got {type(problem).__name__}")
+    g = np.asarray(problem.csm_gimbals, dtype=np.float64)
+    if g.ndim != 2 or g.shape[1] != 3 or not 1 <= g.shape[0] <= MAX_K:
+        raise ValueError(
+            f"Expected `csm_gimbals` to be 1 to {MAX_K} attitudes (IGA, MGA, OGA), "
+            f"got shape {g.shape}"
+        )
+    if not np.isfinite(g).all() or np.abs(g).max() > 1e6:
+        raise ValueError("Expected `csm_gimbals` to be finite angles, got a NaN, inf or huge one")
+    for m in problem.methods:
+        if not isinstance(m, Method):
+            raise ValueError(f"Expected `methods` to be solver.Method members, got {m!r}")
+        if not m.fits(problem.attitudes):
+            raise ValueError(f"Method {m.value} does not fit {problem.attitudes} attitude(s)")
+    if len(set(problem.methods)) != len(problem.methods):
+        raise ValueError("Expected each method in `methods` at most once")
+    if not problem.chosen_methods():
+        raise ValueError(f"No method fits {problem.attitudes} attitude(s)")
+    if problem.x_axis_attitude not in (1, 2) or isinstance(problem.x_axis_attitude, bool):
+        raise ValueError(
+            f"Expected `x_axis_attitude` to be 1 or 2, got {problem.x_axis_attitude!r}"
+        )
+    mis = np.asarray(problem.misalignment_sigma, dtype=np.float64)
+    if mis.shape != (3,) or not (np.isfinite(mis).all() and (mis >= 0).all()):
+        raise ValueError("Expected `misalignment_sigma` to be 3 finite sigmas >= 0")
+    ranges = {
+        "misalignment_sigma": (float(mis.max()), 10 * DEG),
+        "lm_platform_offset": (problem.lm_platform_offset, 180 * DEG),
+        "flex_sigma": (problem.flex_sigma, 10 * DEG),
+        "docking_index_sigma": (problem.docking_index_sigma, 10 * DEG),
+    }
+    for name, (value, top) in ranges.items():
+        if not (isinstance(value, float | int) and 0 <= value <= top):
+            raise ValueError(f"Expected `{name}` from 0 to {top / DEG:g} deg, got {value!r}")
+    if not (math.isfinite(problem.docking_index) and abs(problem.docking_index) <= 2 * math.pi):
+        raise ValueError(
+            f"Expected `docking_index` within +-360 deg, got {problem.docking_index!r}"
+        )
+    if problem.noise != "cdu":
+        noise_sigma(problem.noise)  # its own ValueError
+    for t in problem.thresholds:
+        if not (isinstance(t, float | int) and 0 < t < math.pi):
+            raise ValueError(f"Expected each threshold in (0, 180) deg, got {t!r}")
+    return problem
+
+
+def dispersion(
+    problem: DispersionProblem,
+    *,
+    cases: int,
+    seed: int = 1969,
+    executor: Executor | None = None,
+    in_flight: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> Dispersion:
+    """Run a dispersion study of ``cases`` cases (see the module's docstring).
+
+    ``executor``: any :class:`concurrent.futures.Executor` to run the blocks on, for example
+    ``distributed.Client(address).get_executor()``; the function and its arguments must
+    pickle, and the workers import :mod:`solver`.  Default: one thread per core, or one
+    worker process per core from :data:`PROCESS_CASES` cases on.  ``in_flight``: blocks
+    submitted and not yet merged (default 4 per core, at least 16; give a cluster about
+    twice its worker threads).  ``progress(done, cases)`` is called after each block merged.
+    The result is the same whatever runs the blocks.
+    """
+    problem = check_problem(problem)
+    if isinstance(cases, bool) or not isinstance(cases, int) or cases < 1:
+        raise ValueError(f"Expected `cases` to be a whole number >= 1, got {cases!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
+        raise ValueError(f"Expected `seed` to be a whole number from 0 to 2**64 - 1, got {seed!r}")
+    methods = problem.chosen_methods()
+    thresholds = tuple(t / ARCSEC for t in problem.thresholds)
+    totals = [Tally(thresholds) for _ in methods]
+    sizes = block_sizes(cases)
+    own: Executor | None = None
+    if executor is None:
+        w = workers()
+        if cases >= PROCESS_CASES and w > 1:
+            own = ProcessPool(w)
+        else:
+            own = ThreadPoolExecutor(max_workers=w, thread_name_prefix="dispersion")
+        executor = own
+    depth = in_flight or max(16, 4 * workers())
+    pending: deque[Future[BlockTallies]] = deque()
+    done = 0
+
+    def merge(fut: Future[BlockTallies]) -> None:
+        nonlocal done
+        block = fut.result()
+        for total, t in zip(totals, block.tallies, strict=True):
+            total.merge(t)
+        done += sizes[block.index]
+        if progress is not None:
+            progress(done, cases)
+
+    finished = False
+    try:
+        for i, n in enumerate(sizes):
+            if len(pending) >= depth:
+                merge(pending.popleft())  # in block order: the float sums round alike
+            pending.append(executor.submit(run_block, problem, seed, i, n))
+        while pending:
+            merge(pending.popleft())
+        finished = True
+    finally:
+        for f in pending:
+            f.cancel()
+        if own is not None:
+            own.shutdown(wait=finished, cancel_futures=True)
+    return Dispersion(
+        problem,
+        cases,
+        seed,
+        tuple(_method_result(problem, m, t) for m, t in zip(methods, totals, strict=True)),
+    )
+
+
+def _arcsec(x: float | None) -> float | None:
+    return None if x is None or math.isnan(x) else x / ARCSEC
+
+
+def to_json(result: Dispersion) -> dict[str, Any]:
+    """The documented JSON form of a study (arcsec)."""
+    methods: dict[str, Any] = {}
+    for m in result.methods:
+        out: dict[str, Any] = {
+            "solved": m.solved,
+            "rms_arcsec": _arcsec(m.rms),
+            "mean_arcsec": _arcsec(m.mean),
+            **{name: _arcsec(v) for name, v in m.percentiles},
+            "max_arcsec": _arcsec(m.max) if m.solved else None,
+            "exceed": [
+                {
+                    "threshold_arcsec": e.threshold / ARCSEC,
+                    "p": None if math.isnan(e.p) else e.p,
+                    "ci95": list(e.ci95),
+                }
+                for e in m.exceed
+            ],
+            "predicted_arcsec": _arcsec(m.predicted),
+            "refused": dict(m.refused),
+        }
+        methods[m.method.value] = out
+    return {"cases": result.cases, "seed": result.seed, "methods": methods}
