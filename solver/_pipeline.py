@@ -267,7 +267,7 @@ def _noise_cm(csm: FloatArray | None, lm: FloatArray | None, lo: int, hi: int) -
     return np.concatenate([csm[lo:hi].transpose(2, 1, 0), lm[lo:hi].transpose(2, 1, 0)], axis=1)
 
 
-def _residual(
+def residual(
     torquing: FloatArray, r_lm: FloatArray, r_des: FloatArray, refused: npt.NDArray[np.bool_]
 ) -> FloatArray:
     """Angle (arcsec) between the torqued LM platform ``Q3(x) Q2(z) Q1(y) REFSMMAT_LM`` and the
@@ -344,7 +344,7 @@ def docked_chunk(
         reading_error=CDU_COUNT / 2,
     )
     refused = (res["reason"] != 0) | res["nonfinite"]
-    return _residual(res["torquing"], r_lm, r_csm, refused), g
+    return residual(res["torquing"], r_lm, r_csm, refused), g
 
 
 @dataclass
@@ -393,7 +393,7 @@ def conventional_chunk(
     noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
     g = read_gimbals(pairs, noise, quantize)
     res = transfer.kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
-    return _residual(res["torquing"], r_lm, r_csm, res["reason"] != 0), None
+    return residual(res["torquing"], r_lm, r_csm, res["reason"] != 0), None
 
 
 # --- the predicted error on a chunk ---------------------------------------------------------

@@ -27,13 +27,34 @@ import numpy as np
 import numpy.typing as npt
 
 from . import __version__
+from .cli_base import (
+    EXIT_DEGENERATE,
+    EXIT_INPUT,
+    EXIT_INTERNAL,
+    EXIT_INTERRUPTED,
+    EXIT_OUTPUT,
+    EXIT_TERMINATED,
+    EXIT_USAGE,
+    LINE_CHARS,
+    MAX_CASES,
+    MAX_INPUT_BYTES,
+    MAX_SIGMA_ARCSEC,
+    MIN_SIGMA_ARCSEC,
+    PROG,
+    CliError,
+)
+from .cli_base import bar_open as _bar_open
+from .cli_base import check_writable as _check_writable
+from .cli_base import plot_path as _plot_path
+from .cli_base import positive_int as _positive_int
+from .cli_base import read_input as _read
+from .cli_base import seed as _seed
 from .errors import DegenerateGeometryError
 from .jsonio import (
     GimbalOrder,
     clip,
     docked_output,
     in_json_words,
-    loads,
     lsq_output,
     plan_output,
     read_docked,
@@ -50,25 +71,6 @@ from .planner import ManeuverPlan, PlanMode
 from .problems import DockedProblem, LeastSquaresProblem, compare_conventional
 from .transfer import transfer_torquing_angles
 from .units import ARCSEC, DEG
-
-EXIT_INPUT = 1
-EXIT_USAGE = 2
-EXIT_DEGENERATE = 3
-EXIT_INTERNAL = 70
-EXIT_OUTPUT = 74  # EX_IOERR of sysexits.h, as 70 is EX_SOFTWARE
-EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report a Ctrl-C
-EXIT_TERMINATED = 143  # 128 + SIGTERM
-PROG = "imu-solve"
-MAX_INPUT_BYTES = 10 * 1024 * 1024
-"""Largest input FILE read (10 MiB; the forms take a few hundred bytes)."""
-LINE_CHARS = 300
-"""Longest error line written to stderr, prefix included."""
-MAX_CASES = 1_000_000_000
-"""Most --cases: memory is flat, but 10^9 cases take about twenty minutes on two cores."""
-MIN_SIGMA_ARCSEC = 1e-6
-MAX_SIGMA_ARCSEC = 3600.0
-"""Range of --noise gauss:SIGMA_ARCSEC: beyond a degree a reading is not merely noisy, and
-below a micro-arcsecond the noise is lost in float64 rounding of the angles."""
 
 
 class Terminated(BaseException):
@@ -93,14 +95,6 @@ def _sigterm_raises() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
-class CliError(Exception):
-    """An error to print as one line, with its exit status."""
-
-    def __init__(self, message: str, status: int) -> None:
-        super().__init__(message)
-        self.status = status
-
-
 class _Parser(argparse.ArgumentParser):
     """argparse that reports a usage error as one line instead of the usage text."""
 
@@ -120,50 +114,6 @@ class _Parser(argparse.ArgumentParser):
         except (OSError, ValueError) as exc:
             _silence_stdout()
             raise CliError(f"cannot write to stdout: {_reason(exc)}", EXIT_OUTPUT) from None
-
-
-def _read(path: str) -> Any:
-    """The decoded JSON document at ``path`` (``-`` for stdin), at most MAX_INPUT_BYTES.
-
-    Reads MAX_INPUT_BYTES + 1 bytes at most, so /dev/zero or a huge file costs
-    10 MiB of memory and is then refused, rather than read until memory runs out.
-    """
-    name = "stdin" if path == "-" else clip(path, 80)
-    try:
-        if path == "-":
-            if sys.stdin is None:  # started with stdin closed (<&-)
-                raise CliError("cannot read stdin: it is closed", EXIT_INPUT)
-            stream = getattr(sys.stdin, "buffer", None)
-            data = (
-                stream.read(MAX_INPUT_BYTES + 1)
-                if stream is not None
-                else sys.stdin.read(MAX_INPUT_BYTES + 1).encode("utf-8", "surrogatepass")
-            )
-        else:
-            with open(path, "rb") as f:
-                data = f.read(MAX_INPUT_BYTES + 1)
-    except OSError as exc:
-        raise CliError(f"cannot read {name}: {exc.strerror or exc}", EXIT_INPUT) from None
-    except ValueError as exc:  # a closed or odd stdin object, an embedded NUL in the path
-        raise CliError(f"cannot read {name}: {exc}", EXIT_INPUT) from None
-    if len(data) > MAX_INPUT_BYTES:
-        raise CliError(
-            f"cannot read {name}: it is larger than the input limit of "
-            f"{MAX_INPUT_BYTES // 2**20} MiB ({MAX_INPUT_BYTES} bytes)",
-            EXIT_INPUT,
-        )
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError:
-        raise CliError(f"cannot read {name}: it is not UTF-8 text", EXIT_INPUT) from None
-    try:
-        return loads(text)
-    except json.JSONDecodeError as exc:
-        raise CliError(f"{name} is not valid JSON: {exc}", EXIT_INPUT) from None
-    except ValueError as exc:
-        raise CliError(f"{name}: {exc}", EXIT_INPUT) from None
-    except RecursionError:  # loads refuses deep nesting first; this is a last guard
-        raise CliError(f"{name}: the JSON is nested too deeply", EXIT_INPUT) from None
 
 
 def _signed(x: float) -> str:
@@ -451,71 +401,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--seed", type=_seed, default=1969, help="random seed, 0 to 2**64 - 1 (default 1969)"
     )
     acc.add_argument("--json", action="store_true", help="print the table as JSON")
+    from . import cli_dispersion
+
+    cli_dispersion.add_parser(sub)
     return parser
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a whole number of cases, got {text!r}"
-        ) from None
-    if not 1 <= value <= MAX_CASES:
-        raise argparse.ArgumentTypeError(
-            f"expected 1 to {MAX_CASES:,} cases, got {clip(str(value))}"
-        )
-    return value
-
-
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a whole number from 0 to 2**64 - 1, got {clip(repr(text))}"
-        ) from None
-    if not 0 <= value < 2**64:
-        raise argparse.ArgumentTypeError(
-            f"expected a whole number from 0 to 2**64 - 1, got {clip(str(value))}"
-        )
-    return value
-
-
-def _plot_path(text: str) -> str:
-    """The --plot FILE: written as given, so its extension must name a format we write
-    (matplotlib would append .png to a name without one, and refuse .txt late, after
-    the whole study ran)."""
-    from .study import PLOT_FORMATS
-
-    if os.path.splitext(text)[1].lower().removeprefix(".") not in PLOT_FORMATS:
-        raise argparse.ArgumentTypeError(
-            f"expected a file name ending in .{', .'.join(PLOT_FORMATS)}, got {clip(repr(text))}"
-        )
-    return text
-
-
-def _check_writable(path: str) -> None:
-    """Refuse a --plot FILE that cannot be written, before the study runs for minutes, by
-    creating it (``os.access`` passes paths that cannot be written, such as /proc/x.png).
-    A file that was not there is removed again; one that was is left for the plot to
-    overwrite."""
-    if os.path.isdir(path):
-        raise CliError(
-            f"argument --plot: cannot write {clip(path, 80)}: it is a directory", EXIT_USAGE
-        )
-    existed = os.path.lexists(path)
-    try:
-        with open(path, "ab"):
-            pass
-    except (OSError, ValueError) as exc:
-        reason = getattr(exc, "strerror", None) or str(exc)
-        raise CliError(
-            f"argument --plot: cannot write {clip(path, 80)}: {clip(reason, 100)}", EXIT_USAGE
-        ) from None
-    if not existed:
-        with contextlib.suppress(OSError):
-            os.remove(path)
 
 
 def _progress(done: int, total: int, what: str) -> None:
@@ -526,10 +415,6 @@ def _progress(done: int, total: int, what: str) -> None:
     sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {what:<45s}{end}")
     sys.stderr.flush()
     _bar_open[0] = done != total
-
-
-_bar_open = [False]
-"""Whether the progress bar's line is unfinished (an interrupt's line then starts anew)."""
 
 
 def _accuracy(args: argparse.Namespace) -> str:
@@ -577,6 +462,10 @@ def run(argv: Sequence[str] | None = None) -> str:
     args = build_parser().parse_args(argv)
     if args.command == "accuracy":
         return _accuracy(args)
+    if args.command == "dispersion":
+        from . import cli_dispersion
+
+        return cli_dispersion.run(args)
     doc = _read(args.file)
     solve = COMMANDS[args.command][0]
     try:

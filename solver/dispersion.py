@@ -201,7 +201,7 @@ def run_block(problem: DispersionProblem, seed: int, index: int, n: int) -> Bloc
             readings = simulate(problem, draw(problem, rng, hi - lo))
             for tally, method in zip(tallies, methods, strict=True):
                 torquing, reason = solve(method, problem, readings)
-                err = _pipeline._residual(
+                err = _pipeline.residual(
                     torquing, readings.refsmmat_lm, eye[..., : hi - lo], reason != 0
                 )
                 tally.add(err)

@@ -129,7 +129,7 @@ def test_each_method_solves_as_its_public_function(kw):
 
     for method in p.chosen_methods():
         torquing, reason = solve(method, p, fast)
-        mine = _pipeline._residual(torquing, fast.refsmmat_lm, eye, reason != 0)
+        mine = _pipeline.residual(torquing, fast.refsmmat_lm, eye, reason != 0)
         theirs, why = plain_errors(p, d, method)
         assert np.array_equal(reason, why), method
         ok = np.isfinite(theirs)

@@ -19,14 +19,16 @@ ROOT = Path(__file__).resolve().parents[1]
 SOLVER = ROOT / "solver"
 
 LAYERS: list[set[str]] = [
-    {"units", "errors", "flags", "rotations", "checks", "_workers"},
+    {"units", "errors", "flags", "rotations", "checks", "_workers", "tally"},
     {"_components", "gimbals", "policy", "_batch"},
     {"frames", "_cases", "platform"},
     {"tangents"},
     {"eigen", "stars", "transfer", "least_squares", "accuracy", "simulate"},
     {"planner", "_pipeline"},
     {"study", "problems"},
-    {"jsonio"},
+    {"jsonio", "dispersion"},
+    {"cli_base", "dispersion_plot"},
+    {"cli_dispersion"},
     {"cli"},
     {"__init__", "__main__"},
 ]

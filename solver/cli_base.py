@@ -1,0 +1,152 @@
+"""What every ``imu-solve`` command shares: the exit statuses, the one-line error, the input
+reader and the option types (:mod:`solver.cli` and :mod:`solver.cli_dispersion` use them)."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import os
+import sys
+from typing import Any
+
+from .jsonio import clip, loads
+
+EXIT_INPUT = 1
+EXIT_USAGE = 2
+EXIT_DEGENERATE = 3
+EXIT_INTERNAL = 70
+EXIT_OUTPUT = 74  # EX_IOERR of sysexits.h, as 70 is EX_SOFTWARE
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report a Ctrl-C
+EXIT_TERMINATED = 143  # 128 + SIGTERM
+PROG = "imu-solve"
+MAX_INPUT_BYTES = 10 * 1024 * 1024
+"""Largest input FILE read (10 MiB; the forms take a few hundred bytes)."""
+LINE_CHARS = 300
+"""Longest error line written to stderr, prefix included."""
+MAX_CASES = 1_000_000_000
+"""Most --cases: memory is flat, but 10^9 cases take about twenty minutes on two cores."""
+MIN_SIGMA_ARCSEC = 1e-6
+MAX_SIGMA_ARCSEC = 3600.0
+"""Range of --noise gauss:SIGMA_ARCSEC: beyond a degree a reading is not merely noisy, and
+below a micro-arcsecond the noise is lost in float64 rounding of the angles."""
+
+
+class CliError(Exception):
+    """An error to print as one line, with its exit status."""
+
+    def __init__(self, message: str, status: int) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+def read_input(path: str) -> Any:
+    """The decoded JSON document at ``path`` (``-`` for stdin), at most MAX_INPUT_BYTES.
+
+    Reads MAX_INPUT_BYTES + 1 bytes at most, so /dev/zero or a huge file costs
+    10 MiB of memory and is then refused, rather than read until memory runs out.
+    """
+    name = "stdin" if path == "-" else clip(path, 80)
+    try:
+        if path == "-":
+            if sys.stdin is None:  # started with stdin closed (<&-)
+                raise CliError("cannot read stdin: it is closed", EXIT_INPUT)
+            stream = getattr(sys.stdin, "buffer", None)
+            data = (
+                stream.read(MAX_INPUT_BYTES + 1)
+                if stream is not None
+                else sys.stdin.read(MAX_INPUT_BYTES + 1).encode("utf-8", "surrogatepass")
+            )
+        else:
+            with open(path, "rb") as f:
+                data = f.read(MAX_INPUT_BYTES + 1)
+    except OSError as exc:
+        raise CliError(f"cannot read {name}: {exc.strerror or exc}", EXIT_INPUT) from None
+    except ValueError as exc:  # a closed or odd stdin object, an embedded NUL in the path
+        raise CliError(f"cannot read {name}: {exc}", EXIT_INPUT) from None
+    if len(data) > MAX_INPUT_BYTES:
+        raise CliError(
+            f"cannot read {name}: it is larger than the input limit of "
+            f"{MAX_INPUT_BYTES // 2**20} MiB ({MAX_INPUT_BYTES} bytes)",
+            EXIT_INPUT,
+        )
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError:
+        raise CliError(f"cannot read {name}: it is not UTF-8 text", EXIT_INPUT) from None
+    try:
+        return loads(text)
+    except json.JSONDecodeError as exc:
+        raise CliError(f"{name} is not valid JSON: {exc}", EXIT_INPUT) from None
+    except ValueError as exc:
+        raise CliError(f"{name}: {exc}", EXIT_INPUT) from None
+    except RecursionError:  # loads refuses deep nesting first; this is a last guard
+        raise CliError(f"{name}: the JSON is nested too deeply", EXIT_INPUT) from None
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number of cases, got {text!r}"
+        ) from None
+    if not 1 <= value <= MAX_CASES:
+        raise argparse.ArgumentTypeError(
+            f"expected 1 to {MAX_CASES:,} cases, got {clip(str(value))}"
+        )
+    return value
+
+
+def seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number from 0 to 2**64 - 1, got {clip(repr(text))}"
+        ) from None
+    if not 0 <= value < 2**64:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number from 0 to 2**64 - 1, got {clip(str(value))}"
+        )
+    return value
+
+
+def plot_path(text: str) -> str:
+    """The --plot FILE: written as given, so its extension must name a format we write
+    (matplotlib would append .png to a name without one, and refuse .txt late, after
+    the whole study ran)."""
+    from .study import PLOT_FORMATS
+
+    if os.path.splitext(text)[1].lower().removeprefix(".") not in PLOT_FORMATS:
+        raise argparse.ArgumentTypeError(
+            f"expected a file name ending in .{', .'.join(PLOT_FORMATS)}, got {clip(repr(text))}"
+        )
+    return text
+
+
+def check_writable(path: str) -> None:
+    """Refuse a --plot FILE that cannot be written, before the study runs for minutes, by
+    creating it (``os.access`` passes paths that cannot be written, such as /proc/x.png).
+    A file that was not there is removed again; one that was is left for the plot to
+    overwrite."""
+    if os.path.isdir(path):
+        raise CliError(
+            f"argument --plot: cannot write {clip(path, 80)}: it is a directory", EXIT_USAGE
+        )
+    existed = os.path.lexists(path)
+    try:
+        with open(path, "ab"):
+            pass
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise CliError(
+            f"argument --plot: cannot write {clip(path, 80)}: {clip(reason, 100)}", EXIT_USAGE
+        ) from None
+    if not existed:
+        with contextlib.suppress(OSError):
+            os.remove(path)
+
+
+bar_open = [False]
+"""Whether the progress bar's line is unfinished (an interrupt's line then starts anew)."""
