@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from solver import cli, study
+from solver import cli, cli_base, study
 from solver.jsonio import MAX_DEPTH, clip, loads, nesting_depth
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -225,7 +225,7 @@ def test_largest_float64_integers_are_read_and_the_next_refused():
 def test_input_size_limit_is_exact(capsys, tmp_path, monkeypatch):
     body = json.dumps(TRANSFER)
     limit = 4096  # the same code as the 10 MiB default, without writing 10 MiB
-    monkeypatch.setattr(cli, "MAX_INPUT_BYTES", limit)
+    monkeypatch.setattr(cli_base, "MAX_INPUT_BYTES", limit)
     p = tmp_path / "pad.json"
     p.write_text(body + " " * (limit - len(body)))
     assert cli.main(["transfer", str(p), "--json"]) == 0
@@ -238,7 +238,7 @@ def test_input_size_limit_is_exact(capsys, tmp_path, monkeypatch):
 def test_stdin_size_limit_and_closed_stdin_in_process(capsys, monkeypatch):
     import io
 
-    monkeypatch.setattr(cli, "MAX_INPUT_BYTES", 100)
+    monkeypatch.setattr(cli_base, "MAX_INPUT_BYTES", 100)
     monkeypatch.setattr(sys, "stdin", io.StringIO(json.dumps(TRANSFER) + " " * 100))
     status, line = run(capsys, "transfer", "-")
     assert status == 1 and line.startswith("imu-solve: error: cannot read stdin: it is larger")
