@@ -9,10 +9,12 @@ an optional extra: without it the option is refused with the line that installs 
 from __future__ import annotations
 
 import argparse
+import atexit
 import contextlib
 import json
 import logging
 import math
+import os
 import re
 import sys
 import time
@@ -106,6 +108,11 @@ def _progress() -> Callable[[int, int], None]:
     return show
 
 
+QUIET_LOGGERS = ("distributed", "asyncio", "tornado")
+"""Loggers of Dask's machinery: an interrupt while a cluster starts or stops makes them write
+tracebacks of its half-started tasks, and the CLI's contract is one line on stderr."""
+
+
 @contextlib.contextmanager
 def cluster_executor(address: str) -> Iterator[tuple[Executor, int]]:
     """A Dask client's executor for ``address`` and the blocks to keep in flight (two per
@@ -115,32 +122,56 @@ def cluster_executor(address: str) -> Iterator[tuple[Executor, int]]:
         import distributed
     except ImportError:
         raise base.CliError(INSTALL, base.EXIT_USAGE) from None
+    loggers = [logging.getLogger(name) for name in QUIET_LOGGERS]
+    was = [lg.disabled for lg in loggers]
+    for lg in loggers:
+        lg.disabled = True
     cluster = None
-    local = _LOCAL.match(address)
+    clean = False
     try:
-        if local:
-            cluster = distributed.LocalCluster(
-                n_workers=int(local.group(1)),
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=None,
-                silence_logs=logging.CRITICAL,
-            )
-            client = distributed.Client(cluster)
-        else:
-            client = distributed.Client(address, timeout=CONNECT_SECONDS)
-    except OSError as exc:
-        if cluster is not None:
-            cluster.close()
-        raise base.CliError(
-            f"cannot reach the Dask scheduler at {clip(address, 80)}: {clip(str(exc), 120)}",
-            base.EXIT_USAGE,
-        ) from None
-    threads = max(1, sum(client.nthreads().values()))
-    try:
-        yield client.get_executor(), max(8, 2 * threads)
+        local = _LOCAL.match(address)
+        try:
+            if local:
+                cluster = distributed.LocalCluster(
+                    n_workers=int(local.group(1)),
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    silence_logs=logging.CRITICAL,
+                )
+                client = distributed.Client(cluster)
+            else:
+                client = distributed.Client(address, timeout=CONNECT_SECONDS)
+        except OSError as exc:
+            raise base.CliError(
+                f"cannot reach the Dask scheduler at {clip(address, 80)}: {clip(str(exc), 120)}",
+                base.EXIT_USAGE,
+            ) from None
+        try:
+            threads = max(1, sum(client.nthreads().values()))
+            yield client.get_executor(), max(8, 2 * threads)
+        finally:
+            _close(client, cluster)
+            cluster = None
+        clean = True
     finally:
-        _close(client, cluster)
+        if cluster is not None:
+            _close(None, cluster)
+        if clean:
+            for lg, w in zip(loggers, was, strict=True):
+                lg.disabled = w
+        else:
+            # After an interrupt, Dask's own exit hook closes a cluster that was still starting
+            # and prints its traceback; the CLI will have said its one line by then.  (atexit
+            # runs the last registered first: this before Dask's.)
+            atexit.register(_silence_stderr)
+
+
+def _silence_stderr() -> None:
+    with contextlib.suppress(OSError, ValueError):
+        fd = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(fd, 2)
+        os.close(fd)
 
 
 def _close(client: Any, cluster: Any) -> None:
@@ -153,10 +184,10 @@ def _close(client: Any, cluster: Any) -> None:
             pid = getattr(proc, "pid", None)
             if pid is not None:
                 pids.append(pid)
-    with contextlib.suppress(Exception):
-        client.close(timeout=2)
+    if client is not None:
+        with contextlib.suppress(Exception):
+            client.close(timeout=2)
     if cluster is not None:
-        import os
         import signal
 
         for pid in pids:

@@ -8,6 +8,7 @@ import os
 import pty
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -192,3 +193,33 @@ def test_a_progress_bar_on_a_terminal(plan_file):
     assert "70,000/70,000 cases" in bar and "/s  ETA" in bar, bar[-500:]
     assert bar.count("\r") >= 2  # it moved: one update per block (three blocks)
     assert json.loads(out)["cases"] == 70000
+
+
+@pytest.mark.skipif(os.cpu_count() == 1, reason="worker processes need two cores")
+def test_ctrl_c_ends_a_local_study_and_its_worker_processes(plan_file):
+    import signal
+
+    from test_cli_signals import children, gone
+
+    proc = subprocess.Popen(
+        [EXE, "dispersion", str(plan_file), "--cases", "100000000"],  # worker processes
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    try:
+        end = time.monotonic() + 60
+        while len(workers := children(proc.pid)) < 2 and time.monotonic() < end:
+            time.sleep(0.05)
+        assert len(workers) == 2, "the study started no worker processes"
+        time.sleep(0.5)  # the workers are running blocks
+        os.killpg(proc.pid, signal.SIGINT)
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == cli.EXIT_INTERRUPTED
+    assert out == "" and err == "imu-solve: interrupted\n"
+    assert gone(workers)
