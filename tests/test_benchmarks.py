@@ -25,6 +25,16 @@ ROOT = Path(__file__).resolve().parents[1]
         ("least_squares_memory.py", ["peak RSS MB", "address-space cap"]),
         ("planner.py", ["MC RMS mean / max", "path |MGA| max", "targets (mode 1)"]),
         (
+            "dispersion.py",
+            [
+                "threads:",
+                "processes:",
+                "cluster:",
+                "cluster / processes",
+                "JSON on all three: True",
+            ],
+        ),
+        (
             "layers_speed.py",
             ["least squares, 5 attitudes", "mode-1 plan", "predicted_docked_error"],
         ),

@@ -223,3 +223,11 @@ def test_ctrl_c_ends_a_local_study_and_its_worker_processes(plan_file):
     assert proc.returncode == cli.EXIT_INTERRUPTED
     assert out == "" and err == "imu-solve: interrupted\n"
     assert gone(workers)
+
+
+def test_the_page_shows_what_the_cli_prints(plan_file):
+    page = (ROOT / "docs" / "dispersion.md").read_text()
+    shown = page.split("```\nDISPERSION", 1)[1].split("```", 1)[0]
+    assert cli.run(["dispersion", str(plan_file), "--cases", "100000"]) + "\n" == (
+        "DISPERSION" + shown
+    )
