@@ -13,13 +13,15 @@ Gaussian quaternions, rotations by Rodrigues' formula, the nominal docking
 gimbal readings read back with atan2 of other matrix elements than the 1969
 note's eqs 13-16.  It shares nothing with the method under test but eq 1.
 
-Random numbers are drawn on the calling thread in exactly the order, shapes and
-calls of the plain code (``study.geometry_cases`` and ``simulate_docked``), so
-a seed gives the same cases; only the arithmetic moved into the workers.
+A block's random numbers are drawn in exactly the order, shapes and calls of the plain code
+(``study.geometry_cases`` and ``simulate_docked``) from the block's own generator
+(:func:`block_rng`, ``SeedSequence(seed).spawn``), in the worker: a seed gives the same
+cases wherever the blocks run.
 """
 
 from __future__ import annotations
 
+import functools
 import threading
 from collections.abc import Callable
 from concurrent.futures import Executor, Future, ThreadPoolExecutor
@@ -456,10 +458,50 @@ def run_block(
     return BlockResult(*tally(residual), predicted)
 
 
+def block_rng(seed: int, index: int) -> np.random.Generator:
+    """Block ``index``'s generator: ``SeedSequence(seed).spawn(...)[index]`` made on its own
+    (``spawn_key=(index,)`` is what spawn gives its children), so a worker draws its block."""
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(index,)))
+
+
+def seeded_docked_block(
+    seed: int,
+    index: int,
+    n: int,
+    *,
+    mode: int,
+    draw_sigma: float,
+    phi: float,
+    theta: float,
+    quantize: bool,
+    keep: int,
+    predict_sigma: float,
+) -> BlockResult:
+    """A docked block drawn here, in the worker, from :func:`block_rng` and run by
+    :func:`run_block`: a task is a few numbers, not its draws."""
+    draws = draw_docked(block_rng(seed, index), n, mode, draw_sigma)
+    chunk = functools.partial(
+        docked_chunk, draws, mode=mode, phi=phi, theta=theta, quantize=quantize
+    )
+    predict = functools.partial(predicted_sq, mode=mode, sigma=predict_sigma)
+    return run_block(chunk, n, keep, predict)
+
+
+def seeded_conventional_block(
+    seed: int, index: int, n: int, *, draw_sigma: float, misalignment_deg: float, quantize: bool
+) -> BlockResult:
+    """A conventional block drawn in the worker (:func:`seeded_docked_block`'s twin)."""
+    draws = draw_conventional(block_rng(seed, index), n, draw_sigma)
+    chunk = functools.partial(
+        conventional_chunk, draws, misalignment_deg=misalignment_deg, quantize=quantize
+    )
+    return run_block(chunk, n)
+
+
 class Pipeline:
-    """A pool of one thread (or with ``processes``, one worker process) per core running blocks, fed by the calling thread, which draws
-    the random numbers meanwhile (numpy's generators release the GIL while they fill).  At most
-    ``depth`` blocks are in flight, so memory stays bounded whatever the number of cases."""
+    """A pool of one thread (or with ``processes``, one worker process) per core running
+    blocks, each drawing its own random numbers.  At most ``depth`` blocks are in flight, so
+    memory stays bounded whatever the number of cases."""
 
     def __init__(self, depth: int | None = None, processes: bool = False) -> None:
         keep_freed_memory()
@@ -473,10 +515,12 @@ class Pipeline:
             self._pool = ThreadPoolExecutor(max_workers=w, thread_name_prefix="study")
         self._slots = threading.BoundedSemaphore(depth or 2 * w + 1)
 
-    def submit(self, fn: Callable[..., BlockResult], *args: object) -> Future[BlockResult]:
+    def submit(
+        self, fn: Callable[..., BlockResult], *args: object, **kwargs: object
+    ) -> Future[BlockResult]:
         self._slots.acquire()
         try:
-            fut = self._pool.submit(fn, *args)
+            fut = self._pool.submit(functools.partial(fn, **kwargs) if kwargs else fn, *args)
         except BaseException:
             self._slots.release()
             raise

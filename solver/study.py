@@ -11,14 +11,13 @@ after torquing is measured against the truth and compared with
 navigation-base misalignment.
 
 Cases are drawn in blocks of :data:`BLOCK` (the draws of :func:`geometry_cases`, in its
-order), and each block is simulated, solved and measured by :mod:`solver._pipeline`,
-component-major, in cache-sized chunks, on every core, while the next blocks are drawn;
-memory stays bounded whatever the number of cases.
+order), each block from its own ``SeedSequence(seed).spawn`` child, in the worker that
+simulates, solves and measures it (:mod:`solver._pipeline`, component-major, in cache-sized
+chunks, on every core); memory stays bounded whatever the number of cases.
 """
 
 from __future__ import annotations
 
-import functools
 import math
 import os
 from collections.abc import Callable, Iterator
@@ -199,32 +198,36 @@ def _sigma(noise: Noise) -> float:
 
 def _submit_docked(
     pipe: _pipeline.Pipeline,
-    rng: np.random.Generator,
+    seed: int,
+    first: int,
     cases: int,
     phi_deg: float,
     theta_deg: float,
     mode: int,
     noise: Noise,
 ) -> tuple[Callable[[], Cell], list[Future[_pipeline.BlockResult]]]:
-    """Draw a cell's blocks here and hand them to the pipeline; returns the cell's finisher
-    and the blocks' futures."""
-
-    predict = functools.partial(_pipeline.predicted_sq, mode=mode, sigma=noise.sigma)
+    """Hand a cell's blocks (numbered from ``first``) to the pipeline, each to be drawn in its
+    worker; returns the cell's finisher and the blocks' futures."""
     futures = []
     have = 0
-    for n in _blocks(cases):
-        draws = _pipeline.draw_docked(rng, n, mode, _sigma(noise))
-        chunk = functools.partial(
-            _pipeline.docked_chunk,
-            draws,
-            mode=mode,
-            phi=phi_deg * DEG,
-            theta=theta_deg * DEG,
-            quantize=noise.kind == "cdu",
-        )
+    for j, n in enumerate(_blocks(cases)):
         keep = max(0, min(n, PREDICTED_SAMPLE - have))  # the first cases give the prediction
         have += keep
-        futures.append(pipe.submit(_pipeline.run_block, chunk, n, keep, predict))
+        futures.append(
+            pipe.submit(
+                _pipeline.seeded_docked_block,
+                seed,
+                first + j,
+                n,
+                mode=mode,
+                draw_sigma=_sigma(noise),
+                phi=phi_deg * DEG,
+                theta=theta_deg * DEG,
+                quantize=noise.kind == "cdu",
+                keep=keep,
+                predict_sigma=noise.sigma,
+            )
+        )
 
     def finish() -> Cell:
         tally = _Tally()
@@ -242,21 +245,24 @@ def _submit_docked(
 
 def _submit_conventional(
     pipe: _pipeline.Pipeline,
-    rng: np.random.Generator,
+    seed: int,
+    first: int,
     cases: int,
     misalignment_deg: float,
     noise: Noise,
 ) -> tuple[Callable[[], Row], list[Future[_pipeline.BlockResult]]]:
-    futures = []
-    for n in _blocks(cases):
-        draws = _pipeline.draw_conventional(rng, n, _sigma(noise))
-        chunk = functools.partial(
-            _pipeline.conventional_chunk,
-            draws,
+    futures = [
+        pipe.submit(
+            _pipeline.seeded_conventional_block,
+            seed,
+            first + j,
+            n,
+            draw_sigma=_sigma(noise),
             misalignment_deg=misalignment_deg,
             quantize=noise.kind == "cdu",
         )
-        futures.append(pipe.submit(_pipeline.run_block, chunk, n))
+        for j, n in enumerate(_blocks(cases))
+    ]
 
     def finish() -> Row:
         tally = _Tally()
@@ -269,22 +275,22 @@ def _submit_conventional(
 
 
 def docked_cell(
-    rng: np.random.Generator, cases: int, phi_deg: float, theta_deg: float, mode: int, noise: Noise
+    seed: int, cases: int, phi_deg: float, theta_deg: float, mode: int, noise: Noise
 ) -> Cell:
     """Monte Carlo of one geometry cell, with the predicted error on a sample of it.
 
-    The cases are those of :func:`geometry_cases` block by block (the same draws), solved
-    with :func:`solver.docked_torquing_angles`'s kernel and measured as
-    :func:`solver.platform_error` measures, all in :mod:`solver._pipeline`.
+    Block ``j`` holds the cases of :func:`geometry_cases` drawn from
+    ``SeedSequence(seed).spawn(...)[j]``, solved with :func:`solver.docked_torquing_angles`'s
+    kernel and measured as :func:`solver.platform_error` measures, all in
+    :mod:`solver._pipeline`.
     """
     with _pipeline.Pipeline() as pipe:
-        return _submit_docked(pipe, rng, cases, phi_deg, theta_deg, mode, noise)[0]()
+        return _submit_docked(pipe, seed, 0, cases, phi_deg, theta_deg, mode, noise)[0]()
 
 
-def conventional_row(
-    rng: np.random.Generator, cases: int, misalignment_deg: float, noise: Noise
-) -> Row:
-    """The conventional transfer's residual at one navigation-base misalignment.
+def conventional_row(seed: int, cases: int, misalignment_deg: float, noise: Noise) -> Row:
+    """The conventional transfer's residual at one navigation-base misalignment (blocks
+    seeded as in :func:`docked_cell`).
 
     Predicted: the transfer's error rotation is ``e = SMNB_CSM^T (w_CSM - D^T w_LM)``
     plus the misalignment, with ``w`` each vehicle's NB turn from its reading
@@ -292,7 +298,7 @@ def conventional_row(
     ``sigma sqrt(6)`` and the two add in quadrature.
     """
     with _pipeline.Pipeline() as pipe:
-        return _submit_conventional(pipe, rng, cases, misalignment_deg, noise)[0]()
+        return _submit_conventional(pipe, seed, 0, cases, misalignment_deg, noise)[0]()
 
 
 def run(
@@ -304,11 +310,11 @@ def run(
 ) -> Study:
     """The whole study: ``cases`` Monte Carlo cases spread evenly over every cell.
 
-    One pipeline serves every cell: this thread draws each cell's random numbers in turn
-    (the order fixes the cases a seed gives) while the pool simulates, solves and measures
-    the blocks drawn before.
+    One pipeline serves every cell.  The blocks are numbered across the cells in order, and
+    block ``b`` draws its cases from ``SeedSequence(seed).spawn(...)[b]`` in its worker, so
+    a seed gives the same table whatever runs the blocks.
     """
-    rng = np.random.default_rng(seed)
+    first = 0
     grid = [(p, t) for p in PHI_DEG for t in THETA_DEG]
     jobs = len(grid) * 2 + len(MISALIGNMENT_DEG)
     per = max(1, cases // jobs)
@@ -318,8 +324,8 @@ def run(
 
     def settle(wait: bool = False) -> None:
         """Finish the pending jobs whose blocks are all done, in order, ticking the progress
-        (all of them with ``wait``).  This thread goes on drawing meanwhile: the pool's bound
-        on blocks in flight is what holds it back, so both cores stay busy across cells."""
+        (all of them with ``wait``).  This thread goes on submitting meanwhile: the pool's
+        bound on blocks in flight is what holds it back, so both cores stay busy across cells."""
         nonlocal done
         while pending and (wait or all(f.done() for f in pending[0][0][1])):
             (finish, _), out, what = pending.pop(0)
@@ -334,11 +340,13 @@ def run(
     with _pipeline.Pipeline(processes=cases >= PROCESS_CASES) as pipe:
         for mode, out in ((1, mode1), (2, mode2)):
             for p, t in grid:
-                finish = _submit_docked(pipe, rng, per, p, t, mode, noise)
+                finish = _submit_docked(pipe, seed, first, per, p, t, mode, noise)
+                first += len(finish[1])
                 pending.append((finish, out, f"mode {mode}, phi {p:g}, theta {t:g}"))
                 settle()
         for m in MISALIGNMENT_DEG:
-            row = _submit_conventional(pipe, rng, per, m, noise)
+            row = _submit_conventional(pipe, seed, first, per, m, noise)
+            first += len(row[1])
             pending.append((row, rows, f"conventional, misalignment {m:g} deg"))
             settle()
         settle(wait=True)

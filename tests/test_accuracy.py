@@ -100,17 +100,17 @@ def test_gimbal_axes_turn_smnb_as_documented(rng):
     ("mode", "phi", "theta"), [(1, 30, 30), (1, 90, 90), (1, 10, 60), (2, 30, 60), (2, 90, 30)]
 )
 def test_predicted_error_matches_monte_carlo(mode, phi, theta):
-    rng = np.random.default_rng(phi * 100 + theta + mode)
-    cell = study.docked_cell(rng, 3000, phi, theta, mode, study.Noise.parse("cdu"))
+    cell = study.docked_cell(
+        phi * 100 + theta + mode, 3000, phi, theta, mode, study.Noise.parse("cdu")
+    )
     assert cell.cases >= 2990
     assert cell.predicted_arcsec == pytest.approx(cell.rms_arcsec, rel=0.20)
     assert cell.max_arcsec > cell.rms_arcsec
 
 
 def test_predicted_error_scales_with_gaussian_sigma():
-    rng = np.random.default_rng(5)
     noise = study.Noise.parse("gauss:30")
-    cell = study.docked_cell(rng, 3000, 60, 90, 1, noise)
+    cell = study.docked_cell(5, 3000, 60, 90, 1, noise)
     assert cell.predicted_arcsec == pytest.approx(cell.rms_arcsec, rel=0.20)
     s = random_scenario(np.random.default_rng(6), 20)
     a = accuracy.predicted_docked_error(
@@ -150,9 +150,8 @@ def test_star_prediction_matches_monte_carlo(sep_deg):
 
 
 def test_conventional_prediction_matches_monte_carlo():
-    rng = np.random.default_rng(10)
-    for mis in (0.0, 0.01, 1.0):
-        row = study.conventional_row(rng, 3000, mis, study.Noise.parse("cdu"))
+    for seed, mis in enumerate((0.0, 0.01, 1.0)):
+        row = study.conventional_row(10 + seed, 3000, mis, study.Noise.parse("cdu"))
         assert row.predicted_arcsec == pytest.approx(row.rms_arcsec, rel=0.2)
 
 

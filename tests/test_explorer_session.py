@@ -461,7 +461,7 @@ def test_accuracy_map_marks_the_current_geometry(session):
     assert (img == 255).all(axis=-1).sum() > 0
     assert "this case" in session.map_text.content
     # The map agrees with a Monte Carlo of the simulator at one of its cells.
-    cell = study.docked_cell(np.random.default_rng(4), 2000, 60, 90, 1, study.Noise.parse("cdu"))
+    cell = study.docked_cell(4, 2000, 60, 90, 1, study.Noise.parse("cdu"))
     assert accuracy_map.lookup(1, 60, 90) == pytest.approx(cell.rms_arcsec, rel=0.15)
     set_values(session, method=METHODS[1])
     assert "mode 2" in session.map_text.content

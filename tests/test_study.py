@@ -19,10 +19,17 @@ from solver import simulate as sim
 from solver.rotations import random_rotations, random_unit_vectors
 
 
-def plain_cell(rng, cases, phi_deg, theta_deg, mode, noise):
+def block_rngs(seed, cases):
+    """Each block's generator: the children of ``SeedSequence(seed).spawn``, one per block."""
+    sizes = list(study._blocks(cases))
+    children = np.random.SeedSequence(seed).spawn(len(sizes))
+    return [(n, np.random.default_rng(s)) for n, s in zip(sizes, children, strict=True)]
+
+
+def plain_cell(seed, cases, phi_deg, theta_deg, mode, noise):
     """One study cell the plain way: (rms, max, count, predicted), arcsec."""
     sq, top, count, pred = 0.0, 0.0, 0, []
-    for n in study._blocks(cases):
+    for n, rng in block_rngs(seed, cases):
         r = study.geometry_cases(rng, n, phi_deg * DEG, theta_deg * DEG, mode, noise)
         sol = solver.docked_torquing_angles(
             r.csm_gimbals, r.lm_gimbals, mode=mode, on_invalid="nan"
@@ -56,8 +63,8 @@ def small_blocks(monkeypatch):
 )
 def test_cell_equals_the_plain_computation(small_blocks, mode, phi, theta, noise):
     n = study.Noise.parse(noise)
-    cell = study.docked_cell(np.random.default_rng(11), 4000, phi, theta, mode, n)
-    rms, top, count, predicted = plain_cell(np.random.default_rng(11), 4000, phi, theta, mode, n)
+    cell = study.docked_cell(11, 4000, phi, theta, mode, n)
+    rms, top, count, predicted = plain_cell(11, 4000, phi, theta, mode, n)
     assert cell.cases == count
     assert cell.rms_arcsec == pytest.approx(rms, rel=1e-9)
     assert cell.max_arcsec == pytest.approx(top, rel=1e-9)
@@ -67,10 +74,9 @@ def test_cell_equals_the_plain_computation(small_blocks, mode, phi, theta, noise
 @pytest.mark.parametrize("noise", ["cdu", "gauss:50"])
 def test_conventional_row_equals_the_plain_computation(small_blocks, noise):
     n = study.Noise.parse(noise)
-    row = study.conventional_row(np.random.default_rng(5), 3000, 0.3, n)
-    rng = np.random.default_rng(5)
+    row = study.conventional_row(5, 3000, 0.3, n)
     sq, top, count = 0.0, 0.0, 0
-    for b in study._blocks(3000):
+    for b, rng in block_rngs(5, 3000):
         mis = random_unit_vectors(rng, (b,)) * 0.3 * DEG
         index = rng.uniform(-np.pi, np.pi, b)
         r = sim.simulate_docked(
@@ -240,3 +246,13 @@ def test_study_kernel_reads_as_the_plain_simulator_case_for_case(mode):
     for got, want in ((g[:, :k], plain.csm_gimbals), (g[:, k:], plain.lm_gimbals)):
         diff = np.mod(got.transpose(2, 1, 0) - want + np.pi, 2 * np.pi) - np.pi  # 0 = 2 pi
         assert np.abs(diff).max() < 1e-12
+
+
+def test_the_first_cell_of_a_study_is_its_cell_alone():
+    """Blocks are numbered across the cells from 0, each drawn from its own spawned seed:
+    the study's first cell is docked_cell on the same seed."""
+    noise = study.Noise.parse("cdu")
+    per = 47 * 60 // 47
+    cell = study.run(47 * 60, noise, seed=21).mode1[0]
+    alone = study.docked_cell(21, per, cell.phi_deg, cell.theta_deg, 1, noise)
+    assert cell == alone
