@@ -1,10 +1,13 @@
 """Dispersion study of a planned docked alignment: how good will the LM platform be?
 
 Given the attitudes to fly (``imu-solve plan`` writes them), every case draws what the plan
-does not control, simulates both IMUs' readings with the ground-truth simulator
-(:func:`solver.simulate.simulate_docked`), solves them with each method through its public
-function (``on_invalid="nan"``: a refusal is counted by its reason, not raised) and measures
-the torqued LM platform against the desired one (:func:`solver.platform_error`).
+does not control, simulates both IMUs' readings as the ground-truth simulator does
+(:func:`solver.simulate.simulate_docked`, here written component-major with the study
+pipeline's blocks, :func:`simulate`), solves them with each method's kernel as its public
+function runs it (:func:`solve`; a refusal is counted by its reason, not raised) and measures
+the torqued LM platform against the desired one, as :func:`solver.platform_error` does.
+``tests/test_dispersion.py`` checks each step against the plain simulator and the public
+functions on the same draws.
 
 A case draws, in this order:
 
