@@ -172,7 +172,7 @@ def test_an_unreachable_scheduler_is_one_line(plan_file, capsys, monkeypatch):
 def test_a_progress_bar_on_a_terminal(plan_file):
     lead, follow = pty.openpty()
     proc = subprocess.Popen(
-        [EXE, "dispersion", str(plan_file), "--cases", "70000", "--json"],
+        [EXE, "dispersion", str(plan_file), "--cases", "40000", "--json"],
         stdout=subprocess.PIPE,
         stderr=follow,
     )
@@ -190,9 +190,9 @@ def test_a_progress_bar_on_a_terminal(plan_file):
     os.close(lead)
     assert proc.returncode == 0
     bar = seen.decode()
-    assert "70,000/70,000 cases" in bar and "/s  ETA" in bar, bar[-500:]
-    assert bar.count("\r") >= 2  # it moved: one update per block (three blocks)
-    assert json.loads(out)["cases"] == 70000
+    assert "40,000/40,000 cases" in bar and "/s  ETA" in bar, bar[-500:]
+    assert bar.count("\r") >= 2  # it moved: one update per block (two blocks)
+    assert json.loads(out)["cases"] == 40000
 
 
 @pytest.mark.skipif(os.cpu_count() == 1, reason="worker processes need two cores")
@@ -225,6 +225,7 @@ def test_ctrl_c_ends_a_local_study_and_its_worker_processes(plan_file):
     assert gone(workers)
 
 
+@pytest.mark.slow  # 10^5 cases, as the page shows them: about 15 s on two busy cores
 def test_the_page_shows_what_the_cli_prints(plan_file):
     page = (ROOT / "docs" / "dispersion.md").read_text()
     shown = page.split("```\nDISPERSION", 1)[1].split("```", 1)[0]

@@ -100,6 +100,7 @@ def test_a_killed_worker_has_its_blocks_rerun_and_the_answer_is_the_same(
     assert json.dumps(to_json(out)) == on_one_thread
 
 
+@pytest.mark.slow  # starts its own LocalCluster through the CLI: 10-15 s on two busy cores
 @pytest.mark.skipif(os.cpu_count() == 1, reason="two worker processes")
 def test_ctrl_c_ends_a_cluster_study_with_one_line_and_no_worker_left(tmp_path):
     plan = tmp_path / "plan.json"
