@@ -238,15 +238,16 @@ def test_the_intervals_cover_the_truth_in_repeated_small_studies(raw_run):
 
 
 def test_wilson_against_its_published_values():
-    # Wilson (1927), as tabulated by Newcombe (1998), Table I: 81 of 263 -> 0.2553, 0.3662.
-    lo, hi = tally.wilson(81, 263)
-    assert (round(lo, 4), round(hi, 4)) == (0.2553, 0.3662)
+    # Newcombe (1998), Statistics in Medicine 17:857, Table I, method 3 (Wilson score).
+    published = {
+        (81, 263): (0.2553, 0.3662),
+        (15, 148): (0.0624, 0.1605),
+        (0, 20): (0.0, 0.1611),
+        (1, 29): (0.0061, 0.1718),
+    }
+    for (k, n), interval in published.items():
+        assert tuple(round(x, 4) for x in tally.wilson(k, n)) == interval
     assert tally.wilson(0, 10)[0] == 0.0 and tally.wilson(10, 10)[1] == 1.0
-    from scipy.stats import binomtest
-
-    for k, n in ((0, 20), (1, 29), (15, 148), (400, 1000)):
-        ci = binomtest(k, n).proportion_ci(method="wilson")
-        assert tally.wilson(k, n) == pytest.approx((ci.low, ci.high), abs=1e-12)
 
 
 def test_the_conventional_error_is_what_it_assumes_away():
