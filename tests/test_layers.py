@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SOLVER = ROOT / "solver"
 
 LAYERS: list[set[str]] = [
-    {"units", "errors", "flags", "rotations", "echo", "_workers"},
+    {"units", "errors", "flags", "rotations", "echo", "_workers", "tally"},
     {"checks"},
     {"_components", "gimbals", "policy", "_batch"},
     {"frames", "_cases", "platform"},
@@ -27,7 +27,9 @@ LAYERS: list[set[str]] = [
     {"eigen", "stars", "transfer", "least_squares", "accuracy", "simulate"},
     {"planner", "_pipeline"},
     {"study", "problems"},
-    {"jsonio"},
+    {"jsonio", "dispersion"},
+    {"cli_base", "dispersion_plot"},
+    {"cli_dispersion"},
     {"cli"},
     {"__init__", "__main__"},
 ]
