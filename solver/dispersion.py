@@ -290,7 +290,20 @@ class MethodDispersion:
 
 @dataclass(frozen=True)
 class Dispersion:
-    """A study's result: the cases, the seed and each method's dispersion."""
+    """A study's result: the cases, the seed and each method's dispersion.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from solver import ARCSEC, DEG, DispersionProblem, dispersion
+    >>> plan = np.array([[20, 10, 30], [110, 10, 30], [20, 10, 120]]) * DEG
+    >>> study = dispersion(DispersionProblem(plan), cases=4_000, seed=7)
+    >>> study.cases, study.seed, [m.method.value for m in study.methods]
+    (4000, 7, ['mode1', 'lsq', 'conventional'])
+    >>> conventional = study.methods[-1]  # off by the 0.1 deg-per-axis misalignment
+    >>> bool(conventional.rms / ARCSEC > 500)
+    True
+    """
 
     problem: DispersionProblem
     cases: int
@@ -395,6 +408,20 @@ def dispersion(
     submitted and not yet merged (default 4 per core, at least 16; give a cluster about
     twice its worker threads).  ``progress(done, cases)`` is called after each block merged.
     The result is the same whatever runs the blocks.
+
+    Examples
+    --------
+    A planned mode-1 alignment, its Monte Carlo RMS against the first-order prediction:
+
+    >>> import numpy as np
+    >>> from solver import DEG, DispersionProblem, Method, dispersion
+    >>> plan = np.array([[20, 10, 30], [110, 10, 30], [20, 10, 120]]) * DEG
+    >>> study = dispersion(DispersionProblem(plan, methods=(Method.MODE1,)), cases=20_000)
+    >>> mode1 = study.methods[0]
+    >>> mode1.solved
+    20000
+    >>> round(float(mode1.rms / mode1.predicted), 1)
+    1.0
     """
     problem = check_problem(problem)
     if isinstance(cases, bool) or not isinstance(cases, int) or cases < 1:

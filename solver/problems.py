@@ -156,7 +156,14 @@ class TransferProblem:
 
 
 class Method(enum.Enum):
-    """A method a dispersion study runs on the simulated readings."""
+    """A method a dispersion study runs on the simulated readings.
+
+    Examples
+    --------
+    >>> from solver import Method
+    >>> Method("lsq"), Method.MODE2.fits(2), Method.MODE2.fits(3)
+    (<Method.LSQ: 'lsq'>, True, False)
+    """
 
     MODE1 = "mode1"
     """The eigen vector method, mode 1 (three attitudes)."""
@@ -193,6 +200,15 @@ class DispersionProblem:
     ``docking_index`` and ``docking_index_sigma``: the index as read, and the 1-sigma error of
     that reading (the conventional transfer assumes the reading).  ``thresholds``: the
     residuals whose exceedance is counted.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from solver import DEG, DispersionProblem
+    >>> plan = np.array([[20, 10, 30], [110, 10, 30], [20, 10, 120]]) * DEG
+    >>> problem = DispersionProblem(plan)
+    >>> problem.attitudes, [m.value for m in problem.chosen_methods()]
+    (3, ['mode1', 'lsq', 'conventional'])
     """
 
     csm_gimbals: FloatArray
