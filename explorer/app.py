@@ -212,7 +212,11 @@ def bound_server_logs() -> None:
 class App:
     """The server and its sessions, one per connected tab."""
 
-    def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_PORT) -> None:
+    def __init__(
+        self, host: str = "127.0.0.1", port: int = DEFAULT_PORT, *, dev: bool = False
+    ) -> None:
+        self.dev = dev
+        """Keep viser's developer settings (its scene tree) in the page (``--dev``)."""
         # Resolved and probed here: viser would try a thousand ports and then wait forever.
         bound_server_logs()
         self.bind = hosts.resolve(host)
@@ -243,7 +247,10 @@ class App:
         # connection: they say which tabs are really there.
         ws.on_client_connect(self._opened)
         ws.on_client_disconnect(self._closed)
-        self.server.gui.configure_theme(control_width="large", dark_mode=False)
+        # viser's share button offers a public relay link to this server: never shown.
+        self.server.gui.configure_theme(
+            control_width="large", dark_mode=False, show_share_button=False
+        )
         self.server.on_client_connect(self._connect)
         # The accuracy maps take a second to compute: do it now, not in the first tab.
         threading.Thread(target=self._warm, name="accuracy-maps", daemon=True).start()
@@ -273,7 +280,9 @@ class App:
                 return  # the tab left before its turn came
         session: Session | None = None
         try:
-            session = Session(client.gui, client.scene, client=client, catalog=self.catalog)
+            session = Session(
+                client.gui, client.scene, client=client, catalog=self.catalog, dev=self.dev
+            )
             session.reset_camera()
         except Exception:
             # A tab that leaves mid-build can make viser's queueing complain; that is

@@ -36,6 +36,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         help=f"port (default {hosts.DEFAULT_PORT}; if busy, the next free one of the "
         f"{hosts.PORT_TRIES} from it; none free: exit 1)",
     )
+    parser.add_argument(
+        "--dev",
+        action="store_true",
+        help="keep viser's developer settings (the scene tree) in the page; hidden otherwise",
+    )
     args = parser.parse_args(argv)
     if not 0 <= args.port <= 65535:
         print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
@@ -51,7 +56,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # queued after it left; its session is closed as soon as it is built (see App._connect).
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     try:
-        app = App(args.host, args.port)
+        app = App(args.host, args.port, dev=args.dev)
     except hosts.HostError as exc:  # the port was taken meanwhile, say
         print(f"imu-explorer: error: {exc}", file=sys.stderr)
         return 1

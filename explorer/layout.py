@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import viser
 
-from . import accuracy_map, readout
+from . import accuracy_map, page_script, readout
 from . import plan as planning
 from .controls import Choice, Controls
 from .model import Star
@@ -61,6 +61,8 @@ class Layout:
         )
         self.tabs.on_click(lambda _event: handlers.on_tab(self.tabs.value))
         self.tab_text = gui.add_markdown(f"Showing: **{readout.TAB_DOCKED}**")
+        # Filled by the page script when viser's software-WebGL popup appears (it is hidden).
+        self.render_note = gui.add_html(page_script.RENDER_NOTE_HTML)
         self.docked_folder = gui.add_folder("Docked alignment (1969)")
         with self.docked_folder:
             self._docked_top()

@@ -21,7 +21,7 @@ import viser
 
 from solver import DEG
 
-from . import framing, gimbal_rings, labels, model, readout, sky
+from . import framing, gimbal_rings, labels, model, page_script, readout, sky
 from . import plan as planning
 from .controls import Controls
 from .drawing import Drawing
@@ -55,6 +55,7 @@ class Session:
         client: viser.ClientHandle | None = None,
         catalog: list[model.Star] | None = None,
         atomic: Callable[[], AbstractContextManager[None]] | None = None,
+        dev: bool = False,
     ) -> None:
         self.gui = gui
         self.client = client
@@ -98,7 +99,17 @@ class Session:
         self.motion = Motion(self.stack, self.sky, self.closeup, self.worker.busy)
         if client is not None:
             client.camera.on_update(lambda _camera: self._on_camera())
+            self.send_script(dev)
         self.request()
+
+    def send_script(self, dev: bool) -> None:
+        """The tab's page script: viser's developer settings hidden unless ``dev``, the
+        software-WebGL popup made a panel line, the clicker's keys bound to the walk-through."""
+        ids = {
+            name: self.handles[f"button:{key}"]._impl.uuid
+            for name, key in (("next", "next"), ("back", "back"), ("start", "walk"))
+        }
+        page_script.send(self.gui, page_script.script(dev=dev, buttons=ids))
 
     # The panel's widgets and the state, by the names the tests and the benchmark use.
     readout = property(lambda self: self.layout.readout)

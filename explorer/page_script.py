@@ -1,0 +1,99 @@
+"""What the explorer's page runs besides viser's client: a script sent to each tab.
+
+viser 1.1 has no option to hide its developer settings (the ``tabler-icon-adjustments``
+button opens the scene tree), none for its "Software WebGL rendering detected" popup, and
+no key bindings.  Its ``RunJavascriptMessage`` (how viser itself loads plotly) runs a
+script in the tab; this module writes that script.  The browser tests check that each
+part still holds on the pinned viser.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from viser import _messages
+
+SOFTWARE_TITLE = "Software WebGL rendering detected"
+"""The title of viser's popup on a machine that draws WebGL without a GPU."""
+RENDER_NOTE_ID = "imu-render-note"
+"""The panel line that replaces the popup (an ``add_html`` element holding this id)."""
+RENDER_NOTE = "No GPU here: the scene is drawn in software, a few frames a second, but drawn right."
+RENDER_NOTE_HTML = (
+    f"<div id='{RENDER_NOTE_ID}' style='font-size: 0.8em; color: #666; padding: 0 0.75em'></div>"
+)
+SETTINGS_ICON = "tabler-icon-adjustments"
+NEXT_KEYS = ("PageDown", "ArrowRight")
+BACK_KEYS = ("PageUp", "ArrowLeft")
+"""What presentation clickers send: forward, back."""
+
+_SCRIPT = """
+(() => {
+  const cfg = %(cfg)s;
+  if (window.__imuPage) { window.__imuPage.cfg = cfg; window.__imuPage.apply(); return; }
+  const page = { cfg };
+  window.__imuPage = page;
+  const style = document.createElement("style");
+  document.head.appendChild(style);
+  page.apply = () => {
+    style.textContent = page.cfg.dev ? "" :
+      "button:has(svg." + page.cfg.settingsIcon + ") { display: none !important; }";
+  };
+  page.apply();
+  const software = () => {
+    for (const title of document.querySelectorAll(".mantine-Notification-title")) {
+      if (!title.textContent.startsWith(page.cfg.softwareTitle)) continue;
+      const root = title.closest(".mantine-Notification-root");
+      if (root && root.style.display !== "none") {
+        root.style.display = "none";
+        const close = root.querySelector("button.mantine-Notification-closeButton");
+        if (close) close.click();
+      }
+      const note = document.getElementById(page.cfg.noteId);
+      // Only when it differs: writing it is itself a mutation this observer sees.
+      if (note && note.textContent !== page.cfg.note) note.textContent = page.cfg.note;
+      window.__imuSoftwareWebgl = true;
+    }
+  };
+  new MutationObserver(software).observe(document.body, { childList: true, subtree: true });
+  software();
+  const click = (id) => {
+    const el = id && document.getElementById(id);
+    const button = el && (el.tagName === "BUTTON" ? el : el.querySelector("button"));
+    if (!button || button.disabled || button.offsetParent === null) return false;
+    button.click();
+    return true;
+  };
+  window.addEventListener("keydown", (event) => {
+    const t = event.target;
+    if (t && (t.isContentEditable || ["INPUT", "TEXTAREA", "SELECT"].includes(t.tagName)
+        || t.getAttribute("role") === "slider")) return;
+    const ids = page.cfg.buttons;
+    let done = false;
+    if (page.cfg.nextKeys.includes(event.key)) done = click(ids.next) || click(ids.start);
+    else if (page.cfg.backKeys.includes(event.key)) done = click(ids.back);
+    if (done) { event.preventDefault(); event.stopImmediatePropagation(); }
+  }, true);
+})();
+"""
+
+
+def script(*, dev: bool, buttons: dict[str, str]) -> str:
+    """The tab's script: ``dev`` keeps viser's developer settings; ``buttons`` holds the
+    element ids of the walk-through's ``next``, ``back`` and ``start`` buttons."""
+    cfg = {
+        "dev": dev,
+        "settingsIcon": SETTINGS_ICON,
+        "softwareTitle": SOFTWARE_TITLE,
+        "noteId": RENDER_NOTE_ID,
+        "note": RENDER_NOTE,
+        "buttons": buttons,
+        "nextKeys": list(NEXT_KEYS),
+        "backKeys": list(BACK_KEYS),
+    }
+    return _SCRIPT % {"cfg": json.dumps(cfg)}
+
+
+def send(gui: Any, source: str) -> None:
+    """Run ``source`` in the tab of ``gui`` (viser's own way of loading plotly.js)."""
+    gui._websock_interface.queue_message(_messages.RunJavascriptMessage(source=source))

@@ -1,0 +1,53 @@
+"""The classroom features in a real browser (issue 18): what viser's own header offers, the
+clicker's keys, links to a preset and the presenter view.
+
+One page per test, each checking several things, to keep the browser's time short.
+"""
+
+from __future__ import annotations
+
+from helpers.browser import wait_until
+
+from explorer import page_script
+
+
+def _enabled(page, handle) -> bool:
+    uuid = handle._impl.uuid
+    return bool(page.evaluate(f"() => !document.getElementById('{uuid}').disabled"))
+
+
+def test_header_popup_and_clicker_keys(app, browser):
+    page = browser.new_page(viewport={"width": 1280, "height": 800})
+    page.goto(f"http://127.0.0.1:{app.port}")
+    page.wait_for_selector("text=Torquing angles", timeout=60_000)
+    session = next(iter(app.sessions.values()))
+    # Headless Chromium draws WebGL in software: viser's popup comes, and goes at once.
+    assert wait_until(lambda: page.evaluate("() => !!window.__imuSoftwareWebgl"), 20)
+    seen = page.evaluate(
+        """(title) => ({
+          share: document.querySelectorAll('svg.tabler-icon-share').length,
+          settings: [...document.querySelectorAll('svg.tabler-icon-adjustments')]
+            .map(e => e.closest('button').offsetParent !== null),
+          popups: [...document.querySelectorAll('.mantine-Notification-root')]
+            .filter(e => e.offsetParent !== null && e.innerText.includes(title)).length,
+        })""",
+        page_script.SOFTWARE_TITLE,
+    )
+    assert seen == {"share": 0, "settings": [False], "popups": 0}, seen
+    assert page.locator(f"#{page_script.RENDER_NOTE_ID}").inner_text() == page_script.RENDER_NOTE
+
+    # A clicker: PageDown starts the walk-through and steps on, PageUp and Left step back.
+    assert session.step is None
+    page.keyboard.press("PageDown")
+    assert wait_until(lambda: session.step == 0)
+    back = session.handles["button:back"]
+    page.keyboard.press("ArrowRight")
+    assert wait_until(lambda: session.step == 1)
+    assert wait_until(lambda: _enabled(page, back))
+    page.keyboard.press("PageUp")
+    assert wait_until(lambda: session.step == 0)
+    page.keyboard.press("PageDown")
+    assert wait_until(lambda: session.step == 1)
+    assert wait_until(lambda: _enabled(page, back))
+    page.keyboard.press("ArrowLeft")
+    assert wait_until(lambda: session.step == 0)
