@@ -12,6 +12,7 @@ dropped, and no session outlives its connection.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import http
 import ipaddress
@@ -29,7 +30,8 @@ from viser import _messages
 from websockets.asyncio.server import ServerConnection
 from websockets.http11 import Request
 
-from . import accuracy_map, hosts, model, page, readout
+from . import accuracy_map, hosts, links, model, page, readout
+from .presets import DEFAULT, Preset
 from .session import Session
 
 DEFAULT_PORT = hosts.DEFAULT_PORT
@@ -121,6 +123,8 @@ def _guarded_handshakes(names: frozenset[str], installed: list[bool]) -> Iterato
                 refusal = handshake_refusal(request, names)
                 if refusal is not None:
                     return connection.respond(http.HTTPStatus.FORBIDDEN, f"Refused: {refusal}.\n")
+            elif links.is_link(request.path):  # a link to a preset: viser's page, as at /
+                request = dataclasses.replace(request, path="/")
             return None if process_request is None else process_request(connection, request)
 
         installed.append(True)
@@ -213,8 +217,15 @@ class App:
     """The server and its sessions, one per connected tab."""
 
     def __init__(
-        self, host: str = "127.0.0.1", port: int = DEFAULT_PORT, *, dev: bool = False
+        self,
+        host: str = "127.0.0.1",
+        port: int = DEFAULT_PORT,
+        *,
+        dev: bool = False,
+        preset: Preset = DEFAULT,
     ) -> None:
+        self.preset = preset
+        """What a tab opened at ``/`` starts on (``--preset``); a link names its own."""
         self.dev = dev
         """Keep viser's developer settings (its scene tree) in the page (``--dev``)."""
         # Resolved and probed here: viser would try a thousand ports and then wait forever.
@@ -227,6 +238,8 @@ class App:
         self.sessions: dict[int, Session] = {}
         self._live: set[int] = set()
         """Ids of the open websocket connections (kept on viser's event loop)."""
+        self._requests: dict[int, tuple[str, str | None]] = {}
+        """Each open connection's websocket path and Host header (the link it came by)."""
         self._lock = threading.Lock()
         installed: list[bool] = []
         # The page's title is the app's name; every handshake is checked for its origin.
@@ -263,12 +276,18 @@ class App:
     async def _opened(self, conn: Any) -> None:
         # Runs after viser built the client's GUI API and before any message is read.
         refuse_stray_uploads(conn)
+        ws = self.server._websock_server._live_connections.get(conn.client_id)
+        request = getattr(ws, "request", None)
+        path = getattr(request, "path", "/") or "/"
+        host = None if request is None else request.headers.get("Host")
         with self._lock:
             self._live.add(conn.client_id)
+            self._requests[conn.client_id] = (path, host)
 
     async def _closed(self, conn: Any) -> None:
         with self._lock:
             self._live.discard(conn.client_id)
+            self._requests.pop(conn.client_id, None)
             session = self.sessions.pop(conn.client_id, None)
         if session is not None:
             session.close()
@@ -278,10 +297,17 @@ class App:
         with self._lock:
             if cid not in self._live:
                 return  # the tab left before its turn came
+            path, host = self._requests.get(cid, ("/", None))
         session: Session | None = None
         try:
             session = Session(
-                client.gui, client.scene, client=client, catalog=self.catalog, dev=self.dev
+                client.gui,
+                client.scene,
+                client=client,
+                catalog=self.catalog,
+                dev=self.dev,
+                opening=links.opening(path, self.preset),
+                base_url=links.base_url(host),
             )
             session.reset_camera()
         except Exception:

@@ -12,7 +12,8 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from . import hosts
+from . import hosts, links
+from .presets import ALL, BY_SLUG, DEFAULT
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -37,11 +38,31 @@ def main(argv: Sequence[str] | None = None) -> int:
         f"{hosts.PORT_TRIES} from it; none free: exit 1)",
     )
     parser.add_argument(
+        "--preset",
+        metavar="SLUG",
+        help="open every new tab on this preset (see --list-presets); a link "
+        "http://HOST:PORT/preset/SLUG opens one tab on one",
+    )
+    parser.add_argument(
+        "--list-presets", action="store_true", help="print the presets' slugs and exit"
+    )
+    parser.add_argument(
         "--dev",
         action="store_true",
         help="keep viser's developer settings (the scene tree) in the page; hidden otherwise",
     )
     args = parser.parse_args(argv)
+    if args.list_presets:
+        for p in ALL:
+            print(f"{p.slug:<20s}{p.name}")
+        return 0
+    start = DEFAULT
+    if args.preset is not None:
+        found = BY_SLUG.get(args.preset.lower())
+        if found is None:
+            print(f"imu-explorer: error: --preset: {links.unknown(args.preset)}", file=sys.stderr)
+            return 2
+        start = found
     if not 0 <= args.port <= 65535:
         print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
         return 2
@@ -56,7 +77,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # queued after it left; its session is closed as soon as it is built (see App._connect).
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     try:
-        app = App(args.host, args.port, dev=args.dev)
+        app = App(args.host, args.port, dev=args.dev, preset=start)
     except hosts.HostError as exc:  # the port was taken meanwhile, say
         print(f"imu-explorer: error: {exc}", file=sys.stderr)
         return 1
@@ -73,8 +94,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"imu-explorer: --host {hosts.shown(args.host)} is {app.bind.host}")
     if app.bind.wildcard:
         print(f"imu-explorer: serving on ALL network interfaces (classroom mode) at {app.url()}")
+        print("imu-explorer: students open one of:")
+        for url in links.classroom_links(app.port, start, links.machine_addresses()):
+            print(f"  {url}")
     else:
-        print(f"imu-explorer: serving at {app.url()}")
+        print(f"imu-explorer: serving at {app.url()}{links.path(start)}")
     sys.stdout.flush()
     try:
         app.server.sleep_forever()

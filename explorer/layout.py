@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import viser
 
-from . import accuracy_map, page_script, readout
+from . import accuracy_map, links, page_script, readout
 from . import plan as planning
 from .controls import Choice, Controls
 from .model import Star
@@ -108,6 +108,7 @@ class Layout:
         )
         self.preset.on_update(lambda _e: self._handlers.on_preset())
         self.preset_text = gui.add_markdown(readout.preset_markdown(DEFAULT))
+        self.link_text = gui.add_markdown(links.markdown(None, DEFAULT))
         row = gui.add_button_group("Scenario", (RESET, RELOAD), hint="back to a whole scenario")
         row.on_click(lambda _e: self._handlers.reload(row.value == RESET))
         self.handles["button:reset"] = row
@@ -134,7 +135,8 @@ class Layout:
             "the chosen method step by step, with this scenario's numbers",
             "walk",
         )
-        self._outside_walk += [intro, self.preset, self.preset_text, row, self.readout]
+        self._outside_walk += [intro, self.preset, self.preset_text, self.link_text, row]
+        self._outside_walk.append(self.readout)
         self._outside_walk += [
             self.handles[f"button:{k}"] for k in ("torque", "play", "plan", "walk")
         ]

@@ -43,6 +43,8 @@ def attitudes(
 @dataclass(frozen=True)
 class Preset:
     name: str
+    slug: str
+    """The preset's fixed name in links and on the command line (``/preset/<slug>``)."""
     text: str
     changes: dict[str, Any]
     read_up: ReadUp | None = field(default=None, compare=False)
@@ -84,6 +86,7 @@ def flown_sliders(gimbals: npt.NDArray[np.float64]) -> dict[str, float]:
 PRESETS: tuple[Preset, ...] = (
     Preset(
         "Nominal docked alignment",
+        "nominal",
         "The LM platform starts 2.6 deg off the CSM's and the readings are exact. The vehicles "
         "are docked exactly as designed, which is the one thing the conventional transfer "
         "assumes, so here it does as well as the eigen vector method: both bring the LM platform "
@@ -92,6 +95,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Large navigation-base misalignment",
+        "large-misalignment",
         "The LM navigation base is turned 7.1 deg from the nominal docked orientation. The "
         "conventional transfer assumes nominal docking and leaves the LM platform off by exactly "
         "those 7.1 deg; the eigen vector method never uses the docking geometry and is not moved.",
@@ -99,6 +103,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Poor geometry (small phi, small theta)",
+        "poor-geometry",
         "The stack turns only about 10 deg between attitudes, about axes 20 deg apart. The eigen "
         "axes are then poorly determined: CDU quantization of the readings becomes a platform "
         "error of arcminutes, and the warnings say why. The conventional transfer needs no "
@@ -112,6 +117,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Mode 2",
+        "mode2",
         "Two attitudes and the docked X axis instead of a second eigen axis. The navigation "
         "base is rolled 0.3 deg about the docking axis, so the LM and CSM X axes stay exactly "
         "antiparallel: mode 2 is as good as mode 1 with one maneuver less, and the conventional "
@@ -120,6 +126,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Mode 2, X-axis assumption violated",
+        "mode2-tilted",
         "The LM navigation base is tilted 1.8 deg off the docking axis. Mode 2 takes the two X "
         "axes as antiparallel, so the tilt goes straight into its answer and the CSM and LM "
         "disagree on theta; mode 1 is not affected (switch the method to see).",
@@ -133,6 +140,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "CDU-resolution noise",
+        "cdu-noise",
         "Every reading is rounded to a whole CDU count, 2^-15 revolution = 39.55 arcsec, as the "
         "Apollo computers read them. With good geometry the platform comes out within a few tens "
         "of arcsec: the accuracy of an optical (AOT) alignment, as the 1969 note claims. The "
@@ -141,6 +149,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Tunnel flex",
+        "tunnel-flex",
         "The docking tunnel flexes 0.3 deg between attitudes, against the method's unstated "
         "assumption of a rigid stack. The CSM and the LM then measure different rotations, the "
         "eigen axes split (drawn exaggerated), and the consistency warnings fire. The eigen "
@@ -150,6 +159,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Gimbal lock danger",
+        "gimbal-lock",
         "At attitude 2 (shown) the middle gimbals read 75 deg. The Apollo computer lit GIMBAL "
         "LOCK above 70 deg and forced a coarse align above 85: the formulas still work, but "
         "such a reading is not one to trust, and the warning names it.",
@@ -161,6 +171,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         APOLLO13,
+        "apollo13",
         "Two hours after the oxygen tank exploded, the crew powered up the LM as a lifeboat, "
         "read the CSM's gimbal angles and the docking index, and Houston computed from them the "
         "LM gimbal angles to coarse align the LM platform to: the conventional transfer, "
@@ -184,6 +195,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         APOLLO16,
+        "apollo16",
         "On the fifth day of Apollo 16, after the LM's P52 had aligned both platforms to the "
         "same REFSMMAT, the crew voiced two simultaneous pairs of CM and LM gimbal angles 39 "
         "minutes apart (095:23:24 and 096:02:20 GET) and read the docking index as minus 3.5. "
@@ -214,6 +226,7 @@ PRESET_NAMES = tuple(p.name for p in PRESETS)
 
 DEFAULT = Preset(
     "Default",
+    "default",
     "a realistic docking, the LM navigation base 0.30 deg from nominal. Pick a preset to "
     "see one point at a time.",
     {},
@@ -225,6 +238,11 @@ CHOICES = (DEFAULT.name, *PRESET_NAMES)
 
 def preset(name: str) -> Preset:
     return DEFAULT if name == DEFAULT.name else next(p for p in PRESETS if p.name == name)
+
+
+ALL = (DEFAULT, *PRESETS)
+BY_SLUG = {p.slug: p for p in ALL}
+"""Every preset by its slug (``imu-explorer --preset SLUG``, the link ``/preset/SLUG``)."""
 
 
 def left_note(control: str, name: str) -> str:

@@ -11,10 +11,10 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from . import readout
+from . import links, readout
 from .controls import PHYSICS_KEYS, Controls
 from .params import Params
-from .presets import APOLLO16, CHOICES, DEFAULT, left_note, preset
+from .presets import APOLLO16, CHOICES, DEFAULT, Preset, left_note, preset
 
 CUSTOM = "(custom)"
 
@@ -23,9 +23,18 @@ class PresetSelector:
     """The "Preset" dropdown and its text, kept true to the controls."""
 
     def __init__(
-        self, dropdown: Any, text: Any, controls: Controls, apply: Callable[[Params], None]
+        self,
+        dropdown: Any,
+        text: Any,
+        controls: Controls,
+        apply: Callable[[Params], None],
+        *,
+        link_text: Any = None,
+        base_url: str | None = None,
     ) -> None:
         self.dropdown = dropdown
+        self.link_text = link_text
+        self.base_url = base_url
         self.text = text
         self.controls = controls
         self._apply = apply
@@ -42,6 +51,7 @@ class PresetSelector:
             text += " " + readout.LEFT_FLOWN.removeprefix("*(custom):* ")
         self.text.content = text
         self.last = name
+        self._link(None)
         self._select(CUSTOM, (*CHOICES, CUSTOM))
 
     def chosen(self) -> None:
@@ -59,13 +69,20 @@ class PresetSelector:
         """ "Reset to default", or "Reload the preset": the one selected or last left."""
         self.load(DEFAULT.name if default else self.last)
 
-    def load(self, name: str) -> None:
-        """Set every control to preset ``name``'s scenario and show its text."""
+    def load(self, name: str, note: str | None = None) -> None:
+        """Set every control to preset ``name``'s scenario and show its text (after
+        ``note``, in italics: why this preset and not the one a link named)."""
         p = preset(name)
         self.last = name
         self._select(name, CHOICES)
-        self.text.content = readout.preset_markdown(p)
+        text = readout.preset_markdown(p)
+        self.text.content = text if note is None else f"*{note}*\n\n{text}"
+        self._link(p)
         self._apply(p.params())
+
+    def _link(self, p: Preset | None) -> None:
+        if self.link_text is not None:
+            self.link_text.content = links.markdown(self.base_url, p)
 
     def _select(self, name: str, options: tuple[str, ...]) -> None:
         self.controls.suspended += 1  # no callback of ours for this

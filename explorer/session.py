@@ -21,7 +21,7 @@ import viser
 
 from solver import DEG
 
-from . import framing, gimbal_rings, labels, model, page_script, readout, sky
+from . import framing, gimbal_rings, labels, links, model, page_script, readout, sky
 from . import plan as planning
 from .controls import Controls
 from .drawing import Drawing
@@ -30,7 +30,7 @@ from .label_layer import camera_view, default_view
 from .layout import Layout
 from .motion import Motion
 from .params import Method, Params
-from .presets import APOLLO16, FLOWN
+from .presets import APOLLO16, DEFAULT, FLOWN
 from .scene import StackScene
 from .selector import PresetSelector
 from .sky_scene import SkyScene
@@ -56,6 +56,8 @@ class Session:
         catalog: list[model.Star] | None = None,
         atomic: Callable[[], AbstractContextManager[None]] | None = None,
         dev: bool = False,
+        opening: links.Opening | None = None,
+        base_url: str | None = None,
     ) -> None:
         self.gui = gui
         self.client = client
@@ -85,7 +87,10 @@ class Session:
             self.layout.preset_text,
             self.controls,
             lambda p: self.apply_params(p.with_(closeup=self.params().closeup)),
+            link_text=self.layout.link_text,
+            base_url=base_url,
         )
+
         self.draw = Drawing(
             self.stack, self.sky, self.closeup, self.layout, self.controls, self.state
         )
@@ -100,7 +105,10 @@ class Session:
         if client is not None:
             client.camera.on_update(lambda _camera: self._on_camera())
             self.send_script(dev)
-        self.request()
+        if opening is not None and (opening.preset is not DEFAULT or opening.note):
+            self.presets.load(opening.preset.name, note=opening.note)  # requests the update
+        else:
+            self.request()
 
     def send_script(self, dev: bool) -> None:
         """The tab's page script: viser's developer settings hidden unless ``dev``, the

@@ -9,6 +9,7 @@ from __future__ import annotations
 from helpers.browser import wait_until
 
 from explorer import page_script
+from explorer.presets import APOLLO13
 
 
 def _enabled(page, handle) -> bool:
@@ -16,11 +17,15 @@ def _enabled(page, handle) -> bool:
     return bool(page.evaluate(f"() => !document.getElementById('{uuid}').disabled"))
 
 
-def test_header_popup_and_clicker_keys(app, browser):
+def test_link_header_popup_and_clicker_keys(app, browser):
     page = browser.new_page(viewport={"width": 1280, "height": 800})
-    page.goto(f"http://127.0.0.1:{app.port}")
+    link = f"http://127.0.0.1:{app.port}/preset/apollo13"
+    page.goto(link)
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
+    # The link opened its preset, and the page shows it for a teacher to read out.
+    assert session.preset.value == APOLLO13
+    assert wait_until(lambda: f"Link to this preset: {link}" in page.locator("body").inner_text())
     # Headless Chromium draws WebGL in software: viser's popup comes, and goes at once.
     assert wait_until(lambda: page.evaluate("() => !!window.__imuSoftwareWebgl"), 20)
     seen = page.evaluate(
