@@ -30,7 +30,7 @@ from viser import _messages
 from websockets.asyncio.server import ServerConnection
 from websockets.http11 import Request
 
-from . import accuracy_map, hosts, links, model, page, readout
+from . import accuracy_map, hosts, links, model, page, readings, readout
 from .presets import DEFAULT, Preset
 from .session import Session
 
@@ -138,16 +138,29 @@ def _guarded_handshakes(names: frozenset[str], installed: list[bool]) -> Iterato
             websockets.asyncio.server.serve = real  # type: ignore[misc]
 
 
+UploadRefused = Callable[[int, str, int], None]
+"""Told (client id, file name, size) of an upload refused for its size."""
+
+
 def _start_upload(
-    gui: viser.GuiApi, start: Callable[..., Any], client_id: int, message: Any
+    gui: viser.GuiApi,
+    start: Callable[..., Any],
+    too_large: UploadRefused | None,
+    client_id: int,
+    message: Any,
 ) -> Any:
     handle = gui._gui_input_handle_from_uuid.get(message.source_component_uuid)
-    if isinstance(handle, viser.GuiUploadButtonHandle):
-        return start(client_id, message)
-    return None  # aimed at a slider or a dropdown: dropped before a byte is buffered
+    if not isinstance(handle, viser.GuiUploadButtonHandle):
+        return None  # aimed at a slider or a dropdown: dropped before a byte is buffered
+    size = message.size_bytes
+    if not isinstance(size, int) or not 0 <= size <= readings.MAX_BYTES:
+        if too_large is not None:
+            too_large(client_id, str(message.filename)[:200], size if isinstance(size, int) else -1)
+        return None  # larger than any readings file: not buffered either
+    return start(client_id, message)
 
 
-def refuse_stray_uploads(interface: Any) -> int:
+def refuse_stray_uploads(interface: Any, too_large: UploadRefused | None = None) -> int:
     """Let only uploads aimed at an upload button through ``interface``'s handlers.
 
     viser buffers the parts of an upload aimed at any input control (a slider
@@ -159,7 +172,7 @@ def refuse_stray_uploads(interface: Any) -> int:
     for i, cb in enumerate(handlers):
         gui = getattr(cb, "__self__", None)
         if isinstance(gui, viser.GuiApi):
-            handlers[i] = functools.partial(_start_upload, gui, cb)
+            handlers[i] = functools.partial(_start_upload, gui, cb, too_large)
             guarded += 1
     return guarded
 
@@ -223,7 +236,10 @@ class App:
         *,
         dev: bool = False,
         preset: Preset = DEFAULT,
+        opened: model.FlownCase | None = None,
     ) -> None:
+        self.opened = opened
+        """Readings every new tab shows (``imu-explorer FILE.json``)."""
         self.preset = preset
         """What a tab opened at ``/`` starts on (``--preset``); a link names its own."""
         self.dev = dev
@@ -248,7 +264,7 @@ class App:
                 host=host, port=port, label=readout.APP_NAME, verbose=False
             )
         ws = self.server._websock_server
-        if not installed or not refuse_stray_uploads(ws):
+        if not installed or not refuse_stray_uploads(ws, self._too_large):
             self.server.stop()
             raise RuntimeError("this viser cannot be guarded (handshake or uploads); pin viser 1.1")
         # Any tab could send viser's "share" request, which publishes the server on the
@@ -275,7 +291,7 @@ class App:
 
     async def _opened(self, conn: Any) -> None:
         # Runs after viser built the client's GUI API and before any message is read.
-        refuse_stray_uploads(conn)
+        refuse_stray_uploads(conn, self._too_large)
         ws = self.server._websock_server._live_connections.get(conn.client_id)
         request = getattr(ws, "request", None)
         path = getattr(request, "path", "/") or "/"
@@ -283,6 +299,12 @@ class App:
         with self._lock:
             self._live.add(conn.client_id)
             self._requests[conn.client_id] = (path, host)
+
+    def _too_large(self, client_id: int, name: str, size: int) -> None:
+        with self._lock:
+            session = self.sessions.get(client_id)
+        if session is not None:
+            session.refuse_upload(name, size)
 
     async def _closed(self, conn: Any) -> None:
         with self._lock:
@@ -308,6 +330,7 @@ class App:
                 dev=self.dev,
                 opening=links.opening(path, self.preset),
                 base_url=links.base_url(host),
+                opened=self.opened,
             )
             session.reset_camera()
         except Exception:

@@ -12,7 +12,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from . import hosts, links
+from . import hosts, links, readings
 from .presets import ALL, BY_SLUG, DEFAULT
 
 
@@ -23,6 +23,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         "method) and the 1972 two-star fine alignment.",
         epilog="exit status: 0 stopped (Ctrl-C), 1 cannot serve (a --host that is not this "
         "machine's, no free port), 2 bad command line.",
+    )
+    parser.add_argument(
+        "readings",
+        nargs="?",
+        metavar="FILE.json",
+        help="readings to show as measured in every new tab: any `imu-solve docked` input "
+        f"(at most {readings.MAX_BYTES // 1024} KiB)",
     )
     parser.add_argument(
         "--host",
@@ -63,6 +70,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"imu-explorer: error: --preset: {links.unknown(args.preset)}", file=sys.stderr)
             return 2
         start = found
+    opened = None
+    if args.readings is not None:
+        try:
+            opened = readings.load_path(args.readings)
+        except readings.ReadingsError as exc:
+            print(f"imu-explorer: error: {exc.reason}", file=sys.stderr)
+            return 2
     if not 0 <= args.port <= 65535:
         print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
         return 2
@@ -77,7 +91,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     # queued after it left; its session is closed as soon as it is built (see App._connect).
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     try:
-        app = App(args.host, args.port, dev=args.dev, preset=start)
+        app = App(args.host, args.port, dev=args.dev, preset=start, opened=opened)
     except hosts.HostError as exc:  # the port was taken meanwhile, say
         print(f"imu-explorer: error: {exc}", file=sys.stderr)
         return 1

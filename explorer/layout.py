@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import viser
 
-from . import accuracy_map, links, page_script, readout
+from . import accuracy_map, links, page_script, readings, readout
 from . import plan as planning
 from .controls import Choice, Controls
 from .model import Star
@@ -41,6 +41,8 @@ class Handlers(Protocol):
     def reload(self, default: bool) -> None: ...
 
     def reset_camera(self) -> None: ...
+
+    def on_upload(self, handle: Any) -> None: ...
 
 
 class Layout:
@@ -242,6 +244,20 @@ class Layout:
         with self.folder("Accuracy map", expand_by_default=False):
             self.map_html = gui.add_html(accuracy_map.html(1, []))
             self.map_text = gui.add_markdown("computing the map ...")
+        with self.folder("Open readings", expand_by_default=False):
+            gui.add_markdown(
+                "Any `imu-solve docked` input (mode 1, 2 or lsq, as *Export readings* saves "
+                f"it), at most {readings.MAX_BYTES // 1024} KiB: shown as measured, in this "
+                "tab only."
+            )
+            self.open_button = gui.add_upload_button(
+                "Open readings",
+                icon=None,
+                mime_type=".json,application/json",
+                hint="a readings.json of your own, or a file from assets/flown or assets/examples",
+            )
+            self.open_button.on_upload(lambda _e: self._handlers.on_upload(self.open_button))
+            self.open_text = gui.add_markdown("")
         with self.folder("Export readings", expand_by_default=False):
             self.button(
                 "Export readings",

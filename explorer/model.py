@@ -354,8 +354,9 @@ def flown_path(name: str) -> Path:
 
 @dataclass(frozen=True)
 class FlownCase:
-    """Gimbal readings a crew voiced (``assets/flown/apollo16_095.json``): no simulation, so
-    no ground truth.  Gimbals ``(k, 3)`` radians, (IGA, MGA, OGA); index radians."""
+    """Readings shown as measured: a crew's (``assets/flown/apollo16_095.json``) or any
+    ``imu-solve docked`` input opened in the page.  No simulation, so no ground truth.
+    Gimbals ``(k, 3)`` radians, (IGA, MGA, OGA); index radians (None: not given)."""
 
     mission: str
     get: tuple[str, ...]
@@ -364,7 +365,49 @@ class FlownCase:
     x_axis_attitude: int
     csm_gimbals: FloatArray
     lm_gimbals: FloatArray
-    docking_index: float
+    docking_index: float | None
+    problem: DockedProblem | LeastSquaresProblem
+    file: str | None = None
+    """The file the readings were opened from (None: the crew's, built in)."""
+
+    @property
+    def lsq(self) -> bool:
+        return isinstance(self.problem, LeastSquaresProblem)
+
+    @property
+    def refsmmat(self) -> FloatArray:
+        """The CSM platform's REFSMMAT: the inertial frame unless the readings give one."""
+        given = self.problem.refsmmat_csm
+        return REFSMMAT_CSM if given is None else np.asarray(given, dtype=np.float64)
+
+    @property
+    def desired(self) -> FloatArray:
+        """Where the LM platform is to go: the readings' desired REFSMMAT, else the CSM's."""
+        given = self.problem.refsmmat_lm_desired
+        return self.refsmmat if given is None else np.asarray(given, dtype=np.float64)
+
+
+def flown_case(
+    problem: DockedProblem | LeastSquaresProblem,
+    about: dict[str, Any] | None = None,
+    file: str | None = None,
+) -> FlownCase:
+    """The :class:`FlownCase` of a docked problem as ``solver.jsonio`` read it."""
+    about = about or {}
+    get = about.get("get", ())
+    index = problem.docking_index
+    return FlownCase(
+        mission=str(about.get("mission", file or "readings")),
+        get=tuple(get) if isinstance(get, list) else ((str(get),) if get else ()),
+        source=str(about.get("source", "")),
+        mode=1 if isinstance(problem, LeastSquaresProblem) else problem.mode,
+        x_axis_attitude=1 if isinstance(problem, LeastSquaresProblem) else problem.x_axis_attitude,
+        csm_gimbals=np.asarray(problem.csm_gimbals, dtype=np.float64),
+        lm_gimbals=np.asarray(problem.lm_gimbals, dtype=np.float64),
+        docking_index=None if index is None else float(index),
+        problem=problem,
+        file=file,
+    )
 
 
 def load_flown() -> FlownCase:
@@ -373,19 +416,8 @@ def load_flown() -> FlownCase:
     doc = json.loads(flown_path("apollo16_095.json").read_text())
     problem = read_docked(doc)
     assert isinstance(problem, DockedProblem), "the flown case is for the eigen vector method"
-    index = problem.docking_index
-    assert index is not None, "the flown case gives the docking index the crew read"
-    about = doc["about"]
-    return FlownCase(
-        mission=str(about["mission"]),
-        get=tuple(about["get"]),
-        source=str(about["source"]),
-        mode=problem.mode,
-        x_axis_attitude=problem.x_axis_attitude,
-        csm_gimbals=np.asarray(problem.csm_gimbals, dtype=np.float64),
-        lm_gimbals=np.asarray(problem.lm_gimbals, dtype=np.float64),
-        docking_index=float(index),
-    )
+    assert problem.docking_index is not None, "the flown case gives the docking index read"
+    return flown_case(problem, doc["about"])
 
 
 @dataclass(frozen=True)
@@ -419,51 +451,87 @@ def load_read_up(name: str = "apollo13_058.json") -> ReadUp:
 
 
 def flown_view(case: FlownCase, p: Params) -> DockedView:
-    """The flown readings as measured, solved both ways as ``imu-solve docked`` solves them.
+    """The readings as measured, solved both ways as ``imu-solve docked`` solves them.
 
-    Nothing is simulated.  The CSM platform is the inertial frame (REFSMMAT_CSM = I), and
-    the LM platform is drawn on the same REFSMMAT, where the LM's P52 had aligned it; each
-    vehicle is drawn where its own IMU's readings place it (``B = SMNB REFSMMAT``).  The
-    "residuals" are then how far each method would turn the LM platform from that
-    REFSMMAT; there is no truth to measure them against.
+    Nothing is simulated.  The CSM platform is on the readings' REFSMMAT (the inertial
+    frame unless they give one), and the LM platform is drawn on the same REFSMMAT, where
+    a P52 would have aligned it; each vehicle is drawn where its own IMU's readings place
+    it (``B = SMNB REFSMMAT``).  The "residuals" are then how far each method would turn
+    the LM platform from there (to the desired REFSMMAT, if the readings give one); there
+    is no truth to measure them against.
     """
+    refsmmat = case.refsmmat
     r = sim.DockedReadings(
         csm_gimbals=case.csm_gimbals,
         lm_gimbals=case.lm_gimbals,
-        csm_attitudes=sim.nav_base_attitudes(case.csm_gimbals, REFSMMAT_CSM),
-        lm_attitudes=sim.nav_base_attitudes(case.lm_gimbals, REFSMMAT_CSM),
-        refsmmat_csm=REFSMMAT_CSM,
-        refsmmat_lm=REFSMMAT_CSM,
-        refsmmat_lm_desired=REFSMMAT_CSM,
-        # Unknown: flown readings have no ground truth.  Never shown (DockedView.truth is None).
+        csm_attitudes=sim.nav_base_attitudes(case.csm_gimbals, refsmmat),
+        lm_attitudes=sim.nav_base_attitudes(case.lm_gimbals, refsmmat),
+        refsmmat_csm=refsmmat,
+        refsmmat_lm=refsmmat,
+        refsmmat_lm_desired=case.desired,
+        # Unknown: measured readings have no ground truth.  Never shown (DockedView.truth).
         true_torquing=np.full(3, np.nan),
     )
-    eigen = solver.docked_torquing_angles(
-        case.csm_gimbals,
-        case.lm_gimbals,
-        mode=case.mode,
-        x_axis_attitude=case.x_axis_attitude,
-        details=True,
-    )
-    conventional = solver.transfer_torquing_angles(
-        case.csm_gimbals[0], case.lm_gimbals[0], docking_index=case.docking_index
-    )
-    assert eigen.rv1_csm is not None and eigen.rv2_csm is not None
-    assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
+    problem = case.problem
+    lsq = lsq_error = None
+    if isinstance(problem, LeastSquaresProblem):
+        lsq = problem.solve(details=True)
+        eigen_problem: DockedProblem | None = None
+        if len(case.csm_gimbals) >= 3:  # mode 1 on attitudes 1-3, beside least squares
+            eigen_problem = DockedProblem(
+                case.csm_gimbals[:3],
+                case.lm_gimbals[:3],
+                refsmmat_csm=problem.refsmmat_csm,
+                refsmmat_lm_desired=problem.refsmmat_lm_desired,
+            )
+    else:
+        eigen_problem = problem
+    eigen = None
+    eigen_error: str | None = "mode 1 needs three attitudes; the readings have two"
+    if eigen_problem is not None:
+        try:
+            eigen, eigen_error = eigen_problem.solve(details=True), None
+        except DegenerateGeometryError as exc:
+            eigen_error = str(exc)
+    conventional = conventional_error = None
+    if case.docking_index is None:
+        conventional_error = (
+            "the readings give no docking index (`docking_index_deg`), which the conventional "
+            "transfer needs"
+        )
+    else:
+        try:
+            conventional = problems.conventional(problem, case.docking_index)
+        except DegenerateGeometryError as exc:
+            conventional_error = str(exc)
+    selected = lsq if lsq is not None else eigen
+    axes_csm = axes_lm = None
+    if eigen is not None:
+        assert eigen.rv1_csm is not None and eigen.rv2_csm is not None
+        assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
+        axes_csm = np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm
+        axes_lm = np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm
     return DockedView(
         params=p,
         readings=r,
         mode=case.mode,
         eigen=eigen,
-        eigen_error=None,
+        eigen_error=eigen_error,
         conventional=conventional,
-        conventional_error=None,
+        conventional_error=conventional_error,
         truth=None,
-        residual_eigen=residual_arcsec(r, eigen.torquing),
-        residual_conventional=residual_arcsec(r, conventional.torquing),
-        axes_csm=np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm,
-        axes_lm=np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm,
+        residual_eigen=None if selected is None else residual_arcsec(r, selected.torquing),
+        residual_conventional=(
+            None if conventional is None else residual_arcsec(r, conventional.torquing)
+        ),
+        axes_csm=axes_csm,
+        axes_lm=axes_lm,
         flown=case,
+        lsq=lsq,
+        lsq_error=lsq_error,
+        residual_mode1=(
+            None if eigen is None or lsq is None else residual_arcsec(r, eigen.torquing)
+        ),
     )
 
 

@@ -68,6 +68,7 @@ APOLLO16 = "Apollo 16, 095:23"
 """The one preset that is not simulated: the session shows the crew's readings as measured."""
 FLOWN = load_flown()
 """Apollo 16's readings, read from ``assets/flown/apollo16_095.json`` at run time."""
+assert FLOWN.docking_index is not None
 
 
 def flown_sliders(gimbals: npt.NDArray[np.float64]) -> dict[str, float]:
@@ -250,4 +251,42 @@ def left_note(control: str, name: str) -> str:
     return (
         f"*(custom):* You changed {control}; this is no longer the {name} preset. "
         "**Reset to default**, or pick a preset, to start again."
+    )
+
+
+OPENED_PREFIX = "Readings: "
+"""The preset selector's option for readings opened in the page: this and the file's name."""
+
+
+def readings_preset(case: FlownCase) -> Preset:
+    """Readings opened from a file as a preset: shown as measured, like Apollo 16's, with
+    the sliders where a simulation starts when a control leaves them."""
+    if case.lsq:
+        method: dict[str, Any] = {"method": Method.LSQ, "lsq_attitudes": len(case.csm_gimbals)}
+    elif case.mode == 2:
+        method = {"method": Method.MODE2, "x_axis_attitude": case.x_axis_attitude}
+    else:
+        method = {"method": Method.MODE1}
+    index = 0.0 if case.docking_index is None else round(case.docking_index / DEG, 2)
+    return Preset(
+        f"{OPENED_PREFIX}{case.file}",
+        "",
+        "Your own readings, as measured: nothing is simulated. The scene and the numbers are "
+        "the readings solved both ways, as `imu-solve docked` solves them; moving a gimbal, "
+        "docking, platform or noise control leaves them for a simulated scenario.",
+        {
+            **flown_sliders(case.csm_gimbals),
+            **_NO_MISALIGNMENT,
+            "docking_index": max(-30.0, min(30.0, index)),
+            "flex": 0.0,
+            "lmp_x": 0.0,
+            "lmp_y": 0.0,
+            "lmp_z": 0.0,
+            "desired_on": False,
+            **method,
+            "noise": Noise.CDU,
+            "attitude": 1,
+            "exaggeration": 100.0,
+        },
+        flown=case,
     )

@@ -113,9 +113,19 @@ LEFT_FLOWN = (
     "readings); pick **Apollo 16, 095:23** again to see the readings as measured."
 )
 
+LEFT_OPENED = (
+    "The opened readings cannot follow a control, so the sliders now set a simulation (its "
+    "CSM gimbals start at the readings); pick **{name}** again to see them as measured."
+)
+
 NO_TRUTH = (
     "No *True* row: flown readings have no ground truth. Both platforms had just been aligned "
     "to the same REFSMMAT, so the true angles were near zero."
+)
+
+NO_TRUTH_FILE = (
+    "No *True* row: measured readings have no ground truth. The LM platform is drawn on the "
+    "CSM's REFSMMAT."
 )
 
 TAB_DOCKED = "Docked (1969)"
@@ -201,6 +211,17 @@ def eigen_method_name(view: DockedView) -> str:
 def headline(view: DockedView) -> str:
     """One plain sentence comparing the two methods, with this scenario's numbers."""
     eig, conv = view.residual_eigen, view.residual_conventional
+    if view.flown is not None and view.flown.file is not None and eig is not None:
+        conventional = (
+            f", the conventional transfer by {conv:.0f}"
+            if conv is not None
+            else " (they give no docking index: no conventional transfer)"
+        )
+        return (
+            f"**The readings of {view.flown.file}, as measured: the {eigen_method_name(view)} "
+            f"would turn the LM platform by {eig:.0f} arcsec{conventional}.** Nothing is "
+            "simulated, so nothing says which is right."
+        )
     if view.flown is not None and eig is not None and conv is not None:
         f = view.flown
         assert view.eigen is not None
@@ -373,21 +394,23 @@ def docked_markdown(
     if view.truth is not None:
         lines.append(_row("True", view.truth, None))
     lines.append("")
-    if flown:
-        assert view.eigen is not None and view.conventional is not None
+    if flown and view.eigen is not None and view.conventional is not None:
+        assert view.flown is not None
         r = view.readings
         diff = solver.platform_error(
             solver.torque_platform(r.refsmmat_lm, view.eigen.torquing),
             solver.torque_platform(r.refsmmat_lm, view.conventional.torquing),
         )
         lines += [
-            NO_TRUTH
+            (NO_TRUTH if view.flown.file is None else NO_TRUTH_FILE)
             + " The last column is how far each answer would turn the LM platform from that "
             f"REFSMMAT; the two answers differ by {float(diff) / ARCSEC:.1f} arcsec. The "
             "conventional transfer uses attitude 1 and the docking index as read, "
             f"{view.params.docking_index:+.1f} deg.",
             "",
         ]
+    elif flown:
+        lines += [NO_TRUTH_FILE, ""]
     else:
         lines += [
             "The residual is the LM platform's error after torquing by that row's angles.",
@@ -531,21 +554,38 @@ def _wrap_deg(d: FloatArray) -> list[float]:
 
 
 def readings_markdown(case: FlownCase) -> str:
-    """Apollo 16's two pairs of readings at the transcript's 0.01 deg, and what is assumed."""
+    """The readings as measured at their 0.01 deg (Noun 20 order), and what is assumed."""
+    index = (
+        "no docking index given"
+        if case.docking_index is None
+        else f"docking index {case.docking_index / DEG:+.1f} deg as read"
+    )
+    what = f"{case.mission}'s readings" if case.file is None else f"The readings of {case.file}"
+    first = "GET" if case.get else "attitude"
     lines = [
-        f"**{case.mission}'s readings, deg** (Noun 20: R1 roll OGA, R2 pitch IGA, R3 yaw MGA; "
-        f"docking index {case.docking_index / DEG:+.1f} deg as read)",
+        f"**{what}, deg** (Noun 20: R1 roll OGA, R2 pitch IGA, R3 yaw MGA; {index})",
         "",
-        "| GET | CM R1 | CM R2 | CM R3 | LM R1 | LM R2 | LM R3 |",
+        f"| {first} | CM R1 | CM R2 | CM R3 | LM R1 | LM R2 | LM R3 |",
         "|:--|--:|--:|--:|--:|--:|--:|",
     ]
-    for j, get in enumerate(case.get):
+    for j in range(len(case.csm_gimbals)):
         cells = (*_n20_cells(case.csm_gimbals[j]), *_n20_cells(case.lm_gimbals[j]))
-        lines.append(f"| {get} | " + " | ".join(cells) + " |")
+        label = case.get[j] if j < len(case.get) else str(j + 1)
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    if case.file is None:
+        assumed = (
+            "both platforms on one REFSMMAT (the LM's P52 had just aligned them), drawn as "
+            "the inertial frame"
+        )
+    else:
+        assumed = (
+            "the LM platform on the CSM's REFSMMAT"
+            + (" (the file's)" if case.problem.refsmmat_csm is not None else ", the inertial frame")
+            + ", each vehicle where its own readings place it"
+        )
     lines += [
         "",
-        "*Assumed, not read:* both platforms on one REFSMMAT (the LM's P52 had just aligned "
-        "them), drawn as the inertial frame. The sliders round the readings to 0.1 deg; the "
+        f"*Assumed, not read:* {assumed}. The sliders round the readings to 0.1 deg; the "
         "explorer solves the readings above.",
     ]
     return "\n".join(lines)
@@ -639,6 +679,18 @@ def export_document(view: DockedView) -> dict[str, object]:
     csm, lm = (r.csm_gimbals, r.lm_gimbals) if view.lsq_selected else eigen_readings(p, r)
     step = CDU_READOUT_DEG * DEG
     option = refsmmat_option(p, r)
+    index: float | None = p.docking_index * DEG
+    if view.flown is not None:  # the readings' own REFSMMATs and index, not the sliders'
+        problem = view.flown.problem
+        option = (
+            {}
+            if problem.refsmmat_csm is None or problem.refsmmat_lm_desired is None
+            else {
+                "refsmmat_csm": problem.refsmmat_csm,
+                "refsmmat_lm_desired": problem.refsmmat_lm_desired,
+            }
+        )
+        index = view.flown.docking_index
     doc = docked_input(
         np.round(csm / step) * step,
         np.round(lm / step) * step,
@@ -650,6 +702,8 @@ def export_document(view: DockedView) -> dict[str, object]:
         doc["mode"] = "lsq"
     for key in ("csm_gimbals_deg", "lm_gimbals_deg"):
         doc[key] = [[round(v, 2) for v in row] for row in doc[key]]
+    if index is not None:  # the conventional transfer's: without it, no comparison
+        doc["docking_index_deg"] = round(index / DEG, 4) + 0.0
     for key in ("refsmmat_csm", "refsmmat_lm_desired"):
         if key in doc:
             doc[key] = [[round(v, 9) for v in row] for row in doc[key]]
@@ -806,8 +860,13 @@ def walk_markdown(view: DockedView, index: int) -> str:
                 f"deg, X = {x:+.4f} deg, {view.residual_eigen:.1f} arcsec in all (teal triad; the black dashed one is "
                 "the REFSMMAT its P52 had put it on).",
                 "",
-                f"The conventional transfer would turn it {conv:.1f} arcsec (pink triad). The "
-                "readings cannot say which is right: see the readout.",
+                (
+                    "The readings give no docking index, so there is no conventional transfer "
+                    "to compare."
+                    if conv is None
+                    else f"The conventional transfer would turn it {conv:.1f} arcsec (pink "
+                    "triad). The readings cannot say which is right: see the readout."
+                ),
             ]
         )
     return "\n".join(

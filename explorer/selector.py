@@ -13,6 +13,7 @@ from typing import Any
 
 from . import links, readout
 from .controls import PHYSICS_KEYS, Controls
+from .model import FlownCase
 from .params import Params
 from .presets import APOLLO16, CHOICES, DEFAULT, Preset, left_note, preset
 
@@ -40,6 +41,27 @@ class PresetSelector:
         self._apply = apply
         self.last = DEFAULT.name
         """The preset chosen last ("Reload the preset" reloads it)."""
+        self.opened: Preset | None = None
+        """Readings opened in this tab, an option of the selector once opened."""
+
+    def choices(self) -> tuple[str, ...]:
+        return CHOICES if self.opened is None else (*CHOICES, self.opened.name)
+
+    def _preset(self, name: str) -> Preset:
+        return self.opened if self.opened is not None and name == self.opened.name else preset(name)
+
+    def flown(self) -> FlownCase | None:
+        """The readings shown as measured, if the selected preset is readings (Apollo 16's,
+        or a file's), else None: a simulation."""
+        name = self.dropdown.value
+        if name == CUSTOM or name not in self.choices():
+            return None
+        return self._preset(name).flown
+
+    def open(self, readings: Preset) -> None:
+        """Add readings opened from a file as an option, and show them."""
+        self.opened = readings
+        self.load(readings.name)
 
     def control_set(self, key: str) -> None:
         """A control changed: a scenario control leaves the preset, a view control does not."""
@@ -49,15 +71,17 @@ class PresetSelector:
         text = left_note(self.controls.label(key), name)
         if name == APOLLO16:  # the flown readings cannot follow a control
             text += " " + readout.LEFT_FLOWN.removeprefix("*(custom):* ")
+        elif self.opened is not None and name == self.opened.name:
+            text += " " + readout.LEFT_OPENED.format(name=name)
         self.text.content = text
         self.last = name
         self._link(None)
-        self._select(CUSTOM, (*CHOICES, CUSTOM))
+        self._select(CUSTOM, (*self.choices(), CUSTOM))
 
     def chosen(self) -> None:
         """The dropdown's value changed (a client's choice: checked here)."""
         name = self.dropdown.value
-        if name not in CHOICES:
+        if name not in self.choices():
             if name != CUSTOM:
                 self.controls.note(f"preset: refused {readout.clip(name)}")
                 self.dropdown.value = CUSTOM if CUSTOM in self.dropdown.options else self.last
@@ -72,9 +96,9 @@ class PresetSelector:
     def load(self, name: str, note: str | None = None) -> None:
         """Set every control to preset ``name``'s scenario and show its text (after
         ``note``, in italics: why this preset and not the one a link named)."""
-        p = preset(name)
+        p = self._preset(name)
         self.last = name
-        self._select(name, CHOICES)
+        self._select(name, self.choices())
         text = readout.preset_markdown(p)
         self.text.content = text if note is None else f"*{note}*\n\n{text}"
         self._link(p)
@@ -82,7 +106,7 @@ class PresetSelector:
 
     def _link(self, p: Preset | None) -> None:
         if self.link_text is not None:
-            self.link_text.content = links.markdown(self.base_url, p)
+            self.link_text.content = links.markdown(self.base_url, p if p and p.slug else None)
 
     def _select(self, name: str, options: tuple[str, ...]) -> None:
         self.controls.suspended += 1  # no callback of ours for this

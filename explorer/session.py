@@ -15,13 +15,25 @@ import threading
 import time
 from collections.abc import Callable
 from contextlib import AbstractContextManager
+from typing import Any
 
 import numpy as np
 import viser
 
 from solver import DEG
 
-from . import framing, gimbal_rings, labels, links, model, page_script, readout, sky
+from . import (
+    framing,
+    gimbal_rings,
+    labels,
+    links,
+    model,
+    page_script,
+    presets,
+    readings,
+    readout,
+    sky,
+)
 from . import plan as planning
 from .controls import Controls
 from .drawing import Drawing
@@ -30,7 +42,7 @@ from .label_layer import camera_view, default_view
 from .layout import Layout
 from .motion import Motion
 from .params import Method, Params
-from .presets import APOLLO16, DEFAULT, FLOWN
+from .presets import DEFAULT
 from .scene import StackScene
 from .selector import PresetSelector
 from .sky_scene import SkyScene
@@ -58,6 +70,7 @@ class Session:
         dev: bool = False,
         opening: links.Opening | None = None,
         base_url: str | None = None,
+        opened: model.FlownCase | None = None,
     ) -> None:
         self.gui = gui
         self.client = client
@@ -105,10 +118,39 @@ class Session:
         if client is not None:
             client.camera.on_update(lambda _camera: self._on_camera())
             self.send_script(dev)
-        if opening is not None and (opening.preset is not DEFAULT or opening.note):
+        if opened is not None:  # imu-explorer FILE.json
+            self.presets.open(presets.readings_preset(opened))
+        elif opening is not None and (opening.preset is not DEFAULT or opening.note):
             self.presets.load(opening.preset.name, note=opening.note)  # requests the update
         else:
             self.request()
+
+    def open_readings(self, name: str, data: bytes) -> bool:
+        """Show the readings of an uploaded file as measured; a bad file gets
+        ``imu-solve``'s one-line message and the tab keeps its scenario."""
+        try:
+            case = readings.load(name, data)
+        except readings.ReadingsError as exc:
+            self.layout.open_text.content = f"**Not opened:** `{exc}`"
+            return False
+        self.layout.open_text.content = (
+            f"**Opened {case.file}:** shown as measured (Preset: *{presets.OPENED_PREFIX}"
+            f"{case.file}*)."
+        )
+        self.presets.open(presets.readings_preset(case))
+        return True
+
+    def on_upload(self, handle: Any) -> None:
+        """The "Open readings" button's file (a client's: its size checked again here)."""
+        f = handle.value
+        content = getattr(f, "content", b"")
+        if len(content) > readings.MAX_BYTES:
+            self.refuse_upload(str(getattr(f, "name", "?")), len(content))
+            return
+        self.open_readings(str(getattr(f, "name", "readings.json")), bytes(content))
+
+    def refuse_upload(self, name: str, size: int) -> None:
+        self.layout.open_text.content = f"**Not opened:** `{readings.too_large(name, size)}`"
 
     def send_script(self, dev: bool) -> None:
         """The tab's page script: viser's developer settings hidden unless ``dev``, the
@@ -270,7 +312,7 @@ class Session:
         if action is Action.STEP:
             state.walk(request.step, p)
         # The flown preset shows the crew's readings as measured; any other, a simulation.
-        view = state.docked(p, FLOWN if self.preset.value == APOLLO16 else None)
+        view = state.docked(p, self.presets.flown())
         star = state.stars(p, self.catalog)
         if action is Action.TORQUE and request.stars:
             self.draw.star_moved()

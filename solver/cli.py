@@ -146,10 +146,18 @@ def _read(path: str) -> Any:
         raise CliError(f"cannot read {name}: {exc.strerror or exc}", EXIT_INPUT) from None
     except ValueError as exc:  # a closed or odd stdin object, an embedded NUL in the path
         raise CliError(f"cannot read {name}: {exc}", EXIT_INPUT) from None
-    if len(data) > MAX_INPUT_BYTES:
+    return decode(name, data)
+
+
+def decode(name: str, data: bytes, limit: int | None = None) -> Any:
+    """The decoded JSON document of the bytes ``data`` read from ``name``, at most ``limit``
+    bytes; raises CliError with the message ``imu-solve`` prints (the explorer's "Open
+    readings" shows the same)."""
+    limit = MAX_INPUT_BYTES if limit is None else limit
+    if len(data) > limit:
+        size = f"{limit // 2**20} MiB" if limit >= 2**20 else f"{limit // 2**10} KiB"
         raise CliError(
-            f"cannot read {name}: it is larger than the input limit of "
-            f"{MAX_INPUT_BYTES // 2**20} MiB ({MAX_INPUT_BYTES} bytes)",
+            f"cannot read {name}: it is larger than the input limit of {size} ({limit} bytes)",
             EXIT_INPUT,
         )
     try:
@@ -577,10 +585,15 @@ def run(argv: Sequence[str] | None = None) -> str:
     args = build_parser().parse_args(argv)
     if args.command == "accuracy":
         return _accuracy(args)
-    doc = _read(args.file)
-    solve = COMMANDS[args.command][0]
+    out, text = solve(args.command, _read(args.file))
+    return json.dumps(out, indent=2, allow_nan=False) if args.json else text
+
+
+def solve(command: str, doc: Any) -> tuple[dict[str, Any], str]:
+    """The output object and display of ``command`` (``"docked"``, ...) on the decoded
+    input ``doc``; raises CliError with the message ``imu-solve`` prints."""
     try:
-        out, text = solve(doc)
+        out, text = COMMANDS[command][0](doc)
     except DegenerateGeometryError as exc:
         raise CliError(f"degenerate geometry: {exc}", EXIT_DEGENERATE) from None
     except OverflowError:
@@ -588,10 +601,10 @@ def run(argv: Sequence[str] | None = None) -> str:
     except ValueError as exc:
         raise CliError(in_json_words(str(exc)), EXIT_INPUT) from None
     try:  # a number that overflowed on the way must not print as NaN or Infinity
-        as_json = json.dumps(out, indent=2, allow_nan=False)
+        json.dumps(out, allow_nan=False)
     except ValueError:
         raise CliError(_TOO_LARGE, EXIT_INPUT) from None
-    return as_json if args.json else text
+    return out, text
 
 
 _TOO_LARGE = "the input's numbers are too large to compute with: the result is not finite"

@@ -4,8 +4,13 @@ readings opened from a file."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
-from explorer import page_script
+import numpy as np
+import pytest
+
+from explorer import page_script, readout
+from solver import DEG
 
 
 def _config(source: str) -> dict:
@@ -115,3 +120,113 @@ def test_an_unknown_link_opens_the_default_and_says_so(server):
         assert "`/preset/default` on this server" in s.layout.link_text.content
     finally:
         s.close()
+
+
+# Readings opened from a file --------------------------------------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+READINGS_FILES = sorted(
+    [
+        *(ROOT / "assets" / "flown").glob("*.json"),
+        *(ROOT / "assets" / "examples").glob("docked_*.json"),
+    ]
+)
+
+
+def imu_solve(capsys, path: Path) -> tuple[dict | None, str]:
+    """What ``imu-solve docked FILE --json`` prints: its output object, or its one error line."""
+    from solver import cli
+
+    status = cli.main(["docked", str(path), "--json"])
+    out, err = capsys.readouterr()
+    return (json.loads(out) if status == 0 else None), err.strip()
+
+
+def _shown_torquing_deg(view) -> np.ndarray:
+    sol = view.lsq if view.lsq_selected else view.eigen
+    return np.asarray(sol.torquing) / DEG
+
+
+@pytest.mark.parametrize("path", READINGS_FILES, ids=lambda p: p.name)
+def test_each_file_opens_as_the_command_reads_it(session, capsys, path):
+    want, error = imu_solve(capsys, path)
+    before = session.params()
+    opened = session.open_readings(path.name, path.read_bytes())
+    assert session.wait_idle()
+    if want is None:  # refused: the command's own line, and the tab keeps its scenario
+        assert not opened
+        assert error and error in session.layout.open_text.content
+        assert session.params() == before
+        return
+    assert opened, session.layout.open_text.content
+    view = session.view
+    assert view.flown is not None and view.truth is None
+    t = want["torquing_deg"]
+    np.testing.assert_allclose(_shown_torquing_deg(view), [t["x"], t["y"], t["z"]], atol=1e-9)
+    text = session.readout.content
+    assert "| True |" not in text and "as measured" in text
+    assert view.axes_csm is not None and view.axes_lm is not None  # the eigen axes drawn
+    doc = json.loads(path.read_text())
+    if "docking_index_deg" in doc:  # the conventional transfer beside, from attitude 1
+        assert view.conventional is not None and "| Conventional |" in text
+    # The walk-through runs on the readings: its last step torques by the command's angles.
+    for _ in range(12):
+        session.walk(+1)
+    assert session.wait_idle()
+    assert f"Y = {t['y']:+.4f} deg" in session.walk_text.content
+
+
+def test_export_readings_round_trips(session, capsys, tmp_path):
+    # A simulated scenario, exported, opened, and exported again: the same readings.
+    session.request("export")
+    assert session.wait_idle()
+    first = readout.export_document(session.view)
+    path = tmp_path / "readings.json"
+    path.write_text(json.dumps(first))
+    want, _ = imu_solve(capsys, path)
+    assert session.open_readings("readings.json", path.read_bytes())
+    assert session.wait_idle()
+    t = want["torquing_deg"]
+    np.testing.assert_allclose(
+        _shown_torquing_deg(session.view), [t["x"], t["y"], t["z"]], atol=1e-9
+    )
+    assert session.view.conventional is not None  # the docking index went along
+    assert readout.export_document(session.view) == first
+
+
+@pytest.mark.parametrize(
+    "data",
+    [
+        b"\xff\xfe not text",
+        b"[" * 100_000,
+        b'{"mode": 1, "csm_gimbals_deg": NaN}',
+        b" " * (64 * 1024 + 1),
+        b'{"mode": "lsq", "csm_gimbals_deg": ' + json.dumps([[1, 2, 3]] * 7).encode() + b"}",
+    ],
+    ids=["binary", "deep", "nan", "too-large", "seven-attitudes"],
+)
+def test_a_bad_file_gets_one_line_and_the_tab_keeps_its_scenario(session, data):
+    from explorer import readings
+
+    before, preset = session.params(), session.preset.value
+    assert not session.open_readings("evil\x1b[31m.json", data)
+    shown = session.layout.open_text.content
+    assert shown.startswith("**Not opened:** `imu-solve: error: ")
+    assert "\x1b" not in shown and "\n" not in shown and len(shown) < 400
+    assert session.params() == before and session.preset.value == preset
+    with pytest.raises(readings.ReadingsError):
+        readings.load("x.json", data)
+
+
+def test_imu_explorer_refuses_a_bad_file_with_one_line(capsys, tmp_path):
+    from explorer.cli import main
+
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"mode": 3}')
+    assert main([str(bad), "--list-presets"]) == 0  # listing needs no file read
+    capsys.readouterr()
+    assert main([str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert (
+        len(err) == 1 and err[0].startswith("imu-explorer: error: ") and "csm_gimbals_deg" in err[0]
+    )

@@ -6,10 +6,18 @@ One page per test, each checking several things, to keep the browser's time shor
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from helpers.browser import wait_until
 
-from explorer import page_script
-from explorer.presets import APOLLO13
+from explorer import page_script, readings
+from explorer.presets import APOLLO13, OPENED_PREFIX
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def body_text(page) -> str:
+    return page.locator("body").inner_text()
 
 
 def _enabled(page, handle) -> bool:
@@ -56,3 +64,25 @@ def test_link_header_popup_and_clicker_keys(app, browser):
     assert wait_until(lambda: _enabled(page, back))
     page.keyboard.press("ArrowLeft")
     assert wait_until(lambda: session.step == 0)
+
+    # Open readings: a file of one's own shown as measured; a hostile one refused.
+    mode2 = ROOT / "assets" / "examples" / "docked_mode2.json"
+    session.walk(None)  # the whole panel again
+    page.get_by_text("Open readings", exact=True).first.click()  # the folder
+    button = page.locator(f"[id='{session.layout.open_button._impl.uuid}']")
+
+    def upload(name: str, data: bytes) -> None:
+        with page.expect_file_chooser() as chooser:
+            button.click()
+        chooser.value.set_files(
+            files=[{"name": name, "mimeType": "application/json", "buffer": data}]
+        )
+
+    upload(mode2.name, mode2.read_bytes())
+    assert wait_until(lambda: session.preset.value == f"{OPENED_PREFIX}{mode2.name}")
+    assert session.wait_idle()
+    assert session.view.flown is not None and session.view.mode == 2
+    assert wait_until(lambda: f"The readings of {mode2.name}, as measured" in body_text(page))
+    upload("huge.json", b"[" * (readings.MAX_BYTES + 1))
+    assert wait_until(lambda: "larger than the input limit" in body_text(page))
+    assert session.preset.value == f"{OPENED_PREFIX}{mode2.name}"
