@@ -237,7 +237,10 @@ class App:
         dev: bool = False,
         preset: Preset = DEFAULT,
         opened: model.FlownCase | None = None,
+        present: bool = False,
     ) -> None:
+        self.present = present
+        """Every new tab opens in the presenter view (``--present``)."""
         self.opened = opened
         """Readings every new tab shows (``imu-explorer FILE.json``)."""
         self.preset = preset
@@ -331,6 +334,7 @@ class App:
                 opening=links.opening(path, self.preset),
                 base_url=links.base_url(host),
                 opened=self.opened,
+                present=self.present,
             )
             session.reset_camera()
         except Exception:

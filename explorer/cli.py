@@ -54,6 +54,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         "--list-presets", action="store_true", help="print the presets' slugs and exit"
     )
     parser.add_argument(
+        "--present",
+        action="store_true",
+        help="open every tab in the presenter view (for a projector: larger text, a wider "
+        "panel; a clicker's PageDown/PageUp step the walk-through)",
+    )
+    parser.add_argument(
         "--dev",
         action="store_true",
         help="keep viser's developer settings (the scene tree) in the page; hidden otherwise",
@@ -91,7 +97,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     # queued after it left; its session is closed as soon as it is built (see App._connect).
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     try:
-        app = App(args.host, args.port, dev=args.dev, preset=start, opened=opened)
+        app = App(
+            args.host, args.port, dev=args.dev, preset=start, opened=opened, present=args.present
+        )
     except hosts.HostError as exc:  # the port was taken meanwhile, say
         print(f"imu-explorer: error: {exc}", file=sys.stderr)
         return 1

@@ -18,6 +18,9 @@ FloatArray = npt.NDArray[np.float64]
 
 PANEL_PX = 420.0
 """Width of viser's "large" floating control panel and its margin, CSS px (measured)."""
+PRESENT_PANEL_PX = 640.0
+"""The presenter view's panel width, CSS px (:data:`explorer.page_script.PRESENT_PANEL_PX`);
+the 36 px beyond the 384 px panel are its margin, as in :data:`PANEL_PX`."""
 NARROW_PX = 700.0
 """Below this width the panel is collapsed to its title bar, so nothing is covered."""
 LABEL_SHARE = 1.0
@@ -37,6 +40,15 @@ class Frame:
 DOCKED = Frame((0.0, 0.0, -0.5), 10.5)
 
 
+def panel_px(width_px: float, presenting: bool = False) -> float:
+    """How much of a ``width_px`` window the panel covers, CSS px (presenter view: wider)."""
+    if width_px < NARROW_PX:
+        return 0.0
+    if presenting:
+        return min(PRESENT_PANEL_PX, 0.5 * width_px) + PANEL_PX - 384.0
+    return PANEL_PX
+
+
 def camera_pose(
     frame: Frame,
     width_px: float,
@@ -44,6 +56,7 @@ def camera_pose(
     fov_rad: float,
     label_px: tuple[float, float] = (0.0, 0.0),
     direction: FloatArray = VIEW_DIRECTION,
+    presenting: bool = False,
 ) -> tuple[FloatArray, FloatArray]:
     """(position, look_at) for a camera of vertical field of view ``fov_rad`` showing the
     whole of ``frame`` in the part of a ``width_px`` x ``height_px`` viewport left of the panel,
@@ -53,7 +66,7 @@ def camera_pose(
     screen size while the scene shrinks with distance, so the scene is framed in the free
     area less a margin for them: half a label's width at each side (a label goes left or
     right of its object, whichever has room) and one label's height at top and bottom."""
-    panel = PANEL_PX if width_px >= NARROW_PX else 0.0
+    panel = panel_px(width_px, presenting)
     free = max(width_px - panel, 0.3 * width_px)
     label_w, label_h = label_px
     free_w = max(free - LABEL_SHARE * label_w, 0.5 * free)

@@ -38,6 +38,9 @@ class LabelLayer:
         self.scene = scene
         self._labels: dict[str, _Label] = {}
         self.placed: dict[str, labels.Placed] = {}
+        self.scale = 1.0
+        """Every label's ``font_screen_scale`` (the presenter view's is larger)."""
+        self.presenting = False
         """The last layout: each shown label's box on screen (CSS px) and 3D corner."""
 
     def add(self, key: str, parent: str, text: str = "") -> Any:
@@ -66,6 +69,12 @@ class LabelLayer:
         if not label.shown:
             label.shown = True
             label.handle.visible = True
+
+    def present(self, presenting: bool, scale: float) -> None:
+        """Scale every label for the presenter view (or back), and leave room for its panel."""
+        self.presenting, self.scale = presenting, scale
+        for label in self._labels.values():
+            label.handle.font_screen_scale = scale
 
     def hide(self, key: str) -> None:
         label = self._labels[key]
@@ -96,7 +105,8 @@ class LabelLayer:
 
     def place(self, view: labels.View) -> dict[str, labels.Placed]:
         """Lay the shown labels out for ``view`` and move each to its place."""
-        self.placed = labels.place(self.wants(), view, labels.free_area(view.width, view.height))
+        free = labels.free_area(view.width, view.height, self.presenting)
+        self.placed = labels.place(self.wants(), view, free, self.scale)
         for key, p in self.placed.items():
             label = self._labels[key]
             assert label.rotation is not None and label.origin is not None
@@ -108,7 +118,11 @@ class LabelLayer:
 
     def widest(self) -> tuple[float, float]:
         """The largest (width, height) of the shown labels' boxes, CSS px (for the framing)."""
-        sizes = [labels.box_size(label.text) for label in self._labels.values() if label.shown]
+        sizes = [
+            labels.box_size(label.text, self.scale)
+            for label in self._labels.values()
+            if label.shown
+        ]
         if not sizes:
             return (0.0, 0.0)
         return (max(w for w, _ in sizes), max(h for _, h in sizes))

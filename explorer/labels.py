@@ -26,7 +26,7 @@ from functools import cache, cached_property
 import numpy as np
 import numpy.typing as npt
 
-from .framing import NARROW_PX, PANEL_PX
+from .framing import panel_px
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -90,9 +90,9 @@ class Rect:
         )
 
 
-def free_area(width: float, height: float) -> Rect:
+def free_area(width: float, height: float, presenting: bool = False) -> Rect:
     """The part of a ``width`` x ``height`` window the control panel leaves free."""
-    right = width - PANEL_PX if width >= NARROW_PX else width
+    right = width - panel_px(width, presenting)
     return Rect(EDGE_PX, EDGE_PX, right - EDGE_PX, height - EDGE_PX)
 
 
@@ -175,7 +175,7 @@ def _offsets(w: float, h: float) -> FloatArray:
     return np.column_stack([x[order], y[order]])
 
 
-def place(wants: Sequence[Want], view: View, free: Rect) -> dict[str, Placed]:
+def place(wants: Sequence[Want], view: View, free: Rect, scale: float = 1.0) -> dict[str, Placed]:
     """Place every label of ``wants`` in order: each beside one of its anchors (the first
     whose neighbourhood has room), inside ``free``, clear of the labels placed before it.
     A label with no room anywhere goes where it overlaps least."""
@@ -183,7 +183,7 @@ def place(wants: Sequence[Want], view: View, free: Rect) -> dict[str, Placed]:
     boxes = np.zeros((0, 4))
     g = GAP_PX
     for want in wants:
-        w, h = box_size(want.text)
+        w, h = box_size(want.text, scale)
         offsets = _offsets(round(w, 1), round(h, 1))
         anchors = np.atleast_2d(want.anchors)
         pxs, zs = view.project(anchors)

@@ -44,6 +44,8 @@ class Handlers(Protocol):
 
     def on_upload(self, handle: Any) -> None: ...
 
+    def present(self, on: bool) -> None: ...
+
 
 class Layout:
     """The widgets of one tab's panel (docked folder, two-star folder)."""
@@ -231,6 +233,16 @@ class Layout:
     def _view_map_export(self) -> None:
         gui, c = self.gui, self.controls
         with self.folder("View", expand_by_default=False):
+            # Not a scenario control: a preset or "Reset to default" leaves it as it is.
+            self.present_box: Any = gui.add_checkbox(
+                "Presenter view",
+                False,
+                hint="for a projector: larger text, a wider panel; PageDown/PageUp (a clicker) "
+                "or the arrow keys step the walk-through",
+            )
+            self.present_box.on_update(
+                lambda _e: self._handlers.present(bool(self.present_box.value))
+            )
             c.checkbox("show_nb", "Navigation-base triads", "show each vehicle's NB axes")
             c.slider("exaggeration")
             c.checkbox(

@@ -14,6 +14,8 @@ from typing import Any
 
 from viser import _messages
 
+from .framing import PRESENT_PANEL_PX
+
 SOFTWARE_TITLE = "Software WebGL rendering detected"
 """The title of viser's popup on a machine that draws WebGL without a GPU."""
 RENDER_NOTE_ID = "imu-render-note"
@@ -23,6 +25,9 @@ RENDER_NOTE_HTML = (
     f"<div id='{RENDER_NOTE_ID}' style='font-size: 0.8em; color: #666; padding: 0 0.75em'></div>"
 )
 SETTINGS_ICON = "tabler-icon-adjustments"
+PRESENT_SCALE = 1.65
+"""Presenter view: every size of viser's panel (Mantine's rem sizes) times this: its text
+13 px to 21 px, its matrices (code) 11 px to 18 px, and its width with them."""
 NEXT_KEYS = ("PageDown", "ArrowRight")
 BACK_KEYS = ("PageUp", "ArrowLeft")
 """What presentation clickers send: forward, back."""
@@ -36,8 +41,12 @@ _SCRIPT = """
   const style = document.createElement("style");
   document.head.appendChild(style);
   page.apply = () => {
-    style.textContent = page.cfg.dev ? "" :
-      "button:has(svg." + page.cfg.settingsIcon + ") { display: none !important; }";
+    style.textContent = (page.cfg.dev ? "" :
+      "button:has(svg." + page.cfg.settingsIcon + ") { display: none !important; }")
+      + (page.cfg.present ? ":root { --mantine-scale: " + page.cfg.scale + " !important; } "
+        + ".mantine-Paper-root:has(#" + page.cfg.noteId + ") { width: " + page.cfg.panelPx
+        + "px !important; max-width: 50vw !important; left: auto !important; right: 1em !important; }" : "");
+    document.documentElement.dataset.imuPresent = page.cfg.present ? "1" : "";
   };
   page.apply();
   const software = () => {
@@ -78,11 +87,15 @@ _SCRIPT = """
 """
 
 
-def script(*, dev: bool, buttons: dict[str, str]) -> str:
+def script(*, dev: bool, buttons: dict[str, str], present: bool = False) -> str:
     """The tab's script: ``dev`` keeps viser's developer settings; ``buttons`` holds the
-    element ids of the walk-through's ``next``, ``back`` and ``start`` buttons."""
+    element ids of the walk-through's ``next``, ``back`` and ``start`` buttons; ``present``
+    scales the panel for a projector (sent again, it only changes that)."""
     cfg = {
         "dev": dev,
+        "present": present,
+        "scale": PRESENT_SCALE,
+        "panelPx": PRESENT_PANEL_PX,
         "settingsIcon": SETTINGS_ICON,
         "softwareTitle": SOFTWARE_TITLE,
         "noteId": RENDER_NOTE_ID,

@@ -104,6 +104,11 @@ class PresetSelector:
         self._link(p)
         self._apply(p.params())
 
+    def show_link(self) -> None:
+        """The link line for the preset selected now."""
+        name = self.dropdown.value
+        self._link(None if name == CUSTOM else self._preset(name))
+
     def _link(self, p: Preset | None) -> None:
         if self.link_text is not None:
             self.link_text.content = links.markdown(self.base_url, p if p and p.slug else None)

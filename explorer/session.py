@@ -71,6 +71,7 @@ class Session:
         opening: links.Opening | None = None,
         base_url: str | None = None,
         opened: model.FlownCase | None = None,
+        present: bool = False,
     ) -> None:
         self.gui = gui
         self.client = client
@@ -115,9 +116,14 @@ class Session:
             name="explorer-session",
         )
         self.motion = Motion(self.stack, self.sky, self.closeup, self.worker.busy)
+        self.presenting = False
+        self._dev = dev
+        self.presets.show_link()
         if client is not None:
             client.camera.on_update(lambda _camera: self._on_camera())
-            self.send_script(dev)
+            self.send_script()
+        if present:
+            self.layout.present_box.value = True  # runs present(True)
         if opened is not None:  # imu-explorer FILE.json
             self.presets.open(presets.readings_preset(opened))
         elif opening is not None and (opening.preset is not DEFAULT or opening.note):
@@ -152,14 +158,29 @@ class Session:
     def refuse_upload(self, name: str, size: int) -> None:
         self.layout.open_text.content = f"**Not opened:** `{readings.too_large(name, size)}`"
 
-    def send_script(self, dev: bool) -> None:
-        """The tab's page script: viser's developer settings hidden unless ``dev``, the
-        software-WebGL popup made a panel line, the clicker's keys bound to the walk-through."""
+    def send_script(self) -> None:
+        """The tab's page script: viser's developer settings hidden unless ``--dev``, the
+        software-WebGL popup made a panel line, the clicker's keys bound to the walk-through,
+        the presenter view's sizes."""
         ids = {
             name: self.handles[f"button:{key}"]._impl.uuid
             for name, key in (("next", "next"), ("back", "back"), ("start", "walk"))
         }
-        page_script.send(self.gui, page_script.script(dev=dev, buttons=ids))
+        source = page_script.script(dev=self._dev, buttons=ids, present=self.presenting)
+        page_script.send(self.gui, source)
+
+    def present(self, on: bool) -> None:
+        """The presenter view (View > Presenter view, ``--present``): the panel's sizes
+        scaled, the 3D labels with them, and the scene framed beside the wider panel."""
+        if on == self.presenting:
+            return
+        self.presenting = on
+        scale = page_script.PRESENT_SCALE if on else 1.0
+        for layer in (self.stack.labels,):
+            layer.present(on, scale)
+        if self.client is not None:
+            self.send_script()
+        self.reset_camera()
 
     # The panel's widgets and the state, by the names the tests and the benchmark use.
     readout = property(lambda self: self.layout.readout)
@@ -254,7 +275,9 @@ class Session:
         width, height, fov = DEFAULT_VIEWPORT
         if cam.update_timestamp != 0.0 and cam.image_width > 0:
             width, height, fov = float(cam.image_width), float(cam.image_height), cam.fov
-        position, look_at = framing.camera_pose(frame, width, height, fov, widest, direction)
+        position, look_at = framing.camera_pose(
+            frame, width, height, fov, widest, direction, presenting=self.presenting
+        )
         cam.position = tuple(position)
         cam.look_at = tuple(look_at)
         self.request()  # the labels find room for the new camera

@@ -230,3 +230,19 @@ def test_imu_explorer_refuses_a_bad_file_with_one_line(capsys, tmp_path):
     assert (
         len(err) == 1 and err[0].startswith("imu-explorer: error: ") and "csm_gimbals_deg" in err[0]
     )
+
+
+def test_present_scales_the_labels_and_frames_beside_the_wider_panel(server):
+    from explorer import framing
+    from explorer.session import Session
+
+    s = Session(server.gui, server.scene, atomic=server.atomic, present=True)
+    try:
+        assert s.wait_idle()
+        assert s.presenting and s.stack.labels.scale == page_script.PRESENT_SCALE
+        assert framing.panel_px(1920, True) > framing.panel_px(1920, False)
+        assert framing.panel_px(1280, True) <= 0.5 * 1280 + 40
+        s.layout.present_box.value = False
+        assert not s.presenting and s.stack.labels.scale == 1.0
+    finally:
+        s.close()

@@ -6,6 +6,7 @@ One page per test, each checking several things, to keep the browser's time shor
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 from helpers.browser import wait_until
@@ -86,3 +87,41 @@ def test_link_header_popup_and_clicker_keys(app, browser):
     upload("huge.json", b"[" * (readings.MAX_BYTES + 1))
     assert wait_until(lambda: "larger than the input limit" in body_text(page))
     assert session.preset.value == f"{OPENED_PREFIX}{mode2.name}"
+
+
+def test_presenter_view_sizes_and_screenshots(app, browser, screenshots):
+    from helpers.browser import RENDER_SECONDS, resize
+
+    page = browser.new_page(viewport={"width": 1920, "height": 1080})
+    page.goto(f"http://127.0.0.1:{app.port}/preset/apollo16")
+    page.wait_for_selector("text=Torquing angles", timeout=60_000)
+    session = next(iter(app.sessions.values()))
+    session.layout.present_box.value = True  # the View folder's toggle, as a click sets it
+    assert wait_until(
+        lambda: page.evaluate("() => document.documentElement.dataset.imuPresent === '1'")
+    )
+    session.walk(+1)  # step 1 shows the matrices (in <pre>)
+    assert wait_until(lambda: session.step == 0)
+    measure = """(id) => {
+          const panel = document.querySelector('.mantine-Paper-root:has(#' + id + ')');
+          const px = (sel) => [...panel.querySelectorAll(sel)]
+            .filter(e => e.getClientRects().length > 0 && e.textContent.trim())
+            .map(e => parseFloat(getComputedStyle(e).fontSize));
+          return {text: px('p'), code: px('pre'), width: panel.getBoundingClientRect().width,
+                  right: window.innerWidth - panel.getBoundingClientRect().right};
+        }"""
+
+    def sizes_now() -> dict:
+        return page.evaluate(measure, page_script.RENDER_NOTE_ID)
+
+    assert wait_until(lambda: (got := sizes_now())["text"] and got["code"]), sizes_now()
+    sizes = sizes_now()
+    assert min(sizes["text"]) >= 20, sizes
+    assert min(sizes["code"]) >= 18, sizes
+    assert sizes["width"] >= 600 and 0 <= sizes["right"] < 40, sizes
+    assert session.stack.labels.scale == page_script.PRESENT_SCALE
+    time.sleep(RENDER_SECONDS)
+    screenshots.take(page, "presenter-1920x1080.png")
+    resize(page, session, 1280, 720)
+    time.sleep(RENDER_SECONDS)
+    screenshots.take(page, "presenter-1280x720.png")
