@@ -60,6 +60,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         "panel; a clicker's PageDown/PageUp step the walk-through)",
     )
     parser.add_argument(
+        "--export-lesson",
+        metavar="DIR",
+        help="write a folder that plays the walk-through of --preset (default: the default) "
+        "in a browser with no Python, then exit; serve it with any static web server and "
+        "open lesson.html",
+    )
+    parser.add_argument(
         "--dev",
         action="store_true",
         help="keep viser's developer settings (the scene tree) in the page; hidden otherwise",
@@ -83,6 +90,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         except readings.ReadingsError as exc:
             print(f"imu-explorer: error: {exc.reason}", file=sys.stderr)
             return 2
+    if args.export_lesson is not None:
+        from .offline import START_PAGE, export_lesson
+
+        captions = export_lesson(args.export_lesson, start)
+        print(
+            f"imu-explorer: wrote the lesson of {start.name} ({len(captions)} steps) to "
+            f"{args.export_lesson}; serve it (python -m http.server -d DIR) and open {START_PAGE}"
+        )
+        return 0
     if not 0 <= args.port <= 65535:
         print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
         return 2
