@@ -63,7 +63,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots):
     assert "Legend" in text()
     for name in ("desired", "eigen result", "conventional result", "RV1", "RV2"):
         assert name in text()
-    for close in page.locator("button.mantine-Notification-closeButton").all():
+    for close in page.locator("button.mantine-Notification-closeButton:visible").all():
         close.click()
 
     # A slider moved with the keyboard changes the readout to the solver's answer.
@@ -152,7 +152,7 @@ def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
-    for close in page.locator("button.mantine-Notification-closeButton").all():
+    for close in page.locator("button.mantine-Notification-closeButton:visible").all():
         close.click()
     page.get_by_role("button", name="Plan maneuvers").click()
     assert wait_until(lambda: session.plan is not None)

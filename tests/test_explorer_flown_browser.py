@@ -35,7 +35,7 @@ def test_the_apollo16_preset_in_headless_chromium(app, browser, screenshots):
     shown = eigen_angles(text)
     assert shown is not None
     np.testing.assert_allclose(shown, want / DEG, atol=6e-5)
-    for close in page.locator("button.mantine-Notification-closeButton").all():
+    for close in page.locator("button.mantine-Notification-closeButton:visible").all():
         close.click()
     session.reset_camera()
     page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")

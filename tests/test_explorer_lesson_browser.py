@@ -70,7 +70,7 @@ def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
-    for close in page.locator("button.mantine-Notification-closeButton").all():
+    for close in page.locator("button.mantine-Notification-closeButton:visible").all():
         close.click()
     body = page.locator("body")
     selector = page.locator(f"[id='{session.preset._impl.uuid}']")
