@@ -43,29 +43,28 @@ _SCRIPT = """
   page.apply = () => {
     style.textContent = (page.cfg.dev ? "" :
       "button:has(svg." + page.cfg.settingsIcon + ") { display: none !important; }")
+      + ".mantine-Notifications-root { display: none !important; }"
       + (page.cfg.present ? ":root { --mantine-scale: " + page.cfg.scale + " !important; } "
         + ".mantine-Paper-root:has(#" + page.cfg.noteId + ") { width: " + page.cfg.panelPx
         + "px !important; max-width: 50vw !important; left: auto !important; right: 1em !important; }" : "");
     document.documentElement.dataset.imuPresent = page.cfg.present ? "1" : "";
   };
   page.apply();
-  const software = () => {
-    for (const title of document.querySelectorAll(".mantine-Notification-title")) {
-      if (!title.textContent.startsWith(page.cfg.softwareTitle)) continue;
-      const root = title.closest(".mantine-Notification-root");
-      if (root && root.style.display !== "none") {
-        root.style.display = "none";
-        const close = root.querySelector("button.mantine-Notification-closeButton");
-        if (close) close.click();
-      }
-      const note = document.getElementById(page.cfg.noteId);
-      // Only when it differs: writing it is itself a mutation this observer sees.
-      if (note && note.textContent !== page.cfg.note) note.textContent = page.cfg.note;
+  // viser's notifications (this app sends none of its own) are hidden by the style above;
+  // the software-WebGL one, which comes once soon after the scene starts, becomes the panel
+  // line.  Polled, not observed: nothing here writes to the page while viser renders it.
+  let polls = 0;
+  const software = setInterval(() => {
+    polls += 1;
+    const title = [...document.querySelectorAll(".mantine-Notification-title")]
+      .find((t) => t.textContent.startsWith(page.cfg.softwareTitle));
+    const note = document.getElementById(page.cfg.noteId);
+    if (title && note) {
+      note.textContent = page.cfg.note;
       window.__imuSoftwareWebgl = true;
     }
-  };
-  new MutationObserver(software).observe(document.body, { childList: true, subtree: true });
-  software();
+    if ((title && note) || polls > 120) clearInterval(software);
+  }, 500);
   const click = (id) => {
     const el = id && document.getElementById(id);
     const button = el && (el.tagName === "BUTTON" ? el : el.querySelector("button"));

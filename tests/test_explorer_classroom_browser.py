@@ -81,8 +81,8 @@ def test_link_header_popup_and_clicker_keys(app, browser):
 
     upload(mode2.name, mode2.read_bytes())
     assert wait_until(lambda: session.preset.value == f"{OPENED_PREFIX}{mode2.name}")
-    assert session.wait_idle()
-    assert session.view.flown is not None and session.view.mode == 2
+    assert wait_until(lambda: session.view.flown is not None)  # the upload's own thread
+    assert session.view.mode == 2
     assert wait_until(lambda: f"The readings of {mode2.name}, as measured" in body_text(page))
     upload("huge.json", b"[" * (readings.MAX_BYTES + 1))
     assert wait_until(lambda: "larger than the input limit" in body_text(page))
