@@ -12,6 +12,7 @@ dropped, and no session outlives its connection.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import http
 import ipaddress
@@ -29,7 +30,8 @@ from viser import _messages
 from websockets.asyncio.server import ServerConnection
 from websockets.http11 import Request
 
-from . import accuracy_map, hosts, model, page, readout
+from . import accuracy_map, hosts, links, model, page, readings, readout
+from .presets import DEFAULT, Preset
 from .session import Session
 
 DEFAULT_PORT = hosts.DEFAULT_PORT
@@ -121,6 +123,8 @@ def _guarded_handshakes(names: frozenset[str], installed: list[bool]) -> Iterato
                 refusal = handshake_refusal(request, names)
                 if refusal is not None:
                     return connection.respond(http.HTTPStatus.FORBIDDEN, f"Refused: {refusal}.\n")
+            elif links.is_link(request.path):  # a link to a preset: viser's page, as at /
+                request = dataclasses.replace(request, path="/")
             return None if process_request is None else process_request(connection, request)
 
         installed.append(True)
@@ -134,16 +138,29 @@ def _guarded_handshakes(names: frozenset[str], installed: list[bool]) -> Iterato
             websockets.asyncio.server.serve = real  # type: ignore[misc]
 
 
+UploadRefused = Callable[[int, str, int], None]
+"""Told (client id, file name, size) of an upload refused for its size."""
+
+
 def _start_upload(
-    gui: viser.GuiApi, start: Callable[..., Any], client_id: int, message: Any
+    gui: viser.GuiApi,
+    start: Callable[..., Any],
+    too_large: UploadRefused | None,
+    client_id: int,
+    message: Any,
 ) -> Any:
     handle = gui._gui_input_handle_from_uuid.get(message.source_component_uuid)
-    if isinstance(handle, viser.GuiUploadButtonHandle):
-        return start(client_id, message)
-    return None  # aimed at a slider or a dropdown: dropped before a byte is buffered
+    if not isinstance(handle, viser.GuiUploadButtonHandle):
+        return None  # aimed at a slider or a dropdown: dropped before a byte is buffered
+    size = message.size_bytes
+    if not isinstance(size, int) or not 0 <= size <= readings.MAX_BYTES:
+        if too_large is not None:
+            too_large(client_id, str(message.filename)[:200], size if isinstance(size, int) else -1)
+        return None  # larger than any readings file: not buffered either
+    return start(client_id, message)
 
 
-def refuse_stray_uploads(interface: Any) -> int:
+def refuse_stray_uploads(interface: Any, too_large: UploadRefused | None = None) -> int:
     """Let only uploads aimed at an upload button through ``interface``'s handlers.
 
     viser buffers the parts of an upload aimed at any input control (a slider
@@ -155,7 +172,7 @@ def refuse_stray_uploads(interface: Any) -> int:
     for i, cb in enumerate(handlers):
         gui = getattr(cb, "__self__", None)
         if isinstance(gui, viser.GuiApi):
-            handlers[i] = functools.partial(_start_upload, gui, cb)
+            handlers[i] = functools.partial(_start_upload, gui, cb, too_large)
             guarded += 1
     return guarded
 
@@ -212,7 +229,24 @@ def bound_server_logs() -> None:
 class App:
     """The server and its sessions, one per connected tab."""
 
-    def __init__(self, host: str = "127.0.0.1", port: int = DEFAULT_PORT) -> None:
+    def __init__(
+        self,
+        host: str = "127.0.0.1",
+        port: int = DEFAULT_PORT,
+        *,
+        dev: bool = False,
+        preset: Preset = DEFAULT,
+        opened: model.FlownCase | None = None,
+        present: bool = False,
+    ) -> None:
+        self.present = present
+        """Every new tab opens in the presenter view (``--present``)."""
+        self.opened = opened
+        """Readings every new tab shows (``imu-explorer FILE.json``)."""
+        self.preset = preset
+        """What a tab opened at ``/`` starts on (``--preset``); a link names its own."""
+        self.dev = dev
+        """Keep viser's developer settings (its scene tree) in the page (``--dev``)."""
         # Resolved and probed here: viser would try a thousand ports and then wait forever.
         bound_server_logs()
         self.bind = hosts.resolve(host)
@@ -223,6 +257,8 @@ class App:
         self.sessions: dict[int, Session] = {}
         self._live: set[int] = set()
         """Ids of the open websocket connections (kept on viser's event loop)."""
+        self._requests: dict[int, tuple[str, str | None]] = {}
+        """Each open connection's websocket path and Host header (the link it came by)."""
         self._lock = threading.Lock()
         installed: list[bool] = []
         # The page's title is the app's name; every handshake is checked for its origin.
@@ -231,7 +267,7 @@ class App:
                 host=host, port=port, label=readout.APP_NAME, verbose=False
             )
         ws = self.server._websock_server
-        if not installed or not refuse_stray_uploads(ws):
+        if not installed or not refuse_stray_uploads(ws, self._too_large):
             self.server.stop()
             raise RuntimeError("this viser cannot be guarded (handshake or uploads); pin viser 1.1")
         # Any tab could send viser's "share" request, which publishes the server on the
@@ -243,7 +279,10 @@ class App:
         # connection: they say which tabs are really there.
         ws.on_client_connect(self._opened)
         ws.on_client_disconnect(self._closed)
-        self.server.gui.configure_theme(control_width="large", dark_mode=False)
+        # viser's share button offers a public relay link to this server: never shown.
+        self.server.gui.configure_theme(
+            control_width="large", dark_mode=False, show_share_button=False
+        )
         self.server.on_client_connect(self._connect)
         # The accuracy maps take a second to compute: do it now, not in the first tab.
         threading.Thread(target=self._warm, name="accuracy-maps", daemon=True).start()
@@ -255,13 +294,25 @@ class App:
 
     async def _opened(self, conn: Any) -> None:
         # Runs after viser built the client's GUI API and before any message is read.
-        refuse_stray_uploads(conn)
+        refuse_stray_uploads(conn, self._too_large)
+        ws = self.server._websock_server._live_connections.get(conn.client_id)
+        request = getattr(ws, "request", None)
+        path = getattr(request, "path", "/") or "/"
+        host = None if request is None else request.headers.get("Host")
         with self._lock:
             self._live.add(conn.client_id)
+            self._requests[conn.client_id] = (path, host)
+
+    def _too_large(self, client_id: int, name: str, size: int) -> None:
+        with self._lock:
+            session = self.sessions.get(client_id)
+        if session is not None:
+            session.refuse_upload(name, size)
 
     async def _closed(self, conn: Any) -> None:
         with self._lock:
             self._live.discard(conn.client_id)
+            self._requests.pop(conn.client_id, None)
             session = self.sessions.pop(conn.client_id, None)
         if session is not None:
             session.close()
@@ -271,9 +322,20 @@ class App:
         with self._lock:
             if cid not in self._live:
                 return  # the tab left before its turn came
+            path, host = self._requests.get(cid, ("/", None))
         session: Session | None = None
         try:
-            session = Session(client.gui, client.scene, client=client, catalog=self.catalog)
+            session = Session(
+                client.gui,
+                client.scene,
+                client=client,
+                catalog=self.catalog,
+                dev=self.dev,
+                opening=links.opening(path, self.preset),
+                base_url=links.base_url(host),
+                opened=self.opened,
+                present=self.present,
+            )
             session.reset_camera()
         except Exception:
             # A tab that leaves mid-build can make viser's queueing complain; that is

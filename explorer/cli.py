@@ -12,7 +12,8 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from . import hosts
+from . import hosts, links, readings
+from .presets import ALL, BY_SLUG, DEFAULT
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -22,6 +23,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         "method) and the 1972 two-star fine alignment.",
         epilog="exit status: 0 stopped (Ctrl-C), 1 cannot serve (a --host that is not this "
         "machine's, no free port), 2 bad command line.",
+    )
+    parser.add_argument(
+        "readings",
+        nargs="?",
+        metavar="FILE.json",
+        help="readings to show as measured in every new tab: any `imu-solve docked` input "
+        f"(at most {readings.MAX_BYTES // 1024} KiB)",
     )
     parser.add_argument(
         "--host",
@@ -36,7 +44,61 @@ def main(argv: Sequence[str] | None = None) -> int:
         help=f"port (default {hosts.DEFAULT_PORT}; if busy, the next free one of the "
         f"{hosts.PORT_TRIES} from it; none free: exit 1)",
     )
+    parser.add_argument(
+        "--preset",
+        metavar="SLUG",
+        help="open every new tab on this preset (see --list-presets); a link "
+        "http://HOST:PORT/preset/SLUG opens one tab on one",
+    )
+    parser.add_argument(
+        "--list-presets", action="store_true", help="print the presets' slugs and exit"
+    )
+    parser.add_argument(
+        "--present",
+        action="store_true",
+        help="open every tab in the presenter view (for a projector: larger text, a wider "
+        "panel; a clicker's PageDown/PageUp step the walk-through)",
+    )
+    parser.add_argument(
+        "--export-lesson",
+        metavar="DIR",
+        help="write a folder that plays the walk-through of --preset (default: the default) "
+        "in a browser with no Python, then exit; serve it with any static web server and "
+        "open lesson.html",
+    )
+    parser.add_argument(
+        "--dev",
+        action="store_true",
+        help="keep viser's developer settings (the scene tree) in the page; hidden otherwise",
+    )
     args = parser.parse_args(argv)
+    if args.list_presets:
+        for p in ALL:
+            print(f"{p.slug:<20s}{p.name}")
+        return 0
+    start = DEFAULT
+    if args.preset is not None:
+        found = BY_SLUG.get(args.preset.lower())
+        if found is None:
+            print(f"imu-explorer: error: --preset: {links.unknown(args.preset)}", file=sys.stderr)
+            return 2
+        start = found
+    opened = None
+    if args.readings is not None:
+        try:
+            opened = readings.load_path(args.readings)
+        except readings.ReadingsError as exc:
+            print(f"imu-explorer: error: {exc.reason}", file=sys.stderr)
+            return 2
+    if args.export_lesson is not None:
+        from .offline import START_PAGE, export_lesson
+
+        captions = export_lesson(args.export_lesson, start)
+        print(
+            f"imu-explorer: wrote the lesson of {start.name} ({len(captions)} steps) to "
+            f"{args.export_lesson}; serve it (python -m http.server -d DIR) and open {START_PAGE}"
+        )
+        return 0
     if not 0 <= args.port <= 65535:
         print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
         return 2
@@ -51,7 +113,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     # queued after it left; its session is closed as soon as it is built (see App._connect).
     warnings.filterwarnings("ignore", message="Queued a .* on a closed connection")
     try:
-        app = App(args.host, args.port)
+        app = App(
+            args.host, args.port, dev=args.dev, preset=start, opened=opened, present=args.present
+        )
     except hosts.HostError as exc:  # the port was taken meanwhile, say
         print(f"imu-explorer: error: {exc}", file=sys.stderr)
         return 1
@@ -68,8 +132,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"imu-explorer: --host {hosts.shown(args.host)} is {app.bind.host}")
     if app.bind.wildcard:
         print(f"imu-explorer: serving on ALL network interfaces (classroom mode) at {app.url()}")
+        print("imu-explorer: students open one of:")
+        for url in links.classroom_links(app.port, start, links.machine_addresses()):
+            print(f"  {url}")
     else:
-        print(f"imu-explorer: serving at {app.url()}")
+        print(f"imu-explorer: serving at {app.url()}{links.path(start)}")
     sys.stdout.flush()
     try:
         app.server.sleep_forever()

@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import viser
 
-from . import accuracy_map, readout
+from . import accuracy_map, links, page_script, readings, readout
 from . import plan as planning
 from .controls import Choice, Controls
 from .model import Star
@@ -42,6 +42,10 @@ class Handlers(Protocol):
 
     def reset_camera(self) -> None: ...
 
+    def on_upload(self, handle: Any) -> None: ...
+
+    def present(self, on: bool) -> None: ...
+
 
 class Layout:
     """The widgets of one tab's panel (docked folder, two-star folder)."""
@@ -61,6 +65,8 @@ class Layout:
         )
         self.tabs.on_click(lambda _event: handlers.on_tab(self.tabs.value))
         self.tab_text = gui.add_markdown(f"Showing: **{readout.TAB_DOCKED}**")
+        # Filled by the page script when viser's software-WebGL popup appears (it is hidden).
+        self.render_note = gui.add_html(page_script.RENDER_NOTE_HTML)
         self.docked_folder = gui.add_folder("Docked alignment (1969)")
         with self.docked_folder:
             self._docked_top()
@@ -106,6 +112,7 @@ class Layout:
         )
         self.preset.on_update(lambda _e: self._handlers.on_preset())
         self.preset_text = gui.add_markdown(readout.preset_markdown(DEFAULT))
+        self.link_text = gui.add_markdown(links.markdown(None, DEFAULT))
         row = gui.add_button_group("Scenario", (RESET, RELOAD), hint="back to a whole scenario")
         row.on_click(lambda _e: self._handlers.reload(row.value == RESET))
         self.handles["button:reset"] = row
@@ -132,7 +139,8 @@ class Layout:
             "the chosen method step by step, with this scenario's numbers",
             "walk",
         )
-        self._outside_walk += [intro, self.preset, self.preset_text, row, self.readout]
+        self._outside_walk += [intro, self.preset, self.preset_text, self.link_text, row]
+        self._outside_walk.append(self.readout)
         self._outside_walk += [
             self.handles[f"button:{k}"] for k in ("torque", "play", "plan", "walk")
         ]
@@ -225,6 +233,16 @@ class Layout:
     def _view_map_export(self) -> None:
         gui, c = self.gui, self.controls
         with self.folder("View", expand_by_default=False):
+            # Not a scenario control: a preset or "Reset to default" leaves it as it is.
+            self.present_box: Any = gui.add_checkbox(
+                "Presenter view",
+                False,
+                hint="for a projector: larger text, a wider panel; PageDown/PageUp (a clicker) "
+                "or the arrow keys step the walk-through",
+            )
+            self.present_box.on_update(
+                lambda _e: self._handlers.present(bool(self.present_box.value))
+            )
             c.checkbox("show_nb", "Navigation-base triads", "show each vehicle's NB axes")
             c.slider("exaggeration")
             c.checkbox(
@@ -238,6 +256,20 @@ class Layout:
         with self.folder("Accuracy map", expand_by_default=False):
             self.map_html = gui.add_html(accuracy_map.html(1, []))
             self.map_text = gui.add_markdown("computing the map ...")
+        with self.folder("Open readings", expand_by_default=False):
+            gui.add_markdown(
+                "Any `imu-solve docked` input (mode 1, 2 or lsq, as *Export readings* saves "
+                f"it), at most {readings.MAX_BYTES // 1024} KiB: shown as measured, in this "
+                "tab only."
+            )
+            self.open_button = gui.add_upload_button(
+                "Open readings",
+                icon=None,
+                mime_type=".json,application/json",
+                hint="a readings.json of your own, or a file from assets/flown or assets/examples",
+            )
+            self.open_button.on_upload(lambda _e: self._handlers.on_upload(self.open_button))
+            self.open_text = gui.add_markdown("")
         with self.folder("Export readings", expand_by_default=False):
             self.button(
                 "Export readings",

@@ -44,6 +44,8 @@ def attitudes(
 @dataclass(frozen=True)
 class Preset:
     name: str
+    slug: str
+    """The preset's fixed name in links and on the command line (``/preset/<slug>``)."""
     text: str
     changes: dict[str, Any]
     read_up: ReadUp | None = field(default=None, compare=False)
@@ -67,6 +69,7 @@ APOLLO16 = "Apollo 16, 095:23"
 """The one preset that is not simulated: the session shows the crew's readings as measured."""
 FLOWN = load_flown()
 """Apollo 16's readings, read from ``assets/flown/apollo16_095.json`` at run time."""
+assert FLOWN.docking_index is not None
 
 
 def flown_sliders(gimbals: npt.NDArray[np.float64]) -> dict[str, float]:
@@ -85,6 +88,7 @@ def flown_sliders(gimbals: npt.NDArray[np.float64]) -> dict[str, float]:
 PRESETS: tuple[Preset, ...] = (
     Preset(
         "Nominal docked alignment",
+        "nominal",
         "The LM platform starts 2.6 deg off the CSM's and the readings are exact. The vehicles "
         "are docked exactly as designed, which is the one thing the conventional transfer "
         "assumes, so here it does as well as the eigen vector method: both bring the LM platform "
@@ -93,6 +97,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Large navigation-base misalignment",
+        "large-misalignment",
         "The LM navigation base is turned 7.1 deg from the nominal docked orientation. The "
         "conventional transfer assumes nominal docking and leaves the LM platform off by exactly "
         "those 7.1 deg; the eigen vector method never uses the docking geometry and is not moved.",
@@ -100,6 +105,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Poor geometry (small phi, small theta)",
+        "poor-geometry",
         "The stack turns only about 10 deg between attitudes, about axes 20 deg apart. The eigen "
         "axes are then poorly determined: CDU quantization of the readings becomes a platform "
         "error of arcminutes, and the warnings say why. The conventional transfer needs no "
@@ -113,6 +119,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Mode 2",
+        "mode2",
         "Two attitudes and the docked X axis instead of a second eigen axis. The navigation "
         "base is rolled 0.3 deg about the docking axis, so the LM and CSM X axes stay exactly "
         "antiparallel: mode 2 is as good as mode 1 with one maneuver less, and the conventional "
@@ -121,6 +128,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Mode 2, X-axis assumption violated",
+        "mode2-tilted",
         "The LM navigation base is tilted 1.8 deg off the docking axis. Mode 2 takes the two X "
         "axes as antiparallel, so the tilt goes straight into its answer and the CSM and LM "
         "disagree on theta; mode 1 is not affected (switch the method to see).",
@@ -134,6 +142,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "CDU-resolution noise",
+        "cdu-noise",
         "Every reading is rounded to a whole CDU count, 2^-15 revolution = 39.55 arcsec, as the "
         "Apollo computers read them. With good geometry the platform comes out within a few tens "
         "of arcsec: the accuracy of an optical (AOT) alignment, as the 1969 note claims. The "
@@ -142,6 +151,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Tunnel flex",
+        "tunnel-flex",
         "The docking tunnel flexes 0.3 deg between attitudes, against the method's unstated "
         "assumption of a rigid stack. The CSM and the LM then measure different rotations, the "
         "eigen axes split (drawn exaggerated), and the consistency warnings fire. The eigen "
@@ -151,6 +161,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         "Gimbal lock danger",
+        "gimbal-lock",
         "At attitude 2 (shown) the middle gimbals read 75 deg. The Apollo computer lit GIMBAL "
         f"LOCK above {GIMBAL_LOCK_WARN / DEG:.0f} deg and forced a coarse align above "
         f"{COARSE_ALIGN_MGA / DEG:.0f}: the formulas still work, but "
@@ -163,6 +174,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         APOLLO13,
+        "apollo13",
         "Two hours after the oxygen tank exploded, the crew powered up the LM as a lifeboat, "
         "read the CSM's gimbal angles and the docking index, and Houston computed from them the "
         "LM gimbal angles to coarse align the LM platform to: the conventional transfer, "
@@ -186,6 +198,7 @@ PRESETS: tuple[Preset, ...] = (
     ),
     Preset(
         APOLLO16,
+        "apollo16",
         "On the fifth day of Apollo 16, after the LM's P52 had aligned both platforms to the "
         "same REFSMMAT, the crew voiced two simultaneous pairs of CM and LM gimbal angles 39 "
         "minutes apart (095:23:24 and 096:02:20 GET) and read the docking index as minus 3.5. "
@@ -216,6 +229,7 @@ PRESET_NAMES = tuple(p.name for p in PRESETS)
 
 DEFAULT = Preset(
     "Default",
+    "default",
     "a realistic docking, the LM navigation base 0.30 deg from nominal. Pick a preset to "
     "see one point at a time.",
     {},
@@ -229,9 +243,52 @@ def preset(name: str) -> Preset:
     return DEFAULT if name == DEFAULT.name else next(p for p in PRESETS if p.name == name)
 
 
+ALL = (DEFAULT, *PRESETS)
+BY_SLUG = {p.slug: p for p in ALL}
+"""Every preset by its slug (``imu-explorer --preset SLUG``, the link ``/preset/SLUG``)."""
+
+
 def left_note(control: str, name: str) -> str:
     """What the preset's text becomes once ``control`` changes its scenario."""
     return (
         f"*(custom):* You changed {control}; this is no longer the {name} preset. "
         "**Reset to default**, or pick a preset, to start again."
+    )
+
+
+OPENED_PREFIX = "Readings: "
+"""The preset selector's option for readings opened in the page: this and the file's name."""
+
+
+def readings_preset(case: FlownCase) -> Preset:
+    """Readings opened from a file as a preset: shown as measured, like Apollo 16's, with
+    the sliders where a simulation starts when a control leaves them."""
+    if case.lsq:
+        method: dict[str, Any] = {"method": Method.LSQ, "lsq_attitudes": len(case.csm_gimbals)}
+    elif case.mode == 2:
+        method = {"method": Method.MODE2, "x_axis_attitude": case.x_axis_attitude}
+    else:
+        method = {"method": Method.MODE1}
+    index = 0.0 if case.docking_index is None else round(case.docking_index / DEG, 2)
+    return Preset(
+        f"{OPENED_PREFIX}{case.file}",
+        "",
+        "Your own readings, as measured: nothing is simulated. The scene and the numbers are "
+        "the readings solved both ways, as `imu-solve docked` solves them; moving a gimbal, "
+        "docking, platform or noise control leaves them for a simulated scenario.",
+        {
+            **flown_sliders(case.csm_gimbals),
+            **_NO_MISALIGNMENT,
+            "docking_index": max(-30.0, min(30.0, index)),
+            "flex": 0.0,
+            "lmp_x": 0.0,
+            "lmp_y": 0.0,
+            "lmp_z": 0.0,
+            "desired_on": False,
+            **method,
+            "noise": Noise.CDU,
+            "attitude": 1,
+            "exaggeration": 100.0,
+        },
+        flown=case,
     )

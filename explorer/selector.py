@@ -11,10 +11,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from . import readout
+from . import links, readout
 from .controls import PHYSICS_KEYS, Controls
+from .model import FlownCase
 from .params import Params
-from .presets import APOLLO16, CHOICES, DEFAULT, left_note, preset
+from .presets import APOLLO16, CHOICES, DEFAULT, Preset, left_note, preset
 
 CUSTOM = "(custom)"
 
@@ -23,14 +24,44 @@ class PresetSelector:
     """The "Preset" dropdown and its text, kept true to the controls."""
 
     def __init__(
-        self, dropdown: Any, text: Any, controls: Controls, apply: Callable[[Params], None]
+        self,
+        dropdown: Any,
+        text: Any,
+        controls: Controls,
+        apply: Callable[[Params], None],
+        *,
+        link_text: Any = None,
+        base_url: str | None = None,
     ) -> None:
         self.dropdown = dropdown
+        self.link_text = link_text
+        self.base_url = base_url
         self.text = text
         self.controls = controls
         self._apply = apply
         self.last = DEFAULT.name
         """The preset chosen last ("Reload the preset" reloads it)."""
+        self.opened: Preset | None = None
+        """Readings opened in this tab, an option of the selector once opened."""
+
+    def choices(self) -> tuple[str, ...]:
+        return CHOICES if self.opened is None else (*CHOICES, self.opened.name)
+
+    def _preset(self, name: str) -> Preset:
+        return self.opened if self.opened is not None and name == self.opened.name else preset(name)
+
+    def flown(self) -> FlownCase | None:
+        """The readings shown as measured, if the selected preset is readings (Apollo 16's,
+        or a file's), else None: a simulation."""
+        name = self.dropdown.value
+        if name == CUSTOM or name not in self.choices():
+            return None
+        return self._preset(name).flown
+
+    def open(self, readings: Preset) -> None:
+        """Add readings opened from a file as an option, and show them."""
+        self.opened = readings
+        self.load(readings.name)
 
     def control_set(self, key: str) -> None:
         """A control changed: a scenario control leaves the preset, a view control does not."""
@@ -40,14 +71,17 @@ class PresetSelector:
         text = left_note(self.controls.label(key), name)
         if name == APOLLO16:  # the flown readings cannot follow a control
             text += " " + readout.LEFT_FLOWN.removeprefix("*(custom):* ")
+        elif self.opened is not None and name == self.opened.name:
+            text += " " + readout.LEFT_OPENED.format(name=name)
         self.text.content = text
         self.last = name
-        self._select(CUSTOM, (*CHOICES, CUSTOM))
+        self._link(None)
+        self._select(CUSTOM, (*self.choices(), CUSTOM))
 
     def chosen(self) -> None:
         """The dropdown's value changed (a client's choice: checked here)."""
         name = self.dropdown.value
-        if name not in CHOICES:
+        if name not in self.choices():
             if name != CUSTOM:
                 self.controls.note(f"preset: refused {readout.clip(name)}")
                 self.dropdown.value = CUSTOM if CUSTOM in self.dropdown.options else self.last
@@ -59,13 +93,25 @@ class PresetSelector:
         """ "Reset to default", or "Reload the preset": the one selected or last left."""
         self.load(DEFAULT.name if default else self.last)
 
-    def load(self, name: str) -> None:
-        """Set every control to preset ``name``'s scenario and show its text."""
-        p = preset(name)
+    def load(self, name: str, note: str | None = None) -> None:
+        """Set every control to preset ``name``'s scenario and show its text (after
+        ``note``, in italics: why this preset and not the one a link named)."""
+        p = self._preset(name)
         self.last = name
-        self._select(name, CHOICES)
-        self.text.content = readout.preset_markdown(p)
+        self._select(name, self.choices())
+        text = readout.preset_markdown(p)
+        self.text.content = text if note is None else f"*{note}*\n\n{text}"
+        self._link(p)
         self._apply(p.params())
+
+    def show_link(self) -> None:
+        """The link line for the preset selected now."""
+        name = self.dropdown.value
+        self._link(None if name == CUSTOM else self._preset(name))
+
+    def _link(self, p: Preset | None) -> None:
+        if self.link_text is not None:
+            self.link_text.content = links.markdown(self.base_url, p if p and p.slug else None)
 
     def _select(self, name: str, options: tuple[str, ...]) -> None:
         self.controls.suspended += 1  # no callback of ours for this

@@ -15,13 +15,25 @@ import threading
 import time
 from collections.abc import Callable
 from contextlib import AbstractContextManager
+from typing import Any
 
 import numpy as np
 import viser
 
 from solver import DEG
 
-from . import framing, gimbal_rings, labels, model, readout, sky
+from . import (
+    framing,
+    gimbal_rings,
+    labels,
+    links,
+    model,
+    page_script,
+    presets,
+    readings,
+    readout,
+    sky,
+)
 from . import plan as planning
 from .controls import Controls
 from .drawing import Drawing
@@ -30,7 +42,7 @@ from .label_layer import camera_view, default_view
 from .layout import Layout
 from .motion import Motion
 from .params import Method, Params
-from .presets import APOLLO16, FLOWN
+from .presets import DEFAULT
 from .scene import StackScene
 from .selector import PresetSelector
 from .sky_scene import SkyScene
@@ -55,6 +67,11 @@ class Session:
         client: viser.ClientHandle | None = None,
         catalog: list[model.Star] | None = None,
         atomic: Callable[[], AbstractContextManager[None]] | None = None,
+        dev: bool = False,
+        opening: links.Opening | None = None,
+        base_url: str | None = None,
+        opened: model.FlownCase | None = None,
+        present: bool = False,
     ) -> None:
         self.gui = gui
         self.client = client
@@ -84,7 +101,10 @@ class Session:
             self.layout.preset_text,
             self.controls,
             lambda p: self.apply_params(p.with_(closeup=self.params().closeup)),
+            link_text=self.layout.link_text,
+            base_url=base_url,
         )
+
         self.draw = Drawing(
             self.stack, self.sky, self.closeup, self.layout, self.controls, self.state
         )
@@ -96,9 +116,71 @@ class Session:
             name="explorer-session",
         )
         self.motion = Motion(self.stack, self.sky, self.closeup, self.worker.busy)
+        self.presenting = False
+        self._dev = dev
+        self.presets.show_link()
         if client is not None:
             client.camera.on_update(lambda _camera: self._on_camera())
-        self.request()
+            self.send_script()
+        if present:
+            self.layout.present_box.value = True  # runs present(True)
+        if opened is not None:  # imu-explorer FILE.json
+            self.presets.open(presets.readings_preset(opened))
+        elif opening is not None and (opening.preset is not DEFAULT or opening.note):
+            self.presets.load(opening.preset.name, note=opening.note)  # requests the update
+        else:
+            self.request()
+
+    def open_readings(self, name: str, data: bytes) -> bool:
+        """Show the readings of an uploaded file as measured; a bad file gets
+        ``imu-solve``'s one-line message and the tab keeps its scenario."""
+        try:
+            case = readings.load(name, data)
+        except readings.ReadingsError as exc:
+            self.layout.open_text.content = f"**Not opened:** `{exc}`"
+            return False
+        self.layout.open_text.content = (
+            f"**Opened {case.file}:** shown as measured (Preset: *{presets.OPENED_PREFIX}"
+            f"{case.file}*)."
+        )
+        self.presets.open(presets.readings_preset(case))
+        return True
+
+    def on_upload(self, handle: Any) -> None:
+        """The "Open readings" button's file (a client's: its size checked again here)."""
+        f = handle.value
+        content = getattr(f, "content", b"")
+        if len(content) > readings.MAX_BYTES:
+            self.refuse_upload(str(getattr(f, "name", "?")), len(content))
+            return
+        self.open_readings(str(getattr(f, "name", "readings.json")), bytes(content))
+
+    def refuse_upload(self, name: str, size: int) -> None:
+        self.layout.open_text.content = f"**Not opened:** `{readings.too_large(name, size)}`"
+
+    def send_script(self) -> None:
+        """The tab's page script: viser's developer settings hidden unless ``--dev``, the
+        software-WebGL popup made a panel line, the clicker's keys bound to the walk-through,
+        the presenter view's sizes."""
+        ids = {
+            name: self.handles[f"button:{key}"]._impl.uuid
+            for name, key in (("next", "next"), ("back", "back"), ("start", "walk"))
+        }
+        source = page_script.script(dev=self._dev, buttons=ids, present=self.presenting)
+        page_script.send(self.gui, source)
+
+    def present(self, on: bool) -> None:
+        """The presenter view (View > Presenter view, ``--present``): the panel's sizes
+        scaled, the 3D labels with them, and the scene framed beside the wider panel."""
+        if on == self.presenting:
+            return
+        self.presenting = on
+        scale = page_script.PRESENT_SCALE if on else 1.0
+        for layer in (self.stack.labels,):
+            layer.present(on, scale)
+        if self.client is not None:
+            self.send_script()
+        self.reset_camera()
 
     # The panel's widgets and the state, by the names the tests and the benchmark use.
     readout = property(lambda self: self.layout.readout)
@@ -193,7 +275,9 @@ class Session:
         width, height, fov = DEFAULT_VIEWPORT
         if cam.update_timestamp != 0.0 and cam.image_width > 0:
             width, height, fov = float(cam.image_width), float(cam.image_height), cam.fov
-        position, look_at = framing.camera_pose(frame, width, height, fov, widest, direction)
+        position, look_at = framing.camera_pose(
+            frame, width, height, fov, widest, direction, presenting=self.presenting
+        )
         cam.position = tuple(position)
         cam.look_at = tuple(look_at)
         self.request()  # the labels find room for the new camera
@@ -251,7 +335,7 @@ class Session:
         if action is Action.STEP:
             state.walk(request.step, p)
         # The flown preset shows the crew's readings as measured; any other, a simulation.
-        view = state.docked(p, FLOWN if self.preset.value == APOLLO16 else None)
+        view = state.docked(p, self.presets.flown())
         star = state.stars(p, self.catalog)
         if action is Action.TORQUE and request.stars:
             self.draw.star_moved()

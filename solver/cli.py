@@ -45,6 +45,7 @@ from .cli_base import (
 )
 from .cli_base import bar_open as _bar_open
 from .cli_base import check_writable as _check_writable
+from .cli_base import decode as decode
 from .cli_base import plot_path as _plot_path
 from .cli_base import positive_int as _positive_int
 from .cli_base import read_input as _read
@@ -466,10 +467,15 @@ def run(argv: Sequence[str] | None = None) -> str:
         from . import cli_dispersion
 
         return cli_dispersion.run(args)
-    doc = _read(args.file)
-    solve = COMMANDS[args.command][0]
+    out, text = solve(args.command, _read(args.file))
+    return json.dumps(out, indent=2, allow_nan=False) if args.json else text
+
+
+def solve(command: str, doc: Any) -> tuple[dict[str, Any], str]:
+    """The output object and display of ``command`` (``"docked"``, ...) on the decoded
+    input ``doc``; raises CliError with the message ``imu-solve`` prints."""
     try:
-        out, text = solve(doc)
+        out, text = COMMANDS[command][0](doc)
     except DegenerateGeometryError as exc:
         raise CliError(f"degenerate geometry: {exc}", EXIT_DEGENERATE) from None
     except OverflowError:
@@ -477,10 +483,10 @@ def run(argv: Sequence[str] | None = None) -> str:
     except ValueError as exc:
         raise CliError(in_json_words(str(exc)), EXIT_INPUT) from None
     try:  # a number that overflowed on the way must not print as NaN or Infinity
-        as_json = json.dumps(out, indent=2, allow_nan=False)
+        json.dumps(out, allow_nan=False)
     except ValueError:
         raise CliError(_TOO_LARGE, EXIT_INPUT) from None
-    return as_json if args.json else text
+    return out, text
 
 
 _TOO_LARGE = "the input's numbers are too large to compute with: the result is not finite"

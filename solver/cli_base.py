@@ -65,10 +65,18 @@ def read_input(path: str) -> Any:
         raise CliError(f"cannot read {name}: {exc.strerror or exc}", EXIT_INPUT) from None
     except ValueError as exc:  # a closed or odd stdin object, an embedded NUL in the path
         raise CliError(f"cannot read {name}: {exc}", EXIT_INPUT) from None
-    if len(data) > MAX_INPUT_BYTES:
+    return decode(name, data)
+
+
+def decode(name: str, data: bytes, limit: int | None = None) -> Any:
+    """The decoded JSON document of the bytes ``data`` read from ``name``, at most ``limit``
+    bytes (default MAX_INPUT_BYTES); raises CliError with the message ``imu-solve`` prints
+    (the explorer's "Open readings" shows the same)."""
+    limit = MAX_INPUT_BYTES if limit is None else limit
+    if len(data) > limit:
+        size = f"{limit // 2**20} MiB" if limit >= 2**20 else f"{limit // 2**10} KiB"
         raise CliError(
-            f"cannot read {name}: it is larger than the input limit of "
-            f"{MAX_INPUT_BYTES // 2**20} MiB ({MAX_INPUT_BYTES} bytes)",
+            f"cannot read {name}: it is larger than the input limit of {size} ({limit} bytes)",
             EXIT_INPUT,
         )
     try:

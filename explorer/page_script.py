@@ -1,0 +1,111 @@
+"""What the explorer's page runs besides viser's client: a script sent to each tab.
+
+viser 1.1 has no option to hide its developer settings (the ``tabler-icon-adjustments``
+button opens the scene tree), none for its "Software WebGL rendering detected" popup, and
+no key bindings.  Its ``RunJavascriptMessage`` (how viser itself loads plotly) runs a
+script in the tab; this module writes that script.  The browser tests check that each
+part still holds on the pinned viser.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from viser import _messages
+
+from .framing import PRESENT_PANEL_PX
+
+SOFTWARE_TITLE = "Software WebGL rendering detected"
+"""The title of viser's popup on a machine that draws WebGL without a GPU."""
+RENDER_NOTE_ID = "imu-render-note"
+"""The panel line that replaces the popup (an ``add_html`` element holding this id)."""
+RENDER_NOTE = "No GPU here: the scene is drawn in software, a few frames a second, but drawn right."
+RENDER_NOTE_HTML = (
+    f"<div id='{RENDER_NOTE_ID}' style='font-size: 0.8em; color: #666; padding: 0 0.75em'></div>"
+)
+SETTINGS_ICON = "tabler-icon-adjustments"
+PRESENT_SCALE = 1.65
+"""Presenter view: every size of viser's panel (Mantine's rem sizes) times this: its text
+13 px to 21 px, its matrices (code) 11 px to 18 px, and its width with them."""
+NEXT_KEYS = ("PageDown", "ArrowRight")
+BACK_KEYS = ("PageUp", "ArrowLeft")
+"""What presentation clickers send: forward, back."""
+
+_SCRIPT = """
+(() => {
+  const cfg = %(cfg)s;
+  if (window.__imuPage) { window.__imuPage.cfg = cfg; window.__imuPage.apply(); return; }
+  const page = { cfg };
+  window.__imuPage = page;
+  const style = document.createElement("style");
+  document.head.appendChild(style);
+  page.apply = () => {
+    style.textContent = (page.cfg.dev ? "" :
+      "button:has(svg." + page.cfg.settingsIcon + ") { display: none !important; }")
+      + ".mantine-Notifications-root { display: none !important; }"
+      + (page.cfg.present ? ":root { --mantine-scale: " + page.cfg.scale + " !important; } "
+        + ".mantine-Paper-root:has(#" + page.cfg.noteId + ") { width: " + page.cfg.panelPx
+        + "px !important; max-width: 50vw !important; left: auto !important; right: 1em !important; }" : "");
+    document.documentElement.dataset.imuPresent = page.cfg.present ? "1" : "";
+  };
+  page.apply();
+  // viser's notifications (this app sends none of its own) are hidden by the style above;
+  // the software-WebGL one, which comes once soon after the scene starts, becomes the panel
+  // line.  Polled, not observed: nothing here writes to the page while viser renders it.
+  let polls = 0;
+  const software = setInterval(() => {
+    polls += 1;
+    const title = [...document.querySelectorAll(".mantine-Notification-title")]
+      .find((t) => t.textContent.startsWith(page.cfg.softwareTitle));
+    const note = document.getElementById(page.cfg.noteId);
+    if (title && note) {
+      note.textContent = page.cfg.note;
+      window.__imuSoftwareWebgl = true;
+    }
+    if ((title && note) || polls > 120) clearInterval(software);
+  }, 500);
+  const click = (id) => {
+    const el = id && document.getElementById(id);
+    const button = el && (el.tagName === "BUTTON" ? el : el.querySelector("button"));
+    if (!button || button.disabled || button.offsetParent === null) return false;
+    button.click();
+    return true;
+  };
+  window.addEventListener("keydown", (event) => {
+    const t = event.target;
+    if (t && (t.isContentEditable || ["INPUT", "TEXTAREA", "SELECT"].includes(t.tagName)
+        || t.getAttribute("role") === "slider")) return;
+    const ids = page.cfg.buttons;
+    let done = false;
+    if (page.cfg.nextKeys.includes(event.key)) done = click(ids.next) || click(ids.start);
+    else if (page.cfg.backKeys.includes(event.key)) done = click(ids.back);
+    if (done) { event.preventDefault(); event.stopImmediatePropagation(); }
+  }, true);
+})();
+"""
+
+
+def script(*, dev: bool, buttons: dict[str, str], present: bool = False) -> str:
+    """The tab's script: ``dev`` keeps viser's developer settings; ``buttons`` holds the
+    element ids of the walk-through's ``next``, ``back`` and ``start`` buttons; ``present``
+    scales the panel for a projector (sent again, it only changes that)."""
+    cfg = {
+        "dev": dev,
+        "present": present,
+        "scale": PRESENT_SCALE,
+        "panelPx": PRESENT_PANEL_PX,
+        "settingsIcon": SETTINGS_ICON,
+        "softwareTitle": SOFTWARE_TITLE,
+        "noteId": RENDER_NOTE_ID,
+        "note": RENDER_NOTE,
+        "buttons": buttons,
+        "nextKeys": list(NEXT_KEYS),
+        "backKeys": list(BACK_KEYS),
+    }
+    return _SCRIPT % {"cfg": json.dumps(cfg)}
+
+
+def send(gui: Any, source: str) -> None:
+    """Run ``source`` in the tab of ``gui`` (viser's own way of loading plotly.js)."""
+    gui._websock_interface.queue_message(_messages.RunJavascriptMessage(source=source))

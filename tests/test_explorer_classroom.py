@@ -1,0 +1,248 @@
+"""The classroom features without a browser (issue 18): page script, presets by slug, links,
+readings opened from a file."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from explorer import page_script, readout
+from solver import DEG
+
+
+def _config(source: str) -> dict:
+    return json.loads(source.split("const cfg = ", 1)[1].split(";\n", 1)[0])
+
+
+def test_page_script_hides_developer_settings_unless_dev():
+    ids = {"next": "a", "back": "b", "start": "c"}
+    hidden, kept = (
+        _config(page_script.script(dev=False, buttons=ids)),
+        _config(page_script.script(dev=True, buttons=ids)),
+    )
+    assert hidden["dev"] is False and kept["dev"] is True
+    assert hidden["buttons"] == ids
+    assert {"PageDown", "ArrowRight"} <= set(hidden["nextKeys"])
+    assert {"PageUp", "ArrowLeft"} <= set(hidden["backKeys"])
+
+
+# Presets by slug and links ---------------------------------------------------------------
+
+ISSUE_SLUGS = (
+    "default nominal large-misalignment poor-geometry mode2 mode2-tilted cdu-noise "
+    "tunnel-flex gimbal-lock apollo13 apollo16"
+).split()
+
+
+def test_every_preset_has_the_slug_the_issue_fixed():
+    from explorer.presets import ALL, CHOICES
+
+    assert [p.slug for p in ALL] == ISSUE_SLUGS
+    assert [p.name for p in ALL] == list(CHOICES)
+
+
+def test_a_link_path_opens_its_preset_and_an_unknown_one_the_default_with_a_note():
+    from explorer import links
+    from explorer.presets import APOLLO13, BY_SLUG, DEFAULT
+
+    assert links.opening("/preset/apollo13").preset.name == APOLLO13
+    assert links.opening("/preset/Apollo13/?x=1").preset.name == APOLLO13
+    assert links.opening("/").preset is DEFAULT
+    assert links.opening("/", BY_SLUG["tunnel-flex"]).preset.slug == "tunnel-flex"
+    bad = links.opening("/preset/apollo18")
+    assert bad.preset is DEFAULT and bad.note is not None
+    assert "apollo18" in bad.note and all(s in bad.note for s in ISSUE_SLUGS)
+    assert links.is_link("/preset/x") and not links.is_link("/index.html")
+    assert links.link("http://h:1", BY_SLUG["mode2"]) == "http://h:1/preset/mode2"
+
+
+def test_classroom_links_name_every_address_with_port_and_path():
+    from explorer import links
+    from explorer.presets import BY_SLUG, DEFAULT
+
+    got = links.classroom_links(8123, BY_SLUG["apollo16"], ["192.0.2.7", "2001:db8::5"])
+    assert got[:2] == [
+        "http://192.0.2.7:8123/preset/apollo16",
+        "http://[2001:db8::5]:8123/preset/apollo16",
+    ]
+    assert links.classroom_links(8123, DEFAULT, ["192.0.2.7"])[0] == "http://192.0.2.7:8123"
+    for address in links.machine_addresses():
+        assert not address.startswith("127.") and address != "::1"
+
+
+def test_cli_lists_presets_and_refuses_an_unknown_one(capsys):
+    from explorer.cli import main
+
+    assert main(["--list-presets"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == ISSUE_SLUGS
+    assert main(["--preset", "apollo18"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "apollo18" in err[0] and "apollo16" in err[0]
+
+
+def test_session_opens_on_the_linked_preset(server):
+    from explorer import links
+    from explorer.presets import APOLLO13, preset
+    from explorer.session import Session
+
+    s = Session(
+        server.gui,
+        server.scene,
+        atomic=server.atomic,
+        opening=links.opening("/preset/apollo13"),
+        base_url="http://example.test:9",
+    )
+    try:
+        assert s.wait_idle()
+        assert s.preset.value == APOLLO13
+        assert s.params() == preset(APOLLO13).params()
+        assert s.layout.link_text.content.endswith("`http://example.test:9/preset/apollo13`")
+        s.handles["mis_x"].value = 0.5  # leaves the preset: no link for one's own scenario
+        assert "none" in s.layout.link_text.content
+    finally:
+        s.close()
+
+
+def test_an_unknown_link_opens_the_default_and_says_so(server):
+    from explorer import links
+    from explorer.presets import DEFAULT
+    from explorer.session import Session
+
+    s = Session(server.gui, server.scene, atomic=server.atomic, opening=links.opening("/preset/x9"))
+    try:
+        assert s.wait_idle()
+        assert s.preset.value == DEFAULT.name
+        assert s.preset_text.content.startswith("*The link's no preset is named 'x9'")
+        assert "`/preset/default` on this server" in s.layout.link_text.content
+    finally:
+        s.close()
+
+
+# Readings opened from a file --------------------------------------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+READINGS_FILES = sorted(
+    [
+        *(ROOT / "assets" / "flown").glob("*.json"),
+        *(ROOT / "assets" / "examples").glob("docked_*.json"),
+    ]
+)
+
+
+def imu_solve(capsys, path: Path) -> tuple[dict | None, str]:
+    """What ``imu-solve docked FILE --json`` prints: its output object, or its one error line."""
+    from solver import cli
+
+    status = cli.main(["docked", str(path), "--json"])
+    out, err = capsys.readouterr()
+    return (json.loads(out) if status == 0 else None), err.strip()
+
+
+def _shown_torquing_deg(view) -> np.ndarray:
+    sol = view.lsq if view.lsq_selected else view.eigen
+    return np.asarray(sol.torquing) / DEG
+
+
+@pytest.mark.parametrize("path", READINGS_FILES, ids=lambda p: p.name)
+def test_each_file_opens_as_the_command_reads_it(session, capsys, path):
+    want, error = imu_solve(capsys, path)
+    before = session.params()
+    opened = session.open_readings(path.name, path.read_bytes())
+    assert session.wait_idle()
+    if want is None:  # refused: the command's own line, and the tab keeps its scenario
+        assert not opened
+        assert error and error in session.layout.open_text.content
+        assert session.params() == before
+        return
+    assert opened, session.layout.open_text.content
+    view = session.view
+    assert view.flown is not None and view.truth is None
+    t = want["torquing_deg"]
+    np.testing.assert_allclose(_shown_torquing_deg(view), [t["x"], t["y"], t["z"]], atol=1e-9)
+    text = session.readout.content
+    assert "| True |" not in text and "as measured" in text
+    assert view.axes_csm is not None and view.axes_lm is not None  # the eigen axes drawn
+    doc = json.loads(path.read_text())
+    if "docking_index_deg" in doc:  # the conventional transfer beside, from attitude 1
+        assert view.conventional is not None and "| Conventional |" in text
+    # The walk-through runs on the readings: its last step torques by the command's angles.
+    for _ in range(12):
+        session.walk(+1)
+    assert session.wait_idle()
+    assert f"Y = {t['y']:+.4f} deg" in session.walk_text.content
+
+
+def test_export_readings_round_trips(session, capsys, tmp_path):
+    # A simulated scenario, exported, opened, and exported again: the same readings.
+    session.request("export")
+    assert session.wait_idle()
+    first = readout.export_document(session.view)
+    path = tmp_path / "readings.json"
+    path.write_text(json.dumps(first))
+    want, _ = imu_solve(capsys, path)
+    assert session.open_readings("readings.json", path.read_bytes())
+    assert session.wait_idle()
+    t = want["torquing_deg"]
+    np.testing.assert_allclose(
+        _shown_torquing_deg(session.view), [t["x"], t["y"], t["z"]], atol=1e-9
+    )
+    assert session.view.conventional is not None  # the docking index went along
+    assert readout.export_document(session.view) == first
+
+
+@pytest.mark.parametrize(
+    "data",
+    [
+        b"\xff\xfe not text",
+        b"[" * 100_000,
+        b'{"mode": 1, "csm_gimbals_deg": NaN}',
+        b" " * (64 * 1024 + 1),
+        b'{"mode": "lsq", "csm_gimbals_deg": ' + json.dumps([[1, 2, 3]] * 7).encode() + b"}",
+    ],
+    ids=["binary", "deep", "nan", "too-large", "seven-attitudes"],
+)
+def test_a_bad_file_gets_one_line_and_the_tab_keeps_its_scenario(session, data):
+    from explorer import readings
+
+    before, preset = session.params(), session.preset.value
+    assert not session.open_readings("evil\x1b[31m.json", data)
+    shown = session.layout.open_text.content
+    assert shown.startswith("**Not opened:** `imu-solve: error: ")
+    assert "\x1b" not in shown and "\n" not in shown and len(shown) < 400
+    assert session.params() == before and session.preset.value == preset
+    with pytest.raises(readings.ReadingsError):
+        readings.load("x.json", data)
+
+
+def test_imu_explorer_refuses_a_bad_file_with_one_line(capsys, tmp_path):
+    from explorer.cli import main
+
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"mode": 3}')
+    assert main([str(bad), "--list-presets"]) == 0  # listing needs no file read
+    capsys.readouterr()
+    assert main([str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert (
+        len(err) == 1 and err[0].startswith("imu-explorer: error: ") and "csm_gimbals_deg" in err[0]
+    )
+
+
+def test_present_scales_the_labels_and_frames_beside_the_wider_panel(server):
+    from explorer import framing
+    from explorer.session import Session
+
+    s = Session(server.gui, server.scene, atomic=server.atomic, present=True)
+    try:
+        assert s.wait_idle()
+        assert s.presenting and s.stack.labels.scale == page_script.PRESENT_SCALE
+        assert framing.panel_px(1920, True) > framing.panel_px(1920, False)
+        assert framing.panel_px(1280, True) <= 0.5 * 1280 + 40
+        s.layout.present_box.value = False
+        assert not s.presenting and s.stack.labels.scale == 1.0
+    finally:
+        s.close()

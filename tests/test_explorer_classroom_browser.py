@@ -1,0 +1,127 @@
+"""The classroom features in a real browser (issue 18): what viser's own header offers, the
+clicker's keys, links to a preset and the presenter view.
+
+One page per test, each checking several things, to keep the browser's time short.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from helpers.browser import wait_until
+
+from explorer import page_script, readings
+from explorer.presets import APOLLO13, OPENED_PREFIX
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def body_text(page) -> str:
+    return page.locator("body").inner_text()
+
+
+def _enabled(page, handle) -> bool:
+    uuid = handle._impl.uuid
+    return bool(page.evaluate(f"() => !document.getElementById('{uuid}').disabled"))
+
+
+def test_link_header_popup_and_clicker_keys(app, browser):
+    page = browser.new_page(viewport={"width": 1280, "height": 800})
+    link = f"http://127.0.0.1:{app.port}/preset/apollo13"
+    page.goto(link)
+    page.wait_for_selector("text=Torquing angles", timeout=60_000)
+    session = next(iter(app.sessions.values()))
+    # The link opened its preset, and the page shows it for a teacher to read out.
+    assert session.preset.value == APOLLO13
+    assert wait_until(lambda: f"Link to this preset: {link}" in page.locator("body").inner_text())
+    # Headless Chromium draws WebGL in software: viser's popup comes, and goes at once.
+    assert wait_until(lambda: page.evaluate("() => !!window.__imuSoftwareWebgl"), 20)
+    seen = page.evaluate(
+        """(title) => ({
+          share: document.querySelectorAll('svg.tabler-icon-share').length,
+          settings: [...document.querySelectorAll('svg.tabler-icon-adjustments')]
+            .map(e => e.closest('button').offsetParent !== null),
+          popups: [...document.querySelectorAll('.mantine-Notification-root')]
+            .filter(e => e.offsetParent !== null && e.innerText.includes(title)).length,
+        })""",
+        page_script.SOFTWARE_TITLE,
+    )
+    assert seen == {"share": 0, "settings": [False], "popups": 0}, seen
+    assert page.locator(f"#{page_script.RENDER_NOTE_ID}").inner_text() == page_script.RENDER_NOTE
+
+    # A clicker: PageDown starts the walk-through and steps on, PageUp and Left step back.
+    assert session.step is None
+    page.keyboard.press("PageDown")
+    assert wait_until(lambda: session.step == 0)
+    back = session.handles["button:back"]
+    page.keyboard.press("ArrowRight")
+    assert wait_until(lambda: session.step == 1)
+    assert wait_until(lambda: _enabled(page, back))
+    page.keyboard.press("PageUp")
+    assert wait_until(lambda: session.step == 0)
+    page.keyboard.press("PageDown")
+    assert wait_until(lambda: session.step == 1)
+    assert wait_until(lambda: _enabled(page, back))
+    page.keyboard.press("ArrowLeft")
+    assert wait_until(lambda: session.step == 0)
+
+    # Open readings: a file of one's own shown as measured; a hostile one refused.
+    mode2 = ROOT / "assets" / "examples" / "docked_mode2.json"
+    session.walk(None)  # the whole panel again
+    page.get_by_text("Open readings", exact=True).first.click()  # the folder
+    button = page.locator(f"[id='{session.layout.open_button._impl.uuid}']")
+
+    def upload(name: str, data: bytes) -> None:
+        with page.expect_file_chooser() as chooser:
+            button.click()
+        chooser.value.set_files(
+            files=[{"name": name, "mimeType": "application/json", "buffer": data}]
+        )
+
+    upload(mode2.name, mode2.read_bytes())
+    assert wait_until(lambda: session.preset.value == f"{OPENED_PREFIX}{mode2.name}")
+    assert wait_until(lambda: session.view.flown is not None)  # the upload's own thread
+    assert session.view.mode == 2
+    assert wait_until(lambda: f"The readings of {mode2.name}, as measured" in body_text(page))
+    upload("huge.json", b"[" * (readings.MAX_BYTES + 1))
+    assert wait_until(lambda: "larger than the input limit" in body_text(page))
+    assert session.preset.value == f"{OPENED_PREFIX}{mode2.name}"
+
+
+def test_presenter_view_sizes_and_screenshots(app, browser, screenshots):
+    from helpers.browser import RENDER_SECONDS, resize
+
+    page = browser.new_page(viewport={"width": 1920, "height": 1080})
+    page.goto(f"http://127.0.0.1:{app.port}/preset/apollo16")
+    page.wait_for_selector("text=Torquing angles", timeout=60_000)
+    session = next(iter(app.sessions.values()))
+    session.layout.present_box.value = True  # the View folder's toggle, as a click sets it
+    assert wait_until(
+        lambda: page.evaluate("() => document.documentElement.dataset.imuPresent === '1'")
+    )
+    session.walk(+1)  # step 1 shows the matrices (in <pre>)
+    assert wait_until(lambda: session.step == 0)
+    measure = """(id) => {
+          const panel = document.querySelector('.mantine-Paper-root:has(#' + id + ')');
+          const px = (sel) => [...panel.querySelectorAll(sel)]
+            .filter(e => e.getClientRects().length > 0 && e.textContent.trim())
+            .map(e => parseFloat(getComputedStyle(e).fontSize));
+          return {text: px('p'), code: px('pre'), width: panel.getBoundingClientRect().width,
+                  right: window.innerWidth - panel.getBoundingClientRect().right};
+        }"""
+
+    def sizes_now() -> dict:
+        return page.evaluate(measure, page_script.RENDER_NOTE_ID)
+
+    assert wait_until(lambda: (got := sizes_now())["text"] and got["code"]), sizes_now()
+    sizes = sizes_now()
+    assert min(sizes["text"]) >= 20, sizes
+    assert min(sizes["code"]) >= 18, sizes
+    assert sizes["width"] >= 600 and 0 <= sizes["right"] < 40, sizes
+    assert session.stack.labels.scale == page_script.PRESENT_SCALE
+    time.sleep(RENDER_SECONDS)
+    screenshots.take(page, "presenter-1920x1080.png")
+    resize(page, session, 1280, 720)
+    time.sleep(RENDER_SECONDS)
+    screenshots.take(page, "presenter-1280x720.png")
