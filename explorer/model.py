@@ -276,6 +276,20 @@ def residual_arcsec(
     return float(solver.platform_error(new, r.refsmmat_lm_desired)) / ARCSEC
 
 
+def eigen_axes(
+    eigen: solver.DockedSolution | None, r: sim.DockedReadings
+) -> tuple[FloatArray | None, FloatArray | None]:
+    """RV1 and RV2 ``(2, 3)`` in inertial axes as the CSM and as the LM measure them."""
+    if eigen is None:
+        return None, None
+    assert eigen.rv1_csm is not None and eigen.rv2_csm is not None
+    assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
+    return (
+        np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm,
+        np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm,
+    )
+
+
 def docked_view(p: Params) -> DockedView:
     """Simulate, solve both ways, and measure both answers against the truth."""
     r = simulate(p)
@@ -297,12 +311,7 @@ def docked_view(p: Params) -> DockedView:
             lsq = lsq_problem(p, r).solve(details=True)
         except DegenerateGeometryError as exc:
             lsq_error = str(exc)
-    axes_csm = axes_lm = None
-    if eigen is not None:
-        assert eigen.rv1_csm is not None and eigen.rv2_csm is not None
-        assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
-        axes_csm = np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm
-        axes_lm = np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm
+    axes_csm, axes_lm = eigen_axes(eigen, r)
     # Each method's torqued platform, once, and both in one batched call (the solver's
     # input checks cost more than its arithmetic on one 3x3): the residuals below and
     # every draw use them.
@@ -501,12 +510,7 @@ def flown_view(case: FlownCase, p: Params) -> DockedView:
         except DegenerateGeometryError as exc:
             conventional_error = str(exc)
     selected = lsq if lsq is not None else eigen
-    axes_csm = axes_lm = None
-    if eigen is not None:
-        assert eigen.rv1_csm is not None and eigen.rv2_csm is not None
-        assert eigen.rv1_lm is not None and eigen.rv2_lm is not None
-        axes_csm = np.stack([eigen.rv1_csm, eigen.rv2_csm]) @ r.refsmmat_csm
-        axes_lm = np.stack([eigen.rv1_lm, eigen.rv2_lm]) @ r.refsmmat_lm
+    axes_csm, axes_lm = eigen_axes(eigen, r)
     return DockedView(
         params=p,
         readings=r,
