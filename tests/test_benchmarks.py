@@ -40,6 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
         ),
     ],
 )
+@pytest.mark.slow  # each script starts an interpreter and runs: 3 to 13 s
 def test_benchmark_smoke(script, expect):
     p = subprocess.run(
         [sys.executable, str(ROOT / "benchmarks" / script), "--smoke"],

@@ -50,6 +50,7 @@ def session_threads() -> int:
 
 # Production does not turn viser's "queued on a closed connection" warning into an error (it
 # is silenced in main); here it would abort the build of a tab that left and hide the leak.
+@pytest.mark.slow  # 100 tabs: about 15 s
 @pytest.mark.filterwarnings("ignore:Queued a:UserWarning")
 def test_no_session_outlives_its_tab(app):
     """100 tabs connect, send their first camera message and close, one right after the other:

@@ -10,6 +10,7 @@ import csv
 from pathlib import Path
 
 import numpy as np
+import pytest
 from helpers.explorer_oracle import quat_matrix
 from scipy.spatial.transform import Rotation
 
@@ -180,6 +181,7 @@ def test_new_sighting_sample_works_whatever_the_docked_noise(session):
     assert sighting.disabled  # nothing to redraw
 
 
+@pytest.mark.slow  # about 11 s
 def test_misidentified_star_fails_the_check_in_the_panel(session):
     from helpers.explorer_controls import set_values
 
