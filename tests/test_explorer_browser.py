@@ -10,7 +10,6 @@ into docs/); the walk-through is test_explorer_lesson_browser.py's.
 from __future__ import annotations
 
 import re
-import time
 
 import numpy as np
 from helpers.browser import close_notifications, resize, settle, wait_until
@@ -99,10 +98,13 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     page.get_by_role("button", name="Torque LM platform").click()
     assert wait_until(lambda: "torqued by the eigen vector method" in text())
     torqued = np.array(session.stack.lm_platform.wxyz)
+    served = session.drawn
     page.get_by_role("button", name="Play maneuver").click()
-    time.sleep(0.5)
-    assert session.wait_idle(30)
-    assert "torqued by the eigen vector method" in text()
+    # The click reaches the server when the page sends it: wait until Play is being served
+    # (the worker counts the draw, then plays), then until it is done, then for the page.
+    assert wait_until(lambda: session.drawn > served, 60)
+    assert session.wait_idle(60)
+    assert wait_until(lambda: "torqued by the eigen vector method" in text())
     np.testing.assert_allclose(session.stack.lm_platform.wxyz, torqued, atol=1e-12)
     r = expected(session.params()).readings
     drawn = quat_matrix(np.asarray(torqued)).T
