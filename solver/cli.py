@@ -413,9 +413,9 @@ def _progress(done: int, total: int, what: str) -> None:
     width = 30
     filled = width * done // total
     end = "\n" if done == total else ""
+    _bar_open[0] = done != total  # before the write: an interrupt just after starts anew
     sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {what:<45s}{end}")
     sys.stderr.flush()
-    _bar_open[0] = done != total
 
 
 def _accuracy(args: argparse.Namespace) -> str:

@@ -98,12 +98,14 @@ def _progress() -> Callable[[int, int], None]:
         left = (total - done) / rate if rate > 0 else math.inf
         eta = f"{int(left // 60)}m{int(left % 60):02d}s" if math.isfinite(left) else "--"
         end = "\n" if done == total else ""
+        # Flag the line open before writing it: an interrupt that lands just after the
+        # write must still start its own line.
+        base.bar_open[0] = done != total
         sys.stderr.write(
             f"\r[{'#' * filled}{'.' * (width - filled)}] {done:,}/{total:,} cases  "
             f"{rate:,.0f}/s  ETA {eta}   {end}"
         )
         sys.stderr.flush()
-        base.bar_open[0] = done != total
 
     return show
 
