@@ -21,6 +21,7 @@ import sys
 import threading
 import warnings
 from collections.abc import Callable, Iterator, Sequence
+from types import FrameType
 from typing import Any, NoReturn
 
 import numpy as np
@@ -79,21 +80,58 @@ class Terminated(BaseException):
     out (not an Exception: no ``except Exception`` on the way may swallow it)."""
 
 
-def _terminate(signum: int, frame: object) -> None:
-    raise Terminated
+RETRY_SECONDS = 0.02
+"""How soon a signal that arrived inside a finalizer is raised again."""
+
+_pending: list[type[BaseException]] = []
+
+
+def _raise_outside_finalizers(exc_type: type[BaseException], frame: FrameType | None) -> None:
+    """Raise ``exc_type`` in the main thread, but never inside a ``__del__``.
+
+    Python prints and drops an exception raised in a finalizer ("Exception ignored in"), and
+    the CLI would go on waiting: a Ctrl-C landing in dask.distributed's ``Future.__del__``,
+    which runs each time a finished block is freed, left a cluster study running.  There the
+    signal is kept and raised again :data:`RETRY_SECONDS` later, by a SIGALRM.
+    """
+    f = frame if hasattr(signal, "setitimer") else None  # no timers on Windows
+    while f is not None:
+        if f.f_code.co_name == "__del__":
+            _pending[:] = [exc_type]
+            signal.setitimer(signal.ITIMER_REAL, RETRY_SECONDS)
+            return
+        f = f.f_back
+    _pending.clear()
+    raise exc_type
+
+
+def _on_signal(signum: int, frame: FrameType | None) -> None:
+    if signum == getattr(signal, "SIGALRM", None):
+        if _pending:
+            _raise_outside_finalizers(_pending[0], frame)
+        return
+    _raise_outside_finalizers(KeyboardInterrupt if signum == signal.SIGINT else Terminated, frame)
 
 
 @contextlib.contextmanager
-def _sigterm_raises() -> Iterator[None]:
-    """While solving, SIGTERM raises :class:`Terminated` (only the main thread can set it)."""
+def _signals_raise() -> Iterator[None]:
+    """While solving, SIGINT raises KeyboardInterrupt and SIGTERM :class:`Terminated`, both
+    outside finalizers (see :func:`_raise_outside_finalizers`; only the main thread can set
+    handlers)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    timers = hasattr(signal, "setitimer")
+    watched = (signal.SIGINT, signal.SIGTERM) + ((signal.SIGALRM,) if timers else ())
+    previous = [signal.signal(s, _on_signal) for s in watched]
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        if timers:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+        _pending.clear()
+        for s, handler in zip(watched, previous, strict=True):
+            signal.signal(s, handler)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -545,7 +583,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         # Warnings (numpy's RuntimeWarnings on overflowing input, say) are not for the
         # user: inputs are refused with a message, and results are checked to be finite.
-        with _sigterm_raises(), warnings.catch_warnings(), np.errstate(all="ignore"):
+        with _signals_raise(), warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
             text = run(argv)
     except CliError as exc:

@@ -199,7 +199,7 @@ def test_a_progress_bar_on_a_terminal(plan_file):
 def test_ctrl_c_ends_a_local_study_and_its_worker_processes(plan_file):
     import signal
 
-    from test_cli_signals import children, gone
+    from test_cli_signals import children, gone, reap
 
     proc = subprocess.Popen(
         [EXE, "dispersion", str(plan_file), "--cases", "100000000"],  # worker processes
@@ -217,9 +217,7 @@ def test_ctrl_c_ends_a_local_study_and_its_worker_processes(plan_file):
         os.killpg(proc.pid, signal.SIGINT)
         out, err = proc.communicate(timeout=60)
     finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+        reap(proc)
     assert proc.returncode == cli.EXIT_INTERRUPTED
     assert out == "" and err == "imu-solve: interrupted\n"
     assert gone(workers)

@@ -11,6 +11,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -30,6 +31,18 @@ def children(pid: int) -> list[int]:
         except OSError:
             pass
     return found
+
+
+def reap(proc: subprocess.Popen) -> None:
+    """End a study the test gave up on (its whole process group: it was started in a session
+    of its own) and close its pipes, which a failed ``communicate`` leaves open (a
+    ResourceWarning in a later test, far from the cause)."""
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    for pipe in (proc.stdout, proc.stderr):
+        if pipe is not None:
+            pipe.close()
 
 
 def gone(pids: list[int], within: float = 10.0) -> bool:
@@ -81,10 +94,40 @@ def test_a_signal_ends_the_study_with_one_line_and_no_worker_left(target, signum
             os.kill(proc.pid, signum)
         out, err = proc.communicate(timeout=60)
     finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+        reap(proc)
     assert proc.returncode == status
     assert out == ""
     assert err == (line + "\n" if line else ""), err[-3000:]
     assert gone(workers), "a worker outlived the study"
+
+
+class _SignalledOnDelete:
+    """Sends ``signum`` to the main thread from its finalizer, then works on a little inside
+    it: the signal's handler runs inside ``__del__``, as when a Ctrl-C lands in
+    dask.distributed's ``Future.__del__``."""
+
+    def __init__(self, signum: int) -> None:
+        self.signum = signum
+
+    def __del__(self) -> None:
+        signal.pthread_kill(threading.main_thread().ident or 0, self.signum)
+        sum(range(10_000))
+
+
+@pytest.mark.parametrize(
+    ("signum", "raised"), [(signal.SIGINT, KeyboardInterrupt), (signal.SIGTERM, cli.Terminated)]
+)
+def test_a_signal_landing_in_a_finalizer_is_raised_after_it_not_dropped(signum, raised):
+    # Python drops an exception raised in __del__ (it prints "Exception ignored in"): the CLI
+    # then kept waiting on its cluster for good.
+    waited = 0.0
+    with cli._signals_raise(), pytest.raises(raised):
+        _SignalledOnDelete(signum)  # freed at once: the signal arrives in its __del__
+        start = time.monotonic()
+        try:
+            while time.monotonic() - start < 5:
+                time.sleep(0.005)
+        finally:
+            waited = time.monotonic() - start
+    assert waited < 1, f"raised only after {waited:.2f} s"
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handlers restored

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_cli_signals import children, gone
+from test_cli_signals import children, gone, reap
 
 import solver
 from solver import ARCSEC, DEG, cli
@@ -135,9 +135,7 @@ def test_ctrl_c_ends_a_cluster_study_with_one_line_and_no_worker_left(tmp_path):
                 break
             seen += chunk
     finally:
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
+        reap(proc)
         os.close(lead)
     assert proc.returncode == cli.EXIT_INTERRUPTED
     assert out == b""
