@@ -16,7 +16,7 @@ import numpy as np
 import solver
 from solver import DEG
 
-from . import accuracy_map, model, readout, walk_texts
+from . import accuracy_map, model, plan_study, readout, walk_texts
 from . import plan as planning
 from .controls import Controls
 from .gimbal_rings import gimbal_pose
@@ -183,6 +183,17 @@ class Drawing:
     def plan_refused(self, message: str) -> None:
         self.layout.plan_text.content = readout.plan_refused_markdown(message)
         self.layout.plan_plot.visible = self.layout.plan_title.visible = False
+        self.layout.handles["button:dispersion"].visible = False
+        self.layout.study_text.content = ""
+
+    def study_progress(self, done: int, total: int) -> None:
+        self.layout.study_text.content = plan_study.progress_markdown(done, total)
+
+    def study_stopped(self) -> None:
+        self.layout.study_text.content = plan_study.STOPPED
+
+    def study(self, result: solver.Dispersion) -> None:
+        self.layout.study_text.content = plan_study.markdown(result)
 
     def plan(self, pv: planning.PlanView) -> None:
         self.layout.plan_text.content = readout.plan_markdown(pv)
@@ -192,6 +203,8 @@ class Drawing:
         self.layout.plan_plot.axes = plot.axes  # type: ignore[assignment]
         self.layout.plan_plot.scales = plot.scales  # type: ignore[assignment]
         self.layout.plan_plot.visible = self.layout.plan_title.visible = True
+        self.layout.handles["button:dispersion"].visible = True
+        self.layout.study_text.content = ""  # a study was of the plan before
 
     def plan_staleness(self, p: Params) -> None:
         """Say so above the last plan once the attitudes (or the method) differ from it."""

@@ -13,7 +13,7 @@ from typing import Any, Protocol
 
 import viser
 
-from . import accuracy_map, links, page_script, readings, readout
+from . import accuracy_map, links, page_script, plan_study, readings, readout
 from . import plan as planning
 from .controls import Choice, Controls
 from .model import Star
@@ -166,6 +166,14 @@ class Layout:
                 padding=planning.PLOT_PADDING,
                 visible=False,
             )
+            self.button(
+                "Dispersion of this plan",
+                Request(Action.DISPERSION),
+                f"{plan_study.CASES:,} simulated alignments of the plan: each method's "
+                f"residual percentiles and its chance of a platform worse than "
+                f"{plan_study.THRESHOLD_ARCSEC:g} arcsec",
+            )
+            self.study_text = gui.add_markdown("")
 
     def _method_and_attitudes(self) -> None:
         gui, c = self.gui, self.controls

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 import viser
 
+import solver
 from solver import DEG
 
 from . import (
@@ -29,6 +30,7 @@ from . import (
     links,
     model,
     page_script,
+    plan_study,
     presets,
     readings,
     readout,
@@ -54,6 +56,10 @@ DEFAULT_VIEWPORT = (1280.0, 800.0, 50 * DEG)
 """Width, height (CSS px) and vertical field of view until the page reports its own."""
 REST_SECONDS = 0.05
 """Quiet time after an update before the predicted error and the accuracy map are drawn."""
+
+
+class _StudyStopped(Exception):
+    """A newer request came while the plan's dispersion ran: the study gives way to it."""
 
 
 class Session:
@@ -326,6 +332,8 @@ class Session:
         if action is Action.PLAN:
             self._plan(p)
             p = self.params()
+        if action is Action.DISPERSION:
+            self._study(p)
         if action is Action.RESEED and request.stars:  # the sightings' own sample
             self.controls.bump("star_seed")
             p = p.with_(star_seed=p.star_seed + 1)
@@ -415,6 +423,31 @@ class Session:
         if p.method is Method.MODE2 and p.x_axis_attitude != 1:
             self.handles["x_axis_attitude"].value = "1"  # the planner's mode 2 reads X at 1
         self.draw.plan(pv)
+
+    def _study(self, p: Params) -> None:
+        """The dispersion of the last plan, on this tab's worker; a newer request (a control
+        moved, the tab closed) stops it between blocks."""
+        pv = self.state.plan
+        if pv is None:
+            return
+
+        def progress(done: int, total: int) -> None:
+            if self.worker.busy():
+                raise _StudyStopped
+            self.draw.study_progress(done, total)
+
+        self.draw.study_progress(0, plan_study.CASES)
+        try:
+            result = solver.dispersion(
+                plan_study.problem_for(pv, p),
+                cases=plan_study.CASES,
+                seed=plan_study.SEED,
+                progress=progress,
+            )
+        except _StudyStopped:
+            self.draw.study_stopped()
+            return
+        self.draw.study(result)
 
     def _export(self, view: model.DockedView) -> None:
         text = self.draw.export(view)

@@ -27,6 +27,7 @@ class Action(Enum):
     RESEED = "reseed"
     STEP = "step"
     PLAN = "plan"
+    DISPERSION = "dispersion"
 
 
 @dataclass(frozen=True)

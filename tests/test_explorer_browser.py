@@ -151,3 +151,11 @@ def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):
     p = session.params()
     for key, value in plan.changes.items():
         assert getattr(p, key) == value, key
+    # Then the plan's dispersion, from its button below the plot: the table shows on the page.
+    page.get_by_role("button", name="Dispersion of this plan").click()
+    assert wait_until(lambda: "P(> 60 arcsec)" in body.inner_text(), timeout=60)
+    assert session.wait_idle(30)
+    assert "least squares" in body.inner_text() and session.last_error is None
+    page.get_by_text("Residual LM platform error after torquing").scroll_into_view_if_needed()
+    settle(page)
+    screenshots.take(page, "explorer-plan-dispersion.png")

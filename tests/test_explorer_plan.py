@@ -19,7 +19,7 @@ from scipy.spatial.transform import Rotation
 
 import solver
 import solver.cli
-from explorer import animations
+from explorer import animations, plan_study
 from explorer.params import SPECS, Method, Noise
 from explorer.presets import PRESET_NAMES
 from explorer.selector import CUSTOM
@@ -139,6 +139,7 @@ def test_plan_from_a_start_beyond_the_limit_is_refused_and_changes_nothing(sessi
     assert "max_mga" in session.plan_text.content
     assert session.params() == before
     assert session.last_error is None
+    assert not session.handles["button:dispersion"].visible  # no plan: no study of it
 
 
 def test_least_squares_readout_matches_the_solver(session, monkeypatch):
@@ -256,3 +257,81 @@ def test_the_plan_says_when_the_attitudes_have_changed_since(session):
     assert "changed since this plan" not in session.plan_text.content
     set_values(session, iga2=10.0)
     assert "changed since this plan" in session.plan_text.content
+
+
+def study_table(text: str) -> dict[str, list[str]]:
+    """The study's table as {row label: cells}, the header row under ""."""
+    table = {}
+    for line in text.splitlines():
+        if line.startswith("|") and not line.startswith("|:--"):
+            label, *cells = (c.strip().strip("*") for c in line.strip("|").split("|"))
+            table[label] = cells
+    return table
+
+
+@pytest.mark.parametrize(
+    "scenario",
+    [{}, {"noise": Noise.GAUSSIAN, "sigma": 30.0, "flex": 0.02, "docking_index": -2.0}],
+    ids=["cdu", "gauss-flex-index"],
+)
+def test_the_plans_dispersion_is_what_imu_solve_prints_for_it(session, scenario, tmp_path, capsys):
+    set_values(session, **scenario)
+    session.request("plan")
+    assert session.wait_idle()
+    assert session.handles["button:dispersion"].visible
+    session.request("dispersion")
+    assert session.wait_idle(60)
+    text = session.layout.study_text.content
+    table = study_table(text)
+    assert table[""] == ["mode 1", "least squares", "conventional"]  # what fits 3 attitudes
+    # The study the page names, run through the CLI from its own JSON: the same numbers.
+    doc = json.loads(text.split("```json\n")[1].split("```")[0])
+    np.testing.assert_allclose(
+        doc["csm_gimbals_deg"], session.plan.plan.csm_gimbals / DEG, atol=1e-8
+    )
+    if scenario:
+        assert doc["noise"] == {"gauss_arcsec": 30.0}
+        assert doc["flex_sigma_deg"] == 0.02 and doc["docking_index_deg"] == -2.0
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(doc))
+    assert solver.cli.main(["dispersion", str(path), "--cases", "100000", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for j, name in enumerate(("mode1", "lsq", "conventional")):
+        m = out["methods"][name]
+        for label, key in (
+            ("RMS", "rms_arcsec"),
+            ("median", "p50_arcsec"),
+            ("99 % below", "p99_arcsec"),
+            ("worst", "max_arcsec"),
+        ):
+            assert float(table[label][j]) == pytest.approx(m[key], abs=0.051), (name, label)
+        over = next(e for e in m["exceed"] if e["threshold_arcsec"] == 60)
+        shown = float(table["P(> 60 arcsec)"][j].rstrip(" %"))
+        assert shown == pytest.approx(100 * over["p"], rel=0.01, abs=0.005), name
+    if scenario:
+        return
+    # An independent relation: without flex, mode 1's RMS is its first-order predicted 1-sigma
+    # (the misalignment does not enter the eigen vector method), to a few percent.
+    assert float(table["RMS"][0]) / float(table["predicted"][0]) == pytest.approx(1, abs=0.08)
+    # The conventional transfer carries the 0.1 deg misalignment: far worse than 60 arcsec.
+    assert float(table["P(> 60 arcsec)"][2].rstrip(" %")) > 50
+
+
+def test_a_control_moved_during_the_study_stops_it_and_leaves_no_thread(session, monkeypatch):
+    import threading
+
+    monkeypatch.setattr(plan_study, "CASES", 10**8)  # minutes: only a stop ends it soon
+    session.request("plan")
+    assert session.wait_idle()
+    session.request("dispersion")
+    deadline = time.monotonic() + 30
+    while "simulated alignments ..." not in session.layout.study_text.content:
+        assert time.monotonic() < deadline, session.layout.study_text.content
+        time.sleep(0.01)
+    set_values(session, mis_x=0.3)  # a student moves a slider: the study gives way
+    assert session.wait_idle(30)
+    assert session.layout.study_text.content == plan_study.STOPPED
+    deadline = time.monotonic() + 10
+    while any(t.name.startswith("dispersion") for t in threading.enumerate()):
+        assert time.monotonic() < deadline, "the study's threads outlived it"
+        time.sleep(0.05)

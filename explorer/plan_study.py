@@ -1,0 +1,150 @@
+"""The "Dispersion of this plan" button: the study to run and its text (no viser here).
+
+After "Plan maneuvers", the tab can run :func:`solver.dispersion` on the planned attitudes:
+:data:`CASES` simulated alignments, each drawing what the plan does not control (the
+navigation-base misalignment, the LM platform before torquing, the readings' noise, tunnel
+flex, the docking index's reading).  The scenario gives the reading noise, the tunnel flex
+(as its 1-sigma) and the docking index; the rest are ``imu-solve dispersion``'s defaults, so
+:func:`cli_document` run through the CLI with ``--cases 100000`` prints the same numbers.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import solver
+from solver import ARCSEC, DEG, Dispersion, DispersionProblem
+
+from .params import Noise, Params
+from .plan import PlanView
+
+CASES = 100_000
+"""Cases per study: about a second on two cores, and P(> 60 arcsec) to within about
++-0.05 percentage points at 0.5 % (its 95 % interval)."""
+SEED = 1969
+"""The study's seed (the CLI's default): the same plan gives the same numbers."""
+THRESHOLD_ARCSEC = 60.0
+"""The residual whose chance the table gives (one of the study's default thresholds)."""
+
+METHOD_NAMES = {
+    solver.Method.MODE1: "mode 1",
+    solver.Method.MODE2: "mode 2",
+    solver.Method.LSQ: "least squares",
+    solver.Method.CONVENTIONAL: "conventional",
+}
+
+
+def problem_for(view: PlanView, p: Params) -> DispersionProblem:
+    """The study of the plan ``view`` under scenario ``p``'s reading noise, tunnel flex (its
+    1-sigma) and docking index; the planner's mode 2 reads the X axis at attitude 1."""
+    noise: float | str
+    if p.noise is Noise.CDU:
+        noise = "cdu"
+    else:
+        noise = p.sigma * ARCSEC if p.noise is Noise.GAUSSIAN else 0.0
+    return DispersionProblem(
+        view.plan.csm_gimbals,
+        noise=noise,
+        flex_sigma=p.flex * DEG,
+        docking_index=p.docking_index * DEG,
+    )
+
+
+def cli_document(problem: DispersionProblem) -> dict[str, Any]:
+    """``imu-solve dispersion``'s input for ``problem`` (degrees; only what is not a default)."""
+    doc: dict[str, Any] = {
+        "csm_gimbals_deg": [[round(float(v) / DEG, 9) for v in g] for g in problem.csm_gimbals]
+    }
+    if problem.noise != "cdu":
+        doc["noise"] = {"gauss_arcsec": round(float(problem.noise) / ARCSEC, 9)}
+    if problem.flex_sigma:
+        doc["flex_sigma_deg"] = round(problem.flex_sigma / DEG, 9)
+    if problem.docking_index:
+        doc["docking_index_deg"] = round(problem.docking_index / DEG, 9)
+    return doc
+
+
+def _arcsec(x: float | None) -> str:
+    return "--" if x is None or x != x else f"{x / ARCSEC:.1f}"
+
+
+def _percent(p: float) -> str:
+    """A chance in percent: 2 decimals, or 2 significant digits below 0.1 %."""
+    if p != p:
+        return "--"
+    if p == 0:
+        return "0 %"
+    return f"{100 * p:.2g} %" if p < 1e-3 else f"{100 * p:.2f} %"
+
+
+def progress_markdown(done: int, total: int) -> str:
+    return f"**Dispersion of this plan:** {done:,} of {total:,} simulated alignments ..."
+
+
+STOPPED = (
+    "**Dispersion of this plan:** stopped, since a control changed. Press the button again "
+    "for the study."
+)
+
+
+def markdown(result: Dispersion) -> str:
+    """Each method's residual platform error after torquing, its percentiles and the chance
+    that it is worse than :data:`THRESHOLD_ARCSEC`, with what the cases drew."""
+    problem = result.problem
+    if problem.noise == "cdu":
+        noise = "CDU quantization"
+    else:
+        noise = f"Gaussian, sigma {float(problem.noise) / ARCSEC:g} arcsec"
+    sigma = problem.misalignment_sigma / DEG
+    methods = result.methods
+    cells = [m.method for m in methods]
+    over = [
+        next(e for e in m.exceed if abs(e.threshold / ARCSEC - THRESHOLD_ARCSEC) < 1e-9)
+        for m in methods
+    ]
+    rows = [
+        ("RMS", [_arcsec(m.rms) for m in methods]),
+        ("predicted", [_arcsec(m.predicted) for m in methods]),
+        *(
+            (label, [_arcsec(dict(m.percentiles)[key]) for m in methods])
+            for label, key in (
+                ("median", "p50_arcsec"),
+                ("90 % below", "p90_arcsec"),
+                ("99 % below", "p99_arcsec"),
+                ("99.9 % below", "p999_arcsec"),
+            )
+        ),
+        ("worst", [_arcsec(m.max if m.solved else None) for m in methods]),
+        (f"**P(> {THRESHOLD_ARCSEC:g} arcsec)**", [f"**{_percent(e.p)}**" for e in over]),
+        (
+            "95 % interval",
+            [f"{_percent(e.ci95[0])} to {_percent(e.ci95[1])}" for e in over],
+        ),
+        ("refused", [f"{sum(n for _, n in m.refused):,}" for m in methods]),
+    ]
+    lines = [
+        f"**Dispersion of this plan:** {result.cases:,} simulated alignments (seed "
+        f"{result.seed}), each with its own navigation-base misalignment ({sigma[0]:g}, "
+        f"{sigma[1]:g}, {sigma[2]:g} deg 1-sigma), LM platform before torquing (within "
+        f"+-{problem.lm_platform_offset / DEG:g} deg), reading noise ({noise}), tunnel flex "
+        f"({problem.flex_sigma / DEG:g} deg 1-sigma) and error in reading the docking index "
+        f"({problem.docking_index / DEG:+.1f} deg, read to {problem.docking_index_sigma / DEG:g} "
+        "deg 1-sigma).",
+        "",
+        "Residual LM platform error after torquing, arcsec:",
+        "",
+        "| | " + " | ".join(METHOD_NAMES[m] for m in cells) + " |",
+        "|:--|" + "--:|" * len(cells),
+        *(f"| {label} | " + " | ".join(values) + " |" for label, values in rows),
+        "",
+        "*Predicted:* the first-order 1-sigma error at the planned attitudes, from the reading "
+        "noise alone for the eigen vector methods (tunnel flex is not in it), and with the "
+        "misalignment, flex and index's reading for the conventional transfer.",
+        "",
+        "The same study from the command line, with this as `plan.json`: "
+        f"`imu-solve dispersion plan.json --cases {result.cases}`",
+        "",
+        "```json\n" + json.dumps(cli_document(problem)) + "\n```",
+    ]
+    return "\n".join(lines)
