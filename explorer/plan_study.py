@@ -138,9 +138,17 @@ def markdown(result: Dispersion) -> str:
         "|:--|" + "--:|" * len(cells),
         *(f"| {label} | " + " | ".join(values) + " |" for label, values in rows),
         "",
-        "*Predicted:* the first-order 1-sigma error at the planned attitudes, from the reading "
-        "noise alone for the eigen vector methods (tunnel flex is not in it), and with the "
-        "misalignment, flex and index's reading for the conventional transfer.",
+        "*Predicted:* the first-order 1-sigma error at the planned attitudes: from the reading "
+        "noise alone for the eigen vector methods and least squares (tunnel flex is not in "
+        "it"
+        + (
+            "; nor is the misalignment, which tilts the docked X axis that two attitudes take "
+            "as known: hence mode 2's far larger spread"
+            if problem.attitudes == 2
+            else ""
+        )
+        + "), and with the misalignment, flex and index's reading for the conventional "
+        "transfer.",
         "",
         "The same study from the command line, with this as `plan.json`: "
         f"`imu-solve dispersion plan.json --cases {result.cases}`",
