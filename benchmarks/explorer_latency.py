@@ -76,8 +76,8 @@ def in_process(updates: int) -> tuple[list[float], list[float]]:
 
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:
-        # As the app's tabs do; the code before issue 15 (13a08f6, run side by side for the
-        # README) had no `atomic`.
+        # As the app's tabs do; the code before issue 15 (13a08f6, run side by side for
+        # docs/speed.md) had no `atomic`.
         kwargs = {"atomic": server.atomic} if "atomic" in signature(Session).parameters else {}
         session = Session(server.gui, server.scene, **kwargs)
         session.wait_idle()

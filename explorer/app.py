@@ -4,7 +4,7 @@ Every tab gets its own :class:`~explorer.session.Session` (its own GUI, scene
 and scenario), built when it connects and dropped when it leaves.
 
 The server is hardened against the browser it serves and the pages the user
-visits (see the README's "Security"): a websocket handshake from a foreign
+visits (see docs/explorer.md, "Security"): a websocket handshake from a foreign
 page is refused, uploads aimed at controls that are not upload buttons are
 dropped, and no session outlives its connection.
 """

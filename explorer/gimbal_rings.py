@@ -1,6 +1,6 @@
 """An IMU as its gimbals, computed: the rings' rotations, their axes, the close-up's layout.
 
-No viser here.  The README's conventions (1969 eq 1): ``SMNB = Q3(OGA) Q2(MGA) Q1(IGA)``
+No viser here.  The conventions (docs/conventions.md; 1969 eq 1): ``SMNB = Q3(OGA) Q2(MGA) Q1(IGA)``
 maps stable-member (SM) coordinates to navigation-base (NB) coordinates.  Read as a chain
 of bodies from the vehicle inwards:
 

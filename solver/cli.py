@@ -403,7 +403,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
         description="IMU platform alignment of the Apollo and Shuttle era. Input and output "
-        "JSON are in degrees; see the README for the forms and assets/examples/ for samples.",
+        "JSON are in degrees; see docs/cli.md for the forms and assets/examples/ for samples.",
         epilog="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
         "geometry, 70 internal error (a bug), 74 the result could not be written, 130 "
         "interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM). Input is "

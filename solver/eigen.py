@@ -18,7 +18,7 @@ Equation numbers are the note's:
 - eq 17: phi from the trace; eq 18: ``theta = ARCOS[RV1_CSM . RV2_CSM]``.
 
 Corrections to the OCR text (eq 5b's lost transpose, eq 18's dot product, the
-section-4 A1 line, the mode-2 footnote) are listed in the README and pinned by
+section-4 A1 line, the mode-2 footnote) are listed in docs/errata.md and pinned by
 ``tests/test_errata.py``.
 """
 

@@ -1,8 +1,8 @@
 """Maneuver planner: which docked attitudes to ask the crew for.
 
 The 1969 note says nothing about how to choose the attitudes, yet the error of
-the eigen vector method grows as 1/sin(phi/2) and 1/sin(theta) (README,
-"Accuracy").  The planner starts from the stack's current attitude (attitude
+the eigen vector method grows as 1/sin(phi/2) and 1/sin(theta) (docs/accuracy.md,
+"Where it does not").  The planner starts from the stack's current attitude (attitude
 1) and chooses the next ones, each reached from the last by a single-axis
 rotation (the shortest rotation between the two attitudes, what an automatic
 attitude maneuver flies), so as to make the predicted error after torquing as

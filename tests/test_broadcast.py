@@ -1,4 +1,4 @@
-"""Broadcasting as the README documents it, empty batches, and inputs at the edge of float.
+"""Broadcasting as docs/library.md documents it, empty batches, and inputs at the edge of float.
 
 A single case against a batch (of readings, of REFSMMATs, of stars, of docking indexes)
 must solve every case as if it came alone, bit for bit, and each answer must be the

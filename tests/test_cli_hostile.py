@@ -1,6 +1,6 @@
 """``imu-solve`` against hostile and careless input: the error contract holds everywhere.
 
-The contract (README, "The command line"): a documented exit status, nothing on stdout,
+The contract (docs/cli.md): a documented exit status, nothing on stdout,
 and exactly one stderr line of at most ``cli.LINE_CHARS`` characters with no control
 characters, never a traceback and never a Python warning.  Cases that depend on the
 process (a closed stdin or stdout, /dev/full, /dev/zero) run in a real subprocess; the

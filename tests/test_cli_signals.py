@@ -2,7 +2,7 @@
 
 A terminal's Ctrl-C signals the whole process group; ``kill`` signals one process.  In
 every case the CLI says exactly one line, exits with the documented status and leaves
-no worker behind, and the workers never print (README, the exit-status table).
+no worker behind, and the workers never print (docs/cli.md, the exit-status table).
 """
 
 from __future__ import annotations

@@ -78,7 +78,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     )
     thumb.blur()
 
-    # Back to the page as it opens (the README's pictures show the Default preset).
+    # Back to the page as it opens (the docs' pictures show the Default preset).
     page.get_by_role("button", name="Reset to default").click()
     page.mouse.move(5, 5)  # no hint left hovering over the screenshots
     assert wait_until(lambda: session.params().iga1 != 22.5)

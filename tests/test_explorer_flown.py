@@ -1,7 +1,7 @@
 """The "Apollo 16, 095:23" preset: the crew's readings shown as measured, not simulated.
 
 The oracle is the flown file itself (``assets/flown/apollo16_095.json``) read and solved by
-the library as ``imu-solve docked`` does, the CLI's own output, the numbers the README
+the library as ``imu-solve docked`` does, the CLI's own output, the numbers docs/apollo.md
 publishes, and eq 1 for the eigen axis; none of it goes through the explorer.
 """
 
@@ -66,7 +66,7 @@ def test_the_readout_is_imu_solve_on_the_flown_file(session, oracle, capsys):
     e, c = oracle["eigen"], oracle["conventional"]
     np.testing.assert_allclose(got["eigen"][:3], e.torquing / DEG, atol=ATOL_DEG)
     np.testing.assert_allclose(got["conventional"][:3], c.torquing / DEG, atol=ATOL_DEG)
-    # The CLI's answer on the same file, and the numbers the README publishes.
+    # The CLI's answer on the same file, and the numbers docs/apollo.md publishes.
     assert solver.cli.main(["docked", str(FILE), "--json"]) == 0
     cli = json.loads(capsys.readouterr().out)
     np.testing.assert_allclose(
@@ -79,7 +79,7 @@ def test_the_readout_is_imu_solve_on_the_flown_file(session, oracle, capsys):
     )
     np.testing.assert_array_equal(np.round(got["eigen"][:3], 3), [-0.045, 0.129, -0.195])
     np.testing.assert_array_equal(np.round(got["conventional"][:3], 3), [-0.087, 0.098, -0.434])
-    # The last column: how far each answer turns the platform (README: 858 and 1632 arcsec).
+    # The last column: how far each answer turns the platform (docs/apollo.md: 858 and 1632 arcsec).
     assert got["eigen"][3] == pytest.approx(turned_arcsec(e.torquing), abs=0.06)
     assert got["conventional"][3] == pytest.approx(turned_arcsec(c.torquing), abs=0.06)
     assert round(got["eigen"][3]) == 858 and round(got["conventional"][3]) == 1632

@@ -1,6 +1,6 @@
 """The IMU close-up's gimbals against an independent rotation library (scipy) and the simulator.
 
-The README's conventions: SMNB = Q3(OGA) Q2(MGA) Q1(IGA) maps SM to NB and equals scipy's
+The conventions (docs/conventions.md): SMNB = Q3(OGA) Q2(MGA) Q1(IGA) maps SM to NB and equals scipy's
 ``Rotation.from_euler('YZX', [IGA, MGA, OGA]).as_matrix().T``; so the outer ring turns in
 the case about X, the middle in the outer about Z, the inner (with the stable member) in
 the middle about Y, each by minus its angle as an active rotation of the child.

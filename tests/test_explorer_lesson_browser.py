@@ -7,7 +7,7 @@ after a change, and Reset to default and choosing a preset again bring the scena
 At 1024x700 and 800x600 only mode 1 is walked (the longest tour; the buttons' place does
 not depend on the method), to keep the test to a few minutes.  Screenshots of every step
 of every method at 1280x800 (``walkthrough-<method>-<n>.png``) with ``--all-screenshots``;
-a plain run takes mode 1's steps 3, 6 and 9, the README's.
+a plain run takes mode 1's steps 3, 6 and 9, the docs' pictures.
 """
 
 from __future__ import annotations
@@ -100,7 +100,7 @@ def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots
                 assert page.locator(f"[id='{h['button:back']._impl.uuid}']").is_disabled() == (
                     i == 0
                 )
-                front = method is Method.MODE1 and i in (2, 5, 8)  # the README's three
+                front = method is Method.MODE1 and i in (2, 5, 8)  # the docs' three
                 if width == SIZES[0][0] and (front or screenshots.every):
                     settle(page)
                     png = screenshots.take(page, f"walkthrough-{SHORT[method]}-{i + 1}.png")
