@@ -128,17 +128,22 @@ class LabelLayer:
         return (max(w for w, _ in sizes), max(h for _, h in sizes))
 
 
-def camera_view(cam: viser.CameraHandle | None) -> labels.View | None:
-    """The camera a page reported, as :func:`labels.place` takes it (None before it has)."""
+def camera_view(
+    cam: viser.CameraHandle | None, css_size: tuple[float, float] | None = None
+) -> labels.View | None:
+    """The camera a page reported, as :func:`labels.place` takes it (None before it has),
+    sized ``css_size`` (CSS px, the labels' unit) where the page has said it, else by the
+    camera message's render size."""
     if cam is None or cam.update_timestamp == 0.0 or cam.image_width <= 0:
         return None
+    width, height = css_size or (float(cam.image_width), float(cam.image_height))
     return labels.View(
         np.asarray(cam.position, dtype=np.float64),
         np.asarray(cam.look_at, dtype=np.float64),
         np.asarray(cam.up_direction, dtype=np.float64),
         float(cam.fov),
-        float(cam.image_width),
-        float(cam.image_height),
+        width,
+        height,
     )
 
 

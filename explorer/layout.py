@@ -46,6 +46,8 @@ class Handlers(Protocol):
 
     def present(self, on: bool) -> None: ...
 
+    def on_css_size(self, value: str) -> None: ...
+
 
 class Layout:
     """The widgets of one tab's panel (docked folder, two-star folder)."""
@@ -67,6 +69,9 @@ class Layout:
         self.tab_text = gui.add_markdown(f"Showing: **{readout.TAB_DOCKED}**")
         # Filled by the page script when viser's software-WebGL popup appears (it is hidden).
         self.render_note = gui.add_html(page_script.RENDER_NOTE_HTML)
+        # Never shown: the page script reports the scene's CSS size into it.
+        self.css_size = gui.add_text("scene size", initial_value="", visible=False)
+        self.css_size.on_update(lambda _e: self._handlers.on_css_size(self.css_size.value))
         self.docked_folder = gui.add_folder("Docked alignment (1969)")
         with self.docked_folder:
             self._docked_top()

@@ -10,6 +10,7 @@ part still holds on the pinned viser.
 from __future__ import annotations
 
 import json
+import re
 from typing import Any
 
 from viser import _messages
@@ -72,6 +73,20 @@ _SCRIPT = """
     button.click();
     return true;
   };
+  // The scene's size in CSS px, which labels are measured in: viser's camera message gives
+  // the render size, which is the CSS size times the device pixel ratio (2 on a HiDPI
+  // screen) times viser's own scale when frames are slow (0.75 to 1).
+  let reported = "";
+  const report = () => {
+    const m = window.__viserMutable, c = m && m.canvas;
+    if (!c || !m.sendMessage || !c.clientWidth || !c.clientHeight) return;
+    const size = c.clientWidth + "x" + c.clientHeight;
+    if (size === reported) return;
+    reported = size;
+    m.sendMessage({type: "GuiUpdateMessage", uuid: page.cfg.viewportUuid, updates: {value: size}});
+  };
+  page.report = report;
+  setInterval(report, 250);
   window.addEventListener("keydown", (event) => {
     const t = event.target;
     if (t && (t.isContentEditable || ["INPUT", "TEXTAREA", "SELECT"].includes(t.tagName)
@@ -86,10 +101,12 @@ _SCRIPT = """
 """
 
 
-def script(*, dev: bool, buttons: dict[str, str], present: bool = False) -> str:
+def script(*, dev: bool, buttons: dict[str, str], viewport: str, present: bool = False) -> str:
     """The tab's script: ``dev`` keeps viser's developer settings; ``buttons`` holds the
-    element ids of the walk-through's ``next``, ``back`` and ``start`` buttons; ``present``
-    scales the panel for a projector (sent again, it only changes that)."""
+    element ids of the walk-through's ``next``, ``back`` and ``start`` buttons; ``viewport``
+    is the uuid of the hidden text input the page reports its scene's CSS size to
+    (:func:`css_size`); ``present`` scales the panel for a projector (sent again, it only
+    changes that)."""
     cfg = {
         "dev": dev,
         "present": present,
@@ -100,10 +117,22 @@ def script(*, dev: bool, buttons: dict[str, str], present: bool = False) -> str:
         "noteId": RENDER_NOTE_ID,
         "note": RENDER_NOTE,
         "buttons": buttons,
+        "viewportUuid": viewport,
         "nextKeys": list(NEXT_KEYS),
         "backKeys": list(BACK_KEYS),
     }
     return _SCRIPT % {"cfg": json.dumps(cfg)}
+
+
+CSS_SIZE = re.compile(r"([1-9][0-9]{1,4})x([1-9][0-9]{1,4})")
+"""What the page reports: ``WIDTHxHEIGHT`` in CSS px."""
+
+
+def css_size(value: object) -> tuple[float, float] | None:
+    """The scene's ``(width, height)`` in CSS px from a page's report, or None for anything
+    else (a client can send its own tab any text)."""
+    m = CSS_SIZE.fullmatch(value) if isinstance(value, str) and len(value) <= 11 else None
+    return None if m is None else (float(m[1]), float(m[2]))
 
 
 def send(gui: Any, source: str) -> None:

@@ -95,6 +95,9 @@ class Session:
         self._drawn = threading.Condition()
         self.last_error: str | None = None
         self._viewport: tuple[int, int] | None = None
+        self.css_size: tuple[float, float] | None = None
+        """The scene's size in CSS px, as the page script reports it (labels are measured
+        in CSS px; the camera message's render size scales with the pixel ratio)."""
         self._camera_pose: object = None
         self._closeup_key: tuple[object, ...] | None = None
         self.stack = StackScene(scene)
@@ -172,7 +175,12 @@ class Session:
             name: self.handles[f"button:{key}"]._impl.uuid
             for name, key in (("next", "next"), ("back", "back"), ("start", "walk"))
         }
-        source = page_script.script(dev=self._dev, buttons=ids, present=self.presenting)
+        source = page_script.script(
+            dev=self._dev,
+            buttons=ids,
+            viewport=self.layout.css_size._impl.uuid,
+            present=self.presenting,
+        )
         page_script.send(self.gui, source)
 
     def present(self, on: bool) -> None:
@@ -238,14 +246,24 @@ class Session:
             if root.visible != shown:
                 root.visible = shown
 
+    def on_css_size(self, value: str) -> None:
+        """The page's report of its scene's CSS size: frame for it when it changes."""
+        size = page_script.css_size(value)
+        if size is not None and size != self.css_size:
+            self.css_size = size
+            self.reset_camera()
+
     def _on_camera(self) -> None:
-        """Frame the scene when the window first reports its size, and when it changes."""
+        """Frame the scene when the window first reports its size, and when it changes (the
+        render size counts only until the page has said its CSS size: viser changes the
+        render size when frames are slow, and the student's view must stay)."""
         assert self.client is not None
         cam = self.client.camera
         size = (int(cam.image_width), int(cam.image_height))
         if size != self._viewport:
             self._viewport = size
-            self.reset_camera()
+            if self.css_size is None:
+                self.reset_camera()
         pose = (tuple(np.round(cam.position, 3)), tuple(np.round(cam.look_at, 3)), size)
         if pose != self._camera_pose:  # the labels follow the camera
             self._camera_pose = pose
@@ -281,6 +299,8 @@ class Session:
         width, height, fov = DEFAULT_VIEWPORT
         if cam.update_timestamp != 0.0 and cam.image_width > 0:
             width, height, fov = float(cam.image_width), float(cam.image_height), cam.fov
+        if self.css_size is not None:
+            width, height = self.css_size
         position, look_at = framing.camera_pose(
             frame, width, height, fov, widest, direction, presenting=self.presenting
         )
@@ -291,7 +311,9 @@ class Session:
     def label_view(self) -> labels.View:
         """The camera the labels are laid out for: the page's, or the framed default."""
         cam = None if self.client is None else self.client.camera
-        return camera_view(cam) or default_view(DEFAULT_VIEWPORT, self.stack.labels.widest())
+        return camera_view(cam, self.css_size) or default_view(
+            DEFAULT_VIEWPORT, self.stack.labels.widest()
+        )
 
     # The worker ------------------------------------------------------------------------------
 

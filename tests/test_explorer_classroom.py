@@ -20,8 +20,8 @@ def _config(source: str) -> dict:
 def test_page_script_hides_developer_settings_unless_dev():
     ids = {"next": "a", "back": "b", "start": "c"}
     hidden, kept = (
-        _config(page_script.script(dev=False, buttons=ids)),
-        _config(page_script.script(dev=True, buttons=ids)),
+        _config(page_script.script(dev=False, buttons=ids, viewport="u")),
+        _config(page_script.script(dev=True, buttons=ids, viewport="u")),
     )
     assert hidden["dev"] is False and kept["dev"] is True
     assert hidden["buttons"] == ids

@@ -13,11 +13,9 @@ every preset at 1280x800, ``explorer-plan.png`` and ``accuracy-map.png``.
 
 from __future__ import annotations
 
-import os
 import re
 
 import numpy as np
-import pytest
 from helpers.browser import close_notifications, resize, settle, wait_until
 from test_explorer_flown_tables import check_apollo13, check_apollo16
 
@@ -138,8 +136,8 @@ def open_folder(page, title: str) -> None:
     )
 
 
-def open_page(app, browser, width: int, height: int):
-    page = browser.new_page(viewport={"width": width, "height": height})
+def open_page(app, browser, width: int, height: int, scale: float = 1.0):
+    page = browser.new_page(viewport={"width": width, "height": height}, device_scale_factor=scale)
     page.set_default_timeout(120_000)  # software WebGL on a shared machine: screenshots wait
     page.goto(f"http://127.0.0.1:{app.port}")
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
@@ -151,13 +149,6 @@ def open_page(app, browser, width: int, height: int):
     return page, session, reported
 
 
-@pytest.mark.skipif(
-    os.environ.get("IMU_LABELS_BROWSER") != "1",
-    reason="opt-in (IMU_LABELS_BROWSER=1): under software WebGL the page sometimes keeps a "
-    "camera other than the one the server framed (viser scales its render size when frames "
-    "are slow), so this check fails by the machine, not the layout; the layout itself is "
-    "checked in-process for every preset and walk-through step (test_explorer_labels.py)",
-)
 def test_labels_stay_on_screen_and_apart_in_every_preset_and_size(app, browser, screenshots):
     page, session, reported = open_page(app, browser, *SIZES[0])
     body = page.locator("body")
@@ -179,6 +170,22 @@ def test_labels_stay_on_screen_and_apart_in_every_preset_and_size(app, browser, 
                     (check_apollo13 if name == APOLLO13 else check_apollo16)(text)
                 settle(page)
                 screenshots.take(page, f"preset-{slug(name)}.png")
+
+
+def test_a_hidpi_screen_is_framed_and_labelled_in_css_px(app, browser):
+    # A laptop's HiDPI screen draws 2 render px per CSS px, and viser's camera message gives
+    # render px; the labels are 12 CSS px, so the server must frame and lay them out in CSS
+    # px (it framed for a window twice as large, and laid labels out half their size).
+    page, session, reported = open_page(app, browser, 1280, 800, scale=2.0)
+    assert wait_until(lambda: session.css_size == (1280.0, 800.0), 40), session.css_size
+    assert session.client.camera.image_width >= 1.4 * 1280  # 2x, or 1.5x when frames are slow
+    frame(page, session, reported)
+    view = session.label_view()
+    assert (view.width, view.height) == (1280.0, 800.0)
+    boxes, panel, window = page_boxes(page, session)
+    assert window == [1280, 800]
+    assert {"csm_platform", "lm_platform", "lm_desired", "caption"} <= set(boxes), boxes
+    check_boxes(boxes, panel, window, "Default at 1280x800, 2 px per CSS px")
 
 
 def test_plots_use_real_fonts_of_12_px_or_more(app, browser, screenshots):

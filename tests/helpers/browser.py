@@ -176,19 +176,12 @@ class Screenshots:
 
 
 def resize(page: Any, session: Any, width: int, height: int) -> None:
-    """Set the window to ``width`` x ``height`` and wait until the tab's session has heard.
-
-    The page reports its new size with its next camera message; moving the camera asks
-    for one.  The size is the canvas's render size, which viser scales down when frames
-    are slow: compare the shape, not the pixels."""
+    """Set the window to ``width`` x ``height`` and wait until the tab's session has heard
+    (the page script reports the scene's CSS size, the window's) and framed for it."""
     page.set_viewport_size({"width": width, "height": height})
 
     def arrived() -> bool:
-        v = session._viewport
-        return v is not None and abs(v[0] / v[1] - width / height) < 0.02
+        return session.css_size == (float(width), float(height))
 
-    for _ in range(5):
-        session.reset_camera()
-        if wait_until(arrived, 8):
-            break
-    assert arrived(), session._viewport
+    assert wait_until(arrived, 40), (session.css_size, width, height)
+    assert session.wait_idle(30)
