@@ -64,12 +64,13 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
         assert name in text()
     close_notifications(page)
 
-    # A slider moved with the keyboard changes the readout to the solver's answer.
+    # A slider moved with the keyboard changes the readout to the solver's answer (three
+    # steps of 0.1 deg: each press is a full update and a software-WebGL frame, about 2 s).
     thumb = page.locator(f"[id='{session.handles['iga1']._impl.uuid}'] [role=slider]")
     thumb.focus()
-    for _ in range(25):
+    for _ in range(3):
         thumb.press("ArrowRight")
-    assert wait_until(lambda: session.params().iga1 == 22.5)
+    assert wait_until(lambda: abs(session.params().iga1 - 20.3) < 1e-9)
     assert session.wait_idle()
     want = expected(session.params()).eigen.torquing / DEG
     assert not np.allclose(want, shown, atol=1e-4), "the slider must change the answer"
@@ -81,7 +82,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     # Back to the page as it opens (the docs' pictures show the Default preset).
     page.get_by_role("button", name="Reset to default").click()
     page.mouse.move(5, 5)  # no hint left hovering over the screenshots
-    assert wait_until(lambda: session.params().iga1 != 22.5)
+    assert wait_until(lambda: abs(session.params().iga1 - 20.3) > 1e-9)
     assert session.wait_idle()
     assert wait_until(lambda: "(custom)" not in text())
 
