@@ -24,6 +24,8 @@ import numpy.typing as npt
 
 from solver import ARCSEC, DEG, accuracy, study
 
+from .presenter import scaled_px
+
 FloatArray = npt.NDArray[np.float64]
 
 STEP_DEG = 5.0
@@ -137,9 +139,10 @@ def _span(text: str, style: str) -> str:
     return f'<span style="position:absolute;white-space:nowrap;{style}">{text}</span>'
 
 
-def html(mode: int, marks: list[tuple[float, float]]) -> str:
+def html(mode: int, marks: list[tuple[float, float]], scale: float = 1.0) -> str:
     """The map with a cross at each (phi_deg, theta_deg) of ``marks``, its axes (phi up,
-    theta right, deg) and a log colour scale (arcsec), all text in the page's font."""
+    theta right, deg) and a log colour scale (arcsec), all text in the page's font;
+    every length times ``scale`` (the presenter view's)."""
     src = "data:image/png;base64," + base64.b64encode(png(image(mode, marks))).decode()
     lo = ANGLES_DEG[0] - STEP_DEG / 2
     span = ANGLES_DEG[-1] + STEP_DEG / 2 - lo
@@ -148,7 +151,7 @@ def html(mode: int, marks: list[tuple[float, float]]) -> str:
         return float((deg - lo) / span * MAP_PX)
 
     parts = [
-        f'<img alt="predicted error by phi and theta" src="{src}" style="position:absolute;'
+        '<img alt="predicted error by phi and theta" src="{src}" style="position:absolute;'
         f"left:{LEFT}px;top:{TOP}px;width:{MAP_PX}px;height:{MAP_PX}px;"
         'image-rendering:pixelated;border-left:1px solid #222;border-bottom:1px solid #222">'
     ]
@@ -189,9 +192,11 @@ def html(mode: int, marks: list[tuple[float, float]]) -> str:
             )
         )
     parts.append(_span("arcsec", f"left:{BAR_X - 8}px;top:0;font-weight:bold"))
-    return (
+    # The lengths are scaled before the image goes in: its base64 may hold a "1px".
+    return scaled_px(
         f'<div class="imu-accuracy-map" style="position:relative;width:{WIDTH}px;'
         f'height:{TOP + MAP_PX + BOTTOM}px;font:{FONT_PX}px sans-serif;color:#222">'
         + "".join(parts)
-        + "</div>"
-    )
+        + "</div>",
+        scale,
+    ).replace("{src}", src, 1)

@@ -16,7 +16,7 @@ import numpy as np
 import solver
 from solver import DEG
 
-from . import accuracy_map, model, readout, walk_texts
+from . import accuracy_map, model, presenter, readout, walk_texts
 from . import plan as planning
 from .controls import Controls
 from .gimbal_rings import gimbal_pose
@@ -54,6 +54,11 @@ class Drawing:
         self.controls = controls
         self.state = state
         self._map_key: tuple[int, int] | None = None
+        self._map_marks: tuple[int, list[tuple[float, float]]] | None = None
+        self.scale = 1.0
+        """The presenter view's scale for the map and the plot (1: the normal view); the
+        next draw applies a new one."""
+        self._scaled = 1.0
         self._stars_drawn: tuple[object, ...] | None = None
         self.predict_seconds = 0.0
         """How long the last predicted error and map took (the latency benchmark reports it)."""
@@ -98,6 +103,19 @@ class Drawing:
             WALK_IDLE if state.step is None else walk_texts.walk_markdown(view, state.step),
         )
         self.layout.show_walk(state.step, len(tour(view.params)))
+        if self._scaled != self.scale:
+            self._rescale()
+
+    def _rescale(self) -> None:
+        """The map and the plot drawn again at the presenter view's scale (or back)."""
+        self._scaled = scale = self.scale
+        if self._map_marks is not None:
+            self.layout.map_html.content = accuracy_map.html(*self._map_marks, scale)
+        plot = self.layout.plan_plot
+        plot.height = round(planning.PLOT_HEIGHT_PX * scale)
+        plot.padding = tuple(round(v * scale) for v in planning.PLOT_PADDING)  # type: ignore[assignment]
+        if self.state.plan is not None:
+            plot.axes = presenter.scaled_axes(planning.mga_plot(self.state.plan).axes, scale)  # type: ignore[assignment]
 
     def imus(self, view: model.DockedView, p: Params) -> None:
         """The IMU close-up at the attitude the stack is drawn at, from its readings."""
@@ -165,7 +183,8 @@ class Drawing:
         key = (view.mode, hash(tuple(np.round(marks, 1).ravel())))
         if self._map_key != key:
             self._map_key = key
-            self.layout.map_html.content = accuracy_map.html(view.mode, marks)
+            self._map_marks = (view.mode, marks)
+            self.layout.map_html.content = accuracy_map.html(view.mode, marks, self._scaled)
         at = accuracy_map.lookup(view.mode, marks[0][0], theta)
         self.layout.map_text.content = readout.map_caption(
             view.mode,
@@ -189,7 +208,7 @@ class Drawing:
         plot = planning.mga_plot(pv)
         self.layout.plan_plot.data = plot.data
         self.layout.plan_plot.series = plot.series  # type: ignore[assignment]
-        self.layout.plan_plot.axes = plot.axes  # type: ignore[assignment]
+        self.layout.plan_plot.axes = presenter.scaled_axes(plot.axes, self._scaled)  # type: ignore[assignment]
         self.layout.plan_plot.scales = plot.scales  # type: ignore[assignment]
         self.layout.plan_plot.visible = self.layout.plan_title.visible = True
 

@@ -37,7 +37,10 @@ class Frame:
     radius: float
 
 
-DOCKED = Frame((0.0, 0.0, -0.5), 10.5)
+DOCKED = Frame((0.0, 0.0, 0.0), 11.0)
+"""The docked stack turns about the docking interface at the origin, so a sphere there that
+holds its farthest point (the SPS bell's rim, 10.97 m) holds the stack and its triads at
+every attitude."""
 
 
 def panel_px(width_px: float, presenting: bool = False) -> float:
@@ -47,6 +50,24 @@ def panel_px(width_px: float, presenting: bool = False) -> float:
     if presenting:
         return min(PRESENT_PANEL_PX, 0.5 * width_px) + PANEL_PX - 384.0
     return PANEL_PX
+
+
+@dataclass(frozen=True)
+class _Span:
+    """The free area along one screen axis, as the tangents of its edges' view angles."""
+
+    lo: float
+    hi: float
+
+    def depth(self, radius: float) -> float:
+        """The least depth at which a sphere of ``radius`` fits between the edges' planes."""
+        return radius * (math.hypot(1.0, self.lo) + math.hypot(1.0, self.hi)) / (self.hi - self.lo)
+
+    def offset(self, radius: float, depth: float) -> float:
+        """Where the sphere's centre goes at ``depth``, off the view axis: midway between
+        the nearest places the two planes allow it."""
+        k_lo, k_hi = math.hypot(1.0, self.lo), math.hypot(1.0, self.hi)
+        return ((self.lo + self.hi) * depth + radius * (k_lo - k_hi)) / 2
 
 
 def camera_pose(
@@ -65,22 +86,27 @@ def camera_pose(
     ``label_px``: the (width, height) of the scene's widest label box.  Labels keep their
     screen size while the scene shrinks with distance, so the scene is framed in the free
     area less a margin for them: half a label's width at each side (a label goes left or
-    right of its object, whichever has room) and one label's height at top and bottom."""
+    right of its object, whichever has room) and one label's height at top and bottom.
+
+    The sphere is fitted between the free area's four edge planes, not in a cone about the
+    view axis: the free area's centre is off the axis (the panel covers the right), and off
+    the axis a sphere's image is larger than on it (by 11 % beside the presenter view's
+    panel at 1920 x 1080, which cut the CSM)."""
     panel = panel_px(width_px, presenting)
     free = max(width_px - panel, 0.3 * width_px)
     label_w, label_h = label_px
-    free_w = max(free - LABEL_SHARE * label_w, 0.5 * free)
-    free_h = max(height_px - 2 * label_h, 0.5 * height_px)
-    tan_v = math.tan(fov_rad / 2)
-    tan_h = tan_v * free_w / height_px  # half-width of the framed area, as a tangent
-    tan_v = tan_v * free_h / height_px
-    half = math.atan(min(tan_v, tan_h))
-    distance = frame.radius / math.sin(half)
+    margin_w = min(LABEL_SHARE * label_w, 0.5 * free) / 2
+    margin_h = min(label_h, 0.25 * height_px)
+    per_px = math.tan(fov_rad / 2) / (height_px / 2)  # screen tangent per px off the centre
+    across = _Span((margin_w - width_px / 2) * per_px, (free - margin_w - width_px / 2) * per_px)
+    down = _Span((margin_h - height_px / 2) * per_px, (height_px / 2 - margin_h) * per_px)
+    r = frame.radius
+    depth = max(across.depth(r), down.depth(r))
     d = np.asarray(direction, dtype=np.float64)
     right = np.cross(d, [0.0, 0.0, 1.0])
     right /= np.linalg.norm(right)
-    # The free area's centre is panel/2 px left of the screen's: move the camera right.
-    shift = (panel / 2) / (height_px / 2) * math.tan(fov_rad / 2) * distance
-    center = np.array(frame.center)
-    look_at = center + right * shift
-    return look_at - d * distance, look_at
+    up = np.cross(right, d)
+    # The camera goes where the sphere's centre is at (x, y) off its axis, ``depth`` ahead.
+    x, y = across.offset(r, depth), down.offset(r, depth)
+    look_at = np.array(frame.center) - right * x - up * y
+    return look_at - d * depth, look_at

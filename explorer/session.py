@@ -178,6 +178,7 @@ class Session:
         scale = page_script.PRESENT_SCALE if on else 1.0
         for layer in (self.stack.labels,):
             layer.present(on, scale)
+        self.draw.scale = scale  # the map and the plot, at the next draw
         if self.client is not None:
             self.send_script()
         self.reset_camera()

@@ -246,3 +246,59 @@ def test_present_scales_the_labels_and_frames_beside_the_wider_panel(server):
         assert not s.presenting and s.stack.labels.scale == 1.0
     finally:
         s.close()
+
+
+def test_the_docked_frame_holds_the_stack_at_every_attitude():
+    # The vehicles turn about the docking interface at the origin: the frame's sphere must
+    # be centred there and reach their farthest vertex (the SPS bell's rim, at
+    # hypot(0.35 + 10.9 - 0.35, 1.25) = 10.97 m; meshes.py: 10.9 m of CSM behind the probe).
+    from explorer import framing, meshes
+
+    assert framing.DOCKED.center == (0.0, 0.0, 0.0)
+    farthest = max(
+        float(np.linalg.norm(part.mesh.vertices, axis=1).max())
+        for part in meshes.csm_parts() + meshes.lm_parts()
+    )
+    assert abs(farthest - np.hypot(10.9, 1.25)) < 0.05
+    assert farthest <= framing.DOCKED.radius
+
+
+@pytest.mark.parametrize("size", [(1920, 1080), (1280, 720)])
+def test_the_presenter_view_frames_the_sphere_beside_its_panel(size, monkeypatch):
+    # Points all over the frame's sphere, projected as three.js does (the labels test's
+    # camera model), at viser's default 75 deg field of view: inside the window left of the
+    # presenter view's panel, less a label's margin, and touching that margin on some side.
+    import test_explorer_labels
+
+    from explorer import framing
+
+    w, h = size
+    fov = 75 * DEG
+    label = (180.0, 40.0)
+    eye, target = framing.camera_pose(framing.DOCKED, w, h, fov, label, presenting=True)
+    rng = np.random.default_rng(18)
+    u = rng.normal(size=(4000, 3))
+    points = framing.DOCKED.radius * u / np.linalg.norm(u, axis=1, keepdims=True)
+    monkeypatch.setattr(test_explorer_labels, "FOV", fov)
+    xy = np.array([test_explorer_labels.project(p, eye, target, w, h) for p in points])
+    right = w - framing.panel_px(w, presenting=True)
+    assert right <= w - 640  # the presenter view's panel is 640 px and its margin
+    gaps = (
+        xy[:, 0].min() - label[0] / 2,
+        right - label[0] / 2 - xy[:, 0].max(),
+        xy[:, 1].min() - label[1],
+        h - label[1] - xy[:, 1].max(),
+    )
+    assert min(gaps) > -1.0, gaps  # nothing cut
+    assert min(gaps) < 3.0, gaps  # and framed: as large as fits
+
+
+def test_presenter_scaling_of_px_lengths_and_plot_axes():
+    from explorer import presenter
+
+    # 14 px * 1.65 = 23.1 px: whole px, since uPlot reads a font's size as (\d+)px.
+    assert presenter.scaled_px("bold 14px sans-serif", 1.65) == "bold 23px sans-serif"
+    assert presenter.scaled_px("left:58px;top:22.5px", 2.0) == "left:116px;top:45px"
+    assert presenter.scaled_px("14px", 1.0) == "14px"
+    (axis,) = presenter.scaled_axes([{"font": "14px x", "size": 36, "stroke": "#222"}], 1.5)
+    assert axis == {"font": "21px x", "size": 54.0, "stroke": "#222"}

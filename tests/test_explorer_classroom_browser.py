@@ -9,7 +9,8 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from helpers.browser import wait_until
+import numpy as np
+from helpers.browser import plot_font_px, wait_until
 
 from explorer import page_script, readings
 from explorer.presets import APOLLO13, OPENED_PREFIX
@@ -89,13 +90,53 @@ def test_link_header_popup_and_clicker_keys(app, browser):
     assert session.preset.value == f"{OPENED_PREFIX}{mode2.name}"
 
 
-def test_presenter_view_sizes_and_screenshots(app, browser, screenshots):
+EXTENT_JS = """
+(triads) => {
+  // Every vertex of the two vehicles' meshes and each shown triad's axis tips, projected by
+  // the page's own camera: the box they fill on screen, CSS px.
+  const m = window.__viserMutable, cam = m.camera, rect = m.canvas.getBoundingClientRect();
+  const pts = [];
+  for (const name of ["/docked/csm", "/docked/lm"]) {
+    m.nodeRefFromName[name].traverse((o) => {
+      const pos = o.geometry && o.geometry.attributes.position;
+      if (!pos) return;
+      o.updateWorldMatrix(true, false);
+      for (let i = 0; i < pos.count; i++) {
+        pts.push(o.position.clone().fromBufferAttribute(pos, i).applyMatrix4(o.matrixWorld));
+      }
+    });
+  }
+  for (const [name, length] of triads) {
+    const o = m.nodeRefFromName[name];
+    if (!o || !o.visible) continue;
+    o.updateWorldMatrix(true, false);
+    for (const tip of [[0, 0, 0], [length, 0, 0], [0, length, 0], [0, 0, length]]) {
+      pts.push(o.position.clone().set(...tip).applyMatrix4(o.matrixWorld));
+    }
+  }
+  const xs = [], ys = [];
+  for (const p of pts) {
+    p.project(cam);
+    xs.push(rect.left + (p.x + 1) / 2 * rect.width);
+    ys.push(rect.top + (1 - p.y) / 2 * rect.height);
+  }
+  return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
+}
+"""
+
+
+def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots):
     from helpers.browser import RENDER_SECONDS, resize
+    from test_explorer_labels_browser import check_boxes, frame, open_folder, page_boxes
+
+    from explorer.scene import TRIAD_LENGTH, Obj
 
     page = browser.new_page(viewport={"width": 1920, "height": 1080})
     page.goto(f"http://127.0.0.1:{app.port}/preset/apollo16")
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
+    reported: list = []
+    session.client.camera.on_update(lambda cam: reported.append(np.asarray(cam.position)))
     session.layout.present_box.value = True  # the View folder's toggle, as a click sets it
     assert wait_until(
         lambda: page.evaluate("() => document.documentElement.dataset.imuPresent === '1'")
@@ -120,8 +161,47 @@ def test_presenter_view_sizes_and_screenshots(app, browser, screenshots):
     assert min(sizes["code"]) >= 18, sizes
     assert sizes["width"] >= 600 and 0 <= sizes["right"] < 40, sizes
     assert session.stack.labels.scale == page_script.PRESENT_SCALE
-    time.sleep(RENDER_SECONDS)
-    screenshots.take(page, "presenter-1920x1080.png")
-    resize(page, session, 1280, 720)
-    time.sleep(RENDER_SECONDS)
-    screenshots.take(page, "presenter-1280x720.png")
+
+    # The stack, its triads and their labels, in the window and clear of the wider panel.
+    triads = [
+        [f"/docked/platform/{v}", TRIAD_LENGTH[o]]
+        for v, o in (("csm", Obj.CSM_PLATFORM), ("lm", Obj.LM_PLATFORM))
+    ]
+    for width, height in ((1920, 1080), (1280, 720)):
+        resize(page, session, width, height)
+        frame(page, session, reported)
+        boxes, panel, window = page_boxes(page, session, page_script.PRESENT_SCALE)
+        assert window == [width, height]
+        assert {"csm_platform", "lm_platform"} <= set(boxes), boxes
+        check_boxes(boxes, panel, window, f"presenter view at {width}x{height}")
+        x0, y0, x1, y1 = page.evaluate(EXTENT_JS, triads)
+        assert 0 <= x0 and x1 <= panel[0] and 0 <= y0 and y1 <= height, (
+            (x0, y0, x1, y1),
+            panel,
+            width,
+            height,
+        )
+        # Framed, not lost: framed for every attitude, so never filling the free area, but
+        # not a speck in it either.
+        assert max((x1 - x0) / panel[0], (y1 - y0) / height) > 1 / 3, (x0, y0, x1, y1)
+        time.sleep(RENDER_SECONDS)
+        screenshots.take(page, f"presenter-{width}x{height}.png")
+
+    # The plot and the map (their own px, from 14 and 13) scale as the panel's text does.
+    session.walk(None)  # the whole panel again
+    assert wait_until(lambda: session.step is None) and session.wait_idle(30)
+    session.request("plan")  # as the button does
+    assert wait_until(lambda: session.plan is not None, 30)
+    assert session.wait_idle(30)
+    assert wait_until(lambda: page.locator(".uplot").count() > 0, 30)
+    assert wait_until(lambda: min(plot_font_px(page, session)) >= 18, 30), plot_font_px(
+        page, session
+    )
+    folder = """() => [...document.querySelectorAll(".mantine-Paper-root")]
+        .map((e) => e.textContent.trim())"""
+    assert wait_until(lambda: "Accuracy map" in page.evaluate(folder)), page.evaluate(folder)
+    open_folder(page, "Accuracy map")
+    map_px = """() => [...document.querySelectorAll('.imu-accuracy-map span')]
+        .map(e => parseFloat(getComputedStyle(e).fontSize))"""
+    assert wait_until(lambda: len(page.evaluate(map_px)) > 10, 30)
+    assert wait_until(lambda: min(page.evaluate(map_px)) >= 18), page.evaluate(map_px)

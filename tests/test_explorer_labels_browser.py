@@ -18,7 +18,7 @@ import re
 
 import numpy as np
 import pytest
-from helpers.browser import close_notifications, resize, settle, wait_until
+from helpers.browser import close_notifications, plot_font_px, resize, settle, wait_until
 from test_explorer_flown_tables import check_apollo13, check_apollo16
 
 from explorer import readout
@@ -31,12 +31,12 @@ LABEL_FONT = (
 )  # viser's LABEL_FONT_STACK (client/src/label/GlyphAtlas.ts)
 
 BOXES_JS = """
-([items, font]) => {
+([items, font, scale]) => {
   const m = window.__viserMutable;
   const cam = m.camera, canvas = m.canvas;
   const rect = canvas.getBoundingClientRect();
   const ctx = document.createElement("canvas").getContext("2d");
-  ctx.font = `12px ${font}`;
+  ctx.font = `${12 * scale}px ${font}`;  // viser's 12 px label font, times its scale
   const probe = ctx.measureText("Mg");
   const line = probe.fontBoundingBoxAscent + probe.fontBoundingBoxDescent;
   const pad = 0.2 * line;
@@ -77,13 +77,15 @@ def slug(name: str) -> str:
     return re.sub(r"[^a-z0-9]+", "-", name.lower()).strip("-")
 
 
-def page_boxes(page, session) -> tuple[dict, list[float], list[float]]:
+def page_boxes(page, session, scale: float = 1.0) -> tuple[dict, list[float], list[float]]:
+    """Each shown label's box on the page (labels drawn at ``scale`` times 12 px), the
+    panel's rectangle and the window's size."""
     stack = session.stack
     handles = {key: stack.labels.handle(key) for key in stack.labels.shown()}
     items = [[key, h.name, h.text] for key, h in handles.items()]
 
     def caught_up() -> bool:  # the page has every label where the server last put it
-        got = page.evaluate(BOXES_JS, [items, LABEL_FONT])["out"]
+        got = page.evaluate(BOXES_JS, [items, LABEL_FONT, scale])["out"]
         return all(
             got[k] is not None and np.allclose(got[k]["local"], h.position, atol=1e-4)
             for k, h in handles.items()
@@ -91,7 +93,7 @@ def page_boxes(page, session) -> tuple[dict, list[float], list[float]]:
 
     assert wait_until(caught_up, 90)
     settle(page)  # and has drawn a frame with the poses
-    got = page.evaluate(BOXES_JS, [items, LABEL_FONT])
+    got = page.evaluate(BOXES_JS, [items, LABEL_FONT, scale])
     boxes = {k: v["box"] for k, v in got["out"].items() if v is not None and v["visible"]}
     return boxes, got["panel"], got["window"]
 
@@ -208,9 +210,9 @@ def test_plots_use_real_fonts_of_12_px_or_more(app, browser, screenshots):
     )
     assert [t for t, _ in title] == ["CSM solid blue", "LM dashed orange", "the limit red"], title
     assert min(px for _, px in title) >= 12, title
-    for axis in session.plan_plot.axes:  # drawn on the plot's canvas in these fonts
-        for font in (axis["font"], axis["labelFont"]):
-            assert float(re.search(r"(\d+)px", font)[1]) >= 12, font
+    # Drawn on the plot's canvas in these fonts: the normal view's, not the presenter view's.
+    assert wait_until(lambda: plot_font_px(page, session))
+    assert all(12 <= px < 18 for px in plot_font_px(page, session)), plot_font_px(page, session)
     height = page.eval_on_selector(".uplot canvas", "e => e.getBoundingClientRect().height")
     assert height >= 250, height
     page.eval_on_selector(".uplot", "e => e.scrollIntoView({block: 'center'})")

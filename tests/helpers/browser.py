@@ -142,6 +142,19 @@ def settle(page: Any, frames: int = 2) -> None:
     page.evaluate(FRAMES_JS, frames)
 
 
+PLOT_FONTS_JS = """(uuid) => {
+  // uPlot keeps each axis' font as [font, size in device px, size in CSS px].
+  const chart = window.__viserTestpoints.uplots[uuid].chart;
+  return chart.axes.flatMap((a) => [a.font[2], a.labelFont[2]]);
+}"""
+
+
+def plot_font_px(page: Any, session: Any) -> list[float]:
+    """The |MGA| plot's tick and axis-label font sizes, CSS px, as the page's uPlot has them
+    (viser registers each chart in ``window.__viserTestpoints``)."""
+    return list(page.evaluate(PLOT_FONTS_JS, session.plan_plot._impl.uuid))
+
+
 def wait_until(cond: Callable[[], object], timeout: float = 30.0) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
