@@ -3,7 +3,9 @@ plain static web server, with no Python behind the page.
 
 3D labels are GPU text, not DOM: the captions' texts are checked where they are made (one
 per step of the method's tour, each different), and in the browser that the recording
-plays: the stack and the caption are in the scene, and the player's timeline moves.
+plays: the stack and the caption are in the scene, the player's timeline moves, and the
+caption the page draws (its scene tree's label, as the player has set it) goes on from
+one step's caption to the next ones.
 """
 
 from __future__ import annotations
@@ -18,6 +20,11 @@ from helpers.browser import wait_until
 from explorer import offline
 from explorer.presets import BY_SLUG
 from explorer.walkthrough import tour
+
+CAPTION_JS = """(name) => {
+  const node = (window.__viserSceneTree && window.__viserSceneTree.getState())[name];
+  return node ? node.message.props.text : null;
+}"""
 
 
 class _Quiet(SimpleHTTPRequestHandler):
@@ -52,6 +59,19 @@ def test_exported_lesson_plays_from_a_static_server(tmp_path, browser):
         # The player's timeline (a slider) moves on through the recorded steps.
         clock = "() => [...document.querySelectorAll('[role=slider]')].map(e => +e.getAttribute('aria-valuenow'))"
         assert wait_until(lambda: max(page.evaluate(clock) or [0.0]) > 0.0), "it does not play"
+        # The caption on screen changes with the steps, forward through them (a slow page
+        # may draw a step too briefly to be polled).
+        shown: list[str] = []
+
+        def seen(count: int) -> bool:
+            text = page.evaluate(CAPTION_JS, offline.CAPTION)
+            if text and (not shown or shown[-1] != text):
+                shown.append(text)
+            return sum(t in captions for t in shown) >= count
+
+        assert wait_until(lambda: seen(2), 4 * offline.STEP_SECONDS), shown
+        order = [captions.index(t) for t in shown if t in captions]
+        assert order == sorted(set(order)), shown
     finally:
         httpd.shutdown()
         httpd.server_close()
