@@ -28,6 +28,9 @@ SETTINGS_ICON = "tabler-icon-adjustments"
 PRESENT_SCALE = 1.65
 """Presenter view: every size of viser's panel (Mantine's rem sizes) times this: its text
 13 px to 21 px, its matrices (code) 11 px to 18 px, and its width with them."""
+PANEL_CHROME_REM = 6.5
+"""Presenter view: the panel's header and its margins above and below, rem (before the
+scale): what its scrolling body leaves of the window's height."""
 NEXT_KEYS = ("PageDown", "ArrowRight")
 BACK_KEYS = ("PageUp", "ArrowLeft")
 """What presentation clickers send: forward, back."""
@@ -46,7 +49,14 @@ _SCRIPT = """
       + ".mantine-Notifications-root { display: none !important; }"
       + (page.cfg.present ? ":root { --mantine-scale: " + page.cfg.scale + " !important; } "
         + ".mantine-Paper-root:has(#" + page.cfg.noteId + ") { width: " + page.cfg.panelPx
-        + "px !important; max-width: 50vw !important; left: auto !important; right: 1em !important; }" : "");
+        + "px !important; max-width: 50vw !important; left: auto !important; right: 1em !important; }"
+        // viser caps the panel's scrolling body at the window's height less its header, in
+        // px, which Mantine writes as rem times --mantine-scale: scaled, the cap outgrew the
+        // window and the panel's lower part could not be reached.  The window less the
+        // scaled header and margins instead.
+        + ".mantine-Paper-root:has(#" + page.cfg.noteId + ") div[style*='max-height']"
+        + ":has(.mantine-ScrollArea-root) { max-height: calc(100vh - " + page.cfg.chromeRem
+        + "rem * var(--mantine-scale)) !important; }" : "");
     document.documentElement.dataset.imuPresent = page.cfg.present ? "1" : "";
   };
   page.apply();
@@ -95,6 +105,7 @@ def script(*, dev: bool, buttons: dict[str, str], present: bool = False) -> str:
         "present": present,
         "scale": PRESENT_SCALE,
         "panelPx": PRESENT_PANEL_PX,
+        "chromeRem": PANEL_CHROME_REM,
         "settingsIcon": SETTINGS_ICON,
         "softwareTitle": SOFTWARE_TITLE,
         "noteId": RENDER_NOTE_ID,

@@ -148,8 +148,9 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
           const px = (sel) => [...panel.querySelectorAll(sel)]
             .filter(e => e.getClientRects().length > 0 && e.textContent.trim())
             .map(e => parseFloat(getComputedStyle(e).fontSize));
-          return {text: px('p'), code: px('pre'), width: panel.getBoundingClientRect().width,
-                  right: window.innerWidth - panel.getBoundingClientRect().right};
+          const r = panel.getBoundingClientRect();
+          return {text: px('p'), code: px('pre'), width: r.width, top: r.top,
+                  right: window.innerWidth - r.right, below: window.innerHeight - r.bottom};
         }"""
 
     def sizes_now() -> dict:
@@ -169,6 +170,10 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
     ]
     for width, height in ((1920, 1080), (1280, 720)):
         resize(page, session, width, height)
+        # The whole panel in the window (its body scrolls), the walk-through's too.
+        assert wait_until(lambda: (got := sizes_now())["top"] >= 0 and got["below"] >= 0), (
+            sizes_now()
+        )
         frame(page, session, reported)
         boxes, panel, window = page_boxes(page, session, page_script.PRESENT_SCALE)
         assert window == [width, height]
