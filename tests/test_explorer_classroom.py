@@ -242,8 +242,19 @@ def test_present_scales_the_labels_and_frames_beside_the_wider_panel(server):
         assert s.presenting and s.stack.labels.scale == page_script.PRESENT_SCALE
         assert framing.panel_px(1920, True) > framing.panel_px(1920, False)
         assert framing.panel_px(1280, True) <= 0.5 * 1280 + 40
+        # The plot's and the map's own px: 14 and 13 px times 1.65, to whole px.
+        s.request("plan")
+        assert s.wait_idle(30) and s.plan is not None
+        fonts = {a["font"] for a in s.plan_plot.axes}
+        assert fonts == {"23px sans-serif"}, fonts
+        assert s.plan_plot.height == round(280 * 1.65)
+        assert "font:21px sans-serif" in s.map_html.content
         s.layout.present_box.value = False
         assert not s.presenting and s.stack.labels.scale == 1.0
+        s.request()
+        assert s.wait_idle(30)
+        assert {a["font"] for a in s.plan_plot.axes} == {"14px sans-serif"}
+        assert "font:13px sans-serif" in s.map_html.content
     finally:
         s.close()
 
