@@ -195,6 +195,10 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
     # The plot and the map (their own px, from 14 and 13) scale as the panel's text does.
     session.walk(None)  # the whole panel again
     assert wait_until(lambda: session.step is None) and session.wait_idle(30)
+    # And the whole scene's labels (eigen axes, results, the caption) clear of the panel.
+    boxes, panel, window = page_boxes(page, session, page_script.PRESENT_SCALE)
+    assert {"rv1_csm", "rv2_csm", "eigen_result", "caption"} <= set(boxes), boxes
+    check_boxes(boxes, panel, window, "presenter view at 1280x720, not walking")
     session.request("plan")  # as the button does
     assert wait_until(lambda: session.plan is not None, 30)
     assert session.wait_idle(30)
