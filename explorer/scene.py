@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 import viser
+from viser import _messages
 
 from .label_layer import LabelLayer
 from .meshes import CSM_IMU, LM_IMU, Part, csm_parts, lm_parts
@@ -187,24 +188,33 @@ def wxyz_along(u: FloatArray) -> tuple[float, float, float, float]:
     return wxyz_of(np.array([[x, vx, w[0]], [y, vy, w[1]], [z, vz, w[2]]]))
 
 
+def _allclose(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    """``np.allclose(a, b)`` (rtol 1e-5, atol 1e-8, NaN never close) in plain floats."""
+    return all(abs(x - y) <= 1e-8 + 1e-5 * abs(y) for x, y in zip(a, b, strict=True))
+
+
 class Poser:
-    """Sets a node's pose only when it changed: viser's own check costs far more."""
+    """Sets a node's pose only when it changed, as viser's own setter decides, but without
+    its per-call numpy: the scene sets a dozen poses per update, and viser's setter (a cast,
+    ``np.allclose``, a copy) costs three times the message itself (viser 1.1)."""
 
     def __init__(self, node: Any) -> None:
         self.node = node
-        self._wxyz: tuple[float, ...] | None = None
-        self._position: tuple[float, ...] | None = None
+        self._impl = node._impl
+
+    def _set(self, current: FloatArray, value: tuple[float, ...], message: Any) -> None:
+        # What viser's _set_pose_vector does for a tuple of floats: skip a value allclose to
+        # the node's, else store it and queue the message through the node's scene.
+        if _allclose(value, tuple(current.tolist())):
+            return
+        current[:] = value
+        self._impl.api._queue_scene_message(message(self._impl.name, value))
 
     def wxyz(self, q: tuple[float, float, float, float]) -> None:
-        if q != self._wxyz:
-            self._wxyz = q
-            self.node.wxyz = q
+        self._set(self._impl.wxyz, q, _messages.SetOrientationMessage)
 
     def position(self, p: FloatArray) -> None:
-        t = tuple(p.tolist())
-        if t != self._position:
-            self._position = t
-            self.node.position = t
+        self._set(self._impl.position, tuple(p.tolist()), _messages.SetPositionMessage)
 
 
 def _triad_points(length: float) -> FloatArray:

@@ -358,6 +358,10 @@ class Session:
         with self._drawn:
             self.drawn += 1  # the scene and the readout's angles are up to date
             self._drawn.notify_all()
+        # Let the threads just woken (viser's event loop, which sends the scene, and any
+        # waiter) take the GIL before the labels' pure-Python placement holds it for
+        # milliseconds: else they wait for its 5 ms switch interval or a numpy call.
+        time.sleep(0)
         with self._atomic():  # then the labels find room on screen, in one wake-up too
             self.stack.labels.place(self.label_view())
         if action is Action.PLAY and view.eigen is not None:
