@@ -27,6 +27,8 @@ import solver
 from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, problems
 from solver import simulate as sim
 from solver.jsonio import gimbal_order, read_docked, read_transfer
+from solver.platform import error_between
+from solver.platform import torqued as torqued_platform
 from solver.problems import DockedProblem, LeastSquaresProblem
 from solver.rotations import rotation_from_vector
 from solver.stars import STAR_ANGLE_TOL
@@ -143,7 +145,9 @@ def simulate(p: Params) -> sim.DockedReadings:
     r_lm, r_des = _platforms(p)
     k = p.attitude_count()
     attitudes = _nav_base(tuple(tuple(g) for g in p.csm_gimbals_deg(k)))
-    return sim.simulate_docked(
+    # Unchecked: every matrix here is a rotation by construction, and the controls have
+    # checked the angles (the public simulate_docked's checks were a fifth of an update).
+    return sim.docked_readings(
         attitudes,
         refsmmat_csm=REFSMMAT_CSM,
         refsmmat_lm=r_lm,
@@ -312,18 +316,19 @@ def docked_view(p: Params) -> DockedView:
         except DegenerateGeometryError as exc:
             lsq_error = str(exc)
     axes_csm, axes_lm = eigen_axes(eigen, r)
-    # Each method's torqued platform, once, and both in one batched call (the solver's
-    # input checks cost more than its arithmetic on one 3x3): the residuals below and
-    # every draw use them.
+    # Each method's torqued platform, once, and both in one batched call, unchecked (the
+    # solver's input checks cost more than its arithmetic on one 3x3, and these are the
+    # simulator's rotations and the solvers' finite angles): the residuals below and every
+    # draw use them.
     selected = lsq if p.lsq else eigen
     answers = {c: s for c, s in ((False, selected), (True, conventional)) if s is not None}
     torqued: dict[bool, FloatArray | None] = {False: None, True: None}
     residuals: dict[bool, float | None] = {False: None, True: None}
     if answers:
-        platforms = solver.torque_platform(
+        platforms = torqued_platform(
             r.refsmmat_lm, np.stack([s.torquing for s in answers.values()])
         )
-        errors = solver.platform_error(platforms, r.refsmmat_lm_desired) / ARCSEC
+        errors = error_between(platforms, r.refsmmat_lm_desired) / ARCSEC
         for i, c in enumerate(answers):
             torqued[c], residuals[c] = platforms[i], float(errors[i])
     return DockedView(

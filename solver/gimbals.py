@@ -197,9 +197,15 @@ def smnb(gimbals: npt.ArrayLike) -> FloatArray:
      [ 0.5438 -0.1632  0.8232]]
     """
     g = as_float_array("gimbals", gimbals, (3,), "(IGA, MGA, OGA) in radians")
-    flat = g.reshape(-1, 3)
     with np.errstate(invalid="ignore", over="ignore"):  # NaN or inf in, NaN out
-        m = smnb_components(flat[:, 0], flat[:, 1], flat[:, 2])
+        return smnb_of(g)
+
+
+def smnb_of(g: FloatArray) -> FloatArray:
+    """:func:`smnb` without the check, for finite float64 angles ``(..., 3)`` the caller
+    made itself (NaN or inf would warn here)."""
+    flat = g.reshape(-1, 3)
+    m = smnb_components(flat[:, 0], flat[:, 1], flat[:, 2])
     return np.moveaxis(m, -1, 0).reshape((*g.shape[:-1], 3, 3))
 
 

@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .checks import as_float_array, batch_shape, rotation_input
-from .gimbals import smnb
+from .gimbals import smnb, smnb_of
 from .rotations import rotation_angle
 
 FloatArray = npt.NDArray[np.float64]
@@ -64,6 +64,12 @@ def torque_platform(refsmmat: npt.ArrayLike, torquing: npt.ArrayLike) -> FloatAr
         return t @ r
 
 
+def torqued(refsmmat: FloatArray, torquing: FloatArray) -> FloatArray:
+    """:func:`torque_platform` without the checks, for a rotation ``(..., 3, 3)`` and finite
+    float64 angles ``(..., 3)`` the caller made itself (the explorer's, each update)."""
+    return smnb_of(torquing[..., [1, 2, 0]]) @ refsmmat
+
+
 def platform_error(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLike) -> FloatArray:
     """Angle in radians ``(...)`` of the rotation between two platform orientations.
 
@@ -81,4 +87,10 @@ def platform_error(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLike) -> 
     b = rotation_input("refsmmat_desired", refsmmat_desired, "a rotation matrix")
     batch_shape([("refsmmat", a, 2), ("refsmmat_desired", b, 2)])
     with np.errstate(invalid="ignore"):  # NaN of refused cases (inf * 0 is NaN too)
-        return rotation_angle(a @ np.swapaxes(b, -1, -2))
+        return error_between(a, b)
+
+
+def error_between(refsmmat: FloatArray, refsmmat_desired: FloatArray) -> FloatArray:
+    """:func:`platform_error` without the checks, for finite rotations ``(..., 3, 3)`` the
+    caller made itself."""
+    return rotation_angle(refsmmat @ np.swapaxes(refsmmat_desired, -1, -2))

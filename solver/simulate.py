@@ -126,8 +126,14 @@ def true_torquing_angles(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLik
     r = _rotations("refsmmat", refsmmat, (3, 3), form)
     r_des = _rotations("refsmmat_desired", refsmmat_desired, (3, 3), form)
     batch_shape([("refsmmat", r, 2), ("refsmmat_desired", r_des, 2)])
+    return _true_torquing(r, r_des)
+
+
+def _true_torquing(r: FloatArray, r_des: FloatArray) -> FloatArray:
+    """:func:`true_torquing_angles` of checked rotations (their product is not checked
+    again, as in :func:`_gimbals`)."""
     t = r_des @ np.swapaxes(r, -1, -2)
-    iga, mga, oga = np.moveaxis(gimbal_angles(t), -1, 0)
+    iga, mga, oga = np.moveaxis(_gimbals(t), -1, 0)
     wrap = np.mod(np.stack([oga, iga, mga], axis=-1) + np.pi, 2 * np.pi) - np.pi
     return wrap
 
@@ -211,7 +217,10 @@ def axes_at_angle(
 
 def quantize(angles: npt.ArrayLike) -> FloatArray:
     """Round angles to whole Apollo CDU counts (2^-15 revolution)."""
-    a = _angles("angles", angles, (), "angles in radians")
+    return _quantize(_angles("angles", angles, (), "angles in radians"))
+
+
+def _quantize(a: FloatArray) -> FloatArray:
     return np.round(a / CDU_COUNT) * CDU_COUNT
 
 
@@ -307,27 +316,83 @@ def simulate_docked(
             *(() if fl is None else (("flex", fl, 2),)),
         ]
     )
-    # The CSM readings have the batch of the attitudes and the CSM platform; the LM's that of
-    # everything (as the plain matrix products broadcast).
     csm_batch = np.broadcast_shapes(b_csm.shape[:-3], r_csm.shape[:-2])
-    lm_batch = np.broadcast_shapes(
+    if math.prod(csm_batch) == 0 or math.prod(_lm_batch(b_csm, r_lm, mis, index, fl)) == 0:
+        return _no_readings(b_csm, r_csm, r_lm, r_des, mis, index, fl)
+    return docked_readings(
+        b_csm,
+        refsmmat_csm=r_csm,
+        refsmmat_lm=r_lm,
+        refsmmat_lm_desired=r_des,
+        misalignment=mis,
+        docking_index=index,
+        flex=fl,
+        noise_sigma=noise_sigma,
+        quantize_readings=bool(quantize_readings),
+        rng=rng,
+    )
+
+
+def _lm_batch(
+    b_csm: FloatArray, r_lm: FloatArray, mis: FloatArray, index: FloatArray, fl: FloatArray | None
+) -> tuple[int, ...]:
+    """The LM readings' batch: that of everything (as the plain matrix products broadcast)."""
+    return np.broadcast_shapes(
         b_csm.shape[:-3],
         r_lm.shape[:-2],
         mis.shape[:-1],
         index.shape,
         *(() if fl is None else (fl.shape[:-2],)),
     )
-    if math.prod(csm_batch) == 0 or math.prod(lm_batch) == 0:  # no case: empty results
-        return DockedReadings(
-            csm_gimbals=np.zeros((*csm_batch, k, 3)),
-            lm_gimbals=np.zeros((*lm_batch, k, 3)),
-            csm_attitudes=b_csm,
-            lm_attitudes=np.zeros((*lm_batch, k, 3, 3)),
-            refsmmat_csm=r_csm,
-            refsmmat_lm=r_lm,
-            refsmmat_lm_desired=r_des,
-            true_torquing=np.zeros((*lm_batch, 3)),
-        )
+
+
+def _no_readings(
+    b_csm: FloatArray,
+    r_csm: FloatArray,
+    r_lm: FloatArray,
+    r_des: FloatArray,
+    mis: FloatArray,
+    index: FloatArray,
+    fl: FloatArray | None,
+) -> DockedReadings:
+    """:func:`simulate_docked` of an empty batch: empty results of the right shapes."""
+    k = b_csm.shape[-3]
+    csm_batch = np.broadcast_shapes(b_csm.shape[:-3], r_csm.shape[:-2])
+    lm_batch = _lm_batch(b_csm, r_lm, mis, index, fl)
+    return DockedReadings(
+        csm_gimbals=np.zeros((*csm_batch, k, 3)),
+        lm_gimbals=np.zeros((*lm_batch, k, 3)),
+        csm_attitudes=b_csm,
+        lm_attitudes=np.zeros((*lm_batch, k, 3, 3)),
+        refsmmat_csm=r_csm,
+        refsmmat_lm=r_lm,
+        refsmmat_lm_desired=r_des,
+        true_torquing=np.zeros((*lm_batch, 3)),
+    )
+
+
+def docked_readings(
+    csm_attitudes: FloatArray,
+    *,
+    refsmmat_csm: FloatArray,
+    refsmmat_lm: FloatArray,
+    refsmmat_lm_desired: FloatArray,
+    misalignment: FloatArray,
+    docking_index: FloatArray | float,
+    flex: FloatArray | None,
+    noise_sigma: float,
+    quantize_readings: bool,
+    rng: np.random.Generator | None,
+) -> DockedReadings:
+    """:func:`simulate_docked` without its input checks, for a caller whose inputs are valid
+    by construction (the explorer's, a dozen numpy calls per update cheaper): float64 arrays
+    of broadcasting batches, finite angles, proper rotations, ``rng`` given for noise.  The
+    same arithmetic, so the same results bit for bit; nothing here refuses bad input.
+    """
+    b_csm, r_csm, r_lm, r_des = csm_attitudes, refsmmat_csm, refsmmat_lm, refsmmat_lm_desired
+    mis, fl = misalignment, flex
+    index = np.asarray(docking_index, dtype=np.float64)
+    lm_batch = _lm_batch(b_csm, r_lm, mis, index, fl)
     # The LM NB: nominal docking, turned by the misalignment (in LM NB axes), then the flex.
     docking = np.swapaxes(rotation_from_vector(mis), -1, -2) @ _docking(index)  # CSM to LM NB
     b_lm = docking[..., None, :, :] @ b_csm
@@ -340,7 +405,7 @@ def simulate_docked(
             assert rng is not None
             g = g + rng.normal(0.0, noise_sigma, g.shape)
         if quantize_readings:
-            g = quantize(g)
+            g = _quantize(g)
         g[..., 0] = np.mod(g[..., 0], 2 * np.pi)
         g[..., 2] = np.mod(g[..., 2], 2 * np.pi)
         readings.append(g)
@@ -352,7 +417,7 @@ def simulate_docked(
         refsmmat_csm=r_csm,
         refsmmat_lm=r_lm,
         refsmmat_lm_desired=r_des,
-        true_torquing=true_torquing_angles(r_lm, r_des),
+        true_torquing=_true_torquing(r_lm, r_des),
     )
 
 

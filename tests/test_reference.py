@@ -78,3 +78,39 @@ def test_plans_unchanged(mode: int | str, attitudes: int | None) -> None:
             np.testing.assert_array_equal(getattr(plan, field), REF[f"plan{mode}_{i}_{field}"])
         close(np.asarray(plan.predicted_error), f"plan{mode}_{i}_predicted_error")
         close(np.asarray(plan.theta), f"plan{mode}_{i}_theta")
+
+
+def test_unchecked_simulator_reproduces_the_old_readings() -> None:
+    """The explorer's simulator without the checks (``docked_readings``) gives 13a08f6's
+    readings: the first batch of ``make_reference.py`` (three attitudes), drawn again.  To rounding,
+    not bit for bit: the simulator's own refactoring since moved the last bit of 40% of
+    them (3.6e-15 rad at most), before this path existed."""
+    from solver import DEG
+    from solver import simulate as sim
+    from solver.rotations import random_rotations, random_unit_vectors
+
+    rng = np.random.default_rng(17)
+    n = 100
+    for k in (3,):  # the old code drew the noise of the later batches otherwise
+        axes = random_unit_vectors(rng, (n, k - 1))
+        att = sim.maneuver(
+            random_rotations(rng, (n,)), axes, rng.uniform(35, 145, (n, k - 1)) * DEG
+        )
+        r_csm = random_rotations(rng, (n,))
+        r_lm = random_rotations(rng, (n,))
+        mis = random_unit_vectors(rng, (n,)) * rng.uniform(0, 2 * DEG, (n, 1))
+        index = rng.uniform(-np.pi, np.pi, n)
+        r = sim.docked_readings(
+            att,
+            refsmmat_csm=r_csm,
+            refsmmat_lm=r_lm,
+            refsmmat_lm_desired=r_csm,
+            misalignment=mis,
+            docking_index=index,
+            flex=None,
+            noise_sigma=1e-4,
+            quantize_readings=False,
+            rng=rng,
+        )
+        np.testing.assert_allclose(r.csm_gimbals, REF[f"csm{k}"], rtol=0, atol=1e-14)
+        np.testing.assert_allclose(r.lm_gimbals, REF[f"lm{k}"], rtol=0, atol=1e-14)

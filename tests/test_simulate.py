@@ -113,3 +113,50 @@ def test_star_sightings(rng):
     ang = np.arccos(np.clip(np.sum(many * s, -1), -1, 1))
     # Two perpendicular components of sigma each: the mean of a Rayleigh is sigma sqrt(pi/2).
     assert ang.mean() == pytest.approx(1e-4 * np.sqrt(np.pi / 2), rel=0.05)
+
+
+def _scenario(rng, shape=()):
+    """Simulator inputs for ``shape`` cases: random platforms and attitudes, misalignment,
+    index and flex (valid by construction, as the explorer's are)."""
+    att = sim.maneuver(
+        random_rotations(rng, shape), rng.normal(size=(*shape, 2, 3)), rng.uniform(1, 2, (2,))
+    )
+    return dict(
+        csm_attitudes=att,
+        refsmmat_csm=random_rotations(rng, shape),
+        refsmmat_lm=random_rotations(rng, shape),
+        refsmmat_lm_desired=random_rotations(rng, shape),
+        misalignment=rng.normal(0, 0.02, (*shape, 3)),
+        docking_index=rng.normal(0, 0.02, shape),
+        flex=rng.normal(0, 0.01, (*shape, 3, 3)),
+    )
+
+
+def test_unchecked_simulator_batch_equals_a_loop_over_singles(rng):
+    inputs = _scenario(rng, (5,))
+    batch = sim.docked_readings(**inputs, noise_sigma=0.0, quantize_readings=False, rng=None)
+    for i in range(5):
+        one = sim.docked_readings(
+            **{k: v[i] for k, v in inputs.items()},
+            noise_sigma=0.0,
+            quantize_readings=False,
+            rng=None,
+        )
+        for field in one.__dataclass_fields__:
+            np.testing.assert_array_equal(getattr(batch, field)[i], getattr(one, field), field)
+
+
+def test_unchecked_platform_helpers_are_the_checked_ones(rng):
+    """torqued and error_between (the explorer's) equal torque_platform and platform_error
+    bit for bit, one platform torqued by a batch of angles as the explorer does."""
+    import solver
+    from solver.platform import error_between, torqued
+
+    r = random_rotations(rng)
+    t = rng.normal(0, 0.01, (2, 3))
+    desired = random_rotations(rng)
+    new = torqued(r, t)
+    np.testing.assert_array_equal(new, solver.torque_platform(r, t))
+    np.testing.assert_array_equal(error_between(new, desired), solver.platform_error(new, desired))
+    for i in range(2):  # a batch is a loop over singles
+        np.testing.assert_array_equal(new[i], torqued(r, t[i]))
