@@ -109,12 +109,27 @@ def exaggerated_axis(a: FloatArray, b: FloatArray, factor: float) -> FloatArray:
 
 def _axis_factor(a: FloatArray, b: FloatArray, factor: float) -> float:
     """The factor :func:`exaggerated_axis` really turns ``b`` away from ``a`` by (capped)."""
-    a = a / np.linalg.norm(a)
-    b = b / np.linalg.norm(b)
-    angle = math.atan2(float(np.linalg.norm(np.cross(a, b))), float(a @ b))
+    # In plain floats, as exaggerated_axis: numpy's per-call cost on 3-vectors is most of it.
+    ax, ay, az = a.tolist()
+    bx, by, bz = b.tolist()
+    na, nb = math.sqrt(ax * ax + ay * ay + az * az), math.sqrt(bx * bx + by * by + bz * bz)
+    ax, ay, az, bx, by, bz = ax / na, ay / na, az / na, bx / nb, by / nb, bz / nb
+    cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+    angle = math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz)
     if angle < 1e-15:
         return factor
     return min(factor * angle, max(angle, EXAGGERATION_CAP_DEG * math.pi / 180.0)) / angle
+
+
+def _eigen_frame(rv1: FloatArray, rv2: FloatArray) -> FloatArray:
+    """Columns X along ``rv1``, Y along ``rv1 x rv2``, Z = X x Y (eqs 8-11), in plain floats."""
+    ux, uy, uz = rv1.tolist()
+    vx, vy, vz = rv2.tolist()
+    yx, yy, yz = uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+    n = math.sqrt(yx * yx + yy * yy + yz * yz)
+    yx, yy, yz = yx / n, yy / n, yz / n
+    zx, zy, zz = uy * yz - uz * yy, uz * yx - ux * yz, ux * yy - uy * yx
+    return np.array([[ux, yx, zx], [uy, yy, zy], [uz, yz, zz]])
 
 
 def _matrix_of(q: tuple[float, float, float, float]) -> FloatArray:
@@ -510,10 +525,7 @@ class StackScene:
             frames[arrow.obj] = _matrix_of(q)
             self.poser[arrow.obj].wxyz(q)
         if view.axes_csm is not None:
-            ux = view.axes_csm[0]
-            uy = np.cross(ux, view.axes_csm[1])
-            uy /= np.linalg.norm(uy)
-            frames[Obj.FRAME] = np.column_stack([ux, uy, np.cross(ux, uy)])
+            frames[Obj.FRAME] = _eigen_frame(view.axes_csm[0], view.axes_csm[1])
             self.poser[Obj.FRAME].wxyz(wxyz_of(frames[Obj.FRAME]))
         else:
             shown.discard(Obj.FRAME)
