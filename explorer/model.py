@@ -132,6 +132,34 @@ def _nav_base(gimbals_deg: tuple[tuple[float, ...], ...]) -> FloatArray:
     return _frozen(sim.nav_base_attitudes(np.array(gimbals_deg) * DEG, REFSMMAT_CSM))
 
 
+@functools.lru_cache(maxsize=8)
+def _transfer(pair: bytes, index: float, option: bytes) -> solver.TransferSolution:
+    """The conventional transfer of one pair of readings (``pair``: CSM then LM gimbals as
+    six float64s), ``option``: the REFSMMAT option's two matrices (empty: none)."""
+    g = np.frombuffer(pair).reshape(2, 3)
+    m = np.frombuffer(option).reshape(2, 3, 3) if option else None
+    sol = solver.transfer_torquing_angles(
+        g[0],
+        g[1],
+        docking_index=index,
+        refsmmat_csm=None if m is None else m[0],
+        refsmmat_lm_desired=None if m is None else m[1],
+    )
+    _frozen(sol.torquing), _frozen(sol.a1)
+    return sol
+
+
+def conventional_of(problem: DockedProblem, index: float) -> solver.TransferSolution:
+    """:func:`solver.problems.conventional`, cached by its inputs: it reads attitude 1 only,
+    which a slider on attitude 2 or 3 (or the flex, none at attitude 1) leaves as it was."""
+    pair = np.stack([problem.csm_gimbals[0], problem.lm_gimbals[0]]).astype(np.float64)
+    option = b""
+    if problem.refsmmat_csm is not None and problem.refsmmat_lm_desired is not None:
+        matrices = (problem.refsmmat_csm, problem.refsmmat_lm_desired)
+        option = np.stack(matrices).astype(np.float64).tobytes()
+    return _transfer(pair.tobytes(), float(index), option)
+
+
 def _platforms(p: Params) -> tuple[FloatArray, FloatArray]:
     """(REFSMMAT_LM actual, REFSMMAT_LM desired)."""
     lm = _platform((p.lmp_x, p.lmp_y, p.lmp_z))
@@ -306,7 +334,7 @@ def docked_view(p: Params) -> DockedView:
         eigen_error = str(exc)
     conventional = conventional_error = None
     try:
-        conventional = problems.conventional(problem, p.docking_index * DEG)
+        conventional = conventional_of(problem, p.docking_index * DEG)
     except DegenerateGeometryError as exc:
         conventional_error = str(exc)
     lsq = lsq_error = None
