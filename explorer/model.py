@@ -27,6 +27,8 @@ import solver
 from solver import ARCSEC, CDU_COUNT, DEG, DegenerateGeometryError, problems
 from solver import simulate as sim
 from solver.jsonio import gimbal_order, read_docked, read_transfer
+from solver.platform import error_between
+from solver.platform import torqued as torqued_platform
 from solver.problems import DockedProblem, LeastSquaresProblem
 from solver.rotations import rotation_from_vector
 from solver.stars import STAR_ANGLE_TOL
@@ -130,6 +132,34 @@ def _nav_base(gimbals_deg: tuple[tuple[float, ...], ...]) -> FloatArray:
     return _frozen(sim.nav_base_attitudes(np.array(gimbals_deg) * DEG, REFSMMAT_CSM))
 
 
+@functools.lru_cache(maxsize=8)
+def _transfer(pair: bytes, index: float, option: bytes) -> solver.TransferSolution:
+    """The conventional transfer of one pair of readings (``pair``: CSM then LM gimbals as
+    six float64s), ``option``: the REFSMMAT option's two matrices (empty: none)."""
+    g = np.frombuffer(pair).reshape(2, 3)
+    m = np.frombuffer(option).reshape(2, 3, 3) if option else None
+    sol = solver.transfer_torquing_angles(
+        g[0],
+        g[1],
+        docking_index=index,
+        refsmmat_csm=None if m is None else m[0],
+        refsmmat_lm_desired=None if m is None else m[1],
+    )
+    _frozen(sol.torquing), _frozen(sol.a1)
+    return sol
+
+
+def conventional_of(problem: DockedProblem, index: float) -> solver.TransferSolution:
+    """:func:`solver.problems.conventional`, cached by its inputs: it reads attitude 1 only,
+    which a slider on attitude 2 or 3 (or the flex, none at attitude 1) leaves as it was."""
+    pair = np.stack([problem.csm_gimbals[0], problem.lm_gimbals[0]]).astype(np.float64)
+    option = b""
+    if problem.refsmmat_csm is not None and problem.refsmmat_lm_desired is not None:
+        matrices = (problem.refsmmat_csm, problem.refsmmat_lm_desired)
+        option = np.stack(matrices).astype(np.float64).tobytes()
+    return _transfer(pair.tobytes(), float(index), option)
+
+
 def _platforms(p: Params) -> tuple[FloatArray, FloatArray]:
     """(REFSMMAT_LM actual, REFSMMAT_LM desired)."""
     lm = _platform((p.lmp_x, p.lmp_y, p.lmp_z))
@@ -143,7 +173,9 @@ def simulate(p: Params) -> sim.DockedReadings:
     r_lm, r_des = _platforms(p)
     k = p.attitude_count()
     attitudes = _nav_base(tuple(tuple(g) for g in p.csm_gimbals_deg(k)))
-    return sim.simulate_docked(
+    # Unchecked: every matrix here is a rotation by construction, and the controls have
+    # checked the angles (the public simulate_docked's checks were a fifth of an update).
+    return sim.docked_readings(
         attitudes,
         refsmmat_csm=REFSMMAT_CSM,
         refsmmat_lm=r_lm,
@@ -302,7 +334,7 @@ def docked_view(p: Params) -> DockedView:
         eigen_error = str(exc)
     conventional = conventional_error = None
     try:
-        conventional = problems.conventional(problem, p.docking_index * DEG)
+        conventional = conventional_of(problem, p.docking_index * DEG)
     except DegenerateGeometryError as exc:
         conventional_error = str(exc)
     lsq = lsq_error = None
@@ -312,18 +344,19 @@ def docked_view(p: Params) -> DockedView:
         except DegenerateGeometryError as exc:
             lsq_error = str(exc)
     axes_csm, axes_lm = eigen_axes(eigen, r)
-    # Each method's torqued platform, once, and both in one batched call (the solver's
-    # input checks cost more than its arithmetic on one 3x3): the residuals below and
-    # every draw use them.
+    # Each method's torqued platform, once, and both in one batched call, unchecked (the
+    # solver's input checks cost more than its arithmetic on one 3x3, and these are the
+    # simulator's rotations and the solvers' finite angles): the residuals below and every
+    # draw use them.
     selected = lsq if p.lsq else eigen
     answers = {c: s for c, s in ((False, selected), (True, conventional)) if s is not None}
     torqued: dict[bool, FloatArray | None] = {False: None, True: None}
     residuals: dict[bool, float | None] = {False: None, True: None}
     if answers:
-        platforms = solver.torque_platform(
+        platforms = torqued_platform(
             r.refsmmat_lm, np.stack([s.torquing for s in answers.values()])
         )
-        errors = solver.platform_error(platforms, r.refsmmat_lm_desired) / ARCSEC
+        errors = error_between(platforms, r.refsmmat_lm_desired) / ARCSEC
         for i, c in enumerate(answers):
             torqued[c], residuals[c] = platforms[i], float(errors[i])
     return DockedView(
