@@ -178,12 +178,19 @@ def frame(layout_: Layout) -> Frame:
     return Frame((float(center[0]), float(center[1]), float(center[2])), CLOSEUP_RADIUS)
 
 
-def label_ends(pose: GimbalPose, layout_: Layout, reach: dict[Ring, float]) -> dict[Ring, float]:
+def label_ends(
+    pose: GimbalPose,
+    layout_: Layout,
+    reach: dict[Ring, float],
+    avoid: tuple[FloatArray, ...] = (),
+) -> dict[Ring, float]:
     """Which end (+1 or -1) of each ring's bearing axis its label goes to, so that the three
     labels stay apart on the close-up's screen: the outer one at the upper end, each next one
-    at the end further from those already placed.  ``reach``: each axis' half-length, m."""
+    at the end further from those already placed.  ``reach``: each axis' half-length, m;
+    ``avoid``: other labels' points on the screen (right, up; m from the IMU's centre), which
+    count as placed from the start (the IMU's title above it)."""
     screen = np.stack([layout_.right, layout_.up])
-    placed: list[FloatArray] = []
+    placed: list[FloatArray] = [np.asarray(a, dtype=np.float64) for a in avoid]
     ends: dict[Ring, float] = {}
     for ring in Ring:
         tips = {e: screen @ (e * reach[ring] * pose.axis(ring)) for e in (1.0, -1.0)}

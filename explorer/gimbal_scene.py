@@ -62,6 +62,8 @@ PATH = {
     Ring.MIDDLE: "outer/middle",
     Ring.INNER: "outer/middle/inner",
 }
+TITLE_UP = 1.6
+"""Height of each IMU's title above its centre, m (the ring labels keep away from it)."""
 GAUGE_RADIUS = 0.9
 GAUGE_BELOW = 2.7
 """The gauge sits this far below its IMU's centre on the screen, m."""
@@ -210,7 +212,7 @@ class GimbalScene:
         for imu, center in zip(Imu, layout.centers, strict=True):
             nodes = self.imus[imu]
             nodes.case_poser.position(center)
-            nodes.title.position = tuple(center + 1.6 * layout.up)
+            nodes.title.position = tuple(center + TITLE_UP * layout.up)
             nodes.gauge.position = tuple(center - GAUGE_BELOW * layout.up)
             nodes.gauge.wxyz = wxyz_of(face)
         self.caption.position = tuple(-(GAUGE_BELOW + 0.7) * layout.up)
@@ -225,7 +227,7 @@ class GimbalScene:
             ends = (
                 {r: 1.0 for r in Ring}
                 if self.layout is None
-                else label_ends(pose, self.layout, REACH)
+                else label_ends(pose, self.layout, REACH, avoid=(np.array([0.0, TITLE_UP]),))
             )
             for ring in Ring:
                 nodes.poser[ring].wxyz(wxyz_of(pose.local[ring]))

@@ -169,3 +169,24 @@ def test_gimbal_lock_preset_in_the_close_up_says_how_far_apart_the_axes_are(sess
     text = session.closeup.lock_caption.text
     assert f"CSM: inner (purple) and outer (amber) axes {90 - mga:.1f} deg apart" in text
     assert session.closeup.imus[Imu.CSM].gauge_label.text.endswith("GIMBAL LOCK light")
+
+
+def test_no_ring_label_sits_on_the_imus_title_or_on_another(rng):
+    # The title ("CSM IMU") sits above the outer ring; a ring label at its bearing axis' upper
+    # end wrote over it ("middle MGA 10.0 deg" on "CSM IMU" in the close-up): 22 % of random
+    # poses put one within 0.5 m of it (on screen, about 45 px in the close-up).
+    from explorer.gimbal_rings import label_ends
+    from explorer.gimbal_scene import REACH, TITLE_UP
+
+    title = np.array([0.0, TITLE_UP])
+    for _ in range(300):
+        g = rng.uniform([0, -60, 0], [360, 60, 360]) * DEG
+        pose = gimbal_pose(Rotation.random(random_state=rng).as_matrix(), g)
+        lay = layout(pose)
+        screen = np.stack([lay.right, lay.up])
+        ends = label_ends(pose, lay, REACH, avoid=(title,))
+        points = [screen @ (end * REACH[ring] * pose.axis(ring)) for ring, end in ends.items()]
+        for j, p in enumerate(points):
+            assert np.linalg.norm(p - title) >= 0.5, (g / DEG, j)
+            for q in points[j + 1 :]:
+                assert np.linalg.norm(p - q) >= 0.5, (g / DEG, j)
