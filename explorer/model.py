@@ -254,10 +254,16 @@ def reading_sigma(noise: Noise, sigma_arcsec: float) -> float:
     return CDU_COUNT / math.sqrt(12.0) / ARCSEC
 
 
+def x_axis_tilt_deg(p: Params) -> float:
+    """How far the LM navigation base's X axis is tilted off the docking axis, deg (the
+    misalignment about its Y and Z; mode 2 takes it as zero)."""
+    return math.hypot(p.mis_y, p.mis_z)
+
+
 def broken_assumptions(p: Params) -> tuple[str, ...]:
     """The eigen vector method's assumptions this scenario violates, as phrases."""
     out = []
-    tilt = math.hypot(p.mis_y, p.mis_z)
+    tilt = x_axis_tilt_deg(p)
     if p.mode() == 2 and tilt > 0:
         out.append(
             f"mode 2 takes the LM and CSM X axes as antiparallel, and here the LM navigation "

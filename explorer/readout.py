@@ -26,6 +26,7 @@ from .model import (
     docked_view,
     eigen_readings,
     refsmmat_option,
+    x_axis_tilt_deg,
 )
 from .params import Noise
 from .plan import PlanView
@@ -253,7 +254,13 @@ def headline(view: DockedView) -> str:
         return (
             f"**The conventional transfer assumes nominal docking and is off by "
             f"{conv / 3600:.2f} deg ({conv:.0f} arcsec); the eigen vector method is off by "
-            f"{eig:.0f} arcsec, whatever the docking.**"
+            f"{eig:.0f} arcsec, "
+            + (
+                "whatever the docking.**"
+                if view.mode == 1
+                else "since here the two X axes are antiparallel, all that mode 2 assumes of "
+                "the docking.**"
+            )
         )
     return (
         f"**Here the eigen vector method is off by {eig:.0f} arcsec and the conventional "
@@ -820,9 +827,12 @@ def walk_markdown(view: DockedView, index: int) -> str:
             truth = NO_TRUTH
         else:
             tx, ty, tz = (float(v) / DEG for v in view.truth)
-            truth = (
-                f"The true angles are Y = {ty:+.4f}, Z = {tz:+.4f}, X = {tx:+.4f} deg: "
-                "the difference is the readings' error."
+            tilt = x_axis_tilt_deg(view.params)
+            truth = f"The true angles are Y = {ty:+.4f}, Z = {tz:+.4f}, X = {tx:+.4f} deg: " + (
+                "the difference is the readings' error and the tilt of the LM's X axis "
+                f"off the docking axis ({tilt:.2f} deg), which mode 2 takes as zero."
+                if view.mode == 2 and tilt > 0
+                else "the difference is the readings' error."
             )
         return "\n".join(
             [
@@ -859,7 +869,18 @@ def walk_markdown(view: DockedView, index: int) -> str:
             "on the black dashed one).",
             "",
             f"The conventional transfer would have left it {conv:.1f} arcsec off (pink "
-            "triad): it assumes the nominal docking, the eigen vector method never uses it.",
+            "triad): it assumes the nominal docking"
+            + (
+                ", the eigen vector method never uses it."
+                if view.mode == 1
+                else ". Mode 2 assumes only part of it, that the two X axes are antiparallel"
+                + (
+                    f": here the LM navigation base is tilted {tilt:.2f} deg off the docking "
+                    "axis, and the tilt goes into its answer (mode 1 does without it)."
+                    if (tilt := x_axis_tilt_deg(view.params)) > 0
+                    else ", which holds here."
+                )
+            ),
         ]
     )
 

@@ -160,3 +160,27 @@ def test_a_preset_reloads_and_the_method_leaves_it(session):
     session.preset.value = name  # chosen again from the list: reloaded
     assert session.wait_idle()
     assert session.params() == want and session.preset_text.content.endswith(preset(name).text)
+
+
+def test_mode_2_says_what_it_assumes_of_the_docking(session, monkeypatch):
+    # Mode 2 takes the two X axes as antiparallel: the docking's tilt goes into its answer,
+    # so its texts must not say, as mode 1's do, that the method never uses the docking.
+    monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
+    monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
+    set_values(session, method=Method.MODE2, mis_x=0.25, mis_y=0.12, mis_z=-0.10)
+    tilt = float(np.hypot(0.12, 0.10))  # the LM X axis off the docking axis, deg
+    texts = []
+    for _ in steps(Method.MODE2, 3):
+        session.walk(+1)
+        assert session.wait_idle()
+        texts.append(session.walk_text.content)
+    assert "never uses" not in texts[-1]
+    assert f"tilted {tilt:.2f} deg off the docking axis" in texts[-1]
+    assert f"({tilt:.2f} deg), which mode 2 takes as zero" in texts[-2]
+    session.walk(None)
+    # No tilt (the misalignment about X only): mode 2's assumption holds, and it says so.
+    set_values(session, mis_y=0.0, mis_z=0.0)
+    head = session.readout.content
+    assert "whatever the docking" not in head and "all that mode 2 assumes" in head
+    set_values(session, method=Method.MODE1)
+    assert "whatever the docking" in session.readout.content
