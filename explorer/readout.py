@@ -240,7 +240,7 @@ def headline(view: DockedView) -> str:
     if broken:
         return (
             f"**Here the eigen vector method is off by {eig:.0f} arcsec and the conventional "
-            f"transfer by {conv:.0f}:** this scenario breaks the eigen vector method's model ("
+            f"transfer by {conv:.0f} arcsec:** this scenario breaks the eigen vector method's model ("
             + "; ".join(broken)
             + ")."
         )
@@ -264,7 +264,7 @@ def headline(view: DockedView) -> str:
         )
     return (
         f"**Here the eigen vector method is off by {eig:.0f} arcsec and the conventional "
-        f"transfer by {conv:.0f}:** this scenario breaks an assumption of the eigen vector "
+        f"transfer by {conv:.0f} arcsec:** this scenario breaks an assumption of the eigen vector "
         "method (see the predicted error)."
     )
 
@@ -705,7 +705,8 @@ def map_caption(mode: int, at: float, this_case: float, label: str, two: bool) -
         f"Predicted RMS error of mode {mode} for CDU-quantized readings, by phi (the maneuver "
         f"angle, up) and theta (the angle between {theta_text}, right). The crosses are this "
         f"case's phi1{' and phi2' if two else ''} at its theta: the map gives {at:.0f} arcsec "
-        f"there{' (both rotations equal)' if two else ''}, this case {this_case:.0f} ({label})."
+        f"there{' (both rotations equal)' if two else ''}, this case {this_case:.0f} for its "
+        f"{label[0].lower()}{label[1:]}."
     )
 
 
