@@ -146,7 +146,10 @@ def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):
     assert plan is not None
     body = page.locator("body")
     assert wait_until(lambda: "Largest |MGA| along each maneuver" in body.inner_text())
-    page.get_by_text("|MGA| along the path").last.scroll_into_view_if_needed()
+    # The plan's table from its header, then the plot: the folder's title at the top.
+    page.get_by_text("Maneuver plan", exact=True).first.evaluate(
+        "e => e.scrollIntoView({block: 'start'})"
+    )
     settle(page)
     screenshots.take(page, "explorer-plan.png")
     p = session.params()

@@ -36,6 +36,9 @@ def test_the_apollo16_preset_in_headless_chromium(app, browser, screenshots):
     np.testing.assert_allclose(shown, want / DEG, atol=6e-5)
     close_notifications(page)
     session.reset_camera()
-    page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
+    # The picture shows what its caption says: both answers side by side, no True row.
+    page.get_by_text("Torquing angles", exact=False).first.evaluate(
+        "e => e.scrollIntoView({block: 'start'})"
+    )
     settle(page)
     screenshots.take(page, "apollo16.png")
