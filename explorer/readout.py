@@ -713,12 +713,17 @@ def map_caption(mode: int, at: float, this_case: float, label: str, two: bool) -
 # "Walk through the method" -----------------------------------------------------------------
 
 
+def _fixed5(x: object) -> str:
+    # Rounded first, then + 0.0: a tiny negative entry prints +0.00000, not -0.00000.
+    return f"{round(float(x), 5) + 0.0:+.5f}"  # type: ignore[arg-type]
+
+
 def matrix_text(m: FloatArray) -> str:
-    return "\n".join("  ".join(f"{v:+.5f}" for v in row) for row in m)
+    return "\n".join("  ".join(_fixed5(v) for v in row) for row in m)
 
 
 def vector_text(v: FloatArray) -> str:
-    return "(" + ", ".join(f"{x:+.5f}" for x in v) + ")"
+    return "(" + ", ".join(_fixed5(x) for x in v) + ")"
 
 
 def gimbals_text(g: FloatArray) -> str:

@@ -91,8 +91,10 @@ def _lsq(view: DockedView, step: Step, head: str) -> str:
     if step.kind is Kind.WEIGHTS:
         lines = [
             head + "Not every observation is as good: an axis from a small rotation is "
-            "poorly determined, its predicted error growing as 1 / sin(phi / 2). Each gets "
-            "the weight 1 / (its predicted variance), normalized to a sum of 1.",
+            "poorly determined (its predicted error grows as 1 / sin(phi / 2)), and how far "
+            "each reading's error moves it depends on its attitudes' gimbal angles too. Each "
+            "gets the weight 1 / (its predicted variance, both effects together), normalized to "
+            "a sum of 1: at equal phi the weights still differ by the gimbal angles.",
             "",
             "| i | phi_i, deg | weight w_i |",
             "|:--|--:|--:|",
