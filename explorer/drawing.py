@@ -19,11 +19,12 @@ from solver import DEG
 from . import accuracy_map, model, plan_study, presenter, readout, walk_texts
 from . import plan as planning
 from .controls import Controls
+from .exaggeration import exaggerated
 from .gimbal_rings import gimbal_pose
 from .gimbal_scene import GimbalScene, Imu
 from .layout import WALK_IDLE, Layout
 from .params import Noise, Params
-from .scene import StackScene, exaggerated
+from .scene import StackScene
 from .sky_scene import SkyScene
 from .state import TabState
 from .walkthrough import tour

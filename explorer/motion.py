@@ -12,10 +12,11 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 from . import animations, model
+from .exaggeration import exaggerated
 from .gimbal_rings import pose_in_flight
 from .gimbal_scene import GimbalScene, Imu
 from .params import Params
-from .scene import StackScene, exaggerated
+from .scene import StackScene
 from .sky_scene import SkyScene
 from .walkthrough import Kind, Step
 

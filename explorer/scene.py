@@ -15,13 +15,15 @@ on screen).  Scene nodes are created once per tab; afterwards only their poses
   the CSM and the LM measure them; they coincide for consistent readings.
 - ``/stars``: the two-star tab's sky (:mod:`explorer.sky_scene`); ``/closeup``: the IMUs as
   gimbals (:mod:`explorer.gimbal_scene`).
+
+The objects' names are :mod:`explorer.stack_objects`'s enums, their colours
+:mod:`explorer.colours`', their labels' texts and places :mod:`explorer.stack_labels`';
+an error is drawn larger by :mod:`explorer.exaggeration`.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from enum import Enum
 from typing import Any
 
 import numpy as np
@@ -29,96 +31,18 @@ import numpy.typing as npt
 import viser
 from viser import _messages
 
+from .colours import CONVENTIONAL_RESULT, DESIRED, EIGEN_RESULT
+from .exaggeration import axis_factor, exaggerated, exaggerated_axis
 from .label_layer import LabelLayer
 from .meshes import CSM_IMU, LM_IMU, Part, csm_parts, lm_parts
 from .model import DockedView
+from .stack_labels import CAPTION, StackLabels, StackPose
+from .stack_objects import AT_LM_IMU, AXIS_ARROWS, EXAGGERATED, OBJECTS, Obj, Vehicle
 
 FloatArray = npt.NDArray[np.float64]
 
 AXIS_LENGTH = 14.0
 """Half-length of the eigen-axis arrows through the stack, m."""
-EXAGGERATION_CAP_DEG = 60.0
-"""An exaggerated error is never drawn larger than this (a larger turn would wrap around)."""
-
-# Colours, named in the legend (readout.LEGEND).
-RV1_CSM, RV1_LM = (110, 50, 220), (190, 170, 250)  # violet, pale violet
-RV2_CSM, RV2_LM = (225, 110, 0), (255, 195, 110)  # orange, pale orange
-DESIRED = (0, 0, 0)  # black, dashed in the docked scene (the landing legs are solid grey)
-EIGEN_RESULT = (0, 150, 160)  # teal
-CONVENTIONAL_RESULT = (200, 0, 70)  # pink on screen (crimson, lit)
-CATALOG_LINE = (20, 40, 200)  # deep blue
-SIGHTED_LINE = (230, 90, 0)  # orange
-DIM = (200, 200, 200)  # a walk-through step's objects that are not the point
-HIGHLIGHT_RADIUS = 2.2
-"""How much thicker the walk-through draws the objects of its step."""
-
-
-def _rotation_vector(m: FloatArray) -> tuple[float, float, float]:
-    """:func:`solver.rotations.rotation_vector` of one matrix in plain floats (the scene
-    calls it each draw; numpy's per-call overhead on a 3x3 is most of its cost)."""
-    (a, b, c), (d, e, f), (g, h, i) = m.tolist()
-    v = (h - f, c - g, d - b)
-    sin2 = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    scale = math.atan2(sin2, a + e + i - 1.0) / sin2 if sin2 > 0.0 else 0.5
-    return (v[0] * scale, v[1] * scale, v[2] * scale)
-
-
-def _rotation_from_vector(x: float, y: float, z: float) -> FloatArray:
-    """:func:`solver.rotations.rotation_from_vector` of one vector in plain floats."""
-    angle = math.sqrt(x * x + y * y + z * z)
-    if angle < 1e-8:
-        p, q = 1.0 - angle**2 / 6.0, 0.5 - angle**2 / 24.0
-    else:
-        p, q = math.sin(angle) / angle, (1.0 - math.cos(angle)) / angle**2
-    xx, yy, zz, xy, xz, yz = x * x, y * y, z * z, x * y, x * z, y * z
-    return np.array(
-        [
-            [1.0 - q * (yy + zz), -p * z + q * xy, p * y + q * xz],
-            [p * z + q * xy, 1.0 - q * (xx + zz), -p * x + q * yz],
-            [-p * y + q * xz, p * x + q * yz, 1.0 - q * (xx + yy)],
-        ]
-    )
-
-
-def exaggerated(m: FloatArray, reference: FloatArray, factor: float) -> tuple[FloatArray, float]:
-    """``m`` turned away from ``reference`` ``factor`` times as far (capped): the drawn matrix
-    and the factor actually used.  Both are inertial-to-frame matrices."""
-    x, y, z = _rotation_vector(m @ reference.T)
-    angle = math.sqrt(x * x + y * y + z * z)
-    if angle < 1e-15:
-        return m, factor
-    used = min(factor, max(1.0, EXAGGERATION_CAP_DEG * math.pi / 180.0 / angle))
-    return _rotation_from_vector(used * x, used * y, used * z) @ reference, used
-
-
-def exaggerated_axis(a: FloatArray, b: FloatArray, factor: float) -> FloatArray:
-    """Unit vector ``b`` turned away from ``a`` ``factor`` times as far (capped)."""
-    ax, ay, az = a.tolist()
-    bx, by, bz = b.tolist()
-    na, nb = math.sqrt(ax * ax + ay * ay + az * az), math.sqrt(bx * bx + by * by + bz * bz)
-    ax, ay, az, bx, by, bz = ax / na, ay / na, az / na, bx / nb, by / nb, bz / nb
-    cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-    s = math.sqrt(cx * cx + cy * cy + cz * cz)
-    if s < 1e-15:
-        return np.array([bx, by, bz])
-    angle = math.atan2(s, ax * bx + ay * by + az * bz)
-    used = min(factor * angle, max(angle, EXAGGERATION_CAP_DEG * math.pi / 180.0))
-    k = used / s
-    return _rotation_from_vector(cx * k, cy * k, cz * k) @ np.array([ax, ay, az])
-
-
-def _axis_factor(a: FloatArray, b: FloatArray, factor: float) -> float:
-    """The factor :func:`exaggerated_axis` really turns ``b`` away from ``a`` by (capped)."""
-    # In plain floats, as exaggerated_axis: numpy's per-call cost on 3-vectors is most of it.
-    ax, ay, az = a.tolist()
-    bx, by, bz = b.tolist()
-    na, nb = math.sqrt(ax * ax + ay * ay + az * az), math.sqrt(bx * bx + by * by + bz * bz)
-    ax, ay, az, bx, by, bz = ax / na, ay / na, az / na, bx / nb, by / nb, bz / nb
-    cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-    angle = math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz)
-    if angle < 1e-15:
-        return factor
-    return min(factor * angle, max(angle, EXAGGERATION_CAP_DEG * math.pi / 180.0)) / angle
 
 
 def _eigen_frame(rv1: FloatArray, rv2: FloatArray) -> FloatArray:
@@ -300,73 +224,6 @@ def _dashed_triad(
     return node
 
 
-class Obj(Enum):
-    """The docked scene's objects a walk-through step can show (the others are hidden)."""
-
-    CSM_PLATFORM = "csm_platform"
-    LM_PLATFORM = "lm_platform"
-    LM_DESIRED = "lm_desired"
-    EIGEN_RESULT = "eigen_result"
-    CONVENTIONAL_RESULT = "conventional_result"
-    RV1_CSM = "rv1_csm"
-    RV1_LM = "rv1_lm"
-    RV2_CSM = "rv2_csm"
-    RV2_LM = "rv2_lm"
-    FRAME = "frame"
-
-
-OBJECTS = tuple(Obj)
-
-
-@dataclass(frozen=True)
-class AxisArrow:
-    """One eigen-axis arrow: which axis (0: RV1, 1: RV2) as which vehicle measures it."""
-
-    obj: Obj
-    index: int
-    lm: bool  # measured by the LM (else the CSM)
-    colour: tuple[int, int, int]
-    radius: float
-    label: str
-
-
-AXIS_ARROWS = (
-    AxisArrow(Obj.RV1_CSM, 0, False, RV1_CSM, 0.06, "RV1 (CSM)"),
-    AxisArrow(Obj.RV2_CSM, 1, False, RV2_CSM, 0.06, "RV2 (CSM)"),
-    AxisArrow(Obj.RV1_LM, 0, True, RV1_LM, 0.035, "RV1 (LM)"),
-    AxisArrow(Obj.RV2_LM, 1, True, RV2_LM, 0.035, "RV2 (LM)"),
-)
-EIGEN_AXES = frozenset(a.obj for a in AXIS_ARROWS)
-AT_LM_IMU = (Obj.LM_PLATFORM, Obj.LM_DESIRED, Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT)
-"""The triads drawn at the LM IMU (they move with the LM)."""
-
-
-CAPTION = "caption"
-"""The exaggeration caption's label key (beside the LM IMU)."""
-EXAGGERATED = frozenset({Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT, Obj.RV1_LM, Obj.RV2_LM})
-"""The objects drawn with their errors exaggerated (the caption says by how much)."""
-AXIS_LABEL_AT = (13.0, 11.5, 10.0, 8.5, 7.0, 5.5, 4.0)
-"""Where along an eigen axis (m from the stack's centre) its label may sit, best first."""
-TRIAD_LENGTH = {
-    Obj.CSM_PLATFORM: 3.6,
-    Obj.LM_PLATFORM: 3.6,
-    Obj.LM_DESIRED: 4.6,
-    Obj.EIGEN_RESULT: 5.2,
-    Obj.CONVENTIONAL_RESULT: 5.2,
-    Obj.FRAME: 8.0,
-}
-"""Axis length of each labelled triad, m: its label sits beside an axis tip."""
-
-
-class Vehicle(Enum):
-    """The docked scene's nodes that only the stack's attitude moves."""
-
-    CSM = "csm"
-    LM = "lm"
-    CSM_NB = "csm_nb"
-    LM_NB = "lm_nb"
-
-
 class StackScene:
     """Scene nodes of the docked tab and the pose updates that show a :class:`DockedView`.
 
@@ -416,27 +273,11 @@ class StackScene:
         # The eigen frame (eqs 8-11): X along RV1, Y along RV1 x RV2, at the tunnel.
         self.frame, _ = solid_triad(scene, "/docked/eigen/frame", 8.0, (40, 40, 40), None)
         self.caption = scene.add_frame("/docked/caption", show_axes=False)
-        # The labels, in the order they get the best places on screen.
-        for key, parent in (
-            (Obj.CSM_PLATFORM.value, "/docked/platform/csm"),
-            (Obj.LM_PLATFORM.value, "/docked/platform/lm"),
-            (Obj.LM_DESIRED.value, "/docked/platform/lm_desired"),
-            (Obj.EIGEN_RESULT.value, "/docked/platform/eigen_result"),
-            (Obj.CONVENTIONAL_RESULT.value, "/docked/platform/conventional_result"),
-            (CAPTION, "/docked/caption"),
-            *((a.obj.value, f"/docked/eigen/{a.obj.value}") for a in AXIS_ARROWS),
-            (Obj.FRAME.value, "/docked/eigen/frame"),
-            (Vehicle.CSM_NB.value, "/docked/nb/csm"),
-            (Vehicle.LM_NB.value, "/docked/nb/lm"),
-        ):
-            self.labels.add(key, parent)
+        self.naming = StackLabels(self.labels)
         self.eigen_labels = {obj: self.labels.handle(obj.value) for obj in self.eigen}
         self.lm_label = self.labels.handle(Obj.LM_PLATFORM.value)
         self.exaggeration_label = self.labels.handle(CAPTION)
-        self._p_csm = np.zeros(3)
-        self._p_lm = np.zeros(3)
-        self._b_csm = np.eye(3)
-        self._b_lm = np.eye(3)
+        self.pose = StackPose(np.zeros(3), np.zeros(3), np.eye(3), np.eye(3))
         self.objects: dict[Obj, Any] = {
             Obj.CSM_PLATFORM: self.csm_platform,
             Obj.LM_PLATFORM: self.lm_platform,
@@ -520,7 +361,7 @@ class StackScene:
             if arrow.lm and view.axes_csm is not None:
                 a = view.axes_csm[arrow.index]
                 u = exaggerated_axis(a, u, exaggeration)
-                factors["LM axes"] = _axis_factor(a, vectors[arrow.index], exaggeration)
+                factors["LM axes"] = axis_factor(a, vectors[arrow.index], exaggeration)
             q = wxyz_along(u)
             frames[arrow.obj] = _matrix_of(q)
             self.poser[arrow.obj].wxyz(q)
@@ -532,78 +373,15 @@ class StackScene:
         if only is None:
             shown.discard(Obj.FRAME)
         self._show_only(frozenset(shown))
-        self._label(shown, frames, view, lm_label, show_nb)
+        self.naming.objects(shown, frames, view, lm_label, show_nb, self.pose)
         exaggerated_shown = bool(shown & EXAGGERATED) or lm_factor is not None
-        self._caption(exaggeration, factors, flown, exaggerated_shown)
-
-    def _label(
-        self,
-        shown: set[Obj],
-        frames: dict[Obj, FloatArray],
-        view: DockedView,
-        lm_label: str,
-        show_nb: bool,
-    ) -> None:
-        """Each shown object's label, beside the tips of its axes (or along its axis)."""
-        at = {Obj.CSM_PLATFORM: self._p_csm, Obj.FRAME: 0.5 * (self._p_csm + self._p_lm)}
-        texts = {
-            Obj.CSM_PLATFORM: "CSM platform",
-            Obj.LM_PLATFORM: lm_label,
-            Obj.LM_DESIRED: "desired",
-            Obj.EIGEN_RESULT: "eigen result",
-            Obj.CONVENTIONAL_RESULT: "conventional result",
-            Obj.FRAME: "eigen frame: N = M (eqs 8-11)",
-        }
-        for arrow in AXIS_ARROWS:
-            who = "LM" if arrow.lm else "CSM"
-            second = arrow.index == 1 and view.mode == 2  # mode 2: the docked X axis
-            texts[arrow.obj] = f"docked X ({who})" if second else arrow.label
-        for obj, text in texts.items():
-            if obj not in shown:
-                self.labels.hide(obj.value)
-                continue
-            if obj in EIGEN_AXES:
-                # Along the axis, as far out as the window allows: CSM's at the head, LM's
-                # at the tail, so the two never start at the same point.
-                sign = -1.0 if obj in (Obj.RV1_LM, Obj.RV2_LM) else 1.0
-                tips = [(sign * t, 0.0, 0.0) for t in AXIS_LABEL_AT]
-                self.labels.show(obj.value, text, frames[obj], np.zeros(3), tips)
-            else:
-                n = TRIAD_LENGTH[obj]
-                self.labels.show(
-                    obj.value, text, frames[obj], at.get(obj, self._p_lm), n * np.eye(3)[[2, 0, 1]]
-                )
-        for v, name, b, p in (
-            (Vehicle.CSM_NB, "CSM NB", self._b_csm, self._p_csm),
-            (Vehicle.LM_NB, "LM NB", self._b_lm, self._p_lm),
-        ):
-            if show_nb:
-                self.labels.show(v.value, name, b.T, p, 1.6 * np.eye(3))
-            else:
-                self.labels.hide(v.value)
-
-    def _caption(
-        self, exaggeration: float, factors: dict[str, float], flown: bool, shown: bool
-    ) -> None:
-        """One caption beside the LM IMU: the exaggeration, and every factor the cap cut."""
-        if not shown:
-            self.labels.hide(CAPTION)
-            return
-        what = "turns and splits" if flown else "errors"  # flown: no truth, so no errors
-        if exaggeration == 1:
-            text = f"{what} drawn at true size"
-        else:
-            text = f"{what} drawn x{exaggeration:g}"
-            capped = [f"{name} x{k:.0f}" for name, k in factors.items() if k < exaggeration - 0.5]
-            if capped:
-                text += f"\n{', '.join(capped)}: capped at {EXAGGERATION_CAP_DEG:.0f} deg"
-        self.labels.show(CAPTION, text, np.eye(3), np.zeros(3), self._p_lm[None])
+        self.naming.caption(exaggeration, factors, flown, exaggerated_shown, self.pose)
 
     def pose_stack(self, b_csm: FloatArray, b_lm: FloatArray) -> None:
         """Put the vehicles (and the IMU-mounted triads) at attitudes ``b_csm``, ``b_lm``."""
         q_csm, q_lm = wxyz_of(b_csm.T), wxyz_of(b_lm.T)
         p_csm, p_lm = b_csm.T @ CSM_IMU, b_lm.T @ LM_IMU
-        self._p_csm, self._p_lm, self._b_csm, self._b_lm = p_csm, p_lm, b_csm, b_lm
+        self.pose = StackPose(p_csm, p_lm, b_csm, b_lm)
         v = self.vehicle_poser
         v[Vehicle.CSM].wxyz(q_csm)
         v[Vehicle.LM].wxyz(q_lm)

@@ -20,18 +20,10 @@ import numpy as np
 import numpy.typing as npt
 import viser
 
+from .colours import CATALOG_LINE, DESIRED, SIGHTED_LINE
+from .exaggeration import exaggerated, exaggerated_axis
 from .model import Star, StarView
-from .scene import (
-    CATALOG_LINE,
-    DESIRED,
-    SIGHTED_LINE,
-    Poser,
-    exaggerated,
-    exaggerated_axis,
-    solid_triad,
-    wxyz_along,
-    wxyz_of,
-)
+from .scene import Poser, solid_triad, wxyz_along, wxyz_of
 from .sky import (
     SKY_RADIUS,
     catalogue_directions,

@@ -25,7 +25,7 @@ from solver import DEG, frames
 
 from .model import DockedView
 from .params import Method, Params
-from .scene import EIGEN_AXES, Obj
+from .stack_objects import EIGEN_AXES, Obj
 
 FloatArray = npt.NDArray[np.float64]
 

@@ -129,7 +129,8 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
     from helpers.browser import RENDER_SECONDS, resize
     from test_explorer_labels_browser import check_boxes, frame, open_folder, page_boxes
 
-    from explorer.scene import TRIAD_LENGTH, Obj
+    from explorer.stack_labels import TRIAD_LENGTH
+    from explorer.stack_objects import Obj
 
     page = browser.new_page(viewport={"width": 1920, "height": 1080})
     page.goto(f"http://127.0.0.1:{app.port}/preset/apollo16")

@@ -21,7 +21,7 @@ import solver.cli
 from explorer import animations
 from explorer.params import METHODS, Method
 from explorer.presets import APOLLO16, FLOWN
-from explorer.scene import Obj
+from explorer.stack_objects import Obj
 from solver import ARCSEC, DEG, accuracy
 from solver.jsonio import read_docked, read_options
 from solver.problems import DockedProblem

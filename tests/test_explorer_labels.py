@@ -19,10 +19,10 @@ from helpers.explorer_oracle import quat_matrix
 from PIL import ImageFont
 
 from explorer import animations, framing, labels
+from explorer.colours import DESIRED
 from explorer.meshes import LM_DARK
 from explorer.params import Method
 from explorer.presets import PRESET_NAMES
-from explorer.scene import DESIRED
 from explorer.walkthrough import tour
 
 SIZES = ((1280, 800), (1024, 700), (800, 600))

@@ -18,8 +18,8 @@ from explorer import animations
 from explorer.meshes import CSM_IMU, LM_IMU, csm_parts, extent, lm_parts
 from explorer.params import METHODS, SPECS, Noise, Params
 from explorer.presets import APOLLO16, PRESET_NAMES, PRESETS
-from explorer.scene import Obj
 from explorer.session import Session
+from explorer.stack_objects import Obj
 from solver import ARCSEC, DEG
 
 ATOL_DEG = 6e-5  # the readout prints 4 decimals
