@@ -112,7 +112,7 @@ class Drawing:
         self._scaled = scale = self.scale
         if self._map_marks is not None:
             self.layout.map_html.content = accuracy_map.html(*self._map_marks, scale)
-        plot = self.layout.plan_plot
+        plot = self.layout.plan_panel.plot
         plot.height = round(planning.PLOT_HEIGHT_PX * scale)
         plot.padding = tuple(round(v * scale) for v in planning.PLOT_PADDING)  # type: ignore[assignment]
         if self.state.plan is not None:
@@ -155,7 +155,7 @@ class Drawing:
             assert star.solution is not None
             platform = solver.torque_platform(star.refsmmat_present, star.solution.torquing)
         self.stars.show(star, p.exaggeration, platform)
-        self.layout.star_readout.content = readout.star_markdown(star, torqued=torqued)
+        self.layout.star_panel.readout.content = readout.star_markdown(star, torqued=torqued)
 
     def star_moved(self) -> None:
         """The present platform was animated: draw the two-star tab again next time."""
@@ -197,34 +197,34 @@ class Drawing:
         self.predict_seconds = time.perf_counter() - t0
 
     def plan_started(self) -> None:
-        self.layout.plan_folder.visible = True
-        self.layout.plan_text.content = "planning ..."
+        self.layout.plan_panel.folder.visible = True
+        self.layout.plan_panel.text.content = "planning ..."
 
     def plan_refused(self, message: str) -> None:
-        self.layout.plan_text.content = readout.plan_refused_markdown(message)
-        self.layout.plan_plot.visible = self.layout.plan_title.visible = False
+        self.layout.plan_panel.text.content = readout.plan_refused_markdown(message)
+        self.layout.plan_panel.plot.visible = self.layout.plan_panel.title.visible = False
         self.layout.handles["button:dispersion"].visible = False
-        self.layout.study_text.content = ""
+        self.layout.plan_panel.study_text.content = ""
 
     def study_progress(self, done: int, total: int) -> None:
-        self.layout.study_text.content = plan_study.progress_markdown(done, total)
+        self.layout.plan_panel.study_text.content = plan_study.progress_markdown(done, total)
 
     def study_stopped(self) -> None:
-        self.layout.study_text.content = plan_study.STOPPED
+        self.layout.plan_panel.study_text.content = plan_study.STOPPED
 
     def study(self, result: solver.Dispersion) -> None:
-        self.layout.study_text.content = plan_study.markdown(result)
+        self.layout.plan_panel.study_text.content = plan_study.markdown(result)
 
     def plan(self, pv: planning.PlanView) -> None:
-        self.layout.plan_text.content = readout.plan_markdown(pv)
+        self.layout.plan_panel.text.content = readout.plan_markdown(pv)
         plot = planning.mga_plot(pv)
-        self.layout.plan_plot.data = plot.data
-        self.layout.plan_plot.series = plot.series  # type: ignore[assignment]
-        self.layout.plan_plot.axes = presenter.scaled_axes(plot.axes, self._scaled)  # type: ignore[assignment]
-        self.layout.plan_plot.scales = plot.scales  # type: ignore[assignment]
-        self.layout.plan_plot.visible = self.layout.plan_title.visible = True
+        self.layout.plan_panel.plot.data = plot.data
+        self.layout.plan_panel.plot.series = plot.series  # type: ignore[assignment]
+        self.layout.plan_panel.plot.axes = presenter.scaled_axes(plot.axes, self._scaled)  # type: ignore[assignment]
+        self.layout.plan_panel.plot.scales = plot.scales  # type: ignore[assignment]
+        self.layout.plan_panel.plot.visible = self.layout.plan_panel.title.visible = True
         self.layout.handles["button:dispersion"].visible = True
-        self.layout.study_text.content = ""  # a study was of the plan before
+        self.layout.plan_panel.study_text.content = ""  # a study was of the plan before
 
     def plan_staleness(self, p: Params) -> None:
         """Say so above the last plan once the attitudes (or the method) differ from it."""
@@ -235,13 +235,13 @@ class Drawing:
             getattr(p, key) == value for key, value in {**pv.changes, **pv.start}.items()
         )
         text = readout.plan_markdown(pv, stale=not same)
-        if self.layout.plan_text.content != text:
-            self.layout.plan_text.content = text
+        if self.layout.plan_panel.text.content != text:
+            self.layout.plan_panel.text.content = text
 
     def export(self, view: model.DockedView) -> str:
         """Show the readings as `imu-solve docked` JSON; returns the JSON text."""
         text = json.dumps(readout.export_document(view), indent=1)
-        self.layout.export_text.content = (
+        self.layout.readings_panel.export_text.content = (
             "Downloaded as `readings.json` (gimbal angles to the 0.01 deg the DSKY shows); "
             "run `imu-solve docked readings.json`:\n\n```json\n" + text + "\n```"
         )

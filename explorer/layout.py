@@ -1,7 +1,10 @@
 """One tab's panel: every folder, widget and button, in the order the page shows them.
 
 :class:`Layout` builds the widgets once and keeps the handles the session writes
-to (the readout, the walk-through text, the plan, the map).  It decides nothing:
+to (the readout, the walk-through text, the map); the longer folders are their own
+classes, each in a module named for it: :class:`~explorer.plan_panel.PlanPanel`
+(Maneuver plan), :class:`~explorer.readings_panel.ReadingsPanel` (Open and Export
+readings), :class:`~explorer.star_panel.StarPanel` (the two-star tab).  It decides nothing:
 a button sends a :class:`~explorer.worker.Request` through ``handlers``, a control
 goes through :class:`~explorer.controls.Controls`.  :meth:`Layout.enable` greys
 out the controls that do nothing in a scenario.
@@ -13,12 +16,15 @@ from typing import Any, Protocol
 
 import viser
 
-from . import accuracy_map, links, page_script, plan_study, readings, readout
+from . import accuracy_map, links, page_script, readout
 from . import plan as planning
 from .controls import Choice, Controls
 from .model import Star
 from .params import LSQ_ATTITUDES, MAX_ATTITUDES, Method, Misidentified, Noise, Params
+from .plan_panel import PlanPanel
 from .presets import CHOICES, DEFAULT
+from .readings_panel import ReadingsPanel
+from .star_panel import StarPanel
 from .worker import Action, Request
 
 RESET = "Reset to default"
@@ -90,7 +96,7 @@ class Layout:
             self._view_map_export()
         self.stars_folder = gui.add_folder("Two-star alignment (1972)", visible=False)
         with self.stars_folder:
-            self._stars(catalog)
+            self.star_panel = StarPanel(self, catalog)
 
     def folder(self, label: str, **kwargs: Any) -> Any:
         """A folder of the docked panel that the walk-through hides while it runs."""
@@ -149,36 +155,7 @@ class Layout:
         self._outside_walk += [
             self.handles[f"button:{k}"] for k in ("torque", "play", "plan", "walk")
         ]
-        self.plan_folder = self.folder("Maneuver plan", visible=False)
-        with self.plan_folder:
-            self.plan_text = gui.add_markdown("")
-            self.plan_title = gui.add_markdown(
-                "**|MGA| along the path**, attitude by attitude: "
-                f"<span style='color:{planning.CSM_INK}'>**CSM** solid blue</span>, "
-                f"<span style='color:{planning.LM_INK}'>**LM** dashed orange</span>, "
-                f"<span style='color:{planning.LIMIT_INK}'>**the limit** red</span> "
-                f"({planning.MAX_MGA_DEG:.0f} deg)",
-                visible=False,
-            )
-            empty = planning.empty_plot()  # the plan's shape: four series
-            self.plan_plot = gui.add_uplot(
-                empty.data,
-                empty.series,  # type: ignore[arg-type]  # uPlot's TypedDicts, as dicts
-                axes=empty.axes,  # type: ignore[arg-type]
-                scales=empty.scales,  # type: ignore[arg-type]
-                legend=empty.legend,  # type: ignore[arg-type]
-                height=planning.PLOT_HEIGHT_PX,
-                padding=planning.PLOT_PADDING,
-                visible=False,
-            )
-            self.button(
-                "Dispersion of this plan",
-                Request(Action.DISPERSION),
-                f"{plan_study.CASES:,} simulated alignments of the plan: each method's "
-                f"residual percentiles and its chance of a platform worse than "
-                f"{plan_study.THRESHOLD_ARCSEC:g} arcsec",
-            )
-            self.study_text = gui.add_markdown("")
+        self.plan_panel = PlanPanel(self)
 
     def _method_and_attitudes(self) -> None:
         gui, c = self.gui, self.controls
@@ -269,64 +246,7 @@ class Layout:
         with self.folder("Accuracy map", expand_by_default=False):
             self.map_html = gui.add_html(accuracy_map.html(1, []))
             self.map_text = gui.add_markdown("computing the map ...")
-        with self.folder("Open readings", expand_by_default=False):
-            gui.add_markdown(
-                "Any `imu-solve docked` input (mode 1, 2 or lsq, as *Export readings* saves "
-                f"it), at most {readings.MAX_BYTES // 1024} KiB: shown as measured, in this "
-                "tab only."
-            )
-            self.open_button = gui.add_upload_button(
-                "Open readings",
-                icon=None,
-                mime_type=".json,application/json",
-                hint="a readings.json of your own, or a file from assets/flown or assets/examples",
-            )
-            self.open_button.on_upload(lambda _e: self._handlers.on_upload(self.open_button))
-            self.open_text = gui.add_markdown("")
-        with self.folder("Export readings", expand_by_default=False):
-            self.button(
-                "Export readings",
-                Request(Action.EXPORT),
-                "download the readings as `imu-solve docked` JSON",
-            )
-            self.export_text = gui.add_markdown("")
-
-    def _stars(self, catalog: list[Star]) -> None:
-        gui, c = self.gui, self.controls
-        gui.add_markdown(readout.STARS_INTRO)
-        self.star_readout = gui.add_markdown("**Two-star torquing angles**\n\ncomputing ...")
-        self.button(
-            "Torque platform",
-            Request(Action.TORQUE, stars=True),
-            "turn the present platform about its Y, Z, X gyros by the 1972 solution",
-            "torque_stars",
-        )
-        with gui.add_folder("Legend"):
-            gui.add_markdown(readout.STARS_LEGEND)
-        names = tuple(f"{s.code} {s.name}" for s in catalog)
-        stars = Choice(names, tuple(range(len(names))))
-        c.dropdown("star1", "Star 1", stars, "first star sighted")
-        c.dropdown("star2", "Star 2", stars, "second star sighted")
-        for key in ("smis_x", "smis_y", "smis_z", "ssigma"):
-            c.slider(key)
-        self.button(
-            "New sighting sample",
-            Request(Action.RESEED, stars=True),
-            "draw the sighting noise again (its own sample: the docked tab's noise stays)",
-            "reseed_stars",
-        )
-        c.dropdown(
-            "misidentified",
-            "Misidentified star",
-            Choice.of_enum(Misidentified),
-            "the crew marks another star than the one entered: which entered star is wrong",
-        )
-        c.dropdown(
-            "actual_star",
-            "Crew really sighted",
-            stars,
-            "the catalogue star the crew marked instead of the misidentified one",
-        )
+        self.readings_panel = ReadingsPanel(self, self._handlers)
 
     def show_walk(self, step: int | None, count: int) -> None:
         self.walk.show(step, count)

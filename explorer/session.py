@@ -146,9 +146,9 @@ class Session:
         try:
             case = readings.load(name, data)
         except readings.ReadingsError as exc:
-            self.layout.open_text.content = f"**Not opened:** `{exc}`"
+            self.layout.readings_panel.open_text.content = f"**Not opened:** `{exc}`"
             return False
-        self.layout.open_text.content = (
+        self.layout.readings_panel.open_text.content = (
             f"**Opened {case.file}:** shown as measured (Preset: *{presets.OPENED_PREFIX}"
             f"{case.file}*)."
         )
@@ -165,7 +165,9 @@ class Session:
         self.open_readings(str(getattr(f, "name", "readings.json")), bytes(content))
 
     def refuse_upload(self, name: str, size: int) -> None:
-        self.layout.open_text.content = f"**Not opened:** `{readings.too_large(name, size)}`"
+        self.layout.readings_panel.open_text.content = (
+            f"**Not opened:** `{readings.too_large(name, size)}`"
+        )
 
     def send_script(self) -> None:
         """The tab's page script: viser's developer settings hidden unless ``--dev``, the
@@ -202,12 +204,12 @@ class Session:
     walk_text = property(lambda self: self.layout.walk_text)
     preset = property(lambda self: self.layout.preset)
     preset_text = property(lambda self: self.layout.preset_text)
-    plan_text = property(lambda self: self.layout.plan_text)
-    plan_plot = property(lambda self: self.layout.plan_plot)
-    star_readout = property(lambda self: self.layout.star_readout)
+    plan_text = property(lambda self: self.layout.plan_panel.text)
+    plan_plot = property(lambda self: self.layout.plan_panel.plot)
+    star_readout = property(lambda self: self.layout.star_panel.readout)
     map_text = property(lambda self: self.layout.map_text)
     map_html = property(lambda self: self.layout.map_html)
-    export_text = property(lambda self: self.layout.export_text)
+    export_text = property(lambda self: self.layout.readings_panel.export_text)
     attitude_folders = property(lambda self: self.layout.attitude_folders)
     step = property(lambda self: self.state.step)
     plan = property(lambda self: self.state.plan)

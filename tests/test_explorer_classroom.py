@@ -155,10 +155,10 @@ def test_each_file_opens_as_the_command_reads_it(session, capsys, path):
     assert session.wait_idle()
     if want is None:  # refused: the command's own line, and the tab keeps its scenario
         assert not opened
-        assert error and error in session.layout.open_text.content
+        assert error and error in session.layout.readings_panel.open_text.content
         assert session.params() == before
         return
-    assert opened, session.layout.open_text.content
+    assert opened, session.layout.readings_panel.open_text.content
     view = session.view
     assert view.flown is not None and view.truth is None
     t = want["torquing_deg"]
@@ -210,7 +210,7 @@ def test_a_bad_file_gets_one_line_and_the_tab_keeps_its_scenario(session, data):
 
     before, preset = session.params(), session.preset.value
     assert not session.open_readings("evil\x1b[31m.json", data)
-    shown = session.layout.open_text.content
+    shown = session.layout.readings_panel.open_text.content
     assert shown.startswith("**Not opened:** `imu-solve: error: ")
     assert "\x1b" not in shown and "\n" not in shown and len(shown) < 400
     assert session.params() == before and session.preset.value == preset

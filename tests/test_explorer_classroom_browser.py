@@ -71,7 +71,7 @@ def test_link_header_popup_and_clicker_keys(app, browser):
     mode2 = ROOT / "assets" / "examples" / "docked_mode2.json"
     session.walk(None)  # the whole panel again
     page.get_by_text("Open readings", exact=True).first.click()  # the folder
-    button = page.locator(f"[id='{session.layout.open_button._impl.uuid}']")
+    button = page.locator(f"[id='{session.layout.readings_panel.open_button._impl.uuid}']")
 
     def upload(name: str, data: bytes) -> None:
         with page.expect_file_chooser() as chooser:

@@ -281,7 +281,7 @@ def test_the_plans_dispersion_is_what_imu_solve_prints_for_it(session, scenario,
     assert session.handles["button:dispersion"].visible
     session.request("dispersion")
     assert session.wait_idle(60)
-    text = session.layout.study_text.content
+    text = session.layout.plan_panel.study_text.content
     table = study_table(text)
     assert table[""] == ["mode 1", "least squares", "conventional"]  # what fits 3 attitudes
     # The study the page names, run through the CLI from its own JSON: the same numbers.
@@ -325,12 +325,12 @@ def test_a_control_moved_during_the_study_stops_it_and_leaves_no_thread(session,
     assert session.wait_idle()
     session.request("dispersion")
     deadline = time.monotonic() + 30
-    while "simulated alignments ..." not in session.layout.study_text.content:
-        assert time.monotonic() < deadline, session.layout.study_text.content
+    while "simulated alignments ..." not in session.layout.plan_panel.study_text.content:
+        assert time.monotonic() < deadline, session.layout.plan_panel.study_text.content
         time.sleep(0.01)
     set_values(session, mis_x=0.3)  # a student moves a slider: the study gives way
     assert session.wait_idle(30)
-    assert session.layout.study_text.content == plan_study.STOPPED
+    assert session.layout.plan_panel.study_text.content == plan_study.STOPPED
     deadline = time.monotonic() + 10
     while any(t.name.startswith("dispersion") for t in threading.enumerate()):
         assert time.monotonic() < deadline, "the study's threads outlived it"

@@ -65,7 +65,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
 
     # A misidentified star, chosen on the page: the check fails, on the page.
     choose(page, "Misidentified star", "star 1")
-    assert wait_until(lambda: "**FAIL**" in session.layout.star_readout.content)
+    assert wait_until(lambda: "**FAIL**" in session.layout.star_panel.readout.content)
     assert wait_until(lambda: "FAIL" in body.inner_text())
     text = body.inner_text()
     assert f"tolerance {STAR_ANGLE_TOL / DEG:.4f} deg: FAIL" in text
