@@ -173,3 +173,37 @@ def test_the_contract_can_fail() -> None:
     assert len(private_uses_of(tree)) == 2
     assert private_uses_of(ast.parse("from . import _batch\nn = _batch.CHUNK\n")) == []
     assert "<explorer>" in imports(ast.parse("import explorer.model"), "solver")
+
+
+MAX_CLASS_LINES = 250
+"""Issue 15 item 9: no class of ``solver`` or ``explorer`` is longer than this (from its
+``class`` line to its last, as ``ast`` counts them): a longer one holds more than one role."""
+
+
+def long_classes(tree: ast.Module, where: str = "") -> list[str]:
+    """Every class in ``tree`` (nested ones too) over :data:`MAX_CLASS_LINES` lines."""
+    return [
+        f"{where}:{node.lineno}: {node.name} is {length} lines"
+        for node in ast.walk(tree)
+        if isinstance(node, ast.ClassDef)
+        and node.end_lineno is not None
+        and (length := node.end_lineno - node.lineno + 1) > MAX_CLASS_LINES
+    ]
+
+
+@pytest.mark.parametrize("package", ["solver", "explorer"])
+def test_no_class_over_250_lines(package: str) -> None:
+    found = [
+        line
+        for mod, tree in package_modules(ROOT / package).items()
+        for line in long_classes(tree, f"{package}.{mod}")
+    ]
+    assert found == [], f"split these classes (at most {MAX_CLASS_LINES} lines each): {found}"
+
+
+def test_the_class_length_check_can_fail() -> None:
+    body = "".join(f"    x{i} = {i}\n" for i in range(MAX_CLASS_LINES - 1))
+    assert long_classes(ast.parse("class Fits:\n" + body)) == []
+    assert long_classes(ast.parse("class TooLong:\n" + body + "    y = 0\n")) == [
+        f":1: TooLong is {MAX_CLASS_LINES + 1} lines"
+    ]
