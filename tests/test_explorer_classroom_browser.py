@@ -71,7 +71,7 @@ def test_link_header_popup_and_clicker_keys(app, browser):
     mode2 = ROOT / "assets" / "examples" / "docked_mode2.json"
     session.walk(None)  # the whole panel again
     page.get_by_text("Open readings", exact=True).first.click()  # the folder
-    button = page.locator(f"[id='{session.layout.open_button._impl.uuid}']")
+    button = page.locator(f"[id='{session.layout.readings_panel.open_button._impl.uuid}']")
 
     def upload(name: str, data: bytes) -> None:
         with page.expect_file_chooser() as chooser:
@@ -129,7 +129,8 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
     from helpers.browser import RENDER_SECONDS, resize
     from test_explorer_labels_browser import check_boxes, frame, open_folder, page_boxes
 
-    from explorer.scene import TRIAD_LENGTH, Obj
+    from explorer.stack_labels import TRIAD_LENGTH
+    from explorer.stack_objects import Obj
 
     page = browser.new_page(viewport={"width": 1920, "height": 1080})
     page.goto(f"http://127.0.0.1:{app.port}/preset/apollo16")
