@@ -55,31 +55,36 @@ def exaggerated(m: FloatArray, reference: FloatArray, factor: float) -> tuple[Fl
     return _rotation_from_vector(used * x, used * y, used * z) @ reference, used
 
 
-def exaggerated_axis(a: FloatArray, b: FloatArray, factor: float) -> FloatArray:
-    """Unit vector ``b`` turned away from ``a`` ``factor`` times as far (capped)."""
+Vec = tuple[float, float, float]
+
+
+def _turn(
+    a: FloatArray, b: FloatArray, factor: float
+) -> tuple[Vec, Vec, tuple[float, float, float, float], float, float]:
+    """For unit ``a`` and ``b``: ``a``, ``b``, ``a x b``, the angle from ``a`` to ``b`` and the
+    angle drawn, ``factor`` times it capped (in plain floats: numpy's per-call cost on
+    3-vectors is most of the work)."""
     ax, ay, az = a.tolist()
     bx, by, bz = b.tolist()
     na, nb = math.sqrt(ax * ax + ay * ay + az * az), math.sqrt(bx * bx + by * by + bz * bz)
     ax, ay, az, bx, by, bz = ax / na, ay / na, az / na, bx / nb, by / nb, bz / nb
     cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
     s = math.sqrt(cx * cx + cy * cy + cz * cz)
-    if s < 1e-15:
-        return np.array([bx, by, bz])
     angle = math.atan2(s, ax * bx + ay * by + az * bz)
     used = min(factor * angle, max(angle, EXAGGERATION_CAP_DEG * math.pi / 180.0))
+    return (ax, ay, az), (bx, by, bz), (cx, cy, cz, s), angle, used
+
+
+def exaggerated_axis(a: FloatArray, b: FloatArray, factor: float) -> FloatArray:
+    """Unit vector ``b`` turned away from ``a`` ``factor`` times as far (capped)."""
+    ua, ub, (cx, cy, cz, s), _angle, used = _turn(a, b, factor)
+    if s < 1e-15:
+        return np.array(ub)
     k = used / s
-    return _rotation_from_vector(cx * k, cy * k, cz * k) @ np.array([ax, ay, az])
+    return _rotation_from_vector(cx * k, cy * k, cz * k) @ np.array(ua)
 
 
 def axis_factor(a: FloatArray, b: FloatArray, factor: float) -> float:
     """The factor :func:`exaggerated_axis` really turns ``b`` away from ``a`` by (capped)."""
-    # In plain floats, as exaggerated_axis: numpy's per-call cost on 3-vectors is most of it.
-    ax, ay, az = a.tolist()
-    bx, by, bz = b.tolist()
-    na, nb = math.sqrt(ax * ax + ay * ay + az * az), math.sqrt(bx * bx + by * by + bz * bz)
-    ax, ay, az, bx, by, bz = ax / na, ay / na, az / na, bx / nb, by / nb, bz / nb
-    cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-    angle = math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), ax * bx + ay * by + az * bz)
-    if angle < 1e-15:
-        return factor
-    return min(factor * angle, max(angle, EXAGGERATION_CAP_DEG * math.pi / 180.0)) / angle
+    *_, angle, used = _turn(a, b, factor)
+    return factor if angle < 1e-15 else used / angle
