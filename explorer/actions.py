@@ -107,6 +107,8 @@ class Actions:
         time.sleep(0)
         with self.atomic():  # then the labels find room on screen, in one wake-up too
             self.tab.stack.labels.place(self.tab.camera.label_view())
+            if self.tab.sky.root.visible:  # the names the page's camera puts under labels
+                self.tab.sky.thin_names(self.tab.camera.page_view())
         if action is Action.PLAY and view.eigen is not None:
             self.tab.motion.play(view)
             self.tab.draw.docked(view, p)  # back to the shown attitude, torque state and all

@@ -12,8 +12,6 @@ from collections.abc import Callable
 import numpy as np
 import viser
 
-from solver import DEG
-
 from . import framing, gimbal_rings, labels, page_script, readout, sky
 from .gimbal_scene import GimbalScene
 from .label_layer import camera_view, default_view
@@ -21,8 +19,7 @@ from .scene import StackScene
 from .sky_scene import SkyScene
 from .state import TabState
 
-DEFAULT_VIEWPORT = (1280.0, 800.0, 50 * DEG)
-"""Width, height (CSS px) and vertical field of view until the page reports its own."""
+DEFAULT_VIEWPORT = framing.DEFAULT_VIEWPORT
 
 
 class TabCamera:
@@ -119,7 +116,9 @@ class TabCamera:
 
     def label_view(self) -> labels.View:
         """The camera the labels are laid out for: the page's, or the framed default."""
+        return self.page_view() or default_view(DEFAULT_VIEWPORT, self.stack.labels.widest())
+
+    def page_view(self) -> labels.View | None:
+        """The camera the page reported, in CSS px (None before it has)."""
         cam = None if self.client is None else self.client.camera
-        return camera_view(cam, self.css_size) or default_view(
-            DEFAULT_VIEWPORT, self.stack.labels.widest()
-        )
+        return camera_view(cam, self.css_size)

@@ -70,6 +70,11 @@ class _Span:
         return ((self.lo + self.hi) * depth + radius * (k_lo - k_hi)) / 2
 
 
+DEFAULT_VIEWPORT = (1280.0, 800.0, math.radians(75.0))
+"""Width, height (CSS px) and vertical field of view until the page reports its own (75 deg:
+viser's page camera, measured in Chromium)."""
+
+
 def camera_pose(
     frame: Frame,
     width_px: float,

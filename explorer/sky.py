@@ -17,7 +17,8 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from .framing import VIEW_DIRECTION, Frame
+from . import labels
+from .framing import DEFAULT_VIEWPORT, VIEW_DIRECTION, Frame, camera_pose
 from .model import Star, StarView
 
 FloatArray = npt.NDArray[np.float64]
@@ -37,9 +38,11 @@ def star_points(catalog: list[Star]) -> FloatArray:
     return SKY_RADIUS * unit(np.stack([s.vector for s in catalog]))
 
 
-CLEARANCE = 1.0
-"""A catalogue star's name is left out when the framed view puts it this close (m, across
-the screen) to a highlighted star, whose own label would print over it."""
+CLEARANCE = 30.0
+"""A catalogue star's name is left out when the view puts it this close (px) to a
+highlighted star, whose marker would cover it."""
+NAME_OUT = 1.02
+"""A catalogue star's name sits this much further out than its point (times the radius)."""
 
 
 def screen_axes(direction: FloatArray = VIEW_DIRECTION) -> tuple[FloatArray, FloatArray]:
@@ -49,14 +52,72 @@ def screen_axes(direction: FloatArray = VIEW_DIRECTION) -> tuple[FloatArray, Flo
     return right, np.cross(right, direction)
 
 
-def crowded(points: FloatArray, highlighted: FloatArray) -> npt.NDArray[np.bool_]:
-    """(n,) which of the sky's ``points`` the framed view puts within :data:`CLEARANCE` of
-    one of the ``highlighted`` points (not counting themselves)."""
-    right, up = screen_axes()
-    screen = np.stack([right, up])
-    p, h = points @ screen.T, highlighted @ screen.T
+NAME_PX = 9.0
+"""A catalogue star's name: viser's 12 px label at ``font_screen_scale`` 0.75."""
+HIGHLIGHT_PX = 14.4
+"""A highlighted star's label ("star 1: 01 Alpheratz"): 12 px at scale 1.2."""
+HIGHLIGHT_UP = 0.45
+"""How far above its star (world +Z, m) a highlighted star's label sits."""
+CHAR_EM = 0.6
+"""A generous mean advance of one character of viser's sans-serif, em."""
+MARGIN_PX = 4.0
+"""Room kept between a name and a highlighted star's label, px."""
+
+
+def sky_view(viewport: tuple[float, float, float] = DEFAULT_VIEWPORT) -> labels.View:
+    """The camera that frames the sky (:data:`SKY_FRAME`) in ``viewport``, as the tab's
+    camera does before the student turns it."""
+    w, h, fov = viewport
+    position, look_at = camera_pose(SKY_FRAME, w, h, fov)
+    return labels.View(position, look_at, np.array([0.0, 0.0, 1.0]), fov, w, h)
+
+
+LABEL_PX = 12.0
+"""A label at viser's own size (``font_screen_scale`` 1)."""
+
+Tag = tuple[FloatArray, str, float, bool]
+"""A label to keep the names from: world position, text, letter size (px), and whether it
+hangs below its point (a top-left anchor) rather than standing on it (bottom-left)."""
+
+
+def _box(
+    at: FloatArray, text: str, px: float, below: bool = False
+) -> tuple[float, float, float, float]:
+    """The screen box (x0, y0, x1, y1), px, of a label anchored at its left end at ``at``."""
+    top = float(at[1]) if below else float(at[1]) - 1.3 * px
+    return (
+        float(at[0]) - MARGIN_PX,
+        top - MARGIN_PX,
+        float(at[0]) + len(text) * CHAR_EM * px + MARGIN_PX,
+        top + 1.3 * px + MARGIN_PX,
+    )
+
+
+def crowded(
+    view: labels.View,
+    points: FloatArray,
+    names: list[str],
+    highlighted: FloatArray,
+    tags: list[Tag],
+) -> npt.NDArray[np.bool_]:
+    """(n,) which of the sky's ``points`` (named ``names``) ``view`` puts within
+    :data:`CLEARANCE` px of a ``highlighted`` point, or whose name's box meets the box of one
+    of the ``tags`` (the highlighted stars' and the sightings' labels), which would print
+    over it (a highlighted point itself is not counted)."""
+    p, _ = view.project(points * NAME_OUT)
+    h, _ = view.project(highlighted)
+    at, _ = view.project(np.stack([np.asarray(t[0], dtype=np.float64) for t in tags]))
     d = np.linalg.norm(p[:, None, :] - h[None, :, :], axis=-1)
-    return np.asarray(((d < CLEARANCE) & (d > 1e-9)).any(axis=1))
+    itself = np.linalg.norm(points[:, None, :] - highlighted[None, :, :], axis=-1).min(axis=1)
+    itself_mask = itself < 1e-6
+    near = (d < CLEARANCE).any(axis=1) & ~itself_mask
+    boxes = [_box(a, text, px, below) for a, (_, text, px, below) in zip(at, tags, strict=True)]
+    for i, (at, name) in enumerate(zip(p, names, strict=True)):
+        if near[i] or itself_mask[i]:
+            continue
+        a = _box(at, name, NAME_PX)
+        near[i] = any(a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3] for b in boxes)
+    return np.asarray(near)
 
 
 def sighting_directions(view: StarView, platform: FloatArray | None = None) -> FloatArray:

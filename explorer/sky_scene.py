@@ -20,16 +20,21 @@ import numpy as np
 import numpy.typing as npt
 import viser
 
+from . import labels
 from .colours import CATALOG_LINE, DESIRED, SIGHTED_LINE
 from .exaggeration import exaggerated, exaggerated_axis
 from .model import Star, StarView
 from .scene import Poser, solid_triad, wxyz_along, wxyz_of
 from .sky import (
+    HIGHLIGHT_PX,
+    HIGHLIGHT_UP,
+    LABEL_PX,
     SKY_RADIUS,
     catalogue_directions,
     crowded,
     screen_axes,
     sighting_directions,
+    sky_view,
     star_points,
 )
 
@@ -40,6 +45,9 @@ SKY_CIRCLE = (190, 195, 215)  # pale: equator and meridians
 ENTERED_STAR = (250, 190, 0)  # gold: a star the crew entered
 REALLY_SIGHTED = (220, 20, 40)  # red: the star sighted instead of an entered one
 SIGHTED_LENGTH = 0.88 * SKY_RADIUS
+Z = np.array([0.0, 0.0, 1.0])
+SIGHTED_LABEL_AT = 0.55 * SKY_RADIUS
+"""Where along its sighting line "star 1 as sighted" hangs, m from the platform."""
 """The sightings (thicker) stop short of the sphere, so that where one lies on its catalogue
 line (after *Torque*) the thin blue line still shows beyond its head, up to the star."""
 
@@ -61,6 +69,16 @@ def _circle(normal: FloatArray, n: int = 96) -> FloatArray:
     t = np.linspace(0.0, 2 * np.pi, n + 1)
     p = SKY_RADIUS * (np.outer(np.cos(t), a) + np.outer(np.sin(t), b))
     return np.stack([p[:-1], p[1:]], axis=1)
+
+
+def entered_text(i: int, star: Star) -> str:
+    """The label of entered star ``i`` (0 or 1)."""
+    return f"star {i + 1}: {star.code} {star.name}"
+
+
+def really_text(i: int, star: Star) -> str:
+    """The label of the star really sighted for entered star ``i``."""
+    return f"star {i + 1} really sighted: {star.code} {star.name}"
 
 
 def caption(factor: float, used: float) -> str:
@@ -156,7 +174,7 @@ class SkyScene:
                 scene.add_label(
                     f"/stars/sighted/{i}/label",
                     f"star {i} as sighted",
-                    position=(0.55 * SKY_RADIUS, 0.0, -0.3),
+                    position=(SIGHTED_LABEL_AT, 0.0, -0.3),
                     anchor="top-left",
                 )
             )
@@ -184,6 +202,9 @@ class SkyScene:
         }
         self._view: StarView | None = None
         self._exaggeration = 1.0
+        self._camera: labels.View | None = None
+        self._highlight: tuple[set[str], FloatArray, list[str]] | None = None
+        self._sighted: FloatArray | None = None
 
     def show(self, view: StarView, exaggeration: float, platform: FloatArray | None = None) -> None:
         """Pose the sky for ``view``; ``platform`` is the present platform as it now is (the
@@ -194,25 +215,24 @@ class SkyScene:
             zip(view.stars, catalogue_directions(view), strict=True)
         ):
             self.entered[i].position = tuple(SKY_RADIUS * direction)
-            self.entered_labels[i].text = f"star {i + 1}: {star.code} {star.name}"
+            self.entered_labels[i].text = entered_text(i, star)
             self.catalog_lines[i].wxyz = wxyz_along(direction)
         wrong = view.misidentified
-        # The highlighted stars carry their own labels: their plain names would print twice.
-        named = {s.code for s in (*view.stars, *view.really_sighted)}
-        highlighted = SKY_RADIUS * np.stack(
-            [s.vector / np.linalg.norm(s.vector) for s in (*view.stars, *view.really_sighted)]
+        stars = [*view.stars, *([view.really_sighted[wrong]] if wrong is not None else [])]
+        texts = [entered_text(i, s) for i, s in enumerate(view.stars)]
+        if wrong is not None:
+            texts.append(really_text(wrong, view.really_sighted[wrong]))
+        self._highlight = (
+            {s.code for s in (*view.stars, *view.really_sighted)},
+            SKY_RADIUS * np.stack([s.vector / np.linalg.norm(s.vector) for s in stars]),
+            texts,
         )
-        near = crowded(self.points, highlighted)
-        for star, label, hidden in zip(self.catalog, self.star_labels, near, strict=True):
-            shown = star.code not in named and not hidden
-            if label.visible != shown:
-                label.visible = shown
         self.really.visible = wrong is not None
         self.really_label.visible = wrong is not None
         if wrong is not None:
             actual = view.really_sighted[wrong]
             self.really.position = tuple(SKY_RADIUS * actual.vector / np.linalg.norm(actual.vector))
-            self.really_label.text = f"star {wrong + 1} really sighted: {actual.code} {actual.name}"
+            self.really_label.text = really_text(wrong, actual)
         for i in range(2):
             self.sighted_labels[i].text = (
                 f"star {i + 1} as sighted (really {view.really_sighted[i].name})"
@@ -220,6 +240,32 @@ class SkyScene:
                 else f"star {i + 1} as sighted"
             )
         self.pose_present(view.refsmmat_present if platform is None else platform)
+        self.thin_names(self._camera)
+
+    def thin_names(self, camera: labels.View | None) -> None:
+        """Show each catalogue star's name unless ``camera`` (the page's; None: the framed
+        default) puts it under a highlighted star or its label, which would print over it.
+        The highlighted stars carry their own labels: their plain names would print twice."""
+        self._camera = camera
+        if self._highlight is None:
+            return
+        named, highlighted, texts = self._highlight
+        tags = [
+            (p + HIGHLIGHT_UP * Z, t, HIGHLIGHT_PX, False)
+            for p, t in zip(highlighted, texts, strict=True)
+        ]
+        if self._sighted is not None:  # "star 1 as sighted" hangs below its line's middle
+            tags += [
+                (SIGHTED_LABEL_AT * d - 0.3 * Z, label.text, LABEL_PX, True)
+                for d, label in zip(self._sighted, self.sighted_labels, strict=True)
+            ]
+        near = crowded(
+            camera or sky_view(), self.points, [s.name for s in self.catalog], highlighted, tags
+        )
+        for star, label, hidden in zip(self.catalog, self.star_labels, near, strict=True):
+            shown = star.code not in named and not hidden
+            if label.visible != shown:
+                label.visible = shown
 
     def pose_present(self, refsmmat: FloatArray) -> None:
         """Turn the present platform to ``refsmmat`` and the sightings with it (exaggerated
@@ -236,5 +282,8 @@ class SkyScene:
         # Each sighting's error is shown against the star really sighted (a misidentified
         # sighting runs to that star, not to the entered star's catalogue line).
         really = np.stack([s.vector for s in view.really_sighted])
+        drawn_dirs = []
         for i, seen in enumerate(sighting_directions(view, refsmmat)):
-            self.poser[f"sighted{i}"].wxyz(wxyz_along(exaggerated_axis(really[i], seen, k)))
+            drawn_dirs.append(exaggerated_axis(really[i], seen, k))
+            self.poser[f"sighted{i}"].wxyz(wxyz_along(drawn_dirs[-1]))
+        self._sighted = np.stack(drawn_dirs)

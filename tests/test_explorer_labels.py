@@ -26,7 +26,7 @@ from explorer.presets import PRESET_NAMES
 from explorer.walkthrough import tour
 
 SIZES = ((1280, 800), (1024, 700), (800, 600))
-FOV = 50 * math.pi / 180
+FOV = 75 * math.pi / 180  # viser's page camera (measured in Chromium: 75.0 deg)
 FONT = Path("/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf")
 PANEL_CSS_PX = 400.0  # viser's panel: 385 px wide, 15 px from the right edge (measured)
 

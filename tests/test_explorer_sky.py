@@ -58,6 +58,13 @@ def test_every_catalogue_star_is_on_the_sphere_and_named(server):
     shown = [label.visible for label in scene.star_labels]
     assert sum(shown) >= 30  # all but the highlighted pair and the few under their labels
     assert not shown[Params().star1] and not shown[Params().star2]
+    # Seen in the page (docs/two-stars.png): "star 1: 01 Alpheratz" printed over Procyon and
+    # Aldebaran, "star 2: 41 Dabih" ran into Nunki, "star 2 as sighted" into Acrux; their
+    # names give way to the labels.
+    for name in ("Procyon", "Aldebaran", "Nunki", "Acrux"):
+        assert not shown[names.index(name)], name
+    for name in ("Polaris", "Rigel", "Regulus", "Canopus"):  # far from all: still named
+        assert shown[names.index(name)], name
 
 
 def test_highlighted_pair_is_the_chosen_pair_and_lines_run_to_them(server):
