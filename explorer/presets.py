@@ -230,8 +230,8 @@ PRESET_NAMES = tuple(p.name for p in PRESETS)
 DEFAULT = Preset(
     "Default",
     "default",
-    "a realistic docking, the LM navigation base 0.30 deg from nominal. Pick a preset to "
-    "see one point at a time.",
+    "a realistic docking, the LM navigation base 0.30 deg from nominal. Each other preset "
+    "shows one lesson: where a method does well, and where it breaks.",
     {},
 )
 """The opening scenario (every control at its default), a preset like the others."""

@@ -81,7 +81,7 @@ class StackLabels:
             Obj.LM_DESIRED: "desired",
             Obj.EIGEN_RESULT: "eigen result",
             Obj.CONVENTIONAL_RESULT: "conventional result",
-            Obj.FRAME: "eigen frame: N = M (eqs 8-11)",
+            Obj.FRAME: "eigen frame (N in CSM axes, M in LM axes; eqs 8-11)",
         }
         for arrow in AXIS_ARROWS:
             who = "LM" if arrow.lm else "CSM"
