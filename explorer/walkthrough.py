@@ -69,8 +69,9 @@ TITLES = {
 _RESULTS = _LM | {Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT}
 
 
-def steps(method: Method, lsq_attitudes: int = 3) -> tuple[Step, ...]:
-    """The tour of the chosen method (least squares: over ``lsq_attitudes`` attitudes)."""
+def steps(method: Method, lsq_attitudes: int = 3, x_axis_attitude: int = 1) -> tuple[Step, ...]:
+    """The tour of the chosen method (least squares: over ``lsq_attitudes`` attitudes; mode
+    2: the docked X axis read at ``x_axis_attitude``)."""
     if method is Method.LSQ:
         k = lsq_attitudes
         return (
@@ -89,16 +90,17 @@ def steps(method: Method, lsq_attitudes: int = 3) -> tuple[Step, ...]:
             Step(Kind.ANGLES, 1, _LM | {Obj.CONVENTIONAL_RESULT}),
             Step(Kind.TORQUE, 1, _RESULTS),
         )
-    return _eigen_steps(1 if method is Method.MODE1 else 2)
+    return _eigen_steps(1 if method is Method.MODE1 else 2, x_axis_attitude)
 
 
 def tour(p: Params) -> tuple[Step, ...]:
     """The walk-through of scenario ``p``'s chosen method."""
-    return steps(p.method, p.lsq_attitudes)
+    return steps(p.method, p.lsq_attitudes, p.x_axis_attitude)
 
 
-def _eigen_steps(mode: int) -> tuple[Step, ...]:
-    """The tour of mode 1 (three attitudes) or mode 2 (two attitudes and the X axis)."""
+def _eigen_steps(mode: int, x_axis_attitude: int = 1) -> tuple[Step, ...]:
+    """The tour of mode 1 (three attitudes) or mode 2 (two attitudes and the X axis, drawn
+    at the attitude it is read at: there the stack lies along it)."""
     out = [
         Step(Kind.READ, 1, _PLATFORMS, 1),
         Step(Kind.MANEUVER, 2, _PLATFORMS, 2),
@@ -110,7 +112,7 @@ def _eigen_steps(mode: int) -> tuple[Step, ...]:
             Step(Kind.AXIS, 3, _PLATFORMS | EIGEN_AXES, 2),
         ]
     else:
-        out.append(Step(Kind.XAXIS, 2, _PLATFORMS | EIGEN_AXES, 2))
+        out.append(Step(Kind.XAXIS, x_axis_attitude, _PLATFORMS | EIGEN_AXES, 2))
     last = 3 if mode == 1 else 2
     out += [
         Step(Kind.FRAMES, last, EIGEN_AXES | {Obj.FRAME}),

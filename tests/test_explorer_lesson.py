@@ -9,7 +9,7 @@ import re
 import numpy as np
 import pytest
 from helpers.explorer_controls import set_values
-from helpers.explorer_oracle import expected, expected_lsq, parse_readout
+from helpers.explorer_oracle import expected, expected_lsq, parse_readout, quat_matrix
 
 import solver
 from explorer import animations
@@ -184,3 +184,20 @@ def test_mode_2_says_what_it_assumes_of_the_docking(session, monkeypatch):
     assert "whatever the docking" not in head and "all that mode 2 assumes" in head
     set_values(session, method=Method.MODE1)
     assert "whatever the docking" in session.readout.content
+
+
+@pytest.mark.parametrize("xa", [1, 2])
+def test_mode_2s_x_axis_step_draws_the_stack_along_that_axis(session, monkeypatch, xa):
+    # The step reads the docked X axis at attitude xa: the stack is drawn there, its X axis
+    # (the CSM body's -X is the LM's +X, eq 20) along the drawn RV2 (it was drawn at 2).
+    monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
+    set_values(session, method=Method.MODE2, x_axis_attitude=xa, noise="none")
+    p = session.params()
+    for _ in range(4):  # read, maneuver, axis 1, the X axis
+        session.walk(+1)
+        assert session.wait_idle()
+    assert "docked X axis" in session.walk_text.content
+    r = expected(p).readings
+    body_x = r.csm_attitudes[xa - 1][0]  # row 1 of B: the CSM's X axis in inertial axes
+    drawn_x = quat_matrix(np.asarray(session.stack.csm.wxyz)) @ [1.0, 0.0, 0.0]
+    np.testing.assert_allclose(drawn_x, body_x, atol=1e-9)
