@@ -19,8 +19,6 @@ from .scene import StackScene
 from .sky_scene import SkyScene
 from .state import TabState
 
-DEFAULT_VIEWPORT = framing.DEFAULT_VIEWPORT
-
 
 class TabCamera:
     """The camera of one tab's client (None: the server's scene in tests, never framed)."""
@@ -102,7 +100,7 @@ class TabCamera:
         else:
             frame = framing.DOCKED
             widest = self.stack.labels.widest()
-        width, height, fov = DEFAULT_VIEWPORT
+        width, height, fov = framing.DEFAULT_VIEWPORT
         if cam.update_timestamp != 0.0 and cam.image_width > 0:
             width, height, fov = float(cam.image_width), float(cam.image_height), cam.fov
         if self.css_size is not None:
@@ -116,7 +114,9 @@ class TabCamera:
 
     def label_view(self) -> labels.View:
         """The camera the labels are laid out for: the page's, or the framed default."""
-        return self.page_view() or default_view(DEFAULT_VIEWPORT, self.stack.labels.widest())
+        return self.page_view() or default_view(
+            framing.DEFAULT_VIEWPORT, self.stack.labels.widest()
+        )
 
     def page_view(self) -> labels.View | None:
         """The camera the page reported, in CSS px (None before it has)."""

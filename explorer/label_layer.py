@@ -149,6 +149,4 @@ def camera_view(
 
 def default_view(viewport: tuple[float, float, float], widest: tuple[float, float]) -> labels.View:
     """The framed docked camera for a ``(width, height, fov)`` viewport (no page yet)."""
-    width, height, fov = viewport
-    position, look_at = framing.camera_pose(framing.DOCKED, width, height, fov, widest)
-    return labels.View(position, look_at, np.array([0.0, 0.0, 1.0]), fov, width, height)
+    return labels.framed_view(framing.DOCKED, viewport, widest)

@@ -26,7 +26,7 @@ from functools import cache, cached_property
 import numpy as np
 import numpy.typing as npt
 
-from .framing import panel_px
+from .framing import DEFAULT_VIEWPORT, Frame, camera_pose, panel_px
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -135,6 +135,19 @@ class View:
         f, r, u, t = self._basis
         nx, ny = 2 * x / self.width - 1, 1 - 2 * y / self.height
         return self.position + depth * (f + r * nx * t * self.width / self.height + u * ny * t)
+
+
+def framed_view(
+    frame: Frame,
+    viewport: tuple[float, float, float] = DEFAULT_VIEWPORT,
+    widest: tuple[float, float] = (0.0, 0.0),
+) -> View:
+    """The camera that frames ``frame`` in a ``(width, height, fov)`` viewport beside the
+    panel, room kept for labels ``widest`` px, as the tab frames it before the student
+    turns it (:func:`explorer.framing.camera_pose`)."""
+    width, height, fov = viewport
+    position, look_at = camera_pose(frame, width, height, fov, widest)
+    return View(position, look_at, np.array([0.0, 0.0, 1.0]), fov, width, height)
 
 
 @dataclass(frozen=True)

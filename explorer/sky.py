@@ -18,7 +18,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import labels
-from .framing import DEFAULT_VIEWPORT, VIEW_DIRECTION, Frame, camera_pose
+from .framing import DEFAULT_VIEWPORT, VIEW_DIRECTION, Frame
 from .model import Star, StarView
 
 FloatArray = npt.NDArray[np.float64]
@@ -52,12 +52,12 @@ def screen_axes(direction: FloatArray = VIEW_DIRECTION) -> tuple[FloatArray, Flo
     return right, np.cross(right, direction)
 
 
+LABEL_PX = 12.0
+"""A label at viser's own size (``font_screen_scale`` 1)."""
 NAME_PX = 9.0
-"""A catalogue star's name: viser's 12 px label at ``font_screen_scale`` 0.75."""
+"""A catalogue star's name (``font_screen_scale`` 0.75)."""
 HIGHLIGHT_PX = 14.4
-"""A highlighted star's label ("star 1: 01 Alpheratz"): 12 px at scale 1.2."""
-HIGHLIGHT_UP = 0.45
-"""How far above its star (world +Z, m) a highlighted star's label sits."""
+"""A highlighted star's label, "star 1: 01 Alpheratz" (``font_screen_scale`` 1.2)."""
 CHAR_EM = 0.6
 """A generous mean advance of one character of viser's sans-serif, em."""
 MARGIN_PX = 4.0
@@ -67,13 +67,8 @@ MARGIN_PX = 4.0
 def sky_view(viewport: tuple[float, float, float] = DEFAULT_VIEWPORT) -> labels.View:
     """The camera that frames the sky (:data:`SKY_FRAME`) in ``viewport``, as the tab's
     camera does before the student turns it."""
-    w, h, fov = viewport
-    position, look_at = camera_pose(SKY_FRAME, w, h, fov)
-    return labels.View(position, look_at, np.array([0.0, 0.0, 1.0]), fov, w, h)
+    return labels.framed_view(SKY_FRAME, viewport)
 
-
-LABEL_PX = 12.0
-"""A label at viser's own size (``font_screen_scale`` 1)."""
 
 Tag = tuple[FloatArray, str, float, bool]
 """A label to keep the names from: world position, text, letter size (px), and whether it
@@ -112,10 +107,10 @@ def crowded(
     itself_mask = itself < 1e-6
     near = (d < CLEARANCE).any(axis=1) & ~itself_mask
     boxes = [_box(a, text, px, below) for a, (_, text, px, below) in zip(at, tags, strict=True)]
-    for i, (at, name) in enumerate(zip(p, names, strict=True)):
+    for i, (here, name) in enumerate(zip(p, names, strict=True)):
         if near[i] or itself_mask[i]:
             continue
-        a = _box(at, name, NAME_PX)
+        a = _box(here, name, NAME_PX)
         near[i] = any(a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3] for b in boxes)
     return np.asarray(near)
 

@@ -27,9 +27,10 @@ from .model import Star, StarView
 from .scene import Poser, solid_triad, wxyz_along, wxyz_of
 from .sky import (
     HIGHLIGHT_PX,
-    HIGHLIGHT_UP,
     LABEL_PX,
+    NAME_PX,
     SKY_RADIUS,
+    Tag,
     catalogue_directions,
     crowded,
     screen_axes,
@@ -45,11 +46,9 @@ SKY_CIRCLE = (190, 195, 215)  # pale: equator and meridians
 ENTERED_STAR = (250, 190, 0)  # gold: a star the crew entered
 REALLY_SIGHTED = (220, 20, 40)  # red: the star sighted instead of an entered one
 SIGHTED_LENGTH = 0.88 * SKY_RADIUS
-Z = np.array([0.0, 0.0, 1.0])
-SIGHTED_LABEL_AT = 0.55 * SKY_RADIUS
-"""Where along its sighting line "star 1 as sighted" hangs, m from the platform."""
 """The sightings (thicker) stop short of the sphere, so that where one lies on its catalogue
 line (after *Torque*) the thin blue line still shows beyond its head, up to the star."""
+Z = np.array([0.0, 0.0, 1.0])
 
 
 class Sky(Enum):
@@ -69,16 +68,6 @@ def _circle(normal: FloatArray, n: int = 96) -> FloatArray:
     t = np.linspace(0.0, 2 * np.pi, n + 1)
     p = SKY_RADIUS * (np.outer(np.cos(t), a) + np.outer(np.sin(t), b))
     return np.stack([p[:-1], p[1:]], axis=1)
-
-
-def entered_text(i: int, star: Star) -> str:
-    """The label of entered star ``i`` (0 or 1)."""
-    return f"star {i + 1}: {star.code} {star.name}"
-
-
-def really_text(i: int, star: Star) -> str:
-    """The label of the star really sighted for entered star ``i``."""
-    return f"star {i + 1} really sighted: {star.code} {star.name}"
 
 
 def caption(factor: float, used: float) -> str:
@@ -121,7 +110,7 @@ class SkyScene:
                 f"/stars/sky/name/{i + 1}",
                 star.name,
                 position=tuple(p * 1.02),
-                font_screen_scale=0.75,
+                font_screen_scale=NAME_PX / LABEL_PX,
                 anchor="bottom-left",
             )
             for i, (star, p) in enumerate(zip(catalog, self.points, strict=True))
@@ -148,7 +137,7 @@ class SkyScene:
                     "",
                     position=(0.0, 0.0, 0.45),
                     anchor="bottom-left",
-                    font_screen_scale=1.2,
+                    font_screen_scale=HIGHLIGHT_PX / LABEL_PX,
                 )
             )
             line = scene.add_frame(f"/stars/catalog/{i}", show_axes=False)
@@ -174,7 +163,7 @@ class SkyScene:
                 scene.add_label(
                     f"/stars/sighted/{i}/label",
                     f"star {i} as sighted",
-                    position=(SIGHTED_LABEL_AT, 0.0, -0.3),
+                    position=(0.55 * SKY_RADIUS, 0.0, -0.3),
                     anchor="top-left",
                 )
             )
@@ -187,7 +176,7 @@ class SkyScene:
             "",
             position=(0.0, 0.0, 0.5),
             anchor="bottom-left",
-            font_screen_scale=1.2,
+            font_screen_scale=HIGHLIGHT_PX / LABEL_PX,
         )
         self.caption = scene.add_label(
             Sky.CAPTION.value,
@@ -203,7 +192,7 @@ class SkyScene:
         self._view: StarView | None = None
         self._exaggeration = 1.0
         self._camera: labels.View | None = None
-        self._highlight: tuple[set[str], FloatArray, list[str]] | None = None
+        self._named: set[str] = set()
         self._sighted: FloatArray | None = None
 
     def show(self, view: StarView, exaggeration: float, platform: FloatArray | None = None) -> None:
@@ -215,24 +204,16 @@ class SkyScene:
             zip(view.stars, catalogue_directions(view), strict=True)
         ):
             self.entered[i].position = tuple(SKY_RADIUS * direction)
-            self.entered_labels[i].text = entered_text(i, star)
+            self.entered_labels[i].text = f"star {i + 1}: {star.code} {star.name}"
             self.catalog_lines[i].wxyz = wxyz_along(direction)
         wrong = view.misidentified
-        stars = [*view.stars, *([view.really_sighted[wrong]] if wrong is not None else [])]
-        texts = [entered_text(i, s) for i, s in enumerate(view.stars)]
-        if wrong is not None:
-            texts.append(really_text(wrong, view.really_sighted[wrong]))
-        self._highlight = (
-            {s.code for s in (*view.stars, *view.really_sighted)},
-            SKY_RADIUS * np.stack([s.vector / np.linalg.norm(s.vector) for s in stars]),
-            texts,
-        )
+        self._named = {s.code for s in (*view.stars, *view.really_sighted)}
         self.really.visible = wrong is not None
         self.really_label.visible = wrong is not None
         if wrong is not None:
             actual = view.really_sighted[wrong]
             self.really.position = tuple(SKY_RADIUS * actual.vector / np.linalg.norm(actual.vector))
-            self.really_label.text = really_text(wrong, actual)
+            self.really_label.text = f"star {wrong + 1} really sighted: {actual.code} {actual.name}"
         for i in range(2):
             self.sighted_labels[i].text = (
                 f"star {i + 1} as sighted (really {view.really_sighted[i].name})"
@@ -247,23 +228,26 @@ class SkyScene:
         default) puts it under a highlighted star or its label, which would print over it.
         The highlighted stars carry their own labels: their plain names would print twice."""
         self._camera = camera
-        if self._highlight is None:
+        if self._sighted is None:
             return
-        named, highlighted, texts = self._highlight
-        tags = [
-            (p + HIGHLIGHT_UP * Z, t, HIGHLIGHT_PX, False)
-            for p, t in zip(highlighted, texts, strict=True)
+        # The labels where the scene has them: a star's on its (unturned) marker, and a
+        # sighting's along its line, its drop taken as world -Z (the line is near level).
+        marked = list(zip(self.entered, self.entered_labels, strict=True))
+        if self.really.visible:
+            marked.append((self.really, self.really_label))
+        highlighted = np.array([m.position for m, _ in marked], dtype=np.float64)
+        tags: list[Tag] = [
+            (np.add(m.position, t.position), t.text, HIGHLIGHT_PX, False) for m, t in marked
         ]
-        if self._sighted is not None:  # "star 1 as sighted" hangs below its line's middle
-            tags += [
-                (SIGHTED_LABEL_AT * d - 0.3 * Z, label.text, LABEL_PX, True)
-                for d, label in zip(self._sighted, self.sighted_labels, strict=True)
-            ]
+        tags += [  # "star 1 as sighted" hangs below its line
+            (d * t.position[0] + t.position[2] * Z, t.text, LABEL_PX, True)
+            for d, t in zip(self._sighted, self.sighted_labels, strict=True)
+        ]
         near = crowded(
             camera or sky_view(), self.points, [s.name for s in self.catalog], highlighted, tags
         )
         for star, label, hidden in zip(self.catalog, self.star_labels, near, strict=True):
-            shown = star.code not in named and not hidden
+            shown = star.code not in self._named and not hidden
             if label.visible != shown:
                 label.visible = shown
 
