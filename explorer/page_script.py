@@ -95,7 +95,6 @@ _SCRIPT = """
     reported = size;
     m.sendMessage({type: "GuiUpdateMessage", uuid: page.cfg.viewportUuid, updates: {value: size}});
   };
-  page.report = report;
   setInterval(report, 250);
   window.addEventListener("keydown", (event) => {
     const t = event.target;
