@@ -317,8 +317,9 @@ def simulate_docked(
         ]
     )
     csm_batch = np.broadcast_shapes(b_csm.shape[:-3], r_csm.shape[:-2])
-    if math.prod(csm_batch) == 0 or math.prod(_lm_batch(b_csm, r_lm, mis, index, fl)) == 0:
-        return _no_readings(b_csm, r_csm, r_lm, r_des, mis, index, fl)
+    lm_batch = _lm_batch(b_csm, r_lm, mis, index, fl)
+    if math.prod(csm_batch) == 0 or math.prod(lm_batch) == 0:
+        return _no_readings(b_csm, r_csm, r_lm, r_des, csm_batch, lm_batch)
     return docked_readings(
         b_csm,
         refsmmat_csm=r_csm,
@@ -351,14 +352,11 @@ def _no_readings(
     r_csm: FloatArray,
     r_lm: FloatArray,
     r_des: FloatArray,
-    mis: FloatArray,
-    index: FloatArray,
-    fl: FloatArray | None,
+    csm_batch: tuple[int, ...],
+    lm_batch: tuple[int, ...],
 ) -> DockedReadings:
     """:func:`simulate_docked` of an empty batch: empty results of the right shapes."""
     k = b_csm.shape[-3]
-    csm_batch = np.broadcast_shapes(b_csm.shape[:-3], r_csm.shape[:-2])
-    lm_batch = _lm_batch(b_csm, r_lm, mis, index, fl)
     return DockedReadings(
         csm_gimbals=np.zeros((*csm_batch, k, 3)),
         lm_gimbals=np.zeros((*lm_batch, k, 3)),
