@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ._workers import ProcessPool
+from ._workers import ProcessPool, keep_freed_memory
 
 FloatArray = npt.NDArray[np.float64]
 Outputs = dict[str, npt.NDArray[Any]]
@@ -133,6 +133,10 @@ def run_chunked(
 
     if len(bounds) == 1:
         return run(bounds[0])
+    # Every chunk allocates the same temporaries again; glibc would hand the freed ones back
+    # to the kernel and each chunk would fault its pages in anew (about 10,000 minor faults
+    # a 400,000-case call).
+    keep_freed_memory()
     out: Outputs = {}
     ready = threading.Event()  # set once the first chunk has sized the outputs
 

@@ -43,7 +43,7 @@ from .frames import (
     two_vector_frame,
     x_axis,
 )
-from .gimbals import sin_cos, smnb_from_trig
+from .gimbals import count_sin_cos, sin_cos, smnb_from_trig
 from .policy import (
     DEGENERATE_SIN,
     EDGE,
@@ -157,12 +157,19 @@ def kernel(
     # two threads share); the one copy here is the transposition from batch-first.
     both = both_vehicles(csm, lm)
     flat = both.reshape(3, k * 2 * n)
-    # NaN or inf in a reading: report the case, and zero it so that no formula warns.
-    finite = np.isfinite(flat)
-    nonfinite = np.asarray(~finite.all(axis=0).reshape(k, 2, n).all(axis=0).all(axis=0))
-    if nonfinite.any():
-        flat[~finite] = 0.0
-    s_all = smnb_from_trig(*sin_cos(flat))  # eq 1: (3, 3, k * 2n)
+    # CDU readings are whole counts: their sines and cosines from the table (which tells
+    # that they are finite too); otherwise computed, the same numbers.
+    trig = count_sin_cos(flat)
+    if trig is not None:
+        nonfinite = np.zeros(n, dtype=bool)
+    else:
+        # NaN or inf in a reading: report the case, and zero it so that no formula warns.
+        finite = np.isfinite(flat)
+        nonfinite = np.asarray(~finite.all(axis=0).reshape(k, 2, n).all(axis=0).all(axis=0))
+        if nonfinite.any():
+            flat[~finite] = 0.0
+        trig = sin_cos(flat)
+    s_all = smnb_from_trig(*trig)  # eq 1: (3, 3, k * 2n)
     w = 2 * n
     out: Outputs = {}
     if mode == 1:

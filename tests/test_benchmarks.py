@@ -14,7 +14,17 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.mark.parametrize(
     ("script", "expect"),
     [
-        ("throughput.py", ["batch API", "scipy per case", "trig floor", "batch / trig floor"]),
+        (
+            "throughput.py",
+            [
+                "batch API",
+                "scipy per case",
+                "trig floor",
+                "batch / trig floor",
+                "per CPU-second",
+                "C reference",
+            ],
+        ),
         ("accuracy.py", ["worst predicted/observed ratio", "mode1:", "conventional:"]),
         (
             "study_pipeline.py",
