@@ -7,11 +7,12 @@ the L2 cache instead of streaming them through memory.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor, ThreadPoolExecutor
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -19,9 +20,27 @@ import numpy.typing as npt
 from ._workers import ProcessPool, keep_freed_memory
 
 FloatArray = npt.NDArray[np.float64]
-Outputs = dict[str, npt.NDArray[Any]]
-"""A kernel's results by name, each with the batch as its last axis."""
-Kernel = Callable[..., Outputs]
+IntArray = npt.NDArray[np.int64]
+BoolArray = npt.NDArray[np.bool_]
+
+
+@dataclasses.dataclass(frozen=True)
+class ChunkResult:
+    """Base of a kernel's typed result: frozen, one field per output, component-major, each
+    array with the batch as its last axis (vectors ``(3, m)``, matrices ``(3, 3, m)``, the
+    rest ``(m,)``); a field that is None (an output another mode has) stays None.
+    :func:`run_chunked` writes the chunks' fields into arrays of the whole batch.  The
+    kernels' own are in :mod:`solver._results`."""
+
+
+Result = TypeVar("Result", bound=ChunkResult)
+Kernel = Callable[..., Result]
+
+
+def _fields(res: ChunkResult) -> dict[str, npt.NDArray[Any]]:
+    """A result's arrays by name (None fields left out)."""
+    return {f.name: v for f in dataclasses.fields(res) if (v := getattr(res, f.name)) is not None}
+
 
 CHUNK = 8192
 """Cases per chunk: long enough numpy passes for two threads to share, short enough for the cache."""
@@ -106,30 +125,29 @@ def chunks(n: int, size: int | None = None) -> list[tuple[int, int]]:
 
 
 def run_chunked(
-    kernel: Kernel,
+    kernel: Kernel[Result],
     inputs: Sequence[FloatArray | None],
     n: int,
     *,
     sanitize: bool = False,
-    keep: frozenset[str] | None = None,
     transpose: bool = True,
     chunk: int | None = None,
     **options: object,
-) -> Outputs:
+) -> Result:
     """``kernel(*inputs, **options)`` over a batch of ``n`` cases in chunks.
 
     ``inputs`` are batch-first ``(n, ...)`` (or ``(1, ...)`` to broadcast); the
     kernel sees each chunk component-major ``(..., m)``.  Every output of the
     kernel has the batch as its last axis; the chunks' outputs are written into
-    arrays of the full length.  ``keep`` names the outputs to return (default all):
-    the others are the kernel's intermediates, not worth copying out of every chunk.
-    ``chunk``: cases per chunk, for a kernel whose memory per case is large.
+    arrays of the full length, and the result is of the kernel's own type (its None
+    fields None).  A kernel returns only what its callers keep: intermediates are not
+    worth copying out of every chunk.  ``chunk``: cases per chunk, for a kernel whose
+    memory per case is large.
     """
     bounds = chunks(n, chunk)
 
-    def run(bound: tuple[int, int]) -> Outputs:
-        res = kernel(*(_chunk(x, *bound, sanitize, transpose) for x in inputs), **options)
-        return res if keep is None else {k: v for k, v in res.items() if k in keep}
+    def run(bound: tuple[int, int]) -> Result:
+        return kernel(*(_chunk(x, *bound, sanitize, transpose) for x in inputs), **options)
 
     if len(bounds) == 1:
         return run(bounds[0])
@@ -137,28 +155,31 @@ def run_chunked(
     # to the kernel and each chunk would fault its pages in anew (about 10,000 minor faults
     # a 400,000-case call).
     keep_freed_memory()
-    out: Outputs = {}
+    out: dict[str, npt.NDArray[Any]] = {}
+    first: list[Result] = []  # the first chunk's result: the kind and the None fields
     ready = threading.Event()  # set once the first chunk has sized the outputs
 
     def store(group: Sequence[tuple[int, int]]) -> None:
         for bound in group:
             res = run(bound)
+            arrays = _fields(res)
             if not ready.is_set():
                 if bound is bounds[0]:
-                    for key, val in res.items():
+                    for key, val in arrays.items():
                         out[key] = np.empty((*val.shape[:-1], n), dtype=val.dtype)
+                    first.append(res)
                     ready.set()
                 else:
                     ready.wait()
-                    if not out:  # the first chunk failed; its thread reports why
+                    if not first:  # the first chunk failed; its thread reports why
                         return
-            for key, val in res.items():
+            for key, val in arrays.items():
                 out[key][..., bound[0] : bound[1]] = val
 
     w = workers()
     if (n < PARALLEL_MIN and len(bounds) < 4) or w == 1:
         store(bounds)
-        return out
+        return dataclasses.replace(first[0], **out)
     # Interleaved groups of chunks: the calling thread takes the first (which sizes the
     # outputs) and the pool the others, all starting at once.
     groups = [bounds[i::w] for i in range(w)]
@@ -169,4 +190,4 @@ def run_chunked(
         ready.set()  # never leave a worker waiting, even if this thread failed
         for f in futures:
             f.result()
-    return out
+    return dataclasses.replace(first[0], **out)

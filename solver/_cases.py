@@ -15,7 +15,6 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
-from ._batch import Outputs
 from .checks import (
     OnInvalid,
     as_float_array,
@@ -173,9 +172,8 @@ class Cases:
         """A flat per-case ``(n,)`` array in the batch shape."""
         return flat.reshape(self.shape)[()]
 
-    def output(self, res: Outputs, key: str, n_tail: int = 0) -> FloatArray:
+    def output(self, val: FloatArray) -> FloatArray:
         """Kernel output ``(*tail, n)`` as ``(*batch, *tail)``, NaN for refused cases."""
-        val = res[key]
         if self._reason.any():
             val[..., self._reason != 0] = np.nan  # the kernel's own buffer: no copy
         # A view, not a copy: the batch axis moves to the front by strides alone.
@@ -183,11 +181,6 @@ class Cases:
             (*self.shape, *val.shape[:-1])
         )
         return out if out.ndim else out[()]
-
-
-def finish(cases: Cases, res: Outputs) -> Callable[..., FloatArray]:
-    """``f(key, n_tail=0)``: the shaped output of ``key``."""
-    return lambda key, n_tail=0: cases.output(res, key, n_tail)
 
 
 def prepare_refsmmat_option(

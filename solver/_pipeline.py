@@ -345,8 +345,8 @@ def docked_chunk(
         x_axis_attitude=1,
         reading_error=CDU_COUNT / 2,
     )
-    refused = (res["reason"] != 0) | res["nonfinite"]
-    return residual(res["torquing"], r_lm, r_csm, refused), g
+    refused = (res.reason != 0) | res.nonfinite
+    return residual(res.torquing, r_lm, r_csm, refused), g
 
 
 @dataclass
@@ -395,7 +395,7 @@ def conventional_chunk(
     noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
     g = read_gimbals(pairs, noise, quantize)
     res = transfer.kernel(g[:, 0][None], g[:, 1][None], index[None, None], None)
-    return residual(res["torquing"], r_lm, r_csm, res["reason"] != 0), None
+    return residual(res.torquing, r_lm, r_csm, res.reason != 0), None
 
 
 # --- the predicted error on a chunk ---------------------------------------------------------

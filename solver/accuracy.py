@@ -35,8 +35,9 @@ import numpy.typing as npt
 
 from . import _components as c
 from . import tangents
-from ._batch import Outputs, run_chunked
-from ._cases import Cases, finish, prepare_refsmmat_option
+from ._batch import run_chunked
+from ._cases import Cases, prepare_refsmmat_option
+from ._results import DockedJacobianChunk
 from .checks import (
     as_float_array,
     check_mode,
@@ -152,7 +153,7 @@ def _gram(jac: FloatArray) -> FloatArray:
 
 def _docked_kernel(
     csm: FloatArray, lm: FloatArray, g: FloatArray | None, *, mode: int, x_axis_attitude: int
-) -> Outputs:
+) -> DockedJacobianChunk:
     """The Jacobian ``(3, 6k, n)``, ``J J^T`` and the refusal quantities of batch-first
     readings ``(n, k, 3)``; ``g`` the option's ``(n or 1, 3, 3)`` or None.
 
@@ -173,16 +174,26 @@ def _docked_kernel(
     j_lm = c.matvecs(a1, turns[..., n:])
     np.negative(j_lm, out=j_lm)
     jac = np.concatenate([j_csm, j_lm]).transpose(1, 0, 2)  # (3, 6k, n)
-    out: Outputs = {"jacobian": jac, "gram": _gram(jac)}
     first, second = vf.axes
-    for j, axis in enumerate(vf.axes[: 2 if mode == 1 else 1]):
+    # (sin phi, phi) of each rotation, both vehicles: (2, n) each.
+    phis = []
+    for axis in vf.axes[: 2 if mode == 1 else 1]:
         assert axis.sin_phi is not None and axis.cos_phi is not None
-        out[f"sin_phi{j + 1}"] = axis.sin_phi.reshape(2, n)
-        out[f"phi{j + 1}"] = np.arctan2(axis.sin_phi, axis.cos_phi).reshape(2, n)
+        phis.append(
+            (axis.sin_phi.reshape(2, n), np.arctan2(axis.sin_phi, axis.cos_phi).reshape(2, n))
+        )
+    sin2, phi2 = phis[1] if mode == 1 else (None, None)
     sin_t = vf.frame.sin_between
-    out["sin_theta"] = sin_t.reshape(2, n)
-    out["theta"] = np.arctan2(sin_t, c.dot(first.u, second.u)).reshape(2, n)
-    return out
+    return DockedJacobianChunk(
+        jacobian=jac,
+        gram=_gram(jac),
+        phi1=phis[0][1],
+        sin_phi1=phis[0][0],
+        phi2=phi2,
+        sin_phi2=sin2,
+        theta=np.arctan2(sin_t, c.dot(first.u, second.u)).reshape(2, n),
+        sin_theta=sin_t.reshape(2, n),
+    )
 
 
 def _docked_cases(
@@ -231,28 +242,15 @@ def _docked_run(
     res = run_chunked(
         _docked_kernel, rows, cases.n, transpose=False, mode=mode_, x_axis_attitude=xatt
     )
-    names = ["phi1", "phi2", "theta"] if mode_ == 1 else ["phi1", "theta"]
+    tested = [("phi1", Reason.PHI1_DEGENERATE, res.sin_phi1, res.phi1)]
+    if res.sin_phi2 is not None and res.phi2 is not None:
+        tested.append(("phi2", Reason.PHI2_DEGENERATE, res.sin_phi2, res.phi2))
+    tested.append(("theta", Reason.AXES_PARALLEL, res.sin_theta, res.theta))
     shape = (2, *cases.shape)
     _refuse_degenerate(
-        [
-            (
-                name,
-                _REASONS[name],
-                res[f"sin_{name}"].reshape(shape),
-                res[name].reshape(shape),
-            )
-            for name in names
-        ]
+        [(name, why, sin.reshape(shape), angle.reshape(shape)) for name, why, sin, angle in tested]
     )
-    f = finish(cases, res)
-    return f("jacobian", 2), f("gram", 2)
-
-
-_REASONS = {
-    "phi1": Reason.PHI1_DEGENERATE,
-    "phi2": Reason.PHI2_DEGENERATE,
-    "theta": Reason.AXES_PARALLEL,
-}
+    return cases.output(res.jacobian), cases.output(res.gram)
 
 
 def docked_jacobian(
@@ -384,9 +382,7 @@ def _star_run(
     jac = c.matvecs(xd, omega)
     np.negative(jac, out=jac)
     jac_cm = np.ascontiguousarray(jac.transpose(1, 0, 2))  # (3, 4, n)
-    res = {"jacobian": jac_cm, "gram": _gram(jac_cm)}
-    f = finish(cases, res)
-    return f("jacobian", 2), f("gram", 2)
+    return cases.output(jac_cm), cases.output(_gram(jac_cm))
 
 
 def star_jacobian(

@@ -159,15 +159,14 @@ def solve(method: Method, p: DispersionProblem, r: Readings) -> tuple[FloatArray
         res = eigen.kernel(
             csm, lm, None, mode=mode, x_axis_attitude=p.x_axis_attitude, reading_error=CDU_COUNT / 2
         )
-        reason = np.where(res["nonfinite"], int(Reason.NONFINITE_INPUT), res["reason"])
-        return res["torquing"], reason.astype(np.int64)
+        reason = np.where(res.nonfinite, int(Reason.NONFINITE_INPUT), res.reason)
+        return res.torquing, reason.astype(np.int64)
     if method is Method.LSQ:
         xa = () if p.attitudes >= 3 else (p.x_axis_attitude,)
-        res = least_squares.kernel(csm, lm, None, x_axes=xa, err=CDU_COUNT / 2)
-        batch_first = {key: np.moveaxis(v, -1, 0) for key, v in res.items()}
-        return res["torquing"], least_squares.refusals(batch_first)
-    res = transfer.kernel(r.csm[None, :, 0], r.lm[None, :, 0], r.index_read[None, None], None)
-    return res["torquing"], res["reason"]
+        lsq = least_squares.kernel(csm, lm, None, x_axis_attitudes=xa, reading_error=CDU_COUNT / 2)
+        return lsq.torquing, least_squares.refusals(lsq)
+    conv = transfer.kernel(r.csm[None, :, 0], r.lm[None, :, 0], r.index_read[None, None], None)
+    return conv.torquing, conv.reason
 
 
 def _refusals(reason: npt.NDArray[np.int64]) -> dict[str, int]:

@@ -24,6 +24,7 @@ section-4 A1 line, the mode-2 footnote) are listed in docs/errata.md and pinned 
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -32,8 +33,9 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _components as c
-from ._batch import Outputs, run_chunked
-from ._cases import Cases, finish, prepare_refsmmat_option
+from ._batch import IntArray, run_chunked
+from ._cases import Cases, prepare_refsmmat_option
+from ._results import EigenChunk, EigenDetails
 from .checks import as_float_array, check_mode, check_nonnegative, check_on_invalid
 from .frames import (
     both_vehicles,
@@ -140,7 +142,23 @@ def kernel(
     mode: int,
     x_axis_attitude: int,
     reading_error: float,
-) -> Outputs:
+) -> EigenChunk:
+    """The method's answers on batch-first readings ``(n, k, 3)``: :func:`kernel_details`
+    without the details, which a large batch need not copy out of every chunk."""
+    return kernel_details(
+        csm, lm, g, mode=mode, x_axis_attitude=x_axis_attitude, reading_error=reading_error
+    ).lean()
+
+
+def kernel_details(
+    csm: FloatArray,
+    lm: FloatArray,
+    g: FloatArray | None,
+    *,
+    mode: int,
+    x_axis_attitude: int,
+    reading_error: float,
+) -> EigenDetails:
     """The whole method on batch-first readings ``(n, k, 3)``; ``g`` is the option's
     ``REFSMMAT_LM,desired REFSMMAT_CSM^T`` as ``(n or 1, 3, 3)`` or None.
 
@@ -171,19 +189,17 @@ def kernel(
         trig = sin_cos(flat)
     s_all = smnb_from_trig(*trig)  # eq 1: (3, 3, k * 2n)
     w = 2 * n
-    out: Outputs = {}
+    phi2 = cos_phi2 = cos_phi2_lm = sin_phi2_csm = sin_phi2 = None
     if mode == 1:
         # R1 = SMNB1^T SMNB2 and R2 = SMNB2^T SMNB3 for both vehicles, in one pass.
         rv, sin_phi, cos_phi = eigen_axis(s_all[..., : 2 * w], s_all[..., w:])
         rv1, rv2 = rv[:, :w], rv[:, w:]
         sin1, cos1 = sin_phi[:w], cos_phi[:w]
-        out.update(
-            phi2=np.arccos(cos_phi[w : w + n]),  # eq 17 (CSM, as section 4 says)
-            cos_phi2=cos_phi[w : w + n],
-            cos_phi2_lm=cos_phi[w + n :],
-            sin_phi2_csm=sin_phi[w : w + n],
-            sin_phi2=np.minimum(sin_phi[w : w + n], sin_phi[w + n :]),
-        )
+        phi2 = np.arccos(cos_phi[w : w + n])  # eq 17 (CSM, as section 4 says)
+        cos_phi2 = cos_phi[w : w + n]
+        cos_phi2_lm = cos_phi[w + n :]
+        sin_phi2_csm = sin_phi[w : w + n]
+        sin_phi2 = np.minimum(sin_phi[w : w + n], sin_phi[w + n :])
     else:
         rv1, sin1, cos1 = eigen_axis(s_all[..., :w], s_all[..., w:])
         # Eqs 20a/20b and 22a/22b: -row 1 of the CSM SMNB, +row 1 of the LM's (LM +X is CSM -X).
@@ -194,47 +210,50 @@ def kernel(
     a1 = a if g is None else c.times(np.ascontiguousarray(g.transpose(1, 2, 0)), a)  # section 4
     torquing, cos_z = torquing_from_a1(a1)  # eqs 13-16
     cos_theta = np.clip(c.dot(rv1, rv2), -1.0, 1.0)  # both vehicles
-    theta = np.arccos(cos_theta[:n])  # eq 18 (a dot product)
     # |sin MGA| = |SMNB(1,2)|, the largest over all the readings of a case.
     sin_mga = np.abs(s_all[0, 1]).reshape(k, 2, n).max(axis=(0, 1))
-    out.update(
+    no_bits = np.zeros(n, dtype=np.int64)  # the refusals and warnings, filled in below
+    res = EigenDetails(
         torquing=torquing,
         phi1=np.arccos(cos1[:n]),  # eq 17
+        phi2=phi2,
+        theta=np.arccos(cos_theta[:n]),  # eq 18 (a dot product)
+        reason=no_bits,
+        flags=no_bits,
+        nonfinite=nonfinite,
         cos_phi1=cos1[:n],
         cos_phi1_lm=cos1[n:],
         sin_phi1_csm=sin1[:n],
-        theta=theta,
+        sin_phi1=np.minimum(sin1[:n], sin1[n:]),
+        cos_phi2=cos_phi2,
+        cos_phi2_lm=cos_phi2_lm,
+        sin_phi2_csm=sin_phi2_csm,
+        sin_phi2=sin_phi2,
         cos_theta=cos_theta[:n],
         cos_theta_lm=cos_theta[n:],
-        rv1_csm=rv1[:, :n],
-        rv2_csm=rv2[:, :n],
-        rv1_lm=rv1[:, n:],
-        rv2_lm=rv2[:, n:],
-        a1=a1,
-        sin_phi1=np.minimum(sin1[:n], sin1[n:]),
         sin_theta=np.minimum(sin_t[:n], sin_t[n:]),
         sin_theta_csm=sin_t[:n],
         sin_theta_lm=sin_t[n:],
         cos_z=cos_z,
         sin_mga_max=sin_mga,
+        rv1_csm=rv1[:, :n],
+        rv2_csm=rv2[:, :n],
+        rv1_lm=rv1[:, n:],
+        rv2_lm=rv2[:, n:],
+        a1=a1,
     )
-    out["nonfinite"] = nonfinite
-    out["reason"] = _refusals(out, mode)
-    out["flags"] = _warnings(out, mode, reading_error)
-    return out
+    return dataclasses.replace(
+        res, reason=_refusals(res, mode), flags=_warnings(res, mode, reading_error)
+    )
 
 
-RESULT_KEYS = frozenset({"torquing", "phi1", "phi2", "theta", "reason", "flags", "nonfinite"})
-"""The kernel outputs a result always carries; the rest are kept with ``details=True``."""
-
-
-def _refusals(res: Outputs, mode: int) -> npt.NDArray[np.int64]:
+def _refusals(res: EigenDetails, mode: int) -> IntArray:
     """Reason bits of the cases the formulas cannot serve (0/0 in a unit vector)."""
-    reason = np.where(res["sin_phi1"] < DEGENERATE_SIN, int(Reason.PHI1_DEGENERATE), 0)
+    reason = np.where(res.sin_phi1 < DEGENERATE_SIN, int(Reason.PHI1_DEGENERATE), 0)
     if mode == 1:
-        reason |= np.where(res["sin_phi2"] < DEGENERATE_SIN, int(Reason.PHI2_DEGENERATE), 0)
-    reason |= np.where(res["sin_theta"] < DEGENERATE_SIN, int(Reason.AXES_PARALLEL), 0)
-    reason |= np.where(res["cos_z"] < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
+        reason |= np.where(res.sin_phi(2) < DEGENERATE_SIN, int(Reason.PHI2_DEGENERATE), 0)
+    reason |= np.where(res.sin_theta < DEGENERATE_SIN, int(Reason.AXES_PARALLEL), 0)
+    reason |= np.where(res.cos_z < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
     return reason.astype(np.int64)
 
 
@@ -332,65 +351,60 @@ def docked_torquing_angles(
     csm_rows, lm_rows = cases.rows(csm), cases.rows(lm)
     assert csm_rows is not None and lm_rows is not None
     inputs = [csm_rows, lm_rows, cases.rows(g)]
-    method = functools.partial(kernel, mode=mode, x_axis_attitude=xatt, reading_error=err)
-    keep = None if details else RESULT_KEYS
-    res = run_chunked(method, inputs, cases.n, sanitize=cases.sanitize, keep=keep, transpose=False)
+    lean = functools.partial(kernel, mode=mode, x_axis_attitude=xatt, reading_error=err)
+    full = functools.partial(kernel_details, mode=mode, x_axis_attitude=xatt, reading_error=err)
+    res: EigenChunk = run_chunked(
+        full if details else lean,
+        inputs,
+        cases.n,
+        sanitize=cases.sanitize,
+        transpose=False,
+    )
 
     @functools.cache
-    def detail(i: int) -> tuple[Outputs, int]:
-        """Every kernel output of flat case i and its index there: the messages need more
+    def detail(i: int) -> tuple[int, EigenDetails]:
+        """Flat case i's index and every kernel output there: the messages need more
         than a lean result keeps, so the case is run again on its own."""
-        if keep is None:
-            return res, i
+        if isinstance(res, EigenDetails):
+            return i, res
         one = [None if x is None else x[i : i + 1] if x.shape[0] > 1 else x for x in inputs]
-        full = run_chunked(method, one, 1, sanitize=cases.sanitize, keep=None, transpose=False)
-        return full, 0
+        return 0, run_chunked(full, one, 1, sanitize=cases.sanitize, transpose=False)
 
-    cases.nonfinite(res["nonfinite"])
-    cases.merge(res["reason"])
-    cases.raise_first(lambda reason, i: _degenerate_message(reason, *_swap(detail(i)), mode))
+    cases.nonfinite(res.nonfinite)
+    cases.merge(res.reason)
+    cases.raise_first(lambda reason, i: _degenerate_message(reason, *detail(i), mode))
 
-    flags = res["flags"]
+    flags = res.flags
 
     def where(i: int) -> str:
         """Which reading of flat case i has the largest |MGA|: "LM at attitude 2"."""
         one = [x[i] if x.shape[0] > 1 else x[0] for x in (csm_rows, lm_rows)]
         return mga_where(*one)
 
-    msgs = cases.describe_warnings(
-        flags,
-        lambda w, i: (
-            mga_message(float(detail(i)[0]["sin_mga_max"][detail(i)[1]]), where(i))
-            if w is Warn.MGA_HIGH
-            else _warning_message(w, *_swap(detail(i)), mode, err)
-        ),
-    )
-    f = finish(cases, res)
+    def message(w: Warn, i: int) -> str:
+        j, full = detail(i)
+        if w is Warn.MGA_HIGH:
+            return mga_message(float(full.sin_mga_max[j]), where(i))
+        return _warning_message(w, j, full, mode, err)
 
-    def extra(key: str, n_tail: int) -> FloatArray | None:
-        return f(key, n_tail) if details else None
-
+    msgs = cases.describe_warnings(flags, message)
+    extra = res if isinstance(res, EigenDetails) else None
     return DockedSolution(
-        torquing=f("torquing", 1),
-        phi1=f("phi1"),
-        phi2=f("phi2") if mode == 1 else None,
-        theta=f("theta"),
+        torquing=cases.output(res.torquing),
+        phi1=cases.output(res.phi1),
+        phi2=None if res.phi2 is None else cases.output(res.phi2),
+        theta=cases.output(res.theta),
         warnings=msgs,
         warning_flags=cases.shaped(flags),
         valid=cases.valid(),
         reason=cases.reasons(),
-        rv1_csm=extra("rv1_csm", 1),
-        rv2_csm=extra("rv2_csm", 1),
-        rv1_lm=extra("rv1_lm", 1),
-        rv2_lm=extra("rv2_lm", 1),
-        a1=extra("a1", 2),
+        rv1_csm=None if extra is None else cases.output(extra.rv1_csm),
+        rv2_csm=None if extra is None else cases.output(extra.rv2_csm),
+        rv1_lm=None if extra is None else cases.output(extra.rv1_lm),
+        rv2_lm=None if extra is None else cases.output(extra.rv2_lm),
+        a1=None if extra is None else cases.output(extra.a1),
         mode=mode,
     )
-
-
-def _swap(pair: tuple[Outputs, int]) -> tuple[int, Outputs]:
-    """(res, i) -> (i, res), the messages' argument order."""
-    return pair[1], pair[0]
 
 
 def consistency_tolerances(
@@ -429,22 +443,22 @@ def _phi_disagree(
     return above | below
 
 
-def _warnings(res: Outputs, mode: int, err: float) -> npt.NDArray[np.int64]:
-    phi2 = res.get("phi2")
-    flags = (res["phi1"] < POOR_PHI - EDGE) * int(Warn.PHI1_SMALL)
-    theta = res["theta"]
+def _warnings(res: EigenDetails, mode: int, err: float) -> IntArray:
+    flags = (res.phi1 < POOR_PHI - EDGE) * int(Warn.PHI1_SMALL)
+    theta = res.theta
     poor = (theta < POOR_THETA - EDGE) | (theta > np.pi - POOR_THETA + EDGE)
     flags |= poor * int(Warn.THETA_POOR)
-    flags |= (res["sin_mga_max"] > SIN_GIMBAL_LOCK_WARN) * int(Warn.MGA_HIGH)
-    phi_tol, theta_tol = consistency_tolerances(res["cos_phi1"], res.get("cos_phi2"), err)
-    dphi = _phi_disagree(res["cos_phi1"], res["sin_phi1_csm"], res["cos_phi1_lm"], phi_tol)
-    if phi2 is not None:
-        flags |= (phi2 < POOR_PHI - EDGE) * int(Warn.PHI2_SMALL)
-        dphi |= _phi_disagree(res["cos_phi2"], res["sin_phi2_csm"], res["cos_phi2_lm"], phi_tol)
+    flags |= (res.sin_mga_max > SIN_GIMBAL_LOCK_WARN) * int(Warn.MGA_HIGH)
+    phi_tol, theta_tol = consistency_tolerances(res.cos_phi1, res.cos_phi2, err)
+    dphi = _phi_disagree(res.cos_phi1, res.sin_phi1_csm, res.cos_phi1_lm, phi_tol)
+    if res.phi2 is not None:
+        assert res.cos_phi2 is not None and res.sin_phi2_csm is not None
+        flags |= (res.phi2 < POOR_PHI - EDGE) * int(Warn.PHI2_SMALL)
+        dphi |= _phi_disagree(res.cos_phi2, res.sin_phi2_csm, res.cos_phi_lm(2), phi_tol)
     flags |= dphi * int(Warn.PHI_DISAGREE)
     # |theta_LM - theta_CSM| > tol  <=>  cos(theta_LM - theta_CSM) < cos(tol), without ARCOS;
     # cos(tol) to its t^6 term, which is monotonic on [0, pi] and below -1 at pi (never flags).
-    cos_diff = res["cos_theta_lm"] * res["cos_theta"] + res["sin_theta_lm"] * res["sin_theta_csm"]
+    cos_diff = res.cos_theta_lm * res.cos_theta + res.sin_theta_lm * res.sin_theta_csm
     t2 = np.minimum(theta_tol, np.pi) ** 2
     cos_tol = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0 - t2 / 720.0))
     flags |= (cos_diff < cos_tol) * int(Warn.THETA_DISAGREE)
@@ -455,63 +469,63 @@ def _deg(x: FloatArray, i: int) -> str:
     return f"{float(x[i]) / DEG:.4f} deg"
 
 
-def _warning_message(w: Warn, i: int, res: Outputs, mode: int, err: float) -> str:
+def _warning_message(w: Warn, i: int, res: EigenDetails, mode: int, err: float) -> str:
     if w is Warn.PHI1_SMALL:
         return (
-            f"phi1 = {_deg(res['phi1'], i)} is below {deg_text(POOR_PHI)} deg: eigen axis 1 is sensitive to "
+            f"phi1 = {_deg(res.phi1, i)} is below {deg_text(POOR_PHI)} deg: eigen axis 1 is sensitive to "
             "reading noise; rotate the stack further between attitudes 1 and 2"
         )
     if w is Warn.PHI2_SMALL:
         return (
-            f"phi2 = {_deg(res['phi2'], i)} is below {deg_text(POOR_PHI)} deg: eigen axis 2 is sensitive to "
+            f"phi2 = {_deg(res.phi(2), i)} is below {deg_text(POOR_PHI)} deg: eigen axis 2 is sensitive to "
             "reading noise; rotate the stack further between attitudes 2 and 3"
         )
     if w is Warn.THETA_POOR:
         return (
-            f"theta = {_deg(res['theta'], i)} is outside {poor_theta_range()} deg: the axes are nearly "
+            f"theta = {_deg(res.theta, i)} is outside {poor_theta_range()} deg: the axes are nearly "
             "parallel, so the frame's second axis is poorly defined"
         )
     if w is Warn.MGA_HIGH:
-        return mga_message(float(res["sin_mga_max"][i]))
-    cos2 = res.get("cos_phi2")
+        return mga_message(float(res.sin_mga_max[i]))
+    cos2 = res.cos_phi2
     phi_tol, theta_tol = consistency_tolerances(
-        res["cos_phi1"][i : i + 1], None if cos2 is None else cos2[i : i + 1], err
+        res.cos_phi1[i : i + 1], None if cos2 is None else cos2[i : i + 1], err
     )
     if w is Warn.PHI_DISAGREE:
         lm_phi = {
-            f"phi{j}": np.arccos(res[f"cos_phi{j}_lm"][i : i + 1])
-            for j in (1, 2)
-            if f"phi{j}" in res
+            j: np.arccos(res.cos_phi_lm(j)[i : i + 1])
+            for j in ((1, 2) if res.phi2 is not None else (1,))
         }
-        name = max(lm_phi, key=lambda p: abs(float(res[p][i] - lm_phi[p][0])))
-        lm_value = lm_phi[name]
+        j = max(lm_phi, key=lambda p: abs(float(res.phi(p)[i] - lm_phi[p][0])))
         return (
-            f"CSM and LM disagree on {name}: {_deg(res[name], i)} vs {_deg(lm_value, 0)}, more "
+            f"CSM and LM disagree on phi{j}: {_deg(res.phi(j), i)} vs {_deg(lm_phi[j], 0)}, more "
             f"than reading errors explain ({phi_tol / DEG:.4f} deg); the readings were not "
             "simultaneous or the tunnel flexed"
         )
     return (
-        f"CSM and LM disagree on theta: {_deg(res['theta'], i)} vs "
-        f"{_deg(np.arccos(res['cos_theta_lm']), i)}, "
+        f"CSM and LM disagree on theta: {_deg(res.theta, i)} vs "
+        f"{_deg(np.arccos(res.cos_theta_lm), i)}, "
         f"more than reading errors explain ({float(theta_tol[0]) / DEG:.4f} deg); the readings "
         "were not simultaneous, the tunnel flexed"
         + (", or the X axes are not antiparallel" if mode == 2 else "")
     )
 
 
-def _degenerate_message(reason: Reason, i: int, res: Outputs, mode: int) -> tuple[str, str, float]:
+def _degenerate_message(
+    reason: Reason, i: int, res: EigenDetails, mode: int
+) -> tuple[str, str, float]:
     """(message, quantity, value in degrees) for a refused case at flat index ``i``."""
     if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
         j = 1 if reason is Reason.PHI1_DEGENERATE else 2
-        return phi_degenerate_message(j, float(res[f"phi{j}"][i]), float(res[f"sin_phi{j}"][i]))
+        return phi_degenerate_message(j, float(res.phi(j)[i]), float(res.sin_phi(j)[i]))
     if reason is Reason.AXES_PARALLEL:
-        theta = float(res["theta"][i]) / DEG
+        theta = float(res.theta[i]) / DEG
         what = "the rotation axis and the docked X axis" if mode == 2 else "the two eigen axes"
         return (
-            f"theta = {theta:.4f} deg (sin theta = {float(res['sin_theta'][i]):.2e} < "
+            f"theta = {theta:.4f} deg (sin theta = {float(res.sin_theta[i]):.2e} < "
             f"{DEGENERATE_SIN:g}): {what} are parallel, so UY = Unit[RV1 x RV2] is 0/0; "
             f"rotate about axes at least {deg_text(POOR_THETA)} deg apart",
             "theta",
             theta,
         )
-    return theta_z_message(float(res["torquing"][2, i]), float(res["cos_z"][i]))
+    return theta_z_message(float(res.torquing[2, i]), float(res.cos_z[i]))

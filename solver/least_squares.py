@@ -41,8 +41,9 @@ import numpy.typing as npt
 
 from . import _components as c
 from . import tangents
-from ._batch import CHUNK, Outputs, run_chunked
+from ._batch import CHUNK, IntArray, run_chunked
 from ._cases import Cases, prepare_refsmmat_option
+from ._results import LeastSquaresChunk
 from .checks import as_float_array, attitude_numbers, check_on_invalid
 from .echo import shown
 from .frames import both_vehicles, torquing_from_a1
@@ -203,10 +204,10 @@ def kernel(
     lm: FloatArray,
     g: FloatArray | None,
     *,
-    x_axes: tuple[int, ...],
-    err: float,
+    x_axis_attitudes: tuple[int, ...],
+    reading_error: float,
     details: bool = False,
-) -> Outputs:
+) -> LeastSquaresChunk:
     """The method on batch-first readings ``(n, k, 3)`` and option ``g`` ``(n or 1, 3, 3)``,
     component-major inside: both vehicles' observations through :mod:`solver.tangents` at
     once, each with the tangents of only the readings it uses.  Outputs batch-last; with
@@ -217,7 +218,7 @@ def kernel(
     rd = tangents.Readings.of(both)
     sign = np.repeat([-1.0, 1.0], n)
     obs = [tangents.eigen_axis_tangents(rd, a, a + 1) for a in range(pairs)]
-    obs += [tangents.x_axis_tangents(rd, j - 1, sign) for j in x_axes]
+    obs += [tangents.x_axis_tangents(rd, j - 1, sign) for j in x_axis_attitudes]
     m = len(obs)
     u_all = np.stack([o.u for o in obs])  # (m, 3, 2n)
     u, v = u_all[..., :n], u_all[..., n:]
@@ -272,43 +273,45 @@ def kernel(
     res_w = _total(weights * (res[:, 0] ** 2 + res[:, 1] ** 2 + res[:, 2] ** 2))
     bound = np.empty((m, n))
     half = np.sqrt(np.maximum(0.5 * (1.0 - cos_phi[:, :n]), 1e-24))
-    bound[:pairs] = 3.0 * err / half
-    bound[pairs:] = 3.0 * err
+    bound[:pairs] = 3.0 * reading_error / half
+    bound[pairs:] = 3.0 * reading_error
     tol_w = _total(weights * (4.0 * bound) ** 2) + ROUNDING_FLOOR**2
     phi_c = np.arccos(cos_phi[:, :n])
     phi_l = np.arccos(cos_phi[:, n:])
-    phi_tol = 12.0 * err + ROUNDING_FLOOR
+    phi_tol = 12.0 * reading_error + ROUNDING_FLOOR
     sin_mga = np.abs(rd.s[0, 1]).reshape(k, 2, n).max(axis=(0, 1))
-    shown = {"obs_csm": u, "obs_lm": v, "b": b, "a": a}  # (m, 3, n), (3, 3, n)
-    return {
-        **(shown if details else {}),
-        "torquing": torquing,
-        "cos_z": cos_z,
-        "cov": cov,
-        "phi": phi_c,
-        "phi_lm": phi_l,
-        "phi_disagree": np.abs(phi_c - phi_l) > phi_tol,
-        "sin_phi": sin_pair,
-        "theta": theta,
-        "sin_theta": np.sin(theta),
-        "res_w": res_w,
-        "tol_w": tol_w,
-        "weights": weights,
-        "sin_mga_max": sin_mga,
-        "info_ok": ok_info,
-    }
+    return LeastSquaresChunk(
+        torquing=torquing,
+        cos_z=cos_z,
+        cov=cov,
+        phi=phi_c,
+        phi_lm=phi_l,
+        phi_disagree=np.abs(phi_c - phi_l) > phi_tol,
+        sin_phi=sin_pair,
+        theta=theta,
+        sin_theta=np.sin(theta),
+        res_w=res_w,
+        tol_w=tol_w,
+        weights=weights,
+        sin_mga_max=sin_mga,
+        info_ok=ok_info,
+        obs_csm=u if details else None,  # (m, 3, n)
+        obs_lm=v if details else None,
+        b=b if details else None,  # (3, 3, n)
+        a=a if details else None,
+    )
 
 
-def refusals(res: Outputs) -> npt.NDArray[np.int64]:
-    """Reason bits of the cases the fit cannot serve, from the kernel's outputs batch-first
-    (``sin_phi`` ``(n, k - 1)``, ``sin_theta``, ``info_ok``, ``cos_z`` ``(n,)``)."""
-    degenerate = res["sin_phi"] < DEGENERATE_SIN
-    reason = np.where(degenerate[:, 0], int(Reason.PHI1_DEGENERATE), 0)
-    if degenerate.shape[1] > 1:
-        reason |= np.where(degenerate[:, 1:].any(-1), int(Reason.PHI2_DEGENERATE), 0)
-    spread_bad = (res["sin_theta"] < DEGENERATE_SIN) | ~res["info_ok"]
+def refusals(res: LeastSquaresChunk) -> IntArray:
+    """Reason bits of the cases the fit cannot serve, from the kernel's outputs
+    (``sin_phi`` ``(k - 1, n)``, ``sin_theta``, ``info_ok``, ``cos_z`` ``(n,)``)."""
+    degenerate = res.sin_phi < DEGENERATE_SIN
+    reason = np.where(degenerate[0], int(Reason.PHI1_DEGENERATE), 0)
+    if degenerate.shape[0] > 1:
+        reason |= np.where(degenerate[1:].any(0), int(Reason.PHI2_DEGENERATE), 0)
+    spread_bad = (res.sin_theta < DEGENERATE_SIN) | ~res.info_ok
     reason |= np.where(spread_bad, int(Reason.AXES_PARALLEL), 0)
-    reason |= np.where(res["cos_z"] < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
+    reason |= np.where(res.cos_z < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0)
     return reason.astype(np.int64)
 
 
@@ -428,18 +431,17 @@ def docked_least_squares(
     g = prepare_refsmmat_option(cases, refsmmat_csm, refsmmat_lm_desired)
     cases.freeze()
     rows = [cases.rows(csm), cases.rows(lm), cases.rows(g)]
-    out = run_chunked(
+    res = run_chunked(
         kernel,
         rows,
         cases.n,
         sanitize=cases.sanitize,
         transpose=False,
         chunk=chunk_cases(k),
-        x_axes=x_axes,
-        err=err,
+        x_axis_attitudes=x_axes,
+        reading_error=err,
         details=details,
     )
-    res = {key: np.moveaxis(val, -1, 0) for key, val in out.items()}  # batch-first
 
     pairs = k - 1
     cases.merge(refusals(res))
@@ -447,44 +449,39 @@ def docked_least_squares(
 
     flags = _warnings(res, pairs)
     msgs = cases.describe_warnings(flags, lambda w, i: _warning_message(w, i, res))
-    bad = cases.reasons().reshape(-1) != 0
 
-    def shaped(key: str, scale: float = 1.0) -> FloatArray:
-        val = res[key] * scale
-        if bad.any():
-            val[bad] = np.nan
-        out = val.reshape((*cases.shape, *val.shape[1:]))
-        return out if out.ndim else out[()]
+    def shown(val: FloatArray | None) -> FloatArray | None:
+        return None if val is None else cases.output(val)
 
-    cov = shaped("cov", sigma**2)
+    cov = cases.output(res.cov * sigma**2)
     return LeastSquaresSolution(
-        torquing=shaped("torquing"),
+        torquing=cases.output(res.torquing),
         predicted_error=np.sqrt(np.trace(cov, axis1=-2, axis2=-1))[()],
         covariance=cov,
-        phi=shaped("phi"),
-        theta=shaped("theta"),
+        phi=cases.output(res.phi),
+        theta=cases.output(res.theta),
         warnings=msgs,
         warning_flags=cases.shaped(flags),
         valid=cases.valid(),
         reason=cases.reasons(),
-        weights=shaped("weights"),
+        weights=cases.output(res.weights),
         x_axis_attitudes=x_axes,
-        observations_csm=shaped("obs_csm") if details else None,
-        observations_lm=shaped("obs_lm") if details else None,
-        b=shaped("b") if details else None,
-        a=shaped("a") if details else None,
+        observations_csm=shown(res.obs_csm),
+        observations_lm=shown(res.obs_lm),
+        b=shown(res.b),
+        a=shown(res.a),
     )
 
 
-def _warnings(res: dict[str, FloatArray], pairs: int) -> npt.NDArray[np.int64]:
-    small = res["phi"] < POOR_PHI - EDGE
-    flags = small[:, 0] * int(Warn.PHI1_SMALL)
+def _warnings(res: LeastSquaresChunk, pairs: int) -> IntArray:
+    small = res.phi < POOR_PHI - EDGE
+    flags = small[0] * int(Warn.PHI1_SMALL)
     if pairs > 1:
-        flags |= small[:, 1:].any(-1) * int(Warn.PHI2_SMALL)
-    flags |= (res["theta"] < POOR_THETA - EDGE) * int(Warn.THETA_POOR)
-    flags |= (res["sin_mga_max"] > SIN_GIMBAL_LOCK_WARN) * int(Warn.MGA_HIGH)
-    flags |= res["phi_disagree"].any(-1) * int(Warn.PHI_DISAGREE)
-    flags |= (res["res_w"] > res["tol_w"]) * int(Warn.THETA_DISAGREE)
+        flags |= small[1:].any(0) * int(Warn.PHI2_SMALL)
+    flags |= (res.theta < POOR_THETA - EDGE) * int(Warn.THETA_POOR)
+    flags |= (res.sin_mga_max > SIN_GIMBAL_LOCK_WARN) * int(Warn.MGA_HIGH)
+    flags |= res.phi_disagree.any(0) * int(Warn.PHI_DISAGREE)
+    flags |= (res.res_w > res.tol_w) * int(Warn.THETA_DISAGREE)
     return np.asarray(flags, dtype=np.int64)
 
 
@@ -493,8 +490,8 @@ def _first(mask: npt.NDArray[np.bool_], offset: int) -> int:
     return int(np.argmax(mask)) + offset
 
 
-def _warning_message(w: Warn, i: int, res: dict[str, FloatArray]) -> str:
-    phi = res["phi"][i]
+def _warning_message(w: Warn, i: int, res: LeastSquaresChunk) -> str:
+    phi = res.phi[:, i]
     if w in (Warn.PHI1_SMALL, Warn.PHI2_SMALL):
         j = 1 if w is Warn.PHI1_SMALL else _first(phi[1:] < POOR_PHI - EDGE, 2)
         return (
@@ -504,22 +501,22 @@ def _warning_message(w: Warn, i: int, res: dict[str, FloatArray]) -> str:
         )
     if w is Warn.THETA_POOR:
         return (
-            f"theta = {res['theta'][i] / DEG:.4f} deg (the spread of the weighted observations) "
+            f"theta = {res.theta[i] / DEG:.4f} deg (the spread of the weighted observations) "
             f"is below {deg_text(POOR_THETA)} deg: the axes are nearly parallel, so the rotation about them is "
             "poorly defined; rotate about axes further apart"
         )
     if w is Warn.MGA_HIGH:
-        return mga_message(float(res["sin_mga_max"][i]))
+        return mga_message(float(res.sin_mga_max[i]))
     if w is Warn.PHI_DISAGREE:
-        j = _first(res["phi_disagree"][i], 1)
+        j = _first(res.phi_disagree[:, i], 1)
         return (
             f"CSM and LM disagree on phi{j}: {phi[j - 1] / DEG:.4f} deg vs "
-            f"{res['phi_lm'][i, j - 1] / DEG:.4f} deg, more than reading errors explain "
+            f"{res.phi_lm[j - 1, i] / DEG:.4f} deg, more than reading errors explain "
             f"({(12.0 * CDU_COUNT / 2 + ROUNDING_FLOOR) / DEG:.4f} deg); the readings were not "
             "simultaneous or the tunnel flexed"
         )
-    rms = math.sqrt(float(res["res_w"][i]))
-    tol = math.sqrt(float(res["tol_w"][i]))
+    rms = math.sqrt(float(res.res_w[i]))
+    tol = math.sqrt(float(res.tol_w[i]))
     return (
         f"the fitted CSM and LM observations disagree by {rms / DEG:.4f} deg (weighted RMS), "
         f"more than reading errors explain ({tol / DEG:.4f} deg); the readings were not "
@@ -527,22 +524,18 @@ def _warning_message(w: Warn, i: int, res: dict[str, FloatArray]) -> str:
     )
 
 
-def _degenerate_message(
-    reason: Reason, i: int, res: dict[str, FloatArray]
-) -> tuple[str, str, float]:
+def _degenerate_message(reason: Reason, i: int, res: LeastSquaresChunk) -> tuple[str, str, float]:
     if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
-        bad = res["sin_phi"][i] < DEGENERATE_SIN
+        bad = res.sin_phi[:, i] < DEGENERATE_SIN
         j = _first(bad, 1)
-        return phi_degenerate_message(
-            j, float(res["phi"][i, j - 1]), float(res["sin_phi"][i, j - 1])
-        )
+        return phi_degenerate_message(j, float(res.phi[j - 1, i]), float(res.sin_phi[j - 1, i]))
     if reason is Reason.AXES_PARALLEL:
-        theta = float(res["theta"][i]) / DEG
+        theta = float(res.theta[i]) / DEG
         return (
-            f"theta = {theta:.4f} deg (sin theta = {float(res['sin_theta'][i]):.2e} < "
+            f"theta = {theta:.4f} deg (sin theta = {float(res.sin_theta[i]):.2e} < "
             f"{DEGENERATE_SIN:g}): the observations are all parallel, so the rotation about "
             f"them is undetermined; rotate about axes at least {deg_text(POOR_THETA)} deg apart",
             "theta",
             theta,
         )
-    return theta_z_message(float(res["torquing"][i, 2]), float(res["cos_z"][i]))
+    return theta_z_message(float(res.torquing[2, i]), float(res.cos_z[i]))

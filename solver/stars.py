@@ -24,8 +24,9 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _components as c
-from ._batch import Outputs, run_chunked
-from ._cases import Cases, finish
+from ._batch import run_chunked
+from ._cases import Cases
+from ._results import StarsChunk
 from .checks import as_float_array, check_nonnegative, check_on_invalid
 from .frames import frame_to_frame, torquing_from_a1, two_vector_frame
 from .policy import (
@@ -91,7 +92,7 @@ def _angle(a: FloatArray, b: FloatArray) -> FloatArray:
 
 def kernel(
     present: FloatArray, reference: FloatArray, m: FloatArray, *, star_angle_tol: float
-) -> Outputs:
+) -> StarsChunk:
     """Eqs 5-15 on component-major stars ``(2, 3, n)`` and ``M_R-DS`` ``(3, 3, n or 1)``,
     with each case's refusal reasons and warning flags.  The stars may have any length."""
     s1 = c.unit_any(present[0])
@@ -111,18 +112,18 @@ def kernel(
     poor = (ar < POOR_THETA - EDGE) | (ar > np.pi - POOR_THETA + EDGE)
     flags = np.where(poor, int(Warn.THETA_POOR), 0)
     flags |= np.where(np.abs(ap - ar) > star_angle_tol, int(Warn.STAR_ANGLE_DIFFERENCE), 0)
-    return {
-        "torquing": torquing,
-        "desired_in_present": xd,
-        "angle_present": ap,
-        "angle_reference": ar,
-        "sin_between": sin_between,
-        "sin_present": sin_s,
-        "sin_reference": sin_d,
-        "cos_z": cos_z,
-        "reason": reason.astype(np.int64),
-        "flags": flags.astype(np.int64),
-    }
+    return StarsChunk(
+        torquing=torquing,
+        desired_in_present=xd,
+        angle_present=ap,
+        angle_reference=ar,
+        sin_between=sin_between,
+        sin_present=sin_s,
+        sin_reference=sin_d,
+        cos_z=cos_z,
+        reason=reason.astype(np.int64),
+        flags=flags.astype(np.int64),
+    )
 
 
 def star_torquing_angles(
@@ -196,9 +197,9 @@ def star_torquing_angles(
         sanitize=cases.sanitize,
         star_angle_tol=tol,
     )
-    cases.merge(res["reason"])
+    cases.merge(res.reason)
     cases.raise_first(lambda reason, i: _degenerate_message(reason, i, res))
-    ap, ar, flags = res["angle_present"], res["angle_reference"], res["flags"]
+    ap, ar, flags = res.angle_present, res.angle_reference, res.flags
 
     def message(w: Warn, i: int) -> str:
         if w is Warn.THETA_POOR:
@@ -213,35 +214,34 @@ def star_torquing_angles(
         )
 
     msgs = cases.describe_warnings(flags, message)
-    f = finish(cases, res)
     return StarSolution(
-        torquing=f("torquing", 1),
-        star_angle_present=f("angle_present"),
-        star_angle_reference=f("angle_reference"),
+        torquing=cases.output(res.torquing),
+        star_angle_present=cases.output(res.angle_present),
+        star_angle_reference=cases.output(res.angle_reference),
         warnings=msgs,
         warning_flags=cases.shaped(flags),
         valid=cases.valid(),
         reason=cases.reasons(),
-        desired_in_present=f("desired_in_present", 2),
+        desired_in_present=cases.output(res.desired_in_present),
     )
 
 
-def _degenerate_message(reason: Reason, i: int, res: Outputs) -> tuple[str, str, float]:
+def _degenerate_message(reason: Reason, i: int, res: StarsChunk) -> tuple[str, str, float]:
     if reason is Reason.AXES_PARALLEL:
         # Name the pair that is degenerate, with its own angle and sine: the sighted pair
         # (eq 6, i_1S x i_2S) or the catalogued one (eq 7, the desired-SM stars).
-        sighted = float(res["sin_present"][i]) < DEGENERATE_SIN
-        which, key, eq = (
-            ("sighted", "present", "i_1S x i_2S")
+        sighted = float(res.sin_present[i]) < DEGENERATE_SIN
+        which, angle, sin, eq = (
+            ("sighted", res.angle_present, res.sin_present, "i_1S x i_2S")
             if sighted
-            else ("catalogued", "reference", "i_1DS x i_2DS")
+            else ("catalogued", res.angle_reference, res.sin_reference, "i_1DS x i_2DS")
         )
-        sep = float(res[f"angle_{key}"][i]) / DEG
+        sep = float(angle[i]) / DEG
         return (
             f"the {which} stars are {sep:.4f} deg apart (sin = "
-            f"{float(res[f'sin_{key}'][i]):.2e} < {DEGENERATE_SIN:g}): unit({eq}) is 0/0; "
+            f"{float(sin[i]):.2e} < {DEGENERATE_SIN:g}): unit({eq}) is 0/0; "
             f"pick two stars at least {deg_text(POOR_THETA)} deg apart",
             "star_separation",
             sep,
         )
-    return theta_z_message(float(res["torquing"][2, i]), float(res["cos_z"][i]))
+    return theta_z_message(float(res.torquing[2, i]), float(res.cos_z[i]))

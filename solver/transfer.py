@@ -21,8 +21,9 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _components as c
-from ._batch import Outputs, run_chunked
-from ._cases import Cases, finish, prepare_refsmmat_option
+from ._batch import run_chunked
+from ._cases import Cases, prepare_refsmmat_option
+from ._results import TransferChunk
 from .checks import (
     as_float_array,
     batch_shape,
@@ -122,7 +123,9 @@ def _platform_ratio(
     return rc @ np.swapaxes(rl, -1, -2)
 
 
-def kernel(csm: FloatArray, lm: FloatArray, index: FloatArray, g: FloatArray | None) -> Outputs:
+def kernel(
+    csm: FloatArray, lm: FloatArray, index: FloatArray, g: FloatArray | None
+) -> TransferChunk:
     """Component-major readings ``(1, 3, n)``, docking index ``(1, 1, n or 1)``, option ``g``."""
     s_csm = smnb_components(*csm[0])  # (3, 3, n)
     s_lm = smnb_components(*lm[0])
@@ -132,14 +135,14 @@ def kernel(csm: FloatArray, lm: FloatArray, index: FloatArray, g: FloatArray | N
         a1 = c.times(g, a1)
     torquing, cos_z = torquing_from_a1(a1)
     sin_mga = np.maximum(np.abs(s_csm[0, 1]), np.abs(s_lm[0, 1]))
-    return {
-        "torquing": torquing,
-        "a1": a1,
-        "cos_z": cos_z,
-        "sin_mga": sin_mga,
-        "reason": np.where(cos_z < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0).astype(np.int64),
-        "flags": np.where(sin_mga > SIN_GIMBAL_LOCK_WARN, int(Warn.MGA_HIGH), 0).astype(np.int64),
-    }
+    return TransferChunk(
+        torquing=torquing,
+        a1=a1,
+        cos_z=cos_z,
+        sin_mga=sin_mga,
+        reason=np.where(cos_z < DEGENERATE_SIN, int(Reason.THETA_Z_NEAR_90), 0).astype(np.int64),
+        flags=np.where(sin_mga > SIN_GIMBAL_LOCK_WARN, int(Warn.MGA_HIGH), 0).astype(np.int64),
+    )
 
 
 def transfer_lm_gimbals(
@@ -257,24 +260,21 @@ def transfer_torquing_angles(
         cases.n,
         sanitize=cases.sanitize,
     )
-    cases.merge(res["reason"])
+    cases.merge(res.reason)
     cases.raise_first(
-        lambda reason, i: theta_z_message(float(res["torquing"][2, i]), float(res["cos_z"][i]))
+        lambda reason, i: theta_z_message(float(res.torquing[2, i]), float(res.cos_z[i]))
     )
-    flags = res["flags"]
+    flags = res.flags
 
     def where(i: int) -> str:
         rows = (cases.rows(csm), cases.rows(lm))
         one = [x[i] if x.shape[0] > 1 else x[0] for x in rows if x is not None]
         return mga_where(*one).replace(" at attitude 1", "")  # one attitude: the vehicle
 
-    msgs = cases.describe_warnings(
-        flags, lambda w, i: mga_message(float(res["sin_mga"][i]), where(i))
-    )
-    f = finish(cases, res)
+    msgs = cases.describe_warnings(flags, lambda w, i: mga_message(float(res.sin_mga[i]), where(i)))
     return TransferSolution(
-        torquing=f("torquing", 1),
-        a1=f("a1", 2),
+        torquing=cases.output(res.torquing),
+        a1=cases.output(res.a1),
         warnings=msgs,
         warning_flags=cases.shaped(flags),
         valid=cases.valid(),
