@@ -16,7 +16,12 @@ README = (ROOT / "README.md").read_text()
 def test_quick_start_is_the_explorer_and_the_tests():
     block = README.split("## Quick start", 1)[1]
     commands = re.findall(r"```sh\n(.*?)```", block, re.S)[0].strip().splitlines()
-    assert commands == ["uv run imu-explorer", "uv run pytest"]  # test_explorer_cli runs the first
+    # The explorer with its runtime dependencies only, then the tests' tools and the fast loop.
+    assert commands == [
+        "uv run --no-dev imu-explorer",
+        'uv run pytest -m "not browser and not slow"',
+    ]
+    assert "uv run pytest" in block.split("```", 3)[2], "the whole suite's command is named"
     assert (ROOT / "docs" / "explorer-1280x800.png").stat().st_size > 20_000
 
 
