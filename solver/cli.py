@@ -41,8 +41,11 @@ from .cli_base import (
     MAX_INPUT_BYTES,
     MAX_SIGMA_ARCSEC,
     MIN_SIGMA_ARCSEC,
+    PLOT_INSTALL,
     PROG,
     CliError,
+    HelpFormatter,
+    epilog,
 )
 from .cli_base import bar_open as _bar_open
 from .cli_base import check_writable as _check_writable
@@ -53,6 +56,9 @@ from .cli_base import read_input as _read
 from .cli_base import seed as _seed
 from .echo import clip
 from .errors import DegenerateGeometryError
+from .examples import BY_NAME
+from .examples import listing as example_listing
+from .examples import read as read_example
 from .jsonio import (
     GimbalOrder,
     docked_output,
@@ -392,25 +398,60 @@ COMMANDS: dict[str, tuple[Callable[[Any], tuple[dict[str, Any], str]], str]] = {
 }
 
 
+EXAMPLE_COMMANDS = {
+    "docked": (
+        "imu-solve example docked | imu-solve docked -",
+        "imu-solve example docked-lsq | imu-solve docked - --json",
+    ),
+    "stars": ("imu-solve example stars | imu-solve stars -",),
+    "transfer": ("imu-solve example transfer | imu-solve transfer -",),
+    "plan": (
+        "imu-solve example plan | imu-solve plan -",
+        "imu-solve example plan | imu-solve plan - --json | imu-solve dispersion -",
+    ),
+    "accuracy": ("imu-solve accuracy --cases 20000 --noise gauss:20",),
+    "example": ("imu-solve example --list", "imu-solve example docked-lsq > case.json"),
+}
+"""The examples each ``--help`` ends with (tests/test_cli_help.py runs every one)."""
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
+        formatter_class=HelpFormatter,
         description="IMU platform alignment of the Apollo and Shuttle era. Input and output "
-        "JSON are in degrees; see docs/cli.md for the forms and assets/examples/ for samples.",
-        epilog="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
-        "geometry, 70 internal error (a bug), 74 the result could not be written, 130 "
-        "interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM). Input is "
-        f"at most {MAX_INPUT_BYTES // 2**20} MiB; errors are one line on stderr.",
+        "JSON are in degrees; `imu-solve example --list` names the sample inputs, and the "
+        "documentation below gives every key.",
+        epilog=epilog(
+            EXAMPLE_COMMANDS["docked"][0],
+            EXAMPLE_COMMANDS["plan"][1],
+            before="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
+            "geometry, 70 internal error (a bug), 74 the result could not be written, 130 "
+            "interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM). Input is "
+            f"at most {MAX_INPUT_BYTES // 2**20} MiB; errors are one line on stderr.",
+        ),
     )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name, (_, help_text) in COMMANDS.items():
-        p = sub.add_parser(name, help=help_text, description=help_text)
+        p = sub.add_parser(
+            name,
+            help=help_text,
+            description=help_text,
+            epilog=epilog(*EXAMPLE_COMMANDS[name]),
+            formatter_class=HelpFormatter,
+        )
         p.add_argument("file", metavar="FILE", help="JSON input file, or - for stdin")
         p.add_argument("--json", action="store_true", help="print the result as JSON")
     text = "Monte Carlo accuracy study: residual platform error over phi x theta (modes 1 and 2) and of the conventional transfer against misalignment, with the predicted error"
-    acc = sub.add_parser("accuracy", help=text.split(":")[0], description=text)
+    acc = sub.add_parser(
+        "accuracy",
+        help=text.split(":")[0],
+        description=text,
+        epilog=epilog(*EXAMPLE_COMMANDS["accuracy"]),
+        formatter_class=HelpFormatter,
+    )
     acc.add_argument(
         "--cases",
         type=_positive_int,
@@ -433,6 +474,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--seed", type=_seed, default=1969, help="random seed, 0 to 2**64 - 1 (default 1969)"
     )
     acc.add_argument("--json", action="store_true", help="print the table as JSON")
+    ex = sub.add_parser(
+        "example",
+        help="print a sample input (JSON) to stdout, to try a command on or to edit",
+        description="Print the sample input NAME to stdout: the input of the command its "
+        "first word names. --list names them all.",
+        epilog=epilog(*EXAMPLE_COMMANDS["example"]),
+        formatter_class=HelpFormatter,
+    )
+    ex.add_argument("name", metavar="NAME", nargs="?", choices=list(BY_NAME), help="its name")
+    ex.add_argument("--list", action="store_true", help="list the names and what each is")
     from . import cli_dispersion
 
     cli_dispersion.add_parser(sub)
@@ -470,7 +521,7 @@ def _accuracy(args: argparse.Namespace) -> str:
             import matplotlib  # noqa: F401
         except ImportError:
             raise CliError(
-                "--plot needs matplotlib: `uv sync --extra plot` or `pip install matplotlib`",
+                PLOT_INSTALL,
                 EXIT_USAGE,
             ) from None
     result = study.run(
@@ -489,9 +540,29 @@ def _accuracy(args: argparse.Namespace) -> str:
     return json.dumps(study.to_json(result), indent=2) if args.json else study.table(result)
 
 
+def _example(args: argparse.Namespace) -> str:
+    if args.list:
+        return example_listing()
+    if args.name is None:
+        raise CliError(
+            f"example: name a sample ({', '.join(BY_NAME)}) or give --list "
+            f"(see `{PROG} example --help`)",
+            EXIT_USAGE,
+        )
+    try:
+        return read_example(args.name).rstrip("\n")
+    except OSError as exc:
+        raise CliError(f"cannot read the sample {args.name}: {exc}", EXIT_INTERNAL) from None
+
+
 def run(argv: Sequence[str] | None = None) -> str:
     """Parse ``argv``, solve, and return the text to print; raises CliError."""
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    if not (sys.argv[1:] if argv is None else list(argv)):
+        return parser.format_help().rstrip("\n")  # a bare `imu-solve`: what it can do
+    args = parser.parse_args(argv)
+    if args.command == "example":
+        return _example(args)
     if args.command == "accuracy":
         return _accuracy(args)
     if args.command == "dispersion":

@@ -33,6 +33,12 @@ MAX_SIGMA_ARCSEC = 3600.0
 below a micro-arcsecond the noise is lost in float64 rounding of the angles."""
 
 
+PLOT_INSTALL = (
+    "--plot needs matplotlib: `uv sync --extra plot` or `pip install 'imu-alignment[plot]'`"
+)
+"""The line a --plot without matplotlib gets: the extra that installs it, as --scheduler's."""
+
+
 class CliError(Exception):
     """An error to print as one line, with its exit status."""
 
@@ -159,3 +165,39 @@ def check_writable(path: str) -> None:
 
 bar_open = [False]
 """Whether the progress bar's line is unfinished (an interrupt's line then starts anew)."""
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter, except that a paragraph of indented lines (an example command)
+    is kept as written instead of being filled into the text around it."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        paragraphs = text.split("\n\n")
+        return "\n\n".join(
+            p if p.startswith("  ") else super(HelpFormatter, self)._fill_text(p, width, indent)
+            for p in paragraphs
+        )
+
+
+def docs_url() -> str:
+    """The documentation's address: the ``Documentation`` URL of the installed package's
+    metadata (``[project.urls]`` of pyproject.toml, its one home), or, run from a checkout
+    that was never installed, the ``docs/`` folder."""
+    from importlib import metadata
+
+    try:
+        urls = metadata.metadata("imu-alignment").get_all("Project-URL") or []
+    except metadata.PackageNotFoundError:
+        urls = []
+    for entry in urls:
+        label, _, url = entry.partition(",")
+        if label.strip().lower() == "documentation":
+            return url.strip()
+    return "the docs/ folder of the source repository"
+
+
+def epilog(*examples: str, before: str = "") -> str:
+    """The end of a ``--help``: ``before`` (a paragraph), example commands, the docs' address."""
+    lines = "\n".join(f"  {e}" for e in examples)
+    head = f"{before}\n\n" if before else ""
+    return f"{head}examples:\n\n{lines}\n\ndocumentation: {docs_url()}"

@@ -59,8 +59,22 @@ def add_parser(sub: Any) -> None:
         "platform error of each method and the chance of exceeding thresholds, on every core "
         "or a Dask cluster"
     )
-    p = sub.add_parser("dispersion", help=text.split(":")[0], description=text)
-    p.add_argument("file", metavar="FILE", help="JSON input (the output of `plan --json` is one)")
+    p = sub.add_parser(
+        "dispersion",
+        help=text.split(":")[0],
+        description=text,
+        epilog=base.epilog(
+            "imu-solve example plan | imu-solve plan - --json | imu-solve dispersion -",
+            "imu-solve example plan | imu-solve plan - --json | imu-solve dispersion - "
+            "--cases 20000 --json",
+        ),
+        formatter_class=base.HelpFormatter,
+    )
+    p.add_argument(
+        "file",
+        metavar="FILE",
+        help="JSON input file, or - for stdin (the output of `plan --json` is one)",
+    )
     p.add_argument(
         "--cases",
         type=base.positive_int,
@@ -271,7 +285,7 @@ def run(args: argparse.Namespace) -> str:
             import matplotlib  # noqa: F401
         except ImportError:
             raise base.CliError(
-                "--plot needs matplotlib: `uv sync --extra plot` or `pip install matplotlib`",
+                base.PLOT_INSTALL,
                 base.EXIT_USAGE,
             ) from None
     if args.scheduler is not None:

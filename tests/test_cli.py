@@ -136,7 +136,7 @@ def test_help_and_version(capsys):
 @pytest.mark.parametrize(
     ("argv", "text"),
     [
-        ([], "the following arguments are required: COMMAND"),
+        (["--json"], "the following arguments are required: COMMAND"),
         (["docked"], "the following arguments are required: FILE"),
         (["solve", "x.json"], "invalid choice: 'solve'"),
         (["docked", "x.json", "--frobnicate"], "unrecognized arguments: --frobnicate"),
