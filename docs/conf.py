@@ -25,14 +25,21 @@ extensions = [
     "numpydoc",
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
+    "sphinx.ext.intersphinx",
 ]
+
+# Links to numpy's and Python's documentation, from inventories stored here: never fetched.
+intersphinx_mapping = {
+    "python": ("https://docs.python.org/3.11/", "inventories/python-3.11.inv"),
+    "numpy": ("https://numpy.org/doc/stable/", "inventories/numpy.inv"),
+}
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
 # A bare code block is program output (a CLI display), not Python: no colours in it.
 highlight_language = "none"
 # The screenshots live beside the pages (tests write them here with --update-screenshots).
-exclude_patterns = ["_build", "_templates", "**/.ipynb_checkpoints"]
+exclude_patterns = ["_build", "_templates", "inventories", "**/.ipynb_checkpoints"]
 templates_path = ["_templates"]
 
 # MyST: headings get anchors so pages can link to a section (`page.md#section`).
@@ -47,15 +54,52 @@ autodoc_default_options = {"members": False}
 autodoc_typehints = "none"
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
-numpydoc_xref_param_type = False
+# The types of Parameters, Returns and Attributes link to numpy's and Python's pages (and to
+# ours); a word with no alias (shape, of, optional) stays text.
+numpydoc_xref_param_type = True
+numpydoc_xref_ignore = "all"
+numpydoc_xref_aliases = {
+    "ndarray": "numpy.ndarray",
+    "array_like": ":term:`numpy:array_like`",
+    "float64": "numpy.float64",
+    "int64": "numpy.int64",
+    "bool": ":class:`python:bool`",
+    "float": ":class:`python:float`",
+    "int": ":class:`python:int`",
+    "str": ":class:`python:str`",
+    "tuple": ":class:`python:tuple`",
+    "dict": ":class:`python:dict`",
+    "list": ":class:`python:list`",
+    "callable": ":func:`python:callable`",
+    "Generator": "numpy.random.Generator",
+    "Executor": "concurrent.futures.Executor",
+    "concurrent.futures.Executor": "concurrent.futures.Executor",
+    "DispersionProblem": "solver.DispersionProblem",
+    "Dispersion": "solver.Dispersion",
+    "Method": "solver.Method",
+    "PlanMode": "solver.PlanMode",
+    "PredictedError": "solver.PredictedError",
+    "StarSolution": "solver.StarSolution",
+    "TransferSolution": "solver.TransferSolution",
+    "DockedSolution": "solver.DockedSolution",
+    "LeastSquaresSolution": "solver.LeastSquaresSolution",
+    "ManeuverPlan": "solver.ManeuverPlan",
+    "Reason": "solver.Reason",
+    "Warn": "solver.Warn",
+}
 
 html_theme = "pydata_sphinx_theme"
 html_title = "imu-alignment"
-html_static_path: list[str] = []
+# fit.css: the summary tables wrap instead of scrolling at 1280 px (tests/test_site_fit.py).
+html_static_path = ["_static"]
+html_css_files = ["fit.css"]
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,
-    "header_links_before_dropdown": 5,
+    # Four page links, "More" and the search icon fit one row at 1280 px; five and the
+    # search field wrapped onto a second row.
+    "header_links_before_dropdown": 4,
+    "navbar_persistent": ["search-button"],
     "secondary_sidebar_items": ["page-toc"],
     "footer_start": ["copyright"],
     "footer_end": [],

@@ -290,6 +290,26 @@ def predicted_docked_error(
     radians, at most :data:`SIGMA_MAX`.  Other arguments as for
     :func:`solver.docked_torquing_angles`, refused as it refuses them.
 
+    Parameters
+    ----------
+    csm_gimbals, lm_gimbals : array_like of float, shape (..., k, 3)
+        The simultaneous (IGA, MGA, OGA) readings of both IMUs in radians, at k = 3
+        attitudes (mode 1) or 2 (mode 2), as for :func:`solver.docked_torquing_angles`.
+    mode : {1, 2}, default 1
+        The method's mode.
+    x_axis_attitude : {1, 2}, default 1
+        Mode 2's attitude at which the docked X axis is used.
+    refsmmat_csm, refsmmat_lm_desired : array_like of float, shape (..., 3, 3), optional
+        Both or neither (the REFSMMAT option).
+    noise : "cdu" or float, default "cdu"
+        ``"cdu"``, or the 1-sigma of Gaussian reading noise in radians (0 to
+        :data:`SIGMA_MAX`).
+
+    Returns
+    -------
+    PredictedError
+        The first-order 1-sigma platform error in radians, in all and per axis.
+
     Raises
     ------
     ValueError
@@ -300,6 +320,11 @@ def predicted_docked_error(
         error could be predicted.  A required theta_Z near 90 deg is not
         refused here: the error of the platform does not depend on how the
         angles are read off.
+
+    See Also
+    --------
+    docked_torquing_angles : The solution whose error this predicts.
+    dispersion : The Monte Carlo check of the prediction over a plan's uncertainties.
 
     Examples
     --------
@@ -406,6 +431,34 @@ def predicted_star_error(
 ) -> PredictedError:
     """Predicted 1-sigma platform error of the two-star solution for sighting noise ``sigma``
     (radians per axis across each line of sight).
+
+    Parameters
+    ----------
+    stars_present, stars_reference : array_like of float, shape (..., 2, 3)
+        The two stars as sighted (present SM) and catalogued (reference), as for
+        :func:`solver.star_torquing_angles`.
+    m_r_ds : array_like of float, shape (..., 3, 3)
+        Reference to desired stable member (a REFSMMAT).
+    sigma : float
+        The sighting noise in radians, per axis across each line of sight (0 to 1).
+
+    Returns
+    -------
+    PredictedError
+        The first-order 1-sigma platform error in radians, in all and per axis.
+
+    Raises
+    ------
+    ValueError
+        Malformed input, as :func:`solver.star_torquing_angles` says it, or a ``sigma``
+        outside 0 to 1 rad.
+    solver.DegenerateGeometryError
+        The stars are parallel, as the solver refuses them.
+
+    See Also
+    --------
+    star_torquing_angles : The solution whose error this predicts.
+    predicted_docked_error : The same for the eigen vector method.
 
     Examples
     --------

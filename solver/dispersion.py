@@ -287,6 +287,30 @@ class MethodDispersion:
 class Dispersion:
     """A study's result: the cases, the seed and each method's dispersion.
 
+    Attributes
+    ----------
+    problem : DispersionProblem
+        The study's problem, as given.
+    cases : int
+        The number of Monte Carlo cases run.
+    seed : int
+        The seed the cases were drawn from (the same seed gives the same result to the last
+        bit, wherever the blocks ran).
+    methods : tuple of MethodDispersion
+        Each method's residual platform error after torquing (radians) over the cases it
+        solved, its percentiles, its chance of exceeding each threshold (with its 95 % Wilson
+        interval), its first-order prediction at the nominal case and its refusals by reason,
+        in the order of ``problem.chosen_methods()``.
+
+    Methods
+    -------
+    to_json()
+        The documented JSON form, in arcsec (what ``imu-solve dispersion --json`` prints).
+
+    See Also
+    --------
+    dispersion : The function that runs a study.
+
     Examples
     --------
     >>> import numpy as np
@@ -304,6 +328,11 @@ class Dispersion:
     cases: int
     seed: int
     methods: tuple[MethodDispersion, ...]
+
+    def to_json(self) -> dict[str, Any]:
+        """The documented JSON form of the study (arcsec): :func:`to_json` of this module,
+        as a method because ``solver.dispersion`` is the function, not this module."""
+        return to_json(self)
 
 
 def _method_result(problem: DispersionProblem, method: Method, t: Tally) -> MethodDispersion:
@@ -388,15 +417,56 @@ def dispersion(
     in_flight: int | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> Dispersion:
-    """Run a dispersion study of ``cases`` cases (see the module's docstring).
+    """Monte Carlo dispersion of a planned docked alignment: how good will the LM platform be?
 
-    ``executor``: any :class:`concurrent.futures.Executor` to run the blocks on, for example
-    ``distributed.Client(address).get_executor()``; the function and its arguments must
-    pickle, and the workers import :mod:`solver`.  Default: one thread per core, or one
-    worker process per core from :data:`PROCESS_CASES` cases on.  ``in_flight``: blocks
-    submitted and not yet merged (default 4 per core, at least 16; give a cluster about
-    twice its worker threads).  ``progress(done, cases)`` is called after each block merged.
-    The result is the same whatever runs the blocks.
+    Parameters
+    ----------
+    problem : DispersionProblem
+        The planned attitudes (radians) and what the plan does not control: the LM platform's
+        offset, the navigation-base misalignment, tunnel flex, the docking index's error and
+        the reading noise; the methods to compare and the thresholds (radians).
+    cases : int
+        The number of Monte Carlo cases, 1 or more (keyword only).
+    seed : int, default 1969
+        The seed, 0 to 2**64 - 1: block ``i`` draws from ``SeedSequence(seed, spawn_key=(i,))``.
+    executor : concurrent.futures.Executor, optional
+        What runs the blocks, for example ``distributed.Client(address).get_executor()``; the
+        function and its arguments must pickle, and the workers import :mod:`solver`.  Default:
+        one thread per core, or one worker process per core from :data:`PROCESS_CASES` cases.
+    in_flight : int, optional
+        Blocks submitted and not yet merged (default 4 per core, at least 16; give a cluster
+        about twice its worker threads).  The calling process holds at most this many blocks'
+        tallies, so its memory does not grow with ``cases``.
+    progress : callable, optional
+        ``progress(done, cases)``, called in the calling thread after each block is merged.
+
+    Returns
+    -------
+    Dispersion
+        The study: each method's residual platform error in radians.  It is the same whatever
+        runs the blocks.
+
+    Raises
+    ------
+    ValueError
+        ``problem`` is not a :class:`DispersionProblem` the study can run (the message names
+        the field), or ``cases`` or ``seed`` is not a whole number in its range.
+
+    See Also
+    --------
+    DispersionProblem : The study's input.
+    Dispersion : Its result; ``Dispersion.to_json()`` gives the documented JSON.
+    plan_docked_maneuvers : The attitudes to fly, which the study then checks.
+    predicted_docked_error : The first-order prediction the study compares with.
+
+    Notes
+    -----
+    The function is :func:`solver.dispersion`; the module of the same name, which holds it and
+    :func:`solver.dispersion.to_json`, is reached only by ``from solver.dispersion import ...``
+    (``solver.dispersion`` names the function).  A case draws the plan's gimbal angles missed
+    within half a CDU count, the LM platform's offset, the misalignment, the flex and the
+    docking index's error, then the readings; it is solved with each method's own kernel and
+    measured as :func:`solver.platform_error` does.
 
     Examples
     --------

@@ -284,6 +284,13 @@ def docked_torquing_angles(
         phi within sin(phi) < 1e-3 of 0 or 180 deg, eigen axes parallel to
         sin(theta) < 1e-3, or a required theta_Z within cos < 1e-3 of +-90 deg.
 
+    See Also
+    --------
+    docked_least_squares : The same observations at any number of attitudes, weighted.
+    predicted_docked_error : The 1-sigma platform error of this solution.
+    plan_docked_maneuvers : The attitudes to fly for the smallest predicted error.
+    transfer_torquing_angles : The conventional transfer, which assumes nominal docking.
+
     Examples
     --------
     >>> import numpy as np

@@ -8,13 +8,13 @@ class DegenerateGeometryError(ValueError):
 
     Attributes
     ----------
-    quantity:
+    quantity : str
         Name of the offending quantity, for example ``"phi1"`` or ``"theta_z"``.
-    value:
+    value : float
         Its value in degrees (or the raw magnitude for a unit-vector norm).
-    index:
+    index : tuple of int
         Batch index of the first offending case; ``()`` for a single case.
-    reason:
+    reason : int
         The :class:`solver.flags.Reason` flag for this failure.
 
     Examples

@@ -12,6 +12,23 @@ import enum
 class Reason(enum.IntFlag):
     """Why a case has no solution (``valid`` is False and its outputs are NaN).
 
+    Attributes
+    ----------
+    NONFINITE_INPUT : Reason
+        A gimbal angle, star component or matrix element is NaN or infinite.
+    NOT_ORTHONORMAL : Reason
+        A REFSMMAT or M_R-DS is not a proper rotation matrix to 1e-6.
+    ZERO_VECTOR : Reason
+        A star vector has zero length.
+    PHI1_DEGENERATE : Reason
+        Rotation 1 (attitude 1 to 2) is within sin(phi) < 1e-3 of 0 or 180 deg.
+    PHI2_DEGENERATE : Reason
+        Rotation 2 (attitude 2 to 3) is within sin(phi) < 1e-3 of 0 or 180 deg.
+    AXES_PARALLEL : Reason
+        The two eigen axes (or the two stars) are parallel to sin(theta) < 1e-3.
+    THETA_Z_NEAR_90 : Reason
+        The required middle torquing angle is within cos(theta_Z) < 1e-3 of +-90 deg.
+
     Examples
     --------
     >>> import numpy as np
@@ -42,6 +59,23 @@ class Reason(enum.IntFlag):
 
 class Warn(enum.IntFlag):
     """Usable but poor geometry; the solution is returned with these set.
+
+    Attributes
+    ----------
+    PHI1_SMALL : Warn
+        phi1 below 30 deg: eigen axis 1 is sensitive to reading noise.
+    PHI2_SMALL : Warn
+        phi2 below 30 deg: eigen axis 2 is sensitive to reading noise.
+    THETA_POOR : Warn
+        theta below 30 or above 150 deg: the second axis of the frame is poorly defined.
+    MGA_HIGH : Warn
+        A reading has ``|MGA|`` above 70 deg (the Apollo computer lit GIMBAL LOCK there).
+    PHI_DISAGREE : Warn
+        CSM and LM disagree on a rotation angle by more than reading errors explain.
+    THETA_DISAGREE : Warn
+        CSM and LM disagree on theta by more than reading errors explain.
+    STAR_ANGLE_DIFFERENCE : Warn
+        The sighted star separation differs from the catalogued one beyond the tolerance.
 
     Examples
     --------

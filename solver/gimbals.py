@@ -34,6 +34,26 @@ def _trig(name: str, angle: npt.ArrayLike) -> tuple[FloatArray, FloatArray]:
 def q1(iga: npt.ArrayLike) -> FloatArray:
     """Eq 1a: rotation of the inner gimbal about SM Y, shape ``(..., 3, 3)``.
 
+    Parameters
+    ----------
+    iga : array_like of float, shape (...)
+        The IGA in radians; any real dtype, NaN or inf gives NaN (no warning).
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3, 3)
+        The rotation about SM Y (the inner gimbal's axis) by ``iga`` (eq 1a).
+
+    Raises
+    ------
+    ValueError
+        ``iga`` is not an array of real numbers (a string or a complex number, say).
+
+    See Also
+    --------
+    q2, q3 : The other two gimbals' rotations.
+    smnb : Their product, the SM-to-NB matrix (eq 1).
+
     Examples
     --------
     >>> import numpy as np
@@ -55,6 +75,26 @@ def q1(iga: npt.ArrayLike) -> FloatArray:
 def q2(mga: npt.ArrayLike) -> FloatArray:
     """Eq 1b: rotation of the middle gimbal about Z, shape ``(..., 3, 3)``.
 
+    Parameters
+    ----------
+    mga : array_like of float, shape (...)
+        The MGA in radians; any real dtype, NaN or inf gives NaN (no warning).
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3, 3)
+        The rotation about Z (the middle gimbal's axis) by ``mga`` (eq 1b).
+
+    Raises
+    ------
+    ValueError
+        ``mga`` is not an array of real numbers (a string or a complex number, say).
+
+    See Also
+    --------
+    q1, q3 : The other two gimbals' rotations.
+    smnb : Their product, the SM-to-NB matrix (eq 1).
+
     Examples
     --------
     >>> import numpy as np
@@ -73,6 +113,26 @@ def q2(mga: npt.ArrayLike) -> FloatArray:
 
 def q3(oga: npt.ArrayLike) -> FloatArray:
     """Eq 1c: rotation of the outer gimbal about X, shape ``(..., 3, 3)``.
+
+    Parameters
+    ----------
+    oga : array_like of float, shape (...)
+        The OGA in radians; any real dtype, NaN or inf gives NaN (no warning).
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3, 3)
+        The rotation about X (the outer gimbal's axis) by ``oga`` (eq 1c).
+
+    Raises
+    ------
+    ValueError
+        ``oga`` is not an array of real numbers (a string or a complex number, say).
+
+    See Also
+    --------
+    q1, q2 : The other two gimbals' rotations.
+    smnb : Their product, the SM-to-NB matrix (eq 1).
 
     Examples
     --------
@@ -183,6 +243,16 @@ def smnb(gimbals: npt.ArrayLike) -> FloatArray:
         ``Rotation.from_euler('YZX', [IGA, MGA, OGA]).as_matrix().T``.  NaN or inf
         angles give NaN (no warning): a refused case's NaN carries through.
 
+    Raises
+    ------
+    ValueError
+        ``gimbals`` is not a real array of shape ``(..., 3)``.
+
+    See Also
+    --------
+    gimbals_from_smnb : Its inverse.
+    q1, q2, q3 : The three gimbals' rotations it multiplies.
+
     Examples
     --------
     >>> import numpy as np
@@ -211,6 +281,28 @@ def smnb_of(g: FloatArray) -> FloatArray:
 
 def arctrig(s: npt.ArrayLike, c: npt.ArrayLike) -> FloatArray:
     """:func:`_arctrig` for any input: NaN or inf give NaN without a warning.
+
+    Parameters
+    ----------
+    s, c : array_like of float, shape (...)
+        A sine and a cosine (or any two numbers proportional to them: only their ratio and
+        signs count), broadcast together.
+
+    Returns
+    -------
+    ndarray of float64, shape (...)
+        The angle in radians in (-pi, pi] whose sine and cosine have the signs and ratio of
+        ``s`` and ``c``; NaN where either is NaN or inf.
+
+    Raises
+    ------
+    ValueError
+        ``s`` or ``c`` is not an array of real numbers, or their shapes do not broadcast.
+
+    See Also
+    --------
+    gimbals_from_smnb : Uses it to read the gimbal angles off a matrix.
+    numpy.arctan2 : The same angle, with a RuntimeWarning on invalid input.
 
     Examples
     --------
@@ -304,6 +396,17 @@ def gimbals_from_smnb(m: npt.ArrayLike) -> FloatArray:
         [-pi/2, pi/2].  At MGA = +-90 deg (gimbal lock) only IGA -+ OGA is
         determined; OGA is then reported as the whole of it.  A NaN matrix gives NaN;
         a finite one that is not a rotation to 1e-6 is refused.
+
+    Raises
+    ------
+    ValueError
+        ``m`` is not a real array of shape ``(..., 3, 3)``, or a finite matrix is not a
+        rotation to 1e-6.
+
+    See Also
+    --------
+    smnb : Its inverse: the matrix of the gimbal angles.
+    arctrig : How each angle is read off two of the matrix's elements.
 
     Examples
     --------

@@ -103,7 +103,7 @@ class LeastSquaresSolution:
         ``sum_i w_i u_i u_i^T``.  For two equally weighted axes it is the angle
         between them (or 180 deg minus it); it is small when the observations are
         nearly parallel or all but one are weak.
-    warnings, warning_flags, valid, reason :
+    warnings, warning_flags, valid, reason : tuple of str, and ndarrays of shape (...)
         As in :class:`solver.DockedSolution`.  ``Warn.PHI2_SMALL`` and
         ``Reason.PHI2_DEGENERATE`` stand for any rotation after the first;
         ``Warn.THETA_DISAGREE`` means the fitted observations disagree between the
@@ -376,6 +376,11 @@ def docked_least_squares(
     solver.DegenerateGeometryError
         A rotation within sin(phi) < 1e-3 of 0 or 180 deg, observations that do
         not fix the attitude (spread with sin(theta) < 1e-3), or theta_Z at +-90 deg.
+
+    See Also
+    --------
+    docked_torquing_angles : The 1969 method on three attitudes (or two and the X axis).
+    plan_docked_maneuvers : The attitudes to fly for the smallest predicted error.
 
     Examples
     --------

@@ -77,6 +77,15 @@ SCALES = (0.35, 0.18, 0.09, 0.045, 0.02)
 class PlanMode(enum.Enum):
     """The method a plan is for.
 
+    Attributes
+    ----------
+    MODE_1 : PlanMode
+        Three attitudes, two eigen axes (the 1969 note's mode 1), value 1.
+    MODE_2 : PlanMode
+        Two attitudes and the docked X axis at attitude 1 (mode 2), value 2.
+    LSQ : PlanMode
+        Least squares over 3 to 6 attitudes (:func:`solver.docked_least_squares`), ``"lsq"``.
+
     Examples
     --------
     >>> import solver
@@ -310,6 +319,12 @@ def plan_docked_maneuvers(
     ------
     ValueError
         Malformed input, a start already beyond ``max_mga``, or no plan found within it.
+
+    See Also
+    --------
+    docked_torquing_angles, docked_least_squares : The solutions at the planned attitudes.
+    predicted_docked_error : The error the plan minimizes.
+    dispersion : The Monte Carlo check of a plan over what it does not control.
 
     Examples
     --------

@@ -26,6 +26,27 @@ def torquing_matrix(torquing: npt.ArrayLike) -> FloatArray:
 
     Rows are the torqued platform's axes in the old platform's coordinates.
 
+    Parameters
+    ----------
+    torquing : array_like of float, shape (..., 3)
+        The gyro torquing angles (theta_X, theta_Y, theta_Z) in radians, applied Y, then Z,
+        then X.
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3, 3)
+        ``Q3(x) Q2(z) Q1(y)``.
+
+    Raises
+    ------
+    ValueError
+        ``torquing`` is not a real array of shape ``(..., 3)``.
+
+    See Also
+    --------
+    torque_platform : This matrix applied to a REFSMMAT.
+    platform_error : The angle of a rotation such as this one.
+
     Examples
     --------
     >>> import numpy as np
@@ -43,6 +64,30 @@ def torquing_matrix(torquing: npt.ArrayLike) -> FloatArray:
 
 def torque_platform(refsmmat: npt.ArrayLike, torquing: npt.ArrayLike) -> FloatArray:
     """The REFSMMAT after torquing: ``torquing_matrix(torquing) @ refsmmat``, ``(..., 3, 3)``.
+
+    Parameters
+    ----------
+    refsmmat : array_like of float, shape (..., 3, 3)
+        The platform before torquing: a rotation matrix, inertial (reference) to stable
+        member.
+    torquing : array_like of float, shape (..., 3)
+        The gyro torquing angles (theta_X, theta_Y, theta_Z) in radians, applied Y, Z, X.
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3, 3)
+        The REFSMMAT after torquing, the batch shapes broadcast together.
+
+    Raises
+    ------
+    ValueError
+        A shape that is not ``(..., 3, 3)`` or ``(..., 3)``, or batch shapes that do not
+        broadcast.
+
+    See Also
+    --------
+    torquing_matrix : The rotation it applies.
+    platform_error : How far the torqued platform is from the desired one.
 
     Examples
     --------
@@ -72,6 +117,28 @@ def torqued(refsmmat: FloatArray, torquing: FloatArray) -> FloatArray:
 
 def platform_error(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLike) -> FloatArray:
     """Angle in radians ``(...)`` of the rotation between two platform orientations.
+
+    Parameters
+    ----------
+    refsmmat, refsmmat_desired : array_like of float, shape (..., 3, 3)
+        Two platform orientations: rotation matrices, inertial to stable member (orthonormal
+        to 1e-6, determinant +1). NaN matrices (a refused case's) give NaN.
+
+    Returns
+    -------
+    ndarray of float64, shape (...)
+        The angle in radians, in [0, pi], of ``refsmmat @ refsmmat_desired.T``.
+
+    Raises
+    ------
+    ValueError
+        A shape that is not ``(..., 3, 3)``, batch shapes that do not broadcast, or a finite
+        matrix that is not a rotation.
+
+    See Also
+    --------
+    torque_platform : The platform a set of torquing angles leaves.
+    predicted_docked_error : The 1-sigma of this angle after the eigen vector method.
 
     Examples
     --------

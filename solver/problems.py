@@ -195,6 +195,18 @@ class TransferProblem:
 class Method(enum.Enum):
     """A method a dispersion study runs on the simulated readings.
 
+    Attributes
+    ----------
+    MODE1 : Method
+        The eigen vector method, mode 1 (three attitudes), value ``"mode1"``.
+    MODE2 : Method
+        The eigen vector method, mode 2 (two attitudes and the docked X axis), ``"mode2"``.
+    LSQ : Method
+        Least squares over the attitudes (:func:`solver.docked_least_squares`), ``"lsq"``.
+    CONVENTIONAL : Method
+        The conventional transfer from attitude 1, nominal docking and the read index
+        assumed, ``"conventional"``.
+
     Examples
     --------
     >>> from solver import Method
@@ -228,15 +240,34 @@ class DispersionProblem:
     """A planned alignment and the dispersions of everything it does not control, for
     :func:`solver.dispersion`.  Radians.
 
-    ``csm_gimbals`` ``(k, 3)``: the CSM (IGA, MGA, OGA) at each attitude to fly, as
-    :func:`solver.plan_docked_maneuvers` gives them.  ``methods``: those to run (default all
-    that fit k).  ``misalignment_sigma`` ``(3,)``: Gaussian 1-sigma of the navigation-base
-    misalignment per LM NB axis.  ``lm_platform_offset``: the LM platform's offset from the
-    CSM's before torquing, uniform within +- this about each axis.  ``noise``: ``"cdu"`` or a
-    Gaussian reading sigma.  ``flex_sigma``: tunnel flex at each attitude, 1-sigma per axis.
-    ``docking_index`` and ``docking_index_sigma``: the index as read, and the 1-sigma error of
-    that reading (the conventional transfer assumes the reading).  ``thresholds``: the
-    residuals whose exceedance is counted.
+    Attributes
+    ----------
+    csm_gimbals : ndarray of float64, shape (k, 3)
+        The CSM (IGA, MGA, OGA) at each attitude to fly, radians, 1 <= k <= 6, as
+        :func:`solver.plan_docked_maneuvers` gives them.
+    methods : tuple of Method
+        The methods to run; empty (the default) means all that fit k.
+    x_axis_attitude : {1, 2}
+        With two attitudes, where mode 2 (and least squares) use the docked X axis.
+    misalignment_sigma : ndarray of float64, shape (3,)
+        Gaussian 1-sigma of the navigation-base misalignment per LM NB axis, radians
+        (default 0.1 deg each).
+    lm_platform_offset : float
+        The LM platform's offset from the CSM's before torquing, uniform within +- this about
+        each axis, radians (default 5 deg).
+    noise : "cdu" or float
+        ``"cdu"`` (readings quantized to whole CDU counts) or a Gaussian reading 1-sigma in
+        radians.
+    flex_sigma : float
+        Tunnel flex at each attitude, 1-sigma per axis, radians (default 0).
+    docking_index : float
+        The docking index as read, radians (default 0).
+    docking_index_sigma : float
+        The 1-sigma error of that reading, radians (default 0.1 deg); the conventional
+        transfer assumes the reading.
+    thresholds : tuple of float
+        The residual platform errors whose exceedance is counted, radians (default 30, 60 and
+        120 arcsec).
 
     Examples
     --------

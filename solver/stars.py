@@ -55,7 +55,7 @@ class StarSolution:
         Gyro torquing angles (theta_X, theta_Y, theta_Z), applied Y, Z, X.
     star_angle_present, star_angle_reference : (...)
         Angle between the two stars as sighted and as catalogued.
-    warnings, warning_flags, valid, reason
+    warnings, warning_flags, valid, reason : tuple of str, and ndarrays of shape (...)
         As in :class:`solver.DockedSolution`.
     desired_in_present : (..., 3, 3)
         Rows ``x_D, y_D, z_D``: the desired SM axes in present SM coordinates.
@@ -150,6 +150,12 @@ def star_torquing_angles(
     on_invalid : {"raise", "nan"}
         As in :func:`solver.docked_torquing_angles`.
 
+    Returns
+    -------
+    StarSolution
+        The torquing angles in radians, the star angles sighted and catalogued, and the
+        warnings, with the batch shape of the inputs.
+
     Raises
     ------
     ValueError
@@ -158,6 +164,11 @@ def star_torquing_angles(
     solver.DegenerateGeometryError
         The stars are parallel (sin of their separation < 1e-3) or the
         required theta_Z is within cos < 1e-3 of +-90 deg.
+
+    See Also
+    --------
+    predicted_star_error : The 1-sigma error of this solution for a sighting noise.
+    torque_platform : The platform these angles leave.
 
     Examples
     --------

@@ -53,9 +53,22 @@ OGA_OFFSET = 300.0 * DEG
 class TransferSolution:
     """Result of :func:`transfer_torquing_angles`.  Radians; batch shape ``(...)``.
 
-    ``torquing`` (..., 3) is (theta_X, theta_Y, theta_Z), applied Y, Z, X;
-    ``a1`` (..., 3, 3) the desired SM axes in present LM SM coordinates as the
-    method estimates them.  The other fields are as in :class:`solver.DockedSolution`.
+    Attributes
+    ----------
+    torquing : ndarray of float64, shape (..., 3)
+        Gyro torquing angles (theta_X, theta_Y, theta_Z) in radians, applied Y, Z, X.
+    a1 : ndarray of float64, shape (..., 3, 3)
+        ``A1``: rows are the desired SM axes in present LM SM coordinates, as the
+        conventional transfer estimates them.
+    warnings : tuple of str
+        Poor-geometry messages (for a batch: counts and the first index).
+    warning_flags : ndarray of int64, shape (...)
+        :class:`solver.Warn` bits per case.
+    valid : ndarray of bool, shape (...)
+        False where a case was refused (only with ``on_invalid="nan"``; its outputs are then
+        NaN).
+    reason : ndarray of int64, shape (...)
+        The :class:`solver.Reason` bits of a refused case, 0 elsewhere.
 
     Examples
     --------
@@ -78,6 +91,26 @@ class TransferSolution:
 
 def nominal_docking_matrix(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
     """``D = Q3(300 deg + docking_index) diag(-1, 1, -1)``, CSM NB to LM NB, ``(..., 3, 3)``.
+
+    Parameters
+    ----------
+    docking_index : array_like of float, shape (...), default 0.0
+        The docking index as the crew read it in the tunnel (the flown sign), radians.
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3, 3)
+        ``D``, CSM navigation base to LM navigation base, for a docking exactly as designed.
+
+    Raises
+    ------
+    ValueError
+        ``docking_index`` is not an array of finite real numbers.
+
+    See Also
+    --------
+    transfer_lm_gimbals : The LM gimbal angles this ``D`` predicts.
+    solver.simulate.nominal_docking : The simulator's own, written independently.
 
     Examples
     --------
@@ -167,6 +200,17 @@ def transfer_lm_gimbals(
         ``SMNB_LM = D SMNB_CSM REFSMMAT_CSM REFSMMAT_LM^T``.  With a common
         REFSMMAT this is ``(IGA + 180, -MGA, 300 + index - OGA)`` degrees.
 
+    Raises
+    ------
+    ValueError
+        A shape that is not ``(..., 3)`` or ``(..., 3, 3)``, a NaN or inf, a REFSMMAT that is
+        not a rotation, or one REFSMMAT given without the other.
+
+    See Also
+    --------
+    transfer_torquing_angles : The torquing angles the same assumption gives.
+    nominal_docking_matrix : The ``D`` it assumes.
+
     Examples
     --------
     >>> import numpy as np
@@ -218,6 +262,25 @@ def transfer_torquing_angles(
         Both or neither, as in :func:`solver.docked_torquing_angles`.
     on_invalid : {"raise", "nan"}
         As in :func:`solver.docked_torquing_angles`.
+
+    Returns
+    -------
+    TransferSolution
+        The torquing angles, ``A1`` and the warnings, with the batch shape of the inputs.
+
+    Raises
+    ------
+    ValueError
+        Malformed input (shape, NaN or inf, a REFSMMAT that is not a rotation, one REFSMMAT
+        without the other, an unknown ``on_invalid``).
+    solver.DegenerateGeometryError
+        With ``on_invalid="raise"``, where the required theta_Z is within cos < 1e-3 of
+        +-90 deg.
+
+    See Also
+    --------
+    transfer_lm_gimbals : The LM gimbal angles the transfer predicts.
+    docked_torquing_angles : The eigen vector method, which does not assume nominal docking.
 
     Examples
     --------

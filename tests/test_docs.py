@@ -167,3 +167,34 @@ def test_every_name_beyond_all_in_the_reference_has_examples(name):
     doc = inspect.getdoc(getattr(importlib.import_module(f"solver.{module}"), attr)) or ""
     assert re.search(r"^Examples\n--------\n", doc, re.M), f"{name}: no Examples section"
     assert any(t.name == f"solver.{name}" for t in DOCSTRING_TESTS), name
+
+
+def dotted_names(text: str) -> list[tuple[str, bool]]:
+    """(name, is_import_path) of every ``solver.x.y`` the text names."""
+    found = []
+    for m in re.finditer(r"(\bfrom |\bimport |:mod:`)?\b(solver(?:\.[A-Za-z_]\w*)+)", text):
+        found.append((m.group(2).rstrip("."), m.group(1) is not None))
+    return found
+
+
+@pytest.mark.parametrize("page", PAGES, ids=page_id)
+def test_every_solver_name_the_pages_use_resolves(page):
+    """``solver.dispersion.to_json`` as an attribute was documented and raised AttributeError
+    (``solver.dispersion`` is the function): a name written as ``solver.a.b`` must be reachable
+    so, and one after ``from``/``import`` must import."""
+    for name, is_path in dotted_names(page.read_text()):
+        if is_path:
+            importlib.import_module(name)
+            continue
+        obj: object = solver
+        for part in name.split(".")[1:]:
+            assert hasattr(obj, part), f"{page_id(page)}: {name} does not resolve"
+            obj = getattr(obj, part)
+
+
+def test_the_dispersion_function_and_module_each_have_a_way_in():
+    import sys
+
+    module = sys.modules["solver.dispersion"]
+    assert callable(solver.dispersion) and solver.dispersion is module.dispersion
+    assert solver.Dispersion.to_json.__doc__ and hasattr(module, "to_json")
