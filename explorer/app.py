@@ -34,6 +34,8 @@ from . import accuracy_map, hosts, links, model, page, readings, readout
 from .presets import DEFAULT, Preset
 from .session import Session
 
+log = logging.getLogger(__name__)  # imu-explorer -v: what is refused, bound and dropped
+
 DEFAULT_PORT = hosts.DEFAULT_PORT
 
 _SERVE_PATCH = threading.Lock()
@@ -122,6 +124,7 @@ def _guarded_handshakes(names: frozenset[str], installed: list[bool]) -> Iterato
             if "Upgrade" in request.headers:  # a websocket, however spelled; pages pass
                 refusal = handshake_refusal(request, names)
                 if refusal is not None:
+                    log.info("refused a websocket from %s: %s", connection.remote_address, refusal)
                     return connection.respond(http.HTTPStatus.FORBIDDEN, f"Refused: {refusal}.\n")
             elif links.is_link(request.path):  # a link to a preset: viser's page, as at /
                 request = dataclasses.replace(request, path="/")
@@ -302,8 +305,10 @@ class App:
         with self._lock:
             self._live.add(conn.client_id)
             self._requests[conn.client_id] = (path, host)
+        log.debug("tab %d opened %s (Host %s)", conn.client_id, path, host)
 
     def _too_large(self, client_id: int, name: str, size: int) -> None:
+        log.info("tab %d: refused an upload of %d bytes (%r)", client_id, size, name)
         with self._lock:
             session = self.sessions.get(client_id)
         if session is not None:
@@ -316,6 +321,9 @@ class App:
             session = self.sessions.pop(conn.client_id, None)
         if session is not None:
             session.close()
+        log.info(
+            "tab %d left: its session %s", conn.client_id, "closed" if session else "never built"
+        )
 
     def _connect(self, client: viser.ClientHandle) -> None:
         cid = client.client_id

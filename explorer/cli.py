@@ -8,12 +8,28 @@ server's heavy imports (viser, trimesh: seconds on a busy machine), so that a ba
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 import warnings
 from collections.abc import Sequence
 
 from . import hosts, links, readings
 from .presets import ALL, BY_SLUG, DEFAULT
+
+log = logging.getLogger(__name__)
+LOG_FORMAT = "imu-explorer: %(levelname)s: %(name)s: %(message)s"
+
+
+def _log_to_stderr(verbose: int) -> None:
+    """With -v (INFO) or -vv (DEBUG) the ``explorer`` loggers write to stderr; without,
+    only what the command prints is shown."""
+    if verbose <= 0:
+        return
+    logger = logging.getLogger("explorer")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter(LOG_FORMAT))
+    logger.addHandler(handler)
+    logger.setLevel(logging.DEBUG if verbose >= 2 else logging.INFO)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -71,7 +87,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         action="store_true",
         help="keep viser's developer settings (the scene tree) in the page; hidden otherwise",
     )
+    parser.add_argument(
+        "-v",
+        "--verbose",
+        action="count",
+        default=0,
+        help="log to stderr what the server binds, refuses and drops (-v), and every tab "
+        "that opens (-vv)",
+    )
     args = parser.parse_args(argv)
+    _log_to_stderr(args.verbose)
     if args.list_presets:
         for p in ALL:
             print(f"{p.slug:<20s}{p.name}")
@@ -126,6 +151,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 1
+    log.info(
+        "bound %s port %d (asked for %s port %d)", app.bind.host, app.port, args.host, args.port
+    )
     if app.port != args.port and args.port != 0:
         print(f"imu-explorer: port {args.port} was busy; using {app.port}")
     if app.bind.host != args.host:

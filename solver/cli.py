@@ -15,10 +15,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import logging
 import os
 import signal
 import sys
 import threading
+import time
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from types import FrameType
@@ -27,7 +29,7 @@ from typing import Any, NoReturn
 import numpy as np
 import numpy.typing as npt
 
-from . import __version__
+from . import __version__, progress
 from .cli_base import (
     EXIT_DEGENERATE,
     EXIT_INPUT,
@@ -45,9 +47,10 @@ from .cli_base import (
     PROG,
     CliError,
     HelpFormatter,
+    add_output_options,
     epilog,
+    logging_to_stderr,
 )
-from .cli_base import bar_open as _bar_open
 from .cli_base import check_writable as _check_writable
 from .cli_base import decode as decode
 from .cli_base import plot_path as _plot_path
@@ -78,6 +81,8 @@ from .least_squares import LeastSquaresSolution
 from .planner import ManeuverPlan, PlanMode
 from .problems import DockedProblem, LeastSquaresProblem, compare_conventional
 from .units import ARCSEC, DEG
+
+log = logging.getLogger(__name__)
 
 
 class Terminated(BaseException):
@@ -444,6 +449,7 @@ def build_parser() -> argparse.ArgumentParser:
         )
         p.add_argument("file", metavar="FILE", help="JSON input file, or - for stdin")
         p.add_argument("--json", action="store_true", help="print the result as JSON")
+        add_output_options(p)
     text = "Monte Carlo accuracy study: residual platform error over phi x theta (modes 1 and 2) and of the conventional transfer against misalignment, with the predicted error"
     acc = sub.add_parser(
         "accuracy",
@@ -474,6 +480,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--seed", type=_seed, default=1969, help="random seed, 0 to 2**64 - 1 (default 1969)"
     )
     acc.add_argument("--json", action="store_true", help="print the table as JSON")
+    add_output_options(acc, quiet=True)
     ex = sub.add_parser(
         "example",
         help="print a sample input (JSON) to stdout, to try a command on or to edit",
@@ -484,20 +491,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ex.add_argument("name", metavar="NAME", nargs="?", choices=list(BY_NAME), help="its name")
     ex.add_argument("--list", action="store_true", help="list the names and what each is")
+    add_output_options(ex)
     from . import cli_dispersion
 
     cli_dispersion.add_parser(sub)
     return parser
-
-
-def _progress(done: int, total: int, what: str) -> None:
-    """A one-line progress bar on stderr (only when stderr is a terminal)."""
-    width = 30
-    filled = width * done // total
-    end = "\n" if done == total else ""
-    _bar_open[0] = done != total  # before the write: an interrupt just after starts anew
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {what:<45s}{end}")
-    sys.stderr.flush()
 
 
 def _accuracy(args: argparse.Namespace) -> str:
@@ -528,7 +526,7 @@ def _accuracy(args: argparse.Namespace) -> str:
         args.cases,
         noise,
         seed=args.seed,
-        progress=_progress if sys.stderr is not None and sys.stderr.isatty() else None,
+        progress=progress.reporter("accuracy", "cells", quiet=args.quiet),
     )
     if args.plot is not None:
         try:
@@ -561,6 +559,12 @@ def run(argv: Sequence[str] | None = None) -> str:
     if not (sys.argv[1:] if argv is None else list(argv)):
         return parser.format_help().rstrip("\n")  # a bare `imu-solve`: what it can do
     args = parser.parse_args(argv)
+    with logging_to_stderr(args.verbose):
+        log.info("%s: %s", args.command, "solving" if hasattr(args, "file") else "running")
+        return _command(args)
+
+
+def _command(args: argparse.Namespace) -> str:
     if args.command == "example":
         return _example(args)
     if args.command == "accuracy":
@@ -569,7 +573,12 @@ def run(argv: Sequence[str] | None = None) -> str:
         from . import cli_dispersion
 
         return cli_dispersion.run(args)
-    out, text = solve(args.command, _read(args.file))
+    doc = _read(args.file)
+    log.info("read %s", "stdin" if args.file == "-" else args.file)
+    started = time.perf_counter()
+    out, text = solve(args.command, doc)
+    log.info("solved in %.1f ms", 1e3 * (time.perf_counter() - started))
+    log.debug("result: %s", json.dumps(out, allow_nan=False))
     return json.dumps(out, indent=2, allow_nan=False) if args.json else text
 
 
@@ -642,6 +651,14 @@ def _write(text: str) -> int:
     return 0
 
 
+def _after_bar() -> str:
+    """A newline if a progress bar's line is unfinished (the interrupt's line starts anew),
+    and the bar left as it is, never drawn again."""
+    was_open = progress.open_bars()
+    progress.abandon()
+    return "\n" if was_open else ""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point; returns the exit status."""
     try:
@@ -654,10 +671,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         _say(one_line(str(exc)))
         return exc.status
     except KeyboardInterrupt:
-        _say(("\n" if _bar_open[0] else "") + f"{PROG}: interrupted")
+        _say(_after_bar() + f"{PROG}: interrupted")
         return EXIT_INTERRUPTED
     except Terminated:
-        _say(("\n" if _bar_open[0] else "") + f"{PROG}: terminated")
+        _say(_after_bar() + f"{PROG}: terminated")
         return EXIT_TERMINATED
     except MemoryError:
         _say(one_line("out of memory", f"{PROG}: internal error: "))

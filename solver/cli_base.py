@@ -6,8 +6,10 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import logging
 import os
 import sys
+from collections.abc import Iterator
 from typing import Any
 
 from .echo import clip
@@ -163,8 +165,46 @@ def check_writable(path: str) -> None:
             os.remove(path)
 
 
-bar_open = [False]
-"""Whether the progress bar's line is unfinished (an interrupt's line then starts anew)."""
+def add_output_options(p: argparse.ArgumentParser, quiet: bool = False) -> None:
+    """``-v``/``-vv`` on every command, and ``--quiet`` on those that report progress."""
+    p.add_argument(
+        "-v",
+        "--verbose",
+        action="count",
+        default=0,
+        help="log what the command does to stderr (-v: its steps, -vv: details too)",
+    )
+    if quiet:
+        p.add_argument(
+            "-q",
+            "--quiet",
+            action="store_true",
+            help="no progress report (by default a bar on a terminal, a line per 10 %% when "
+            "stderr is a file)",
+        )
+
+
+LOG_FORMAT = f"{PROG}: %(levelname)s: %(name)s: %(message)s"
+
+
+@contextlib.contextmanager
+def logging_to_stderr(verbose: int) -> Iterator[None]:
+    """While a command runs with ``-v`` (INFO) or ``-vv`` (DEBUG), the ``solver`` loggers
+    write to stderr; without, nothing is logged (the one-line contract)."""
+    if verbose <= 0 or sys.stderr is None:
+        yield
+        return
+    logger = logging.getLogger("solver")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter(LOG_FORMAT))
+    was = logger.level
+    logger.setLevel(logging.DEBUG if verbose >= 2 else logging.INFO)
+    logger.addHandler(handler)
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(was)
 
 
 class HelpFormatter(argparse.HelpFormatter):

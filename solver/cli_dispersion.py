@@ -13,12 +13,9 @@ import atexit
 import contextlib
 import json
 import logging
-import math
 import os
 import re
-import sys
-import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from concurrent.futures import Executor
 from typing import Any
 
@@ -26,6 +23,7 @@ from . import cli_base as base
 from .dispersion import Dispersion, dispersion, to_json
 from .jsonio import clip, read_dispersion
 from .problems import DispersionProblem
+from .progress import reporter
 from .units import ARCSEC, DEG
 
 DEFAULT_CASES = 100_000
@@ -37,6 +35,7 @@ INSTALL = (
 _ADDRESS = re.compile(r"^(tcp|tls|inproc|ucx|ws|wss)://[^\s/]+$")
 _LOCAL = re.compile(r"^local:([0-9]{1,3})$")
 CONNECT_SECONDS = 10
+log = logging.getLogger(__name__)
 
 
 def _scheduler(text: str) -> str:
@@ -70,6 +69,7 @@ def add_parser(sub: Any) -> None:
         ),
         formatter_class=base.HelpFormatter,
     )
+    base.add_output_options(p, quiet=True)
     p.add_argument(
         "file",
         metavar="FILE",
@@ -98,30 +98,6 @@ def add_parser(sub: Any) -> None:
         help="run on a Dask cluster: tcp://HOST:PORT of its scheduler, or local:N to start N "
         "worker processes here (needs the `cluster` extra)",
     )
-
-
-def _progress() -> Callable[[int, int], None]:
-    """A progress bar on stderr: cases done, cases per second, time left."""
-    start = time.monotonic()
-
-    def show(done: int, total: int) -> None:
-        width = 30
-        filled = width * done // total
-        elapsed = max(time.monotonic() - start, 1e-9)
-        rate = done / elapsed
-        left = (total - done) / rate if rate > 0 else math.inf
-        eta = f"{int(left // 60)}m{int(left % 60):02d}s" if math.isfinite(left) else "--"
-        end = "\n" if done == total else ""
-        # Flag the line open before writing it: an interrupt that lands just after the
-        # write must still start its own line.
-        base.bar_open[0] = done != total
-        sys.stderr.write(
-            f"\r[{'#' * filled}{'.' * (width - filled)}] {done:,}/{total:,} cases  "
-            f"{rate:,.0f}/s  ETA {eta}   {end}"
-        )
-        sys.stderr.flush()
-
-    return show
 
 
 QUIET_LOGGERS = ("distributed", "asyncio", "tornado")
@@ -298,7 +274,14 @@ def run(args: argparse.Namespace) -> str:
         problem = read_dispersion(doc)
     except ValueError as exc:
         raise base.CliError(str(exc), base.EXIT_INPUT) from None
-    progress = _progress() if sys.stderr is not None and sys.stderr.isatty() else None
+    progress = reporter("dispersion", "cases", quiet=args.quiet)
+    log.info(
+        "dispersion: %d attitudes, %s cases, seed %d, on %s",
+        problem.attitudes,
+        f"{args.cases:,}",
+        args.seed,
+        "this machine's cores" if args.scheduler is None else args.scheduler,
+    )
     result: Dispersion
     if args.scheduler is None:
         result = dispersion(problem, cases=args.cases, seed=args.seed, progress=progress)

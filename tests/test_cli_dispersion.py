@@ -192,7 +192,7 @@ def test_a_progress_bar_on_a_terminal(plan_file):
     os.close(lead)
     assert proc.returncode == 0
     bar = seen.decode()
-    assert "40,000/40,000 cases" in bar and "/s  ETA" in bar, bar[-500:]
+    assert "40000/40000 cases" in bar and "cases/s  ETA" in bar, bar[-500:]  # tqdm's bar
     assert bar.count("\r") >= 2  # it moved: one update per block (two blocks)
     assert json.loads(out)["cases"] == 40000
 

@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SOLVER = ROOT / "solver"
 
 LAYERS: list[set[str]] = [
-    {"units", "errors", "flags", "rotations", "echo", "_workers", "tally", "examples"},
+    {"units", "errors", "flags", "rotations", "echo", "_workers", "tally", "examples", "progress"},
     {"checks"},
     {"_components", "gimbals", "policy", "_batch"},
     {"frames", "_cases", "platform"},
