@@ -37,6 +37,10 @@ from .units import ARCSEC, CDU_COUNT, CDU_SIGMA, DEG
 
 __version__ = "0.1.0"
 
+# Last: gives the solution classes their displays (print, a notebook's table), which live
+# above them with the CLI's.
+from . import display  # noqa: F401
+
 __all__ = [
     "ARCSEC",
     "CDU_COUNT",

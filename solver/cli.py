@@ -169,13 +169,13 @@ def _signed(x: float) -> str:
     return f"{round(x, 5) + 0.0:+11.5f}"  # + 0.0 turns -0.0 into 0.0
 
 
-def _warning_lines(warnings: Sequence[str]) -> list[str]:
+def warning_lines(warnings: Sequence[str]) -> list[str]:
     if not warnings:
         return ["  WARNINGS   NONE"]
     return ["  WARNINGS"] + [f"   - {w}" for w in warnings]
 
 
-def _torquing_lines(t: dict[str, float]) -> list[str]:
+def torquing_lines(t: dict[str, float]) -> list[str]:
     return [
         "  GYRO          TORQUING ANGLE (DEG)",
         f"  X   OT       {_signed(t['x'])}",
@@ -190,11 +190,11 @@ def _conventional_lines(conv: dict[str, Any], docking_index_deg: float) -> list[
     return [
         "CONVENTIONAL TRANSFER FROM ATTITUDE 1  (NOMINAL DOCKING ASSUMED)",
         f"  DOCKING INDEX {docking_index_deg:+7.2f} DEG (AS READ IN THE TUNNEL)",
-        *_torquing_lines(conv["torquing_deg"]),
+        *torquing_lines(conv["torquing_deg"]),
         f"  EIGEN MINUS CONVENTIONAL {diff:9.1f} ARCSEC  ({diff / 3600:.4f} DEG)",
         "  (A DIFFERENCE BEYOND THE PREDICTED ERROR IS NAVIGATION-BASE MISALIGNMENT",
         "   OR A WRONG DOCKING INDEX: THE EIGEN VECTOR METHOD DOES NOT ASSUME EITHER)",
-        *_warning_lines(conv["warnings"]),
+        *warning_lines(conv["warnings"]),
     ]
 
 
@@ -208,7 +208,7 @@ def show_docked(
     phi2 = "  ----  " if out["phi2_deg"] is None else f"{out['phi2_deg']:9.4f}"
     lines = [
         f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  MODE {mode}",
-        *_torquing_lines(out["torquing_deg"]),
+        *torquing_lines(out["torquing_deg"]),
         f"  PHI1 {out['phi1_deg']:9.4f}   PHI2 {phi2}   THETA {out['theta_deg']:9.4f}   (DEG)",
         *(
             [
@@ -217,7 +217,7 @@ def show_docked(
             if predicted_arcsec is not None
             else []
         ),
-        *_warning_lines(out["warnings"]),
+        *warning_lines(out["warnings"]),
     ]
     if "conventional" in out and docking_index_deg is not None:
         lines += _conventional_lines(out["conventional"], docking_index_deg)
@@ -229,10 +229,10 @@ def show_stars(out: dict[str, Any]) -> str:
     diff = round(out["star_angle_present_deg"] - out["star_angle_reference_deg"], 4) + 0.0
     lines = [
         "IMU FINE ALIGNMENT GYRO TORQUING ANGLES  TWO STARS",
-        *_torquing_lines(out["torquing_deg"]),
+        *torquing_lines(out["torquing_deg"]),
         f"  STAR ANGLE  SIGHTED {out['star_angle_present_deg']:9.4f}   CATALOG "
         f"{out['star_angle_reference_deg']:9.4f}   DIFFERENCE {diff:+8.4f}   (DEG)",
-        *_warning_lines(out["warnings"]),
+        *warning_lines(out["warnings"]),
     ]
     return "\n".join(lines)
 
@@ -261,9 +261,9 @@ def show_transfer(
     if "torquing_deg" in out:
         lines += [
             "LM IMU TORQUING ANGLES  DOCKED  CONVENTIONAL TRANSFER",
-            *_torquing_lines(out["torquing_deg"]),
+            *torquing_lines(out["torquing_deg"]),
         ]
-        lines += _warning_lines(out["warnings"])
+        lines += warning_lines(out["warnings"])
     return "\n".join(lines)
 
 
@@ -277,7 +277,7 @@ def show_docked_lsq(
     lines = [
         f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  LEAST SQUARES  "
         f"{len(phis) + 1} ATTITUDES",
-        *_torquing_lines(out["torquing_deg"]),
+        *torquing_lines(out["torquing_deg"]),
         "  OBSERVATION          PHI (DEG)   WEIGHT",
         *(
             f"  EIGEN AXIS {j + 1}  {j + 1}-{j + 2}  {phi:9.4f}   {w:6.3f}"
@@ -290,7 +290,7 @@ def show_docked_lsq(
         f"  SPREAD THETA {float(sol.theta) / DEG:9.4f} (DEG)",
         f"  PREDICTED 1-SIGMA PLATFORM ERROR {out['predicted_error_arcsec']:7.1f} ARCSEC "
         "(CDU-QUANTIZED READINGS)",
-        *_warning_lines(out["warnings"]),
+        *warning_lines(out["warnings"]),
     ]
     if "conventional" in out and docking_index_deg is not None:
         lines += _conventional_lines(out["conventional"], docking_index_deg)

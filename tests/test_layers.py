@@ -31,6 +31,7 @@ LAYERS: list[set[str]] = [
     {"cli_base", "dispersion_plot"},
     {"cli_dispersion"},
     {"cli"},
+    {"display"},
     {"__init__", "__main__"},
 ]
 """Bottom first.  Within a layer no module imports another: the methods are side by side."""
