@@ -66,7 +66,9 @@ def one(kind: str, cases: int, methods: list[str]) -> dict[str, object]:
             n_workers=2,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            # None would still start the scheduler's HTTP server on 8787 (distributed's
+            # default): port 0 on loopback lets the system choose a free one.
+            dashboard_address="127.0.0.1:0",
             silence_logs=logging.CRITICAL,
         )
         client = distributed.Client(cluster)

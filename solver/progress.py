@@ -29,19 +29,24 @@ class _Bar(tqdm):
     monitor_interval = 0
 
 
-_bars: list[_Bar] = []
+_open: list[Progress] = []
+"""The reports whose bar is (or is about to be) on the terminal, unfinished: one is listed
+before its bar first draws, so that an interrupt landing in tqdm's first draw still starts
+its own line."""
 
 
 def open_bars() -> bool:
     """Whether a progress bar's line is on the terminal, unfinished."""
-    return bool(_bars)
+    return bool(_open)
 
 
 def abandon() -> None:
     """Leave the open bars where they are (an interrupt): they are never drawn again."""
-    for bar in _bars:
-        bar.disable = True
-    _bars.clear()
+    for report in _open:
+        report.kind = ""
+        if report._bar is not None:
+            report._bar.disable = True
+    _open.clear()
 
 
 def _size(stream: IO[str]) -> tuple[int, int]:
@@ -111,6 +116,7 @@ class Progress:
 
     def _draw(self, done: int, total: int, what: str) -> None:
         if self._bar is None:
+            _open.append(self)  # before the first draw
             self._bar = _Bar(
                 total=total,
                 file=self.stream,
@@ -124,15 +130,14 @@ class Progress:
                 "{rate_fmt}  ETA {remaining}",
             )
             self._bar.start_t = self._bar.last_print_t = self._started  # the rate from the start
-            _bars.append(self._bar)
         bar = self._bar
         if what:
             bar.set_description_str(what[:40], refresh=False)
         bar.update(done - bar.n)
         if done >= total:
             bar.close()
-            if bar in _bars:
-                _bars.remove(bar)
+            if self in _open:
+                _open.remove(self)
             self._bar = None
 
     def _line(self, done: int, total: int, what: str) -> None:

@@ -12,10 +12,12 @@ import os
 import pty
 import select
 import signal
+import socket
 import subprocess
 import sys
 import threading
 import time
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -44,14 +46,38 @@ def blocks_of_8192(monkeypatch):
     monkeypatch.setattr(sys.modules["solver.dispersion"], "BLOCK", 8192)
 
 
+DASK_DASHBOARD_PORT = 8787
+"""Dask's default dashboard port: any Dask already running on the machine holds it."""
+
+
+@pytest.fixture(scope="module", autouse=True)
+def dashboard_port_taken() -> Iterator[None]:
+    """Every test here runs with 8787 taken, as on a machine running another Dask: the
+    clusters must bind no fixed port (no dashboard, ports chosen by the system)."""
+    sock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        sock.bind(("", DASK_DASHBOARD_PORT))
+        sock.listen()
+    except OSError:  # something else holds it already: the same condition
+        pass
+    try:
+        with socket.create_connection(("127.0.0.1", DASK_DASHBOARD_PORT), timeout=5):
+            pass  # it is taken
+        yield
+    finally:
+        sock.close()
+
+
 @pytest.fixture(scope="module")
-def client():
+def client(dashboard_port_taken):
     with (
         distributed.LocalCluster(
             n_workers=2,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            # None would still start the scheduler's HTTP server on 8787 (distributed's
+            # default): port 0 on loopback lets the system choose a free one.
+            dashboard_address="127.0.0.1:0",
             silence_logs=logging.CRITICAL,
         ) as cluster,
         distributed.Client(cluster) as c,
@@ -68,6 +94,15 @@ def on_one_thread():
             return json.dumps(to_json(solver.dispersion(PROBLEM, cases=CASES, seed=9, executor=ex)))
     finally:
         mp.undo()
+
+
+@pytest.mark.slow
+def test_the_cluster_binds_no_fixed_port(client):
+    info = client.scheduler_info()
+    ports = [int(info["address"].rsplit(":", 1)[1]), *info.get("services", {}).values()]
+    ports += [int(a.rsplit(":", 1)[1]) for a in info["workers"]]
+    assert info.get("services"), "the scheduler's HTTP server is not listed"
+    assert DASK_DASHBOARD_PORT not in ports, ports
 
 
 @pytest.mark.slow

@@ -84,6 +84,14 @@ def test_hostile_values_are_refused_or_clamped(app, key, value, expect, note):
         {"type": "GuiUpdateMessage", "uuid": uuid(s, "docking_index"), "updates": {"value": 1.5}}
     )
     assert wait_for(lambda: s.params().docking_index == 1.5), "the server stopped serving this tab"
+    # viser runs each GUI callback on its thread pool, so the second value's callback can
+    # finish before the first's: wait for the very event asserted (the note of a refusal, the
+    # clamped value), not only for the message sent after it.
+    if note:
+        assert wait_for(lambda: note in s.readout.content + s.star_readout.content), (
+            s.readout.content + s.star_readout.content
+        )
+    assert wait_for(lambda: getattr(s.params(), key) == expect), getattr(s.params(), key)
     assert s.wait_idle()
     assert getattr(s.params(), key) == expect
     for name, spec in SPECS.items():

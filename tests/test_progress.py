@@ -6,6 +6,7 @@ from __future__ import annotations
 import io
 import os
 import pty
+import select
 import subprocess
 import sys
 from pathlib import Path
@@ -46,6 +47,17 @@ def test_quiet_or_a_pipe_or_a_capture_report_nothing(tmp_path):
     assert not progress.Progress("x", "cases", stream=io.StringIO())
 
 
+def drain(fd: int) -> str:
+    """All that is waiting on the terminal's other end (a pty read may return part of it)."""
+    got = b""
+    while select.select([fd], [], [], 0.5)[0]:
+        chunk = os.read(fd, 65536)
+        if not chunk:
+            break
+        got += chunk
+    return got.decode()
+
+
 def test_on_a_terminal_a_tqdm_bar_that_an_interrupt_leaves_alone():
     lead, follow = pty.openpty()
     with os.fdopen(follow, "w") as term:
@@ -57,11 +69,11 @@ def test_on_a_terminal_a_tqdm_bar_that_an_interrupt_leaves_alone():
         assert not progress.open_bars()
         p._bar.close()  # what the garbage collector would do: draws nothing more
         term.flush()
-        shown = os.read(lead, 65536).decode()
+        shown = drain(lead)
         p2 = progress.Progress("dispersion", "cases", stream=term)
         p2(4000, 4000)
         term.flush()
-        done = os.read(lead, 65536).decode()
+        done = drain(lead)
     os.close(lead)
     assert "1000/4000 cases" in shown and "25%|" in shown
     assert shown.count("\r") == 2 and "\n" not in shown  # drawn twice, its line left open
