@@ -50,6 +50,7 @@ from .cli_base import (
     add_output_options,
     epilog,
     logging_to_stderr,
+    rounded,
 )
 from .cli_base import check_writable as _check_writable
 from .cli_base import decode as decode
@@ -535,7 +536,9 @@ def _accuracy(args: argparse.Namespace) -> str:
             raise CliError(
                 f"cannot write {clip(args.plot, 80)}: {exc.strerror or exc}", EXIT_OUTPUT
             ) from None
-    return json.dumps(study.to_json(result), indent=2) if args.json else study.table(result)
+    if args.json:
+        return json.dumps(rounded(study.to_json(result)), indent=2)
+    return study.table(result)
 
 
 def _example(args: argparse.Namespace) -> str:
@@ -579,7 +582,7 @@ def _command(args: argparse.Namespace) -> str:
     out, text = solve(args.command, doc)
     log.info("solved in %.1f ms", 1e3 * (time.perf_counter() - started))
     log.debug("result: %s", json.dumps(out, allow_nan=False))
-    return json.dumps(out, indent=2, allow_nan=False) if args.json else text
+    return json.dumps(rounded(out), indent=2, allow_nan=False) if args.json else text
 
 
 def solve(command: str, doc: Any) -> tuple[dict[str, Any], str]:

@@ -7,6 +7,7 @@ import argparse
 import contextlib
 import json
 import logging
+import math
 import os
 import sys
 from collections.abc import Iterator
@@ -39,6 +40,25 @@ PLOT_INSTALL = (
     "--plot needs matplotlib: `uv sync --extra plot` or `pip install 'imu-alignment[plot]'`"
 )
 """The line a --plot without matplotlib gets: the extra that installs it, as --scheduler's."""
+
+
+JSON_DIGITS = 12
+"""Significant digits of every number ``--json`` writes.  The inputs are degrees in float64
+(about 16 digits), and a round trip through radians costs the last one or two
+(``12.000000000000002``); 12 digits keep 1e-9 deg of an angle under 1000 deg, ten million
+times finer than one CDU count (0.011 deg), and print a round input as it was written."""
+
+
+def rounded(value: Any) -> Any:
+    """``value`` (a JSON document) with every float rounded to :data:`JSON_DIGITS`
+    significant digits, so that ``json.dumps`` writes the ``repr`` of the rounded value."""
+    if isinstance(value, float):
+        return float(f"{value:.{JSON_DIGITS}g}") if math.isfinite(value) else value
+    if isinstance(value, dict):
+        return {k: rounded(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [rounded(v) for v in value]
+    return value
 
 
 class CliError(Exception):

@@ -305,4 +305,4 @@ def run(args: argparse.Namespace) -> str:
                 f"cannot write {clip(args.plot, 80)}: {exc.strerror or exc}", base.EXIT_OUTPUT
             ) from None
     out = to_json(result)
-    return json.dumps(out, indent=2) if args.json else show(out, problem)
+    return json.dumps(base.rounded(out), indent=2) if args.json else show(out, problem)
