@@ -337,6 +337,27 @@ def read_docked(doc: object) -> DockedProblem | LeastSquaresProblem:
     """The problem of the docked JSON form: the eigen vector method's (modes 1 and 2), or with
     ``"mode": "lsq"`` the least squares'.
 
+    Parameters
+    ----------
+    doc : object
+        A decoded JSON document (``json.loads`` of an ``imu-solve docked`` input): its angles
+        in degrees, as :doc:`/cli` gives every key.
+
+    Returns
+    -------
+    DockedProblem or LeastSquaresProblem
+        The typed problem, angles in radians; ``solve()`` solves it.
+
+    Raises
+    ------
+    ValueError
+        A document that is not the docked form: the message names the JSON key, the expected
+        form (in degrees) and what came, as ``imu-solve docked`` prints it.
+
+    See Also
+    --------
+    solver.problems.DockedProblem : The problem it returns (modes 1 and 2).
+
     Examples
     --------
     >>> import json

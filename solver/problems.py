@@ -33,9 +33,20 @@ FloatArray = npt.NDArray[np.float64]
 class DockedProblem:
     """The eigen vector method's readings (modes 1 and 2).
 
-    ``csm_gimbals``, ``lm_gimbals`` ``(k, 3)`` radians; the REFSMMAT option's pair both or
-    neither; ``docking_index`` (radians, flown sign) only for the comparison with the
-    conventional transfer, None when not given.
+    Attributes
+    ----------
+    csm_gimbals, lm_gimbals : ndarray of float64, shape (k, 3)
+        The simultaneous (IGA, MGA, OGA) readings of both IMUs at each attitude, radians
+        (k = 3 in mode 1, 2 in mode 2).
+    mode : {1, 2}
+        The method's mode.
+    x_axis_attitude : {1, 2}
+        Mode 2's attitude at which the docked X axis is used.
+    refsmmat_csm, refsmmat_lm_desired : ndarray of float64, shape (3, 3), or None
+        The REFSMMAT option's pair, both or neither.
+    docking_index : float or None
+        The docking index as read (radians, flown sign), only for the comparison with the
+        conventional transfer; None when not given.
 
     Examples
     --------

@@ -26,7 +26,24 @@ def skew(v: npt.ArrayLike) -> FloatArray:
 def rotation_from_vector(rotvec: npt.ArrayLike) -> FloatArray:
     """Active rotation matrix of a rotation vector (axis times angle, radians), Rodrigues.
 
-    ``rotvec`` has shape ``(..., 3)``; the result ``(..., 3, 3)``.
+    Parameters
+    ----------
+    rotvec : array_like of float, shape (..., 3)
+        Rotation vectors: the unit axis times the angle in radians.
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3, 3)
+        The active rotation matrices (``R @ v`` turns ``v`` about the axis).
+
+    Raises
+    ------
+    ValueError
+        ``rotvec`` is not an array of real numbers of shape ``(..., 3)``.
+
+    See Also
+    --------
+    random_rotations : Uniformly random rotations.
 
     Examples
     --------
@@ -35,7 +52,17 @@ def rotation_from_vector(rotvec: npt.ArrayLike) -> FloatArray:
     >>> print((rotation_from_vector([0.0, 0.0, np.pi / 2]) @ [1.0, 0.0, 0.0]).round(12) + 0.0)
     [0. 1. 0.]
     """
-    r = np.asarray(rotvec, dtype=np.float64)
+    try:
+        r = np.asarray(rotvec, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(
+            "Expected `rotvec` to be an array of real numbers of shape (..., 3) (axis times "
+            f"angle in radians), got {type(rotvec).__name__}"
+        ) from None
+    if r.shape[-1:] != (3,):  # a (2,) vector failed deep inside skew() with an IndexError
+        raise ValueError(
+            f"Expected `rotvec` to have shape (..., 3) (axis times angle in radians), got {r.shape}"
+        )
     angle = np.linalg.norm(r, axis=-1)
     small = angle < 1e-8
     safe = np.where(small, 1.0, angle)
@@ -88,6 +115,28 @@ def random_rotations(rng: np.random.Generator, shape: tuple[int, ...] = ()) -> F
 
     From normalized Gaussian quaternions (uniform on the 3-sphere).
 
+    Parameters
+    ----------
+    rng : Generator
+        The random numbers.
+    shape : tuple of int, default ()
+        The batch shape.
+
+    Returns
+    -------
+    ndarray of float64, shape ``(*shape, 3, 3)``
+        Rotation matrices, uniform over the rotations.
+
+    Raises
+    ------
+    ValueError
+        A negative size in ``shape``.
+
+    See Also
+    --------
+    rotation_from_vector : A rotation of a given axis and angle.
+    random_unit_vectors : Uniformly random directions.
+
     Examples
     --------
     >>> import numpy as np
@@ -111,6 +160,27 @@ def random_rotations(rng: np.random.Generator, shape: tuple[int, ...] = ()) -> F
 
 def random_unit_vectors(rng: np.random.Generator, shape: tuple[int, ...] = ()) -> FloatArray:
     """Uniformly distributed unit vectors of shape ``(*shape, 3)``.
+
+    Parameters
+    ----------
+    rng : Generator
+        The random numbers.
+    shape : tuple of int, default ()
+        The batch shape.
+
+    Returns
+    -------
+    ndarray of float64, shape ``(*shape, 3)``
+        Unit vectors, uniform on the sphere.
+
+    Raises
+    ------
+    ValueError
+        A negative size in ``shape``.
+
+    See Also
+    --------
+    random_rotations : Uniformly random rotations.
 
     Examples
     --------

@@ -83,6 +83,25 @@ def nominal_docking(docking_index: npt.ArrayLike = 0.0) -> FloatArray:
     ``OGA_LM = 300 + index - OGA_CSM`` (degrees; Apollo 13 and 17 coarse aligns).
     The 1968 memo 68-PA-T-134A writes ``300 - ring``: its ring angle is ``-index``.
 
+    Parameters
+    ----------
+    docking_index : array_like of float, shape (...), default 0.0
+        The docking index as the crew read it in the tunnel (the flown sign), radians.
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3, 3)
+        CSM navigation base to LM navigation base.
+
+    Raises
+    ------
+    ValueError
+        ``docking_index`` is not an array of finite real numbers.
+
+    See Also
+    --------
+    solver.nominal_docking_matrix : The method's own ``D``, written independently.
+
     Examples
     --------
     >>> from solver import simulate as sim
@@ -122,6 +141,25 @@ def true_torquing_angles(refsmmat: npt.ArrayLike, refsmmat_desired: npt.ArrayLik
 
     ``T = REFSMMAT_desired REFSMMAT^T = Q3(x) Q2(z) Q1(y)``, read like a gimbal triple.
 
+    Parameters
+    ----------
+    refsmmat, refsmmat_desired : array_like of float, shape (..., 3, 3)
+        The present and the desired platforms (inertial to SM rotations).
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 3)
+        (theta_X, theta_Y, theta_Z) in radians, applied Y, then Z, then X.
+
+    Raises
+    ------
+    ValueError
+        A shape that is not ``(..., 3, 3)``, or a matrix that is not a rotation.
+
+    See Also
+    --------
+    solver.torque_platform : Applies torquing angles to a platform.
+
     Examples
     --------
     >>> import numpy as np
@@ -160,17 +198,27 @@ def maneuver(start: npt.ArrayLike, axes: npt.ArrayLike, angles: npt.ArrayLike) -
 
     Parameters
     ----------
-    start : (..., 3, 3)
+    start : array_like of float, shape (..., 3, 3)
         Inertial-to-NB attitude at attitude 1.
-    axes : (..., m, 3)
-        Inertial unit axes of the m rotations (right-handed).
-    angles : (..., m)
+    axes : array_like of float, shape (..., m, 3)
+        Inertial axes of the m rotations (right-handed; only their direction counts).
+    angles : array_like of float, shape (..., m)
         Their angles, radians.
 
     Returns
     -------
-    (..., m + 1, 3, 3)
+    ndarray of float64, shape (..., m + 1, 3, 3)
         Attitudes 1 to m + 1: ``B_{j+1} = B_j Rot(axis_j, angle_j)^T``.
+
+    Raises
+    ------
+    ValueError
+        A shape that is not the one named above, a zero axis, or not one angle per axis.
+
+    See Also
+    --------
+    simulate_docked : The readings at these attitudes.
+    axes_at_angle : Random axis pairs at a chosen angle.
 
     Examples
     --------
@@ -212,6 +260,29 @@ def axes_at_angle(
 ) -> FloatArray:
     """Random pairs of inertial unit axes ``(*shape, 2, 3)`` that are ``theta`` apart.
 
+    Parameters
+    ----------
+    rng : Generator
+        The random numbers.
+    theta : array_like of float, shape (...)
+        The angle between the two axes of each pair, radians (finite).
+    shape : tuple of int, default ()
+        The batch shape of the pairs, broadcast with ``theta``'s.
+
+    Returns
+    -------
+    ndarray of float64, shape ``(*shape, 2, 3)``
+        Unit axes, uniformly oriented, ``theta`` apart.
+
+    Raises
+    ------
+    ValueError
+        ``theta`` is not an array of finite real numbers.
+
+    See Also
+    --------
+    maneuver : Turns a stack about such axes.
+
     Examples
     --------
     >>> import numpy as np
@@ -244,6 +315,25 @@ def axes_at_angle(
 
 def quantize(angles: npt.ArrayLike) -> FloatArray:
     """Round angles to whole Apollo CDU counts (2^-15 revolution).
+
+    Parameters
+    ----------
+    angles : array_like of float, shape (...)
+        Angles in radians.
+
+    Returns
+    -------
+    ndarray of float64, shape (...)
+        Each rounded to the nearest multiple of :data:`solver.CDU_COUNT`.
+
+    Raises
+    ------
+    ValueError
+        ``angles`` is not an array of real numbers.
+
+    See Also
+    --------
+    simulate_docked : Quantizes its readings with ``quantize_readings=True``.
 
     Examples
     --------
@@ -297,30 +387,50 @@ def simulate_docked(
 
     Parameters
     ----------
-    csm_attitudes : (..., k, 3, 3)
+    csm_attitudes : array_like of float, shape (..., k, 3, 3)
         Inertial-to-CSM-NB attitudes (see :func:`maneuver`).
-    refsmmat_csm, refsmmat_lm : (..., 3, 3)
+    refsmmat_csm, refsmmat_lm : array_like of float, shape (..., 3, 3)
         The actual platform orientations (inertial to SM).
-    refsmmat_lm_desired : (..., 3, 3), optional
+    refsmmat_lm_desired : array_like of float, shape (..., 3, 3), optional
         Where the LM platform should go; default the CSM platform.
-    misalignment : (..., 3)
+    misalignment : array_like of float, shape (..., 3), default (0, 0, 0)
         Navigation-base misalignment: the LM NB is turned from its nominal
         docked orientation by this rotation vector, in LM NB axes (radians).
-    docking_index : (...)
+    docking_index : array_like of float, shape (...), default 0.0
         Docking index of the nominal docking as the crew read it (flown sign),
         radians.
-    flex : (..., k, 3), optional
+    flex : array_like of float, shape (..., k, 3), optional
         Tunnel flex: a further rotation vector of the LM NB at each attitude.
-    noise_sigma : float
+    noise_sigma : float, default 0.0
         Gaussian noise added to every gimbal reading, radians.
-    quantize_readings : bool
+    quantize_readings : bool, default False
         Round every reading to a whole CDU count (after the noise).
-    rng : numpy Generator
+    rng : Generator, optional
         Needed when ``noise_sigma > 0``.
 
+    Notes
+    -----
     Plain matrix products over batch-first arrays, one line per physical step; the
     batch broadcasts as the products do.  The CSM readings have the batch of the
     attitudes and the CSM platform, the LM's that of everything.
+
+    Returns
+    -------
+    DockedReadings
+        ``csm_gimbals`` and ``lm_gimbals`` ``(..., k, 3)`` (IGA, MGA, OGA) in radians, and the
+        truth they were made from (``refsmmat_lm``, ``refsmmat_lm_desired``, the torquing
+        angles that take one onto the other).
+
+    Raises
+    ------
+    ValueError
+        A shape that is not the one named above, a NaN or inf, a REFSMMAT that is not a
+        rotation, or ``noise_sigma > 0`` without ``rng``.
+
+    See Also
+    --------
+    maneuver : The attitudes to simulate at.
+    solver.docked_torquing_angles : The method the readings are for.
 
     Examples
     --------
@@ -478,10 +588,32 @@ def simulate_stars(
 ) -> FloatArray:
     """Star sightings in present stable-member coordinates, ``(..., 2, 3)``.
 
-    ``stars_reference`` (..., 2, 3) are reference-frame unit vectors and
-    ``refsmmat_present`` (..., 3, 3) the true present platform (reference to
-    SM).  ``sigma`` adds Gaussian pointing noise (radians per axis across the
-    line of sight).
+    Parameters
+    ----------
+    stars_reference : array_like of float, shape (..., 2, 3)
+        The two stars in the reference frame (unit vectors).
+    refsmmat_present : array_like of float, shape (..., 3, 3)
+        The true present platform (reference to SM).
+    sigma : float, default 0.0
+        Gaussian pointing noise, radians per axis across the line of sight.
+    rng : Generator, optional
+        Needed when ``sigma > 0``.
+
+    Returns
+    -------
+    ndarray of float64, shape (..., 2, 3)
+        The sighted stars in present SM coordinates (unit vectors).
+
+    Raises
+    ------
+    ValueError
+        A shape that is not the one named above, a NaN or inf, a matrix that is not a
+        rotation, or ``sigma > 0`` without ``rng``.
+
+    See Also
+    --------
+    solver.star_torquing_angles : The method the sightings are for.
+    true_torquing_angles : The exact answer.
 
     Examples
     --------

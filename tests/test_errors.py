@@ -374,3 +374,15 @@ def test_flag_names_decode_the_bits():
         "mga_high",
     ]
     assert solver.flags.warn_names(0) == []
+
+
+def test_rotation_from_vector_names_its_argument_on_a_bad_shape():
+    """A (2,) vector raised IndexError from inside the skew matrix."""
+    from solver.rotations import rotation_from_vector
+
+    with pytest.raises(
+        ValueError, match=r"Expected `rotvec` to have shape \(\.\.\., 3\).*got \(2,\)"
+    ):
+        rotation_from_vector([1.0, 2.0])
+    with pytest.raises(ValueError, match="Expected `rotvec` to be an array of real numbers"):
+        rotation_from_vector("x")

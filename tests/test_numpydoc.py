@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import importlib
 import inspect
+import re
+from pathlib import Path
 
 import pytest
 from numpydoc.docscrape import ClassDoc, FunctionDoc
@@ -26,6 +29,18 @@ FUNCTIONS = [
 ]
 CLASSES = [n for n in solver.__all__ if inspect.isclass(getattr(solver, n))]
 FUNCTION_SECTIONS = ("Parameters", "Returns", "Raises", "See Also", "Examples")
+API = (Path(__file__).resolve().parents[1] / "docs" / "api.rst").read_text()
+BEYOND_ALL = re.findall(r"^   (\w+\.\w+)$", API, re.M)
+"""The names the API reference lists beyond ``__all__`` (the simulator, rotations, JSON)."""
+
+
+def resolve(name: str) -> object:
+    module, _, attr = name.rpartition(".")
+    return getattr(importlib.import_module(f"solver.{module}") if module else solver, attr)
+
+
+BEYOND_FUNCTIONS = [n for n in BEYOND_ALL if not inspect.isclass(resolve(n))]
+BEYOND_CLASSES = [n for n in BEYOND_ALL if inspect.isclass(resolve(n))]
 
 
 def documented(items: list) -> dict[str, str]:
@@ -39,11 +54,15 @@ def documented(items: list) -> dict[str, str]:
 
 def test_the_lists_are_the_public_api():
     assert len(FUNCTIONS) == 19 and len(CLASSES) == 13
+    assert (
+        "simulate.simulate_docked" in BEYOND_FUNCTIONS
+        and "problems.DockedProblem" in BEYOND_CLASSES
+    )
 
 
-@pytest.mark.parametrize("name", FUNCTIONS)
+@pytest.mark.parametrize("name", FUNCTIONS + BEYOND_FUNCTIONS)
 def test_every_public_function_has_every_section(name):
-    func = getattr(solver, name)
+    func = resolve(name)
     doc = FunctionDoc(func)
     missing = [s for s in FUNCTION_SECTIONS if not doc[s]]
     assert not missing, f"{name}: no {', '.join(missing)} section"
@@ -56,9 +75,10 @@ def test_every_public_function_has_every_section(name):
         assert r.type or r.name, f"{name}: a Returns entry with no type"
 
 
-@pytest.mark.parametrize("name", CLASSES)
+@pytest.mark.parametrize("name", CLASSES + BEYOND_CLASSES)
 def test_every_public_class_has_attributes_and_examples(name):
-    cls = getattr(solver, name)
+    cls = resolve(name)
+    assert inspect.isclass(cls)
     doc = ClassDoc(cls)
     assert doc["Examples"], f"{name}: no Examples section"
     attributes = documented(doc["Attributes"])
