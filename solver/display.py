@@ -17,13 +17,21 @@ from typing import Any
 
 import numpy as np
 
+from .dispersion import Dispersion
 from .eigen import DockedSolution
 from .least_squares import LeastSquaresSolution
 from .planner import ManeuverPlan
 from .stars import StarSolution
 from .transfer import TransferSolution
 
-SHOWN = (DockedSolution, LeastSquaresSolution, StarSolution, TransferSolution, ManeuverPlan)
+SHOWN = (
+    DockedSolution,
+    LeastSquaresSolution,
+    StarSolution,
+    TransferSolution,
+    ManeuverPlan,
+    Dispersion,
+)
 """The classes that show themselves so."""
 
 
@@ -38,8 +46,8 @@ def text(sol: Any) -> str:
 
     Parameters
     ----------
-    sol : DockedSolution, LeastSquaresSolution, StarSolution, TransferSolution or ManeuverPlan
-        A solution of one case.
+    sol : DockedSolution, LeastSquaresSolution, StarSolution, TransferSolution, ManeuverPlan or Dispersion
+        A solution of one case, or a dispersion study.
 
     Returns
     -------
@@ -74,6 +82,10 @@ def text(sol: Any) -> str:
 
     if isinstance(sol, ManeuverPlan):
         return cli.show_plan(jsonio.plan_output(sol), sol)
+    if isinstance(sol, Dispersion):
+        from . import cli_dispersion
+
+        return cli_dispersion.show(sol.to_json(), sol.problem)
     if not isinstance(sol, DockedSolution | LeastSquaresSolution | StarSolution | TransferSolution):
         raise TypeError(f"Expected a solution of solver, got {type(sol).__name__}")
     if np.ndim(sol.torquing) != 1:

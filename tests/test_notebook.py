@@ -127,3 +127,17 @@ def test_the_example_notebook_runs(monkeypatch, tmp_path):
     last = nb.cells[-1].outputs[-1].data["text/plain"]
     assert last == "False"  # stopped
     assert not (ROOT / "docs" / ".ipynb_checkpoints").exists()
+
+
+def test_a_dispersion_study_prints_as_imu_solve_dispersion(capsys, tmp_path):
+    from helpers.cli import run
+
+    plan = tmp_path / "plan.json"
+    status, out, _ = run(capsys, "plan", str(ROOT / "assets" / "examples" / "plan.json"), "--json")
+    plan.write_text(out)
+    status, shown, _ = run(capsys, "dispersion", str(plan), "--cases", "2000", "--seed", "5")
+    assert status == 0
+    problem = solver.jsonio.read_dispersion(json.loads(out))
+    study = solver.dispersion(problem, cases=2000, seed=5)
+    assert str(study) == shown.rstrip("\n")
+    assert study._repr_html_().startswith("<pre")
