@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -38,3 +39,12 @@ def test_the_lock_matches_pyproject():
 def test_the_upgrade_command_is_documented():
     text = (ROOT / "docs" / "contributing.md").read_text()
     assert "uv lock --upgrade" in text
+
+
+def test_the_lock_names_only_public_pypi():
+    """A lock made behind a mirror would send every clone to an address it cannot reach."""
+    text = (ROOT / "uv.lock").read_text()
+    registries = set(re.findall(r'registry = "([^"]+)"', text))
+    assert registries == {"https://pypi.org/simple"}, registries
+    hosts = set(re.findall(r'url = "https?://([^/"]+)', text))
+    assert hosts == {"files.pythonhosted.org"}, hosts
