@@ -13,6 +13,8 @@ import sys
 import warnings
 from collections.abc import Sequence
 
+from solver.cli_base import HelpFormatter, epilog
+
 from . import hosts, links, readings
 from .presets import ALL, BY_SLUG, DEFAULT
 
@@ -37,8 +39,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         prog="imu-explorer",
         description="3D browser explorer of Apollo docked IMU alignment (the 1969 eigen vector "
         "method) and the 1972 two-star fine alignment.",
-        epilog="exit status: 0 stopped (Ctrl-C), 1 cannot serve (a --host that is not this "
-        "machine's, no free port), 2 bad command line.",
+        epilog=epilog(
+            "imu-explorer --preset apollo16",
+            "imu-explorer --host 0.0.0.0 --present",
+            "imu-solve example docked > case.json && imu-explorer case.json",
+            before="exit status: 0 stopped (Ctrl-C), 1 cannot serve (a --host that is not this "
+            "machine's, no free port), 2 bad command line.",
+        ),
+        formatter_class=HelpFormatter,
     )
     parser.add_argument(
         "readings",

@@ -124,3 +124,14 @@ def test_an_unknown_or_missing_example_name_is_a_usage_error(capsys):
     assert status == 2 and out == "" and "--list" in err
     with pytest.raises(KeyError, match="the names are docked"):
         examples.read("dockd")
+
+
+def test_the_explorer_help_ends_with_examples_and_the_documentation(capsys):
+    from explorer import cli as explorer_cli
+
+    with pytest.raises(SystemExit) as e:
+        explorer_cli.main(["--help"])
+    assert e.value.code == 0
+    text = capsys.readouterr().out
+    assert "\n  imu-explorer --preset apollo16\n" in text
+    assert text.rstrip().endswith(DOCS_URL)
