@@ -15,10 +15,12 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import logging
 import os
 import signal
 import sys
 import threading
+import time
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from types import FrameType
@@ -27,7 +29,7 @@ from typing import Any, NoReturn
 import numpy as np
 import numpy.typing as npt
 
-from . import __version__
+from . import __version__, progress
 from .cli_base import (
     EXIT_DEGENERATE,
     EXIT_INPUT,
@@ -41,10 +43,15 @@ from .cli_base import (
     MAX_INPUT_BYTES,
     MAX_SIGMA_ARCSEC,
     MIN_SIGMA_ARCSEC,
+    PLOT_INSTALL,
     PROG,
     CliError,
+    HelpFormatter,
+    add_output_options,
+    epilog,
+    logging_to_stderr,
+    rounded,
 )
-from .cli_base import bar_open as _bar_open
 from .cli_base import check_writable as _check_writable
 from .cli_base import decode as decode
 from .cli_base import plot_path as _plot_path
@@ -53,6 +60,9 @@ from .cli_base import read_input as _read
 from .cli_base import seed as _seed
 from .echo import clip
 from .errors import DegenerateGeometryError
+from .examples import BY_NAME
+from .examples import listing as example_listing
+from .examples import read as read_example
 from .jsonio import (
     GimbalOrder,
     docked_output,
@@ -72,6 +82,8 @@ from .least_squares import LeastSquaresSolution
 from .planner import ManeuverPlan, PlanMode
 from .problems import DockedProblem, LeastSquaresProblem, compare_conventional
 from .units import ARCSEC, DEG
+
+log = logging.getLogger(__name__)
 
 
 class Terminated(BaseException):
@@ -158,13 +170,13 @@ def _signed(x: float) -> str:
     return f"{round(x, 5) + 0.0:+11.5f}"  # + 0.0 turns -0.0 into 0.0
 
 
-def _warning_lines(warnings: Sequence[str]) -> list[str]:
+def warning_lines(warnings: Sequence[str]) -> list[str]:
     if not warnings:
         return ["  WARNINGS   NONE"]
     return ["  WARNINGS"] + [f"   - {w}" for w in warnings]
 
 
-def _torquing_lines(t: dict[str, float]) -> list[str]:
+def torquing_lines(t: dict[str, float]) -> list[str]:
     return [
         "  GYRO          TORQUING ANGLE (DEG)",
         f"  X   OT       {_signed(t['x'])}",
@@ -179,11 +191,11 @@ def _conventional_lines(conv: dict[str, Any], docking_index_deg: float) -> list[
     return [
         "CONVENTIONAL TRANSFER FROM ATTITUDE 1  (NOMINAL DOCKING ASSUMED)",
         f"  DOCKING INDEX {docking_index_deg:+7.2f} DEG (AS READ IN THE TUNNEL)",
-        *_torquing_lines(conv["torquing_deg"]),
+        *torquing_lines(conv["torquing_deg"]),
         f"  EIGEN MINUS CONVENTIONAL {diff:9.1f} ARCSEC  ({diff / 3600:.4f} DEG)",
         "  (A DIFFERENCE BEYOND THE PREDICTED ERROR IS NAVIGATION-BASE MISALIGNMENT",
         "   OR A WRONG DOCKING INDEX: THE EIGEN VECTOR METHOD DOES NOT ASSUME EITHER)",
-        *_warning_lines(conv["warnings"]),
+        *warning_lines(conv["warnings"]),
     ]
 
 
@@ -197,7 +209,7 @@ def show_docked(
     phi2 = "  ----  " if out["phi2_deg"] is None else f"{out['phi2_deg']:9.4f}"
     lines = [
         f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  MODE {mode}",
-        *_torquing_lines(out["torquing_deg"]),
+        *torquing_lines(out["torquing_deg"]),
         f"  PHI1 {out['phi1_deg']:9.4f}   PHI2 {phi2}   THETA {out['theta_deg']:9.4f}   (DEG)",
         *(
             [
@@ -206,7 +218,7 @@ def show_docked(
             if predicted_arcsec is not None
             else []
         ),
-        *_warning_lines(out["warnings"]),
+        *warning_lines(out["warnings"]),
     ]
     if "conventional" in out and docking_index_deg is not None:
         lines += _conventional_lines(out["conventional"], docking_index_deg)
@@ -218,10 +230,10 @@ def show_stars(out: dict[str, Any]) -> str:
     diff = round(out["star_angle_present_deg"] - out["star_angle_reference_deg"], 4) + 0.0
     lines = [
         "IMU FINE ALIGNMENT GYRO TORQUING ANGLES  TWO STARS",
-        *_torquing_lines(out["torquing_deg"]),
+        *torquing_lines(out["torquing_deg"]),
         f"  STAR ANGLE  SIGHTED {out['star_angle_present_deg']:9.4f}   CATALOG "
         f"{out['star_angle_reference_deg']:9.4f}   DIFFERENCE {diff:+8.4f}   (DEG)",
-        *_warning_lines(out["warnings"]),
+        *warning_lines(out["warnings"]),
     ]
     return "\n".join(lines)
 
@@ -250,9 +262,9 @@ def show_transfer(
     if "torquing_deg" in out:
         lines += [
             "LM IMU TORQUING ANGLES  DOCKED  CONVENTIONAL TRANSFER",
-            *_torquing_lines(out["torquing_deg"]),
+            *torquing_lines(out["torquing_deg"]),
         ]
-        lines += _warning_lines(out["warnings"])
+        lines += warning_lines(out["warnings"])
     return "\n".join(lines)
 
 
@@ -266,7 +278,7 @@ def show_docked_lsq(
     lines = [
         f"LM IMU TORQUING ANGLES  DOCKED  EIGEN VECTOR METHOD  LEAST SQUARES  "
         f"{len(phis) + 1} ATTITUDES",
-        *_torquing_lines(out["torquing_deg"]),
+        *torquing_lines(out["torquing_deg"]),
         "  OBSERVATION          PHI (DEG)   WEIGHT",
         *(
             f"  EIGEN AXIS {j + 1}  {j + 1}-{j + 2}  {phi:9.4f}   {w:6.3f}"
@@ -279,7 +291,7 @@ def show_docked_lsq(
         f"  SPREAD THETA {float(sol.theta) / DEG:9.4f} (DEG)",
         f"  PREDICTED 1-SIGMA PLATFORM ERROR {out['predicted_error_arcsec']:7.1f} ARCSEC "
         "(CDU-QUANTIZED READINGS)",
-        *_warning_lines(out["warnings"]),
+        *warning_lines(out["warnings"]),
     ]
     if "conventional" in out and docking_index_deg is not None:
         lines += _conventional_lines(out["conventional"], docking_index_deg)
@@ -392,25 +404,61 @@ COMMANDS: dict[str, tuple[Callable[[Any], tuple[dict[str, Any], str]], str]] = {
 }
 
 
+EXAMPLE_COMMANDS = {
+    "docked": (
+        "imu-solve example docked | imu-solve docked -",
+        "imu-solve example docked-lsq | imu-solve docked - --json",
+    ),
+    "stars": ("imu-solve example stars | imu-solve stars -",),
+    "transfer": ("imu-solve example transfer | imu-solve transfer -",),
+    "plan": (
+        "imu-solve example plan | imu-solve plan -",
+        "imu-solve example plan | imu-solve plan - --json | imu-solve dispersion -",
+    ),
+    "accuracy": ("imu-solve accuracy --cases 20000 --noise gauss:20",),
+    "example": ("imu-solve example --list", "imu-solve example docked-lsq > case.json"),
+}
+"""The examples each ``--help`` ends with (tests/test_cli_help.py runs every one)."""
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
+        formatter_class=HelpFormatter,
         description="IMU platform alignment of the Apollo and Shuttle era. Input and output "
-        "JSON are in degrees; see docs/cli.md for the forms and assets/examples/ for samples.",
-        epilog="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
-        "geometry, 70 internal error (a bug), 74 the result could not be written, 130 "
-        "interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM). Input is "
-        f"at most {MAX_INPUT_BYTES // 2**20} MiB; errors are one line on stderr.",
+        "JSON are in degrees; `imu-solve example --list` names the sample inputs, and the "
+        "documentation below gives every key.",
+        epilog=epilog(
+            EXAMPLE_COMMANDS["docked"][0],
+            EXAMPLE_COMMANDS["plan"][1],
+            before="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
+            "geometry, 70 internal error (a bug), 74 the result could not be written, 130 "
+            "interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM). Input is "
+            f"at most {MAX_INPUT_BYTES // 2**20} MiB; errors are one line on stderr.",
+        ),
     )
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name, (_, help_text) in COMMANDS.items():
-        p = sub.add_parser(name, help=help_text, description=help_text)
+        p = sub.add_parser(
+            name,
+            help=help_text,
+            description=help_text,
+            epilog=epilog(*EXAMPLE_COMMANDS[name]),
+            formatter_class=HelpFormatter,
+        )
         p.add_argument("file", metavar="FILE", help="JSON input file, or - for stdin")
         p.add_argument("--json", action="store_true", help="print the result as JSON")
+        add_output_options(p)
     text = "Monte Carlo accuracy study: residual platform error over phi x theta (modes 1 and 2) and of the conventional transfer against misalignment, with the predicted error"
-    acc = sub.add_parser("accuracy", help=text.split(":")[0], description=text)
+    acc = sub.add_parser(
+        "accuracy",
+        help=text.split(":")[0],
+        description=text,
+        epilog=epilog(*EXAMPLE_COMMANDS["accuracy"]),
+        formatter_class=HelpFormatter,
+    )
     acc.add_argument(
         "--cases",
         type=_positive_int,
@@ -433,20 +481,22 @@ def build_parser() -> argparse.ArgumentParser:
         "--seed", type=_seed, default=1969, help="random seed, 0 to 2**64 - 1 (default 1969)"
     )
     acc.add_argument("--json", action="store_true", help="print the table as JSON")
+    add_output_options(acc, quiet=True)
+    ex = sub.add_parser(
+        "example",
+        help="print a sample input (JSON) to stdout, to try a command on or to edit",
+        description="Print the sample input NAME to stdout: the input of the command its "
+        "first word names. --list names them all.",
+        epilog=epilog(*EXAMPLE_COMMANDS["example"]),
+        formatter_class=HelpFormatter,
+    )
+    ex.add_argument("name", metavar="NAME", nargs="?", choices=list(BY_NAME), help="its name")
+    ex.add_argument("--list", action="store_true", help="list the names and what each is")
+    add_output_options(ex)
     from . import cli_dispersion
 
     cli_dispersion.add_parser(sub)
     return parser
-
-
-def _progress(done: int, total: int, what: str) -> None:
-    """A one-line progress bar on stderr (only when stderr is a terminal)."""
-    width = 30
-    filled = width * done // total
-    end = "\n" if done == total else ""
-    _bar_open[0] = done != total  # before the write: an interrupt just after starts anew
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} {what:<45s}{end}")
-    sys.stderr.flush()
 
 
 def _accuracy(args: argparse.Namespace) -> str:
@@ -470,14 +520,14 @@ def _accuracy(args: argparse.Namespace) -> str:
             import matplotlib  # noqa: F401
         except ImportError:
             raise CliError(
-                "--plot needs matplotlib: `uv sync --extra plot` or `pip install matplotlib`",
+                PLOT_INSTALL,
                 EXIT_USAGE,
             ) from None
     result = study.run(
         args.cases,
         noise,
         seed=args.seed,
-        progress=_progress if sys.stderr is not None and sys.stderr.isatty() else None,
+        progress=progress.reporter("accuracy", "cells", quiet=args.quiet),
     )
     if args.plot is not None:
         try:
@@ -486,20 +536,53 @@ def _accuracy(args: argparse.Namespace) -> str:
             raise CliError(
                 f"cannot write {clip(args.plot, 80)}: {exc.strerror or exc}", EXIT_OUTPUT
             ) from None
-    return json.dumps(study.to_json(result), indent=2) if args.json else study.table(result)
+    if args.json:
+        return json.dumps(rounded(study.to_json(result)), indent=2)
+    return study.table(result)
+
+
+def _example(args: argparse.Namespace) -> str:
+    if args.list:
+        return example_listing()
+    if args.name is None:
+        raise CliError(
+            f"example: name a sample ({', '.join(BY_NAME)}) or give --list "
+            f"(see `{PROG} example --help`)",
+            EXIT_USAGE,
+        )
+    try:
+        return read_example(args.name).rstrip("\n")
+    except OSError as exc:
+        raise CliError(f"cannot read the sample {args.name}: {exc}", EXIT_INTERNAL) from None
 
 
 def run(argv: Sequence[str] | None = None) -> str:
     """Parse ``argv``, solve, and return the text to print; raises CliError."""
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    if not (sys.argv[1:] if argv is None else list(argv)):
+        return parser.format_help().rstrip("\n")  # a bare `imu-solve`: what it can do
+    args = parser.parse_args(argv)
+    with logging_to_stderr(args.verbose):
+        log.info("%s: %s", args.command, "solving" if hasattr(args, "file") else "running")
+        return _command(args)
+
+
+def _command(args: argparse.Namespace) -> str:
+    if args.command == "example":
+        return _example(args)
     if args.command == "accuracy":
         return _accuracy(args)
     if args.command == "dispersion":
         from . import cli_dispersion
 
         return cli_dispersion.run(args)
-    out, text = solve(args.command, _read(args.file))
-    return json.dumps(out, indent=2, allow_nan=False) if args.json else text
+    doc = _read(args.file)
+    log.info("read %s", "stdin" if args.file == "-" else args.file)
+    started = time.perf_counter()
+    out, text = solve(args.command, doc)
+    log.info("solved in %.1f ms", 1e3 * (time.perf_counter() - started))
+    log.debug("result: %s", json.dumps(out, allow_nan=False))
+    return json.dumps(rounded(out), indent=2, allow_nan=False) if args.json else text
 
 
 def solve(command: str, doc: Any) -> tuple[dict[str, Any], str]:
@@ -571,6 +654,14 @@ def _write(text: str) -> int:
     return 0
 
 
+def _after_bar() -> str:
+    """A newline if a progress bar's line is unfinished (the interrupt's line starts anew),
+    and the bar left as it is, never drawn again."""
+    was_open = progress.open_bars()
+    progress.abandon()
+    return "\n" if was_open else ""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Console entry point; returns the exit status."""
     try:
@@ -583,10 +674,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         _say(one_line(str(exc)))
         return exc.status
     except KeyboardInterrupt:
-        _say(("\n" if _bar_open[0] else "") + f"{PROG}: interrupted")
+        _say(_after_bar() + f"{PROG}: interrupted")
         return EXIT_INTERRUPTED
     except Terminated:
-        _say(("\n" if _bar_open[0] else "") + f"{PROG}: terminated")
+        _say(_after_bar() + f"{PROG}: terminated")
         return EXIT_TERMINATED
     except MemoryError:
         _say(one_line("out of memory", f"{PROG}: internal error: "))

@@ -6,8 +6,11 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+import logging
+import math
 import os
 import sys
+from collections.abc import Iterator
 from typing import Any
 
 from .echo import clip
@@ -31,6 +34,31 @@ MIN_SIGMA_ARCSEC = 1e-6
 MAX_SIGMA_ARCSEC = 3600.0
 """Range of --noise gauss:SIGMA_ARCSEC: beyond a degree a reading is not merely noisy, and
 below a micro-arcsecond the noise is lost in float64 rounding of the angles."""
+
+
+PLOT_INSTALL = (
+    "--plot needs matplotlib: `uv sync --extra plot` or `pip install 'imu-alignment[plot]'`"
+)
+"""The line a --plot without matplotlib gets: the extra that installs it, as --scheduler's."""
+
+
+JSON_DIGITS = 12
+"""Significant digits of every number ``--json`` writes.  The inputs are degrees in float64
+(about 16 digits), and a round trip through radians costs the last one or two
+(``12.000000000000002``); 12 digits keep 1e-9 deg of an angle under 1000 deg, ten million
+times finer than one CDU count (0.011 deg), and print a round input as it was written."""
+
+
+def rounded(value: Any) -> Any:
+    """``value`` (a JSON document) with every float rounded to :data:`JSON_DIGITS`
+    significant digits, so that ``json.dumps`` writes the ``repr`` of the rounded value."""
+    if isinstance(value, float):
+        return float(f"{value:.{JSON_DIGITS}g}") if math.isfinite(value) else value
+    if isinstance(value, dict):
+        return {k: rounded(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [rounded(v) for v in value]
+    return value
 
 
 class CliError(Exception):
@@ -157,5 +185,79 @@ def check_writable(path: str) -> None:
             os.remove(path)
 
 
-bar_open = [False]
-"""Whether the progress bar's line is unfinished (an interrupt's line then starts anew)."""
+def add_output_options(p: argparse.ArgumentParser, quiet: bool = False) -> None:
+    """``-v``/``-vv`` on every command, and ``--quiet`` on those that report progress."""
+    p.add_argument(
+        "-v",
+        "--verbose",
+        action="count",
+        default=0,
+        help="log what the command does to stderr (-v: its steps, -vv: details too)",
+    )
+    if quiet:
+        p.add_argument(
+            "-q",
+            "--quiet",
+            action="store_true",
+            help="no progress report (by default a bar on a terminal, a line per 10 %% when "
+            "stderr is a file)",
+        )
+
+
+LOG_FORMAT = f"{PROG}: %(levelname)s: %(name)s: %(message)s"
+
+
+@contextlib.contextmanager
+def logging_to_stderr(verbose: int) -> Iterator[None]:
+    """While a command runs with ``-v`` (INFO) or ``-vv`` (DEBUG), the ``solver`` loggers
+    write to stderr; without, nothing is logged (the one-line contract)."""
+    if verbose <= 0 or sys.stderr is None:
+        yield
+        return
+    logger = logging.getLogger("solver")
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter(LOG_FORMAT))
+    was = logger.level
+    logger.setLevel(logging.DEBUG if verbose >= 2 else logging.INFO)
+    logger.addHandler(handler)
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(was)
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's formatter, except that a paragraph of indented lines (an example command)
+    is kept as written instead of being filled into the text around it."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        paragraphs = text.split("\n\n")
+        return "\n\n".join(
+            p if p.startswith("  ") else super(HelpFormatter, self)._fill_text(p, width, indent)
+            for p in paragraphs
+        )
+
+
+def docs_url() -> str:
+    """The documentation's address: the ``Documentation`` URL of the installed package's
+    metadata (``[project.urls]`` of pyproject.toml, its one home), or, run from a checkout
+    that was never installed, the ``docs/`` folder."""
+    from importlib import metadata
+
+    try:
+        urls = metadata.metadata("imu-alignment").get_all("Project-URL") or []
+    except metadata.PackageNotFoundError:
+        urls = []
+    for entry in urls:
+        label, _, url = entry.partition(",")
+        if label.strip().lower() == "documentation":
+            return url.strip()
+    return "the docs/ folder of the source repository"
+
+
+def epilog(*examples: str, before: str = "") -> str:
+    """The end of a ``--help``: ``before`` (a paragraph), example commands, the docs' address."""
+    lines = "\n".join(f"  {e}" for e in examples)
+    head = f"{before}\n\n" if before else ""
+    return f"{head}examples:\n\n{lines}\n\ndocumentation: {docs_url()}"

@@ -13,12 +13,9 @@ import atexit
 import contextlib
 import json
 import logging
-import math
 import os
 import re
-import sys
-import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from concurrent.futures import Executor
 from typing import Any
 
@@ -26,6 +23,7 @@ from . import cli_base as base
 from .dispersion import Dispersion, dispersion, to_json
 from .jsonio import clip, read_dispersion
 from .problems import DispersionProblem
+from .progress import reporter
 from .units import ARCSEC, DEG
 
 DEFAULT_CASES = 100_000
@@ -37,6 +35,7 @@ INSTALL = (
 _ADDRESS = re.compile(r"^(tcp|tls|inproc|ucx|ws|wss)://[^\s/]+$")
 _LOCAL = re.compile(r"^local:([0-9]{1,3})$")
 CONNECT_SECONDS = 10
+log = logging.getLogger(__name__)
 
 
 def _scheduler(text: str) -> str:
@@ -59,8 +58,23 @@ def add_parser(sub: Any) -> None:
         "platform error of each method and the chance of exceeding thresholds, on every core "
         "or a Dask cluster"
     )
-    p = sub.add_parser("dispersion", help=text.split(":")[0], description=text)
-    p.add_argument("file", metavar="FILE", help="JSON input (the output of `plan --json` is one)")
+    p = sub.add_parser(
+        "dispersion",
+        help=text.split(":")[0],
+        description=text,
+        epilog=base.epilog(
+            "imu-solve example plan | imu-solve plan - --json | imu-solve dispersion -",
+            "imu-solve example plan | imu-solve plan - --json | imu-solve dispersion - "
+            "--cases 20000 --json",
+        ),
+        formatter_class=base.HelpFormatter,
+    )
+    base.add_output_options(p, quiet=True)
+    p.add_argument(
+        "file",
+        metavar="FILE",
+        help="JSON input file, or - for stdin (the output of `plan --json` is one)",
+    )
     p.add_argument(
         "--cases",
         type=base.positive_int,
@@ -84,30 +98,6 @@ def add_parser(sub: Any) -> None:
         help="run on a Dask cluster: tcp://HOST:PORT of its scheduler, or local:N to start N "
         "worker processes here (needs the `cluster` extra)",
     )
-
-
-def _progress() -> Callable[[int, int], None]:
-    """A progress bar on stderr: cases done, cases per second, time left."""
-    start = time.monotonic()
-
-    def show(done: int, total: int) -> None:
-        width = 30
-        filled = width * done // total
-        elapsed = max(time.monotonic() - start, 1e-9)
-        rate = done / elapsed
-        left = (total - done) / rate if rate > 0 else math.inf
-        eta = f"{int(left // 60)}m{int(left % 60):02d}s" if math.isfinite(left) else "--"
-        end = "\n" if done == total else ""
-        # Flag the line open before writing it: an interrupt that lands just after the
-        # write must still start its own line.
-        base.bar_open[0] = done != total
-        sys.stderr.write(
-            f"\r[{'#' * filled}{'.' * (width - filled)}] {done:,}/{total:,} cases  "
-            f"{rate:,.0f}/s  ETA {eta}   {end}"
-        )
-        sys.stderr.flush()
-
-    return show
 
 
 QUIET_LOGGERS = ("distributed", "asyncio", "tornado")
@@ -271,7 +261,7 @@ def run(args: argparse.Namespace) -> str:
             import matplotlib  # noqa: F401
         except ImportError:
             raise base.CliError(
-                "--plot needs matplotlib: `uv sync --extra plot` or `pip install matplotlib`",
+                base.PLOT_INSTALL,
                 base.EXIT_USAGE,
             ) from None
     if args.scheduler is not None:
@@ -284,7 +274,14 @@ def run(args: argparse.Namespace) -> str:
         problem = read_dispersion(doc)
     except ValueError as exc:
         raise base.CliError(str(exc), base.EXIT_INPUT) from None
-    progress = _progress() if sys.stderr is not None and sys.stderr.isatty() else None
+    progress = reporter("dispersion", "cases", quiet=args.quiet)
+    log.info(
+        "dispersion: %d attitudes, %s cases, seed %d, on %s",
+        problem.attitudes,
+        f"{args.cases:,}",
+        args.seed,
+        "this machine's cores" if args.scheduler is None else args.scheduler,
+    )
     result: Dispersion
     if args.scheduler is None:
         result = dispersion(problem, cases=args.cases, seed=args.seed, progress=progress)
@@ -308,4 +305,4 @@ def run(args: argparse.Namespace) -> str:
                 f"cannot write {clip(args.plot, 80)}: {exc.strerror or exc}", base.EXIT_OUTPUT
             ) from None
     out = to_json(result)
-    return json.dumps(out, indent=2) if args.json else show(out, problem)
+    return json.dumps(base.rounded(out), indent=2) if args.json else show(out, problem)

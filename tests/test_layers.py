@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SOLVER = ROOT / "solver"
 
 LAYERS: list[set[str]] = [
-    {"units", "errors", "flags", "rotations", "echo", "_workers", "tally"},
+    {"units", "errors", "flags", "rotations", "echo", "_workers", "tally", "examples", "progress"},
     {"checks"},
     {"_components", "gimbals", "policy", "_batch"},
     {"frames", "_cases", "platform", "_results"},
@@ -31,6 +31,7 @@ LAYERS: list[set[str]] = [
     {"cli_base", "dispersion_plot"},
     {"cli_dispersion"},
     {"cli"},
+    {"display"},
     {"__init__", "__main__"},
 ]
 """Bottom first.  Within a layer no module imports another: the methods are side by side."""
