@@ -16,12 +16,15 @@ README = (ROOT / "README.md").read_text()
 def test_quick_start_is_the_explorer_and_the_tests():
     block = README.split("## Quick start", 1)[1]
     commands = re.findall(r"```sh\n(.*?)```", block, re.S)[0].strip().splitlines()
-    # The explorer with its runtime dependencies only, then the tests' tools and the fast loop.
-    assert commands == [
-        "uv run --no-dev imu-explorer",
-        'uv run pytest -m "not browser and not slow"',
-    ]
-    assert "uv run pytest" in block.split("```", 3)[2], "the whole suite's command is named"
+    # The explorer with its runtime dependencies only, then the tests' tools and the suite,
+    # exactly as CI runs it; the fast subset is named in the prose after them.
+    assert commands == ["uv run --no-dev imu-explorer", "uv run pytest"]
+    ci_tests = re.findall(
+        r'^"\$\{UV\[@\]\}" run (pytest.*)$', (ROOT / ".ci" / "run").read_text(), re.M
+    )
+    assert ci_tests == ["pytest"], "CI runs the README's test command"
+    prose = block.split("```", 3)[2]
+    assert 'uv run pytest -m "not browser and not slow"' in prose, "the fast subset is named"
     assert (ROOT / "docs" / "explorer-1280x800.png").stat().st_size > 20_000
 
 
