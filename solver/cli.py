@@ -44,6 +44,7 @@ from .cli_base import (
     PROG,
     CliError,
 )
+from .cli_base import EXIT_UNAVAILABLE as EXIT_UNAVAILABLE  # for callers of main(), as the others
 from .cli_base import bar_open as _bar_open
 from .cli_base import check_writable as _check_writable
 from .cli_base import decode as decode
@@ -398,7 +399,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="IMU platform alignment of the Apollo and Shuttle era. Input and output "
         "JSON are in degrees; see docs/cli.md for the forms and assets/examples/ for samples.",
         epilog="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
-        "geometry, 70 internal error (a bug), 74 the result could not be written, 130 "
+        "geometry, 69 a Dask scheduler that does not serve (dispersion --scheduler), 70 "
+        "internal error (a bug), 74 the result could not be written, 130 "
         "interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM). Input is "
         f"at most {MAX_INPUT_BYTES // 2**20} MiB; errors are one line on stderr.",
     )
@@ -579,8 +581,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         with signals_raise(), warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
             text = run(argv)
-    except CliError as exc:
-        _say(one_line(str(exc)))
+    except CliError as exc:  # mid-study (a lost scheduler) the bar's line is still open
+        _say(("\n" if _bar_open[0] else "") + one_line(str(exc)))
         return exc.status
     except KeyboardInterrupt:
         _say(("\n" if _bar_open[0] else "") + f"{PROG}: interrupted")

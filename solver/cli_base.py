@@ -16,6 +16,7 @@ from .jsonio import loads
 EXIT_INPUT = 1
 EXIT_USAGE = 2
 EXIT_DEGENERATE = 3
+EXIT_UNAVAILABLE = 69  # EX_UNAVAILABLE of sysexits.h: a Dask scheduler that does not serve
 EXIT_INTERNAL = 70
 EXIT_OUTPUT = 74  # EX_IOERR of sysexits.h, as 70 is EX_SOFTWARE
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report a Ctrl-C

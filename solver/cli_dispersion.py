@@ -15,13 +15,13 @@ import json
 import logging
 import math
 import os
-import re
 import sys
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import Executor
 from typing import Any
 
+from . import _scheduler
 from . import cli_base as base
 from .dispersion import Dispersion, dispersion, to_json
 from .jsonio import clip, read_dispersion
@@ -29,27 +29,31 @@ from .problems import DispersionProblem
 from .units import ARCSEC, DEG
 
 DEFAULT_CASES = 100_000
-MAX_LOCAL_WORKERS = 64
+MAX_LOCAL_WORKERS = _scheduler.MAX_LOCAL_WORKERS
 INSTALL = (
     "--scheduler needs dask.distributed: `uv sync --extra cluster` or "
     "`pip install 'imu-alignment[cluster]'`"
 )
-_ADDRESS = re.compile(r"^(tcp|tls|inproc|ucx|ws|wss)://[^\s/]+$")
-_LOCAL = re.compile(r"^local:([0-9]{1,3})$")
-CONNECT_SECONDS = 10
+CLOSE_SECONDS = 1.0
+"""How long a client's close may wait for its scheduler (one lost or frozen never answers)."""
 
 
-def _scheduler(text: str) -> str:
-    """The --scheduler ADDRESS: ``tcp://HOST:PORT`` (any Dask protocol) or ``local:N``."""
-    local = _LOCAL.match(text)
-    if local and 1 <= int(local.group(1)) <= MAX_LOCAL_WORKERS:
-        return text
-    if not local and _ADDRESS.match(text):
-        return text
-    raise argparse.ArgumentTypeError(
-        f"expected tcp://HOST:PORT of a Dask scheduler or local:N with N from 1 to "
-        f"{MAX_LOCAL_WORKERS}, got {clip(repr(text))}"
-    )
+def _argument(check: Callable[[str], Any]) -> Callable[[str], Any]:
+    """An argparse type from a check that raises ValueError (argparse would print its own
+    "invalid value" words for a ValueError, not the check's)."""
+
+    def parse(text: str) -> Any:
+        try:
+            return check(text)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = check.__name__
+    return parse
+
+
+_address = _argument(_scheduler.parse_address)
+_seconds = _argument(_scheduler.timeout_seconds)
 
 
 def add_parser(sub: Any) -> None:
@@ -80,9 +84,25 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--scheduler",
         metavar="ADDRESS",
-        type=_scheduler,
+        type=_address,
         help="run on a Dask cluster: tcp://HOST:PORT of its scheduler, or local:N to start N "
-        "worker processes here (needs the `cluster` extra)",
+        "worker processes here, at most one a core (needs the `cluster` extra)",
+    )
+    p.add_argument(
+        "--scheduler-timeout",
+        metavar="SECONDS",
+        type=_seconds,
+        default=_scheduler.TIMEOUT_SECONDS,
+        help="give up (exit 69) on a scheduler that does not answer, or has no worker, for "
+        f"this long (default {_scheduler.TIMEOUT_SECONDS:g})",
+    )
+    p.add_argument(
+        "--block-timeout",
+        metavar="SECONDS",
+        type=_seconds,
+        default=_scheduler.BLOCK_TIMEOUT_SECONDS,
+        help="give up (exit 69) when no block of 32,768 cases comes back from the cluster for "
+        f"this long (default {_scheduler.BLOCK_TIMEOUT_SECONDS:g})",
     )
 
 
@@ -116,10 +136,16 @@ tracebacks of its half-started tasks, and the CLI's contract is one line on stde
 
 
 @contextlib.contextmanager
-def cluster_executor(address: str) -> Iterator[tuple[Executor, int]]:
-    """A Dask client's executor for ``address`` and the blocks to keep in flight (two per
-    worker thread); ``local:N`` starts a LocalCluster of N single-threaded worker processes,
-    which end with it."""
+def cluster_executor(
+    address: str,
+    timeout: float = _scheduler.TIMEOUT_SECONDS,
+    block_timeout: float = _scheduler.BLOCK_TIMEOUT_SECONDS,
+) -> Iterator[tuple[Executor, int]]:
+    """A Dask client's executor for ``address``, watched against the deadlines (see
+    :mod:`solver._scheduler`), and the blocks to keep in flight (two per worker thread);
+    ``local:N`` starts a LocalCluster of N single-threaded worker processes (at most what
+    :func:`solver._scheduler.local_workers_cap` allows, said on stderr), which end with it.
+    A scheduler that cannot serve raises :class:`solver._scheduler.SchedulerUnavailable`."""
     try:
         import distributed
     except ImportError:
@@ -128,38 +154,56 @@ def cluster_executor(address: str) -> Iterator[tuple[Executor, int]]:
     was = [lg.disabled for lg in loggers]
     for lg in loggers:
         lg.disabled = True
+    # A disabled logger still passes its children's records ("distributed.client" logs the
+    # traceback of a lost scheduler's reconnection) to its handlers: silence every logger.
+    level = logging.root.manager.disable
+    logging.disable(logging.CRITICAL)
     cluster = None
+    client = None
     clean = False
     try:
-        local = _LOCAL.match(address)
-        try:
-            if local:
+        n = _scheduler.local_count(address)
+        if n is not None:
+            n, note = _scheduler.capped_local_workers(n)
+            if note is not None:
+                _note(note)
+            with _workers_silent():
                 cluster = distributed.LocalCluster(
-                    n_workers=int(local.group(1)),
+                    n_workers=n,
                     threads_per_worker=1,
                     processes=True,
+                    host="127.0.0.1",
                     dashboard_address=None,
+                    # No dashboard, and the HTTP server a scheduler always runs on a free
+                    # loopback port (by default it takes 8787, another cluster's port).
+                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                     silence_logs=logging.CRITICAL,
                 )
-                client = distributed.Client(cluster)
-            else:
-                client = distributed.Client(address, timeout=CONNECT_SECONDS)
-        except OSError as exc:
-            raise base.CliError(
-                f"cannot reach the Dask scheduler at {clip(address, 80)}: {clip(str(exc), 120)}",
-                base.EXIT_USAGE,
-            ) from None
+            client = distributed.Client(cluster, timeout=timeout)
+            scheduler = str(cluster.scheduler_address)
+        else:
+            _scheduler.wait_for_workers(address, timeout)
+            try:
+                client = distributed.Client(address, timeout=timeout)
+            except Exception as exc:  # it answered a moment ago
+                raise _scheduler.SchedulerUnavailable(
+                    f"cannot connect a client to the Dask scheduler at {clip(address, 80)}: "
+                    f"{type(exc).__name__}"
+                ) from None
+            scheduler = address
+        watch = _scheduler.Watch(scheduler, timeout, block_timeout)
+        threads = max(1, _scheduler.worker_threads(_scheduler.identity(scheduler, timeout)))
         try:
-            threads = max(1, sum(client.nthreads().values()))
-            yield client.get_executor(), max(8, 2 * threads)
+            yield _scheduler.WatchedExecutor(client.get_executor(), watch), max(8, 2 * threads)
         finally:
             _close(client, cluster)
-            cluster = None
+            client = cluster = None
         clean = True
     finally:
-        if cluster is not None:
-            _close(None, cluster)
+        if client is not None or cluster is not None:
+            _close(client, cluster)
         if clean:
+            logging.disable(level)
             for lg, w in zip(loggers, was, strict=True):
                 lg.disabled = w
         else:
@@ -167,6 +211,34 @@ def cluster_executor(address: str) -> Iterator[tuple[Executor, int]]:
             # and prints its traceback; the CLI will have said its one line by then.  (atexit
             # runs the last registered first: this before Dask's.)
             atexit.register(_silence_stderr)
+
+
+def _note(line: str) -> None:
+    """One line on stderr that is not an error (the study goes on)."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        sys.stderr.write(f"{base.PROG}: note: {line}\n")
+        sys.stderr.flush()
+
+
+@contextlib.contextmanager
+def _workers_silent() -> Iterator[None]:
+    """While a LocalCluster starts its worker processes, their stderr (inherited: file
+    descriptor 2) is /dev/null, so that a Ctrl-C landing as one starts (it goes to the whole
+    process group) cannot make it print ``Fatal Python error: init_sys_streams`` or a
+    traceback; this process's own stderr comes back before anything is said."""
+    try:
+        saved = os.dup(2)
+    except OSError:  # no stderr to protect
+        yield
+        return
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 2)
+        os.close(null)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
 
 
 def _silence_stderr() -> None:
@@ -188,7 +260,7 @@ def _close(client: Any, cluster: Any) -> None:
                 pids.append(pid)
     if client is not None:
         with contextlib.suppress(Exception):
-            client.close(timeout=2)
+            client.close(timeout=CLOSE_SECONDS)
     if cluster is not None:
         import signal
 
@@ -196,7 +268,7 @@ def _close(client: Any, cluster: Any) -> None:
             with contextlib.suppress(OSError):
                 os.kill(pid, signal.SIGKILL)
         with contextlib.suppress(Exception):
-            cluster.close(timeout=2)
+            cluster.close(timeout=CLOSE_SECONDS)
 
 
 def _p(x: float | None) -> str:
@@ -289,15 +361,21 @@ def run(args: argparse.Namespace) -> str:
     if args.scheduler is None:
         result = dispersion(problem, cases=args.cases, seed=args.seed, progress=progress)
     else:
-        with cluster_executor(args.scheduler) as (executor, depth):
-            result = dispersion(
-                problem,
-                cases=args.cases,
-                seed=args.seed,
-                executor=executor,
-                in_flight=depth,
-                progress=progress,
-            )
+        try:
+            with cluster_executor(args.scheduler, args.scheduler_timeout, args.block_timeout) as (
+                executor,
+                depth,
+            ):
+                result = dispersion(
+                    problem,
+                    cases=args.cases,
+                    seed=args.seed,
+                    executor=executor,
+                    in_flight=depth,
+                    progress=progress,
+                )
+        except _scheduler.SchedulerUnavailable as exc:
+            raise base.CliError(str(exc), base.EXIT_UNAVAILABLE) from None
     if args.plot is not None:
         from .dispersion_plot import plot
 

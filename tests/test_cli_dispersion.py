@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from test_cli_hostile import check_line
 
-from solver import cli, cli_dispersion
+from solver import cli
 
 ROOT = Path(__file__).resolve().parents[1]
 EXE = str(Path(sys.executable).parent / "imu-solve")
@@ -162,11 +162,20 @@ def test_scheduler_without_dask_says_how_to_install_it(plan_file, capsys, monkey
 
 
 @pytest.mark.slow
-def test_an_unreachable_scheduler_is_one_line(plan_file, capsys, monkeypatch):
-    monkeypatch.setattr(cli_dispersion, "CONNECT_SECONDS", 1)
-    status = cli.main(["dispersion", str(plan_file), "--scheduler", "tcp://127.0.0.1:9"])
+def test_an_unreachable_scheduler_is_one_line(plan_file, capsys):
+    pytest.importorskip("distributed")
+    status = cli.main(
+        [
+            "dispersion",
+            str(plan_file),
+            "--scheduler",
+            "tcp://127.0.0.1:9",
+            "--scheduler-timeout",
+            "1",
+        ]
+    )
     line = check_line(*reversed(capsys.readouterr()))
-    assert status == cli.EXIT_USAGE
+    assert status == cli.EXIT_UNAVAILABLE  # 69: a service is unavailable
     assert "cannot reach the Dask scheduler at tcp://127.0.0.1:9" in line
 
 

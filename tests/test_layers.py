@@ -28,7 +28,7 @@ LAYERS: list[set[str]] = [
     {"planner", "_pipeline"},
     {"study", "problems"},
     {"jsonio", "dispersion"},
-    {"cli_base", "dispersion_plot"},
+    {"cli_base", "dispersion_plot", "_scheduler"},
     {"cli_dispersion"},
     {"cli"},
     {"__init__", "__main__"},
