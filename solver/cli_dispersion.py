@@ -275,8 +275,42 @@ def _p(x: float | None) -> str:
     return "--" if x is None else f"{x:.4g}"
 
 
-def _a(x: float | None, width: int = 7) -> str:
-    return f"{'--':>{width}s}" if x is None else f"{x:{width}.1f}"
+def _a(x: float | None) -> str:
+    return "--" if x is None else f"{x:.1f}"
+
+
+RESIDUAL_COLUMNS = (
+    ("RMS", "rms_arcsec"),
+    ("PRED", "predicted_arcsec"),
+    ("MEAN", "mean_arcsec"),
+    ("P50", "p50_arcsec"),
+    ("P90", "p90_arcsec"),
+    ("P99", "p99_arcsec"),
+    ("P99.9", "p999_arcsec"),
+    ("MAX", "max_arcsec"),
+)
+"""The residual table's columns: heading and JSON key."""
+
+
+def residual_table(out: dict[str, Any]) -> list[str]:
+    """The residual table's heading and one row a method, each column right-aligned as wide
+    as its widest cell and two spaces from the next, so that no two numbers run together
+    (647972.1 is as wide as the old fixed columns were)."""
+    names = [name.upper() for name in out["methods"]]
+    rows = [
+        [_a(m[key]) for _, key in RESIDUAL_COLUMNS] + [f"{sum(m['refused'].values()):,d}"]
+        for m in out["methods"].values()
+    ]
+    heads = [head for head, _ in RESIDUAL_COLUMNS] + ["REFUSED"]
+    widths = [max(len(c) for c in col) for col in zip(heads, *rows, strict=True)]
+    first = max(len("METHOD"), *map(len, names))
+
+    def line(label: str, cells: list[str]) -> str:
+        return f"  {label:<{first}s}" + "".join(
+            f"  {c:>{w}s}" for c, w in zip(cells, widths, strict=True)
+        )
+
+    return [line("METHOD", heads)] + [line(n, r) for n, r in zip(names, rows, strict=True)]
 
 
 def show(out: dict[str, Any], problem: DispersionProblem) -> str:
@@ -296,16 +330,8 @@ def show(out: dict[str, Any], problem: DispersionProblem) -> str:
         f"  DOCKING INDEX {problem.docking_index / DEG:+.2f} DEG READ TO "
         f"{problem.docking_index_sigma / DEG:g} DEG 1-SIGMA (CONVENTIONAL TRANSFER)",
         "RESIDUAL PLATFORM ERROR AFTER TORQUING (ARCSEC)",
-        "  METHOD           RMS   PRED    MEAN     P50     P90     P99   P99.9     MAX  REFUSED",
+        *residual_table(out),
     ]
-    for name, m in out["methods"].items():
-        refused = sum(m["refused"].values())
-        lines.append(
-            f"  {name.upper():<12s}{_a(m['rms_arcsec'], 8)}{_a(m['predicted_arcsec'])}"
-            f"{_a(m['mean_arcsec'], 8)}{_a(m['p50_arcsec'], 8)}{_a(m['p90_arcsec'], 8)}"
-            f"{_a(m['p99_arcsec'], 8)}{_a(m['p999_arcsec'], 8)}{_a(m['max_arcsec'], 8)}"
-            f"{refused:>9,d}"
-        )
     thresholds = [e["threshold_arcsec"] for e in next(iter(out["methods"].values()))["exceed"]]
     if thresholds:
         lines.append("CHANCE OF A WORSE PLATFORM (95 % WILSON INTERVAL)")

@@ -117,11 +117,17 @@ class Tally:
 
     def percentile(self, per_mille: int) -> float:
         """The ``per_mille / 1000`` quantile read from the bins: the centre of the bin of the
-        order statistic of rank ``ceil(p n)`` (NaN with no solved case)."""
+        order statistic of rank ``ceil(p n)``, or the maximum where that is below the centre
+        (NaN with no solved case).
+
+        The order statistic is never above the maximum, which can lie in the lower half of
+        the same bin: the centre alone then reads above it (a 99.9th percentile of 649,381.6
+        arcsec over a maximum of 647,972.1, above 180 deg).  The maximum is nearer the order
+        statistic than the centre is, so the 0.58 % bound holds."""
         if self.n == 0:
             return math.nan
         rank = max(1, -(-per_mille * self.n // 1000))  # ceil, in integers
-        return bin_center(int(np.searchsorted(np.cumsum(self.counts), rank)))
+        return min(bin_center(int(np.searchsorted(np.cumsum(self.counts), rank))), self.max)
 
     def rms(self) -> float:
         return math.sqrt(self.total_sq / self.n) if self.n else math.nan
