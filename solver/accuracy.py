@@ -38,6 +38,7 @@ from . import tangents
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import (
+    angle_array,
     as_float_array,
     check_mode,
     first_index,
@@ -198,8 +199,8 @@ def _docked_cases(
     mode, x_axis_attitude = check_mode(mode, x_axis_attitude)
     k = 3 if mode == 1 else 2
     form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
-    csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
-    lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
+    csm = angle_array("csm_gimbals", csm_gimbals, (k, 3), form)
+    lm = angle_array("lm_gimbals", lm_gimbals, (k, 3), form)
     cases = Cases("raise")
     cases.add("csm_gimbals", csm)
     cases.add("lm_gimbals", lm)

@@ -14,6 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .echo import shown
+from .units import DEG
 
 FloatArray = npt.NDArray[np.float64]
 OnInvalid = Literal["raise", "nan"]
@@ -58,6 +59,51 @@ def as_float_array(name: str, value: object, tail: tuple[int | None, ...], form:
         return arr
     with np.errstate(over="ignore"):  # a long double beyond float64 is inf: refused later
         return arr.astype(np.float64)
+
+
+MAX_ANGLE_DEG = 1e6
+"""Largest magnitude of an angle (a gimbal reading, a docking index) that any command or
+public function takes, in degrees; larger ones are refused, never reduced.  Up to it a
+float64 angle is exact to better than a micro-arcsecond (its spacing at 1e6 degrees is
+7.5e-7 arcsec) and so is its conversion between degrees and radians; beyond it the
+conversion alone moves an angle by arcseconds, and at 3.6e15 degrees by half a degree."""
+MAX_ANGLE = MAX_ANGLE_DEG * DEG
+""":data:`MAX_ANGLE_DEG` in radians (17,453.3)."""
+
+
+def check_angle_range(name: str, arr: FloatArray, unit: str = "radians") -> None:
+    """Refuse ``arr`` (float64 angles in ``unit``, ``"radians"`` or ``"degrees"``) if any
+    finite element exceeds :data:`MAX_ANGLE_DEG` in magnitude: the one bound for angles,
+    whatever ``on_invalid`` says (NaN and inf are left to the finiteness checks).  Two
+    reductions and no temporary array when every angle is within it."""
+    bound = MAX_ANGLE_DEG if unit == "degrees" else MAX_ANGLE
+    if arr.size == 0:
+        return
+    with np.errstate(invalid="ignore"):
+        hi = float(np.fmax.reduce(arr, axis=None))
+        lo = float(np.fmin.reduce(arr, axis=None))
+    if -bound <= lo and hi <= bound:  # the usual case (False for all NaN: checked below)
+        return
+    big = np.isfinite(arr) & (np.abs(arr) > bound)
+    if big.any():
+        idx = first_index(big)
+        within = f"{MAX_ANGLE_DEG:,.0f} degrees" + (
+            "" if unit == "degrees" else f" ({bound:,.1f} radians)"
+        )
+        at = f" at element {idx}" if idx else ""
+        raise ValueError(
+            f"Expected `{name}` to be angles within +-{within} in magnitude (the bound on every "
+            f"angle: far beyond it float64 cannot carry an angle to the arcsecond, so a larger "
+            f"one is refused, not reduced), got {float(arr[idx]):.17g}{at}"
+        )
+
+
+def angle_array(name: str, value: object, tail: tuple[int | None, ...], form: str) -> FloatArray:
+    """:func:`as_float_array` of angles in radians, each within :data:`MAX_ANGLE`
+    (:func:`check_angle_range`)."""
+    arr = as_float_array(name, value, tail, form)
+    check_angle_range(name, arr)
+    return arr
 
 
 def batch_shape(inputs: Sequence[tuple[str, FloatArray, int]]) -> tuple[int, ...]:

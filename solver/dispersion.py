@@ -49,6 +49,7 @@ from . import _pipeline, eigen, least_squares, transfer
 from ._batch import CHUNK, block_pool, block_seed, blocks, chunks, workers
 from ._workers import keep_freed_memory
 from .accuracy import predicted_docked_error
+from .checks import check_angle_range
 from .errors import DegenerateGeometryError
 from .flags import Reason, reason_names
 from .gimbals import sin_cos, smnb, smnb_from_trig
@@ -340,8 +341,9 @@ def check_problem(problem: object) -> DispersionProblem:
             f"Expected `csm_gimbals` to be 1 to {MAX_K} attitudes (IGA, MGA, OGA), "
             f"got shape {g.shape}"
         )
-    if not np.isfinite(g).all() or np.abs(g).max() > 1e6:
-        raise ValueError("Expected `csm_gimbals` to be finite angles, got a NaN, inf or huge one")
+    if not np.isfinite(g).all():
+        raise ValueError("Expected `csm_gimbals` to be finite angles, got a NaN or inf")
+    check_angle_range("csm_gimbals", g)
     for m in problem.methods:
         if not isinstance(m, Method):
             raise ValueError(f"Expected `methods` to be solver.Method members, got {m!r}")

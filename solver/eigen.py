@@ -34,7 +34,7 @@ import numpy.typing as npt
 from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
-from .checks import as_float_array, check_mode, check_nonnegative, check_on_invalid
+from .checks import angle_array, check_mode, check_nonnegative, check_on_invalid
 from .frames import (
     both_vehicles,
     eigen_axis,
@@ -314,8 +314,8 @@ def docked_torquing_angles(
     err = min(check_nonnegative("reading_error", reading_error), READING_ERROR_CAP)
     k = 3 if mode == 1 else 2
     form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
-    csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
-    lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
+    csm = angle_array("csm_gimbals", csm_gimbals, (k, 3), form)
+    lm = angle_array("lm_gimbals", lm_gimbals, (k, 3), form)
 
     cases = Cases(on_inv)
     cases.add("csm_gimbals", csm, kernel_checks=True)

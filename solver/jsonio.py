@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .checks import attitude_numbers
+from .checks import attitude_numbers, check_angle_range
 from .echo import clip
 from .eigen import DockedSolution
 from .least_squares import MAX_ATTITUDES, LeastSquaresSolution, fewest_attitudes
@@ -296,6 +296,7 @@ def _triples(
     """Gimbal triples of ``doc[key]`` in degrees and ``order``, as (IGA, MGA, OGA) radians."""
     names = ", ".join(order.labels())
     values = numbers(key, doc[key], shape, form.replace("IGA, MGA, OGA", names))
+    check_angle_range(key, values, "degrees")  # in degrees: before the conversion rounds
     return order.to_library(values) * DEG
 
 
@@ -303,7 +304,9 @@ def _degrees(doc: dict[str, Any], key: str, default: float | None) -> float | No
     """A number of degrees as radians, or ``default`` when the key is absent."""
     if key not in doc:
         return default
-    return float(numbers(key, doc[key], (), "a number of degrees")) * DEG
+    value = numbers(key, doc[key], (), "a number of degrees")
+    check_angle_range(key, value, "degrees")
+    return float(value) * DEG
 
 
 @dataclass(frozen=True)
@@ -460,10 +463,9 @@ def read_plan(doc: object) -> PlanProblem:
     """The :class:`solver.problems.PlanProblem` of the plan JSON form."""
     d = _object(doc, PLAN_KEYS, ("csm_gimbals_deg",), "plan")
     out: dict[str, Any] = {
-        "csm_gimbals_start": numbers(
-            "csm_gimbals_deg", d["csm_gimbals_deg"], (3,), "[IGA, MGA, OGA] in degrees"
+        "csm_gimbals_start": _triples(
+            d, "csm_gimbals_deg", (3,), "[IGA, MGA, OGA] in degrees", GimbalOrder.IGA_MGA_OGA
         )
-        * DEG
     }
     mode = d.get("mode", 1)
     if mode not in (1, 2, "lsq") or isinstance(mode, bool) or isinstance(mode, float):
@@ -478,7 +480,7 @@ def read_plan(doc: object) -> PlanProblem:
         out["attitudes"] = k
     for key, name in (("max_mga_deg", "max_mga"), ("docking_index_deg", "docking_index")):
         if key in d:
-            out[name] = float(numbers(key, d[key], (), "a number of degrees")) * DEG
+            out[name] = _degrees(d, key, None)
     if "max_mga_deg" in d and not 0.0 < out["max_mga"] < 90.0 * DEG:  # in degrees, here
         raise ValueError(
             f"Expected `max_mga_deg` to be an angle in (0, 90) degrees, got "
@@ -565,8 +567,6 @@ def read_dispersion(doc: object) -> DispersionProblem:
             f"got {len(value)}"
         )
     csm = _list_of_triples(d, "csm_gimbals_deg", "attitudes", GimbalOrder.IGA_MGA_OGA)
-    if np.abs(csm).max() > 1e6 * DEG:
-        raise ValueError("Expected `csm_gimbals_deg` to be angles of at most 1e6 degrees")
     out: dict[str, Any] = {"csm_gimbals": csm, "methods": _methods(d, len(csm))}
     if not any(m.fits(len(csm)) for m in out["methods"] or Method):
         raise ValueError(

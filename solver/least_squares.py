@@ -43,7 +43,7 @@ from . import _components as c
 from . import tangents
 from ._batch import CHUNK, Outputs, run_chunked
 from ._cases import Cases, prepare_refsmmat_option
-from .checks import as_float_array, attitude_numbers, check_on_invalid
+from .checks import angle_array, attitude_numbers, check_on_invalid
 from .echo import shown
 from .frames import both_vehicles, torquing_from_a1
 from .policy import (
@@ -401,8 +401,8 @@ def docked_least_squares(
     on_inv = check_on_invalid(on_invalid)
     sigma = noise_sigma(noise)
     form = "k attitudes x (IGA, MGA, OGA) in radians"
-    csm = as_float_array("csm_gimbals", csm_gimbals, (None, 3), form)
-    lm = as_float_array("lm_gimbals", lm_gimbals, (None, 3), form)
+    csm = angle_array("csm_gimbals", csm_gimbals, (None, 3), form)
+    lm = angle_array("lm_gimbals", lm_gimbals, (None, 3), form)
     k = csm.shape[-2]
     if lm.shape[-2] != k:
         raise ValueError(

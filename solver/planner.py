@@ -38,7 +38,9 @@ import numpy.typing as npt
 from . import tangents
 from .accuracy import predicted_docked_error
 from .checks import (
-    as_float_array,
+    MAX_ANGLE,
+    MAX_ANGLE_DEG,
+    angle_array,
     check_real,
     rotation_matrices,
 )
@@ -328,7 +330,7 @@ def plan_docked_maneuvers(
     """
     plan_mode = PlanMode.parse(mode)
     k = _check_count(attitudes, plan_mode)
-    g0 = as_float_array("csm_gimbals_start", csm_gimbals_start, (3,), "(IGA, MGA, OGA) radians")
+    g0 = angle_array("csm_gimbals_start", csm_gimbals_start, (3,), "(IGA, MGA, OGA) radians")
     if g0.shape != (3,) or not np.isfinite(g0).all():
         raise ValueError(
             f"Expected `csm_gimbals_start` to be one finite (IGA, MGA, OGA) triple in radians, "
@@ -338,7 +340,13 @@ def plan_docked_maneuvers(
     limit = check_real("max_mga", max_mga, what, 0.0, 90.0 * DEG)
     if not 0.0 < limit < 90.0 * DEG:
         raise ValueError(f"Expected `max_mga` to be {what}, got {shown(max_mga)}")
-    index = check_real("docking_index", docking_index)
+    index = check_real(
+        "docking_index",
+        docking_index,
+        f"finite radians within +-{MAX_ANGLE:,.1f} (+-{MAX_ANGLE_DEG:,.0f} degrees)",
+        -MAX_ANGLE,
+        MAX_ANGLE,
+    )
     rc = _check_rotation("refsmmat_csm", refsmmat_csm, np.eye(3))
     rl = _check_rotation("refsmmat_lm", refsmmat_lm, rc)
     setup = _Setup(

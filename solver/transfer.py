@@ -24,6 +24,7 @@ from . import _components as c
 from ._batch import Outputs, run_chunked
 from ._cases import Cases, finish, prepare_refsmmat_option
 from .checks import (
+    angle_array,
     as_float_array,
     batch_shape,
     check_both_or_neither,
@@ -100,7 +101,7 @@ def _docking(index: FloatArray) -> FloatArray:
 
 def _index(docking_index: object, *, check_finite: bool) -> FloatArray:
     """The docking index as a float array ``(...)``; NaN and inf raise if ``check_finite``."""
-    r = as_float_array("docking_index", docking_index, (), "the docking index in radians")
+    r = angle_array("docking_index", docking_index, (), "the docking index in radians")
     if check_finite:
         nonfinite_cases("docking_index", r[..., None], 1, "raise")
     return r
@@ -179,7 +180,7 @@ def transfer_lm_gimbals(
     >>> print(np.degrees(lm).round(2))  # (IGA, MGA, OGA)
     [347.78   8.13 302.43]
     """
-    g = as_float_array("csm_gimbals", csm_gimbals, (3,), "(IGA, MGA, OGA) in radians")
+    g = angle_array("csm_gimbals", csm_gimbals, (3,), "(IGA, MGA, OGA) in radians")
     Cases("raise").add("csm_gimbals", g[..., None, :])
     index = _index(docking_index, check_finite=True)
     ratio = _platform_ratio(refsmmat_csm, refsmmat_lm, ("refsmmat_csm", "refsmmat_lm"))
@@ -242,8 +243,8 @@ def transfer_torquing_angles(
     """
     on_inv = check_on_invalid(on_invalid)
     form = "(IGA, MGA, OGA) in radians"
-    csm = as_float_array("csm_gimbals", csm_gimbals, (3,), form)[..., None, :]
-    lm = as_float_array("lm_gimbals", lm_gimbals, (3,), form)[..., None, :]
+    csm = angle_array("csm_gimbals", csm_gimbals, (3,), form)[..., None, :]
+    lm = angle_array("lm_gimbals", lm_gimbals, (3,), form)[..., None, :]
     index = _index(docking_index, check_finite=False)  # the cases check it, as on_invalid says
     cases = Cases(on_inv)
     cases.add("csm_gimbals", csm)

@@ -88,7 +88,7 @@ HOSTILE = [
     ({"csm_gimbals_deg": [[1, 2, 3]] * 7}, "at most 6 attitudes"),
     ({"csm_gimbals_deg": [[1, 2]]}, "csm_gimbals_deg"),
     ({"csm_gimbals_deg": [[1, 2, "x"]] * 3}, "csm_gimbals_deg"),
-    ({"csm_gimbals_deg": [[1, 2, 1e300]] * 3}, "1e6 degrees"),
+    ({"csm_gimbals_deg": [[1, 2, 1e300]] * 3}, "1,000,000 degrees"),
     ({"csm_gimbals_deg": [[1, 2, 3]] * 3, "bogus": 1}, "Unknown key `bogus`"),
     ({"csm_gimbals_deg": [[1, 2, 3]] * 3, "methods": ["mode2"]}, 'method "mode2"'),
     ({"csm_gimbals_deg": [[1, 2, 3]] * 3, "methods": []}, "methods"),
