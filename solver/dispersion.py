@@ -49,16 +49,15 @@ from . import _pipeline, eigen, least_squares, transfer
 from ._batch import CHUNK, block_pool, block_seed, blocks, chunks, workers
 from ._workers import keep_freed_memory
 from .accuracy import predicted_docked_error
-from .checks import check_angle_range
+from .echo import shown
 from .errors import DegenerateGeometryError
 from .flags import Reason, reason_names
 from .gimbals import sin_cos, smnb, smnb_from_trig
 from .least_squares import docked_least_squares
-from .policy import noise_sigma
 from .problems import DispersionProblem, Method
 from .simulate import simulate_docked
 from .tally import Tally, wilson
-from .units import ARCSEC, CDU_COUNT, CDU_SIGMA, DEG
+from .units import ARCSEC, CDU_COUNT, CDU_SIGMA
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -68,8 +67,6 @@ BLOCK = 32_768
 PROCESS_CASES = 400_000
 """From this many cases on, without an executor, the blocks run in worker processes (one
 per core) rather than threads: the per-case Python work holds the interpreter lock."""
-MAX_K = 6
-"""Most attitudes a study flies (the planner's most, for least squares)."""
 PERCENTILES = (("p50_arcsec", 500), ("p90_arcsec", 900), ("p99_arcsec", 990), ("p999_arcsec", 999))
 """The percentiles reported, in thousandths."""
 
@@ -330,54 +327,22 @@ def _method_result(problem: DispersionProblem, method: Method, t: Tally) -> Meth
     )
 
 
+MAX_CASES = 10**12
+"""Most cases of a study (10^9 take about twenty minutes on two cores)."""
+MAX_IN_FLIGHT = 4096
+"""Most blocks in flight (each holds a few thousand integers of tallies)."""
+
+
+def _whole(value: object) -> bool:
+    """A whole number: an int or numpy integer, not a bool."""
+    return isinstance(value, int | np.integer) and not isinstance(value, bool | np.bool_)
+
+
 def check_problem(problem: object) -> DispersionProblem:
-    """``problem`` if it is a :class:`DispersionProblem` the study can run; ValueError
-    saying what is wrong otherwise."""
+    """``problem`` if it is a :class:`DispersionProblem` (which checks its fields as it is
+    made: :mod:`solver._dispersion_checks`); ValueError otherwise."""
     if not isinstance(problem, DispersionProblem):
-        raise ValueError(f"Expected a DispersionProblem, got {type(problem).__name__}")
-    g = np.asarray(problem.csm_gimbals, dtype=np.float64)
-    if g.ndim != 2 or g.shape[1] != 3 or not 1 <= g.shape[0] <= MAX_K:
-        raise ValueError(
-            f"Expected `csm_gimbals` to be 1 to {MAX_K} attitudes (IGA, MGA, OGA), "
-            f"got shape {g.shape}"
-        )
-    if not np.isfinite(g).all():
-        raise ValueError("Expected `csm_gimbals` to be finite angles, got a NaN or inf")
-    check_angle_range("csm_gimbals", g)
-    for m in problem.methods:
-        if not isinstance(m, Method):
-            raise ValueError(f"Expected `methods` to be solver.Method members, got {m!r}")
-        if not m.fits(problem.attitudes):
-            raise ValueError(f"Method {m.value} does not fit {problem.attitudes} attitude(s)")
-    if len(set(problem.methods)) != len(problem.methods):
-        raise ValueError("Expected each method in `methods` at most once")
-    if not problem.chosen_methods():
-        raise ValueError(f"No method fits {problem.attitudes} attitude(s)")
-    if problem.x_axis_attitude not in (1, 2) or isinstance(problem.x_axis_attitude, bool):
-        raise ValueError(
-            f"Expected `x_axis_attitude` to be 1 or 2, got {problem.x_axis_attitude!r}"
-        )
-    mis = np.asarray(problem.misalignment_sigma, dtype=np.float64)
-    if mis.shape != (3,) or not (np.isfinite(mis).all() and (mis >= 0).all()):
-        raise ValueError("Expected `misalignment_sigma` to be 3 finite sigmas >= 0")
-    ranges = {
-        "misalignment_sigma": (float(mis.max()), 10 * DEG),
-        "lm_platform_offset": (problem.lm_platform_offset, 180 * DEG),
-        "flex_sigma": (problem.flex_sigma, 10 * DEG),
-        "docking_index_sigma": (problem.docking_index_sigma, 10 * DEG),
-    }
-    for name, (value, top) in ranges.items():
-        if not (isinstance(value, float | int) and 0 <= value <= top):
-            raise ValueError(f"Expected `{name}` from 0 to {top / DEG:g} deg, got {value!r}")
-    if not (math.isfinite(problem.docking_index) and abs(problem.docking_index) <= 2 * math.pi):
-        raise ValueError(
-            f"Expected `docking_index` within +-360 deg, got {problem.docking_index!r}"
-        )
-    if problem.noise != "cdu":
-        noise_sigma(problem.noise)  # its own ValueError
-    for t in problem.thresholds:
-        if not (isinstance(t, float | int) and 0 < t < math.pi):
-            raise ValueError(f"Expected each threshold in (0, 180) deg, got {t!r}")
+        raise ValueError(f"Expected `problem` to be a DispersionProblem, got {shown(problem)}")
     return problem
 
 
@@ -415,10 +380,26 @@ def dispersion(
     1.0
     """
     problem = check_problem(problem)
-    if isinstance(cases, bool) or not isinstance(cases, int) or cases < 1:
-        raise ValueError(f"Expected `cases` to be a whole number >= 1, got {cases!r}")
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64:
-        raise ValueError(f"Expected `seed` to be a whole number from 0 to 2**64 - 1, got {seed!r}")
+    if not _whole(cases) or not 1 <= cases <= MAX_CASES:
+        raise ValueError(
+            f"Expected `cases` to be a whole number from 1 to {MAX_CASES:.0e}, got {shown(cases)}"
+        )
+    if not _whole(seed) or not 0 <= seed < 2**64:
+        raise ValueError(
+            f"Expected `seed` to be a whole number from 0 to 2**64 - 1, got {shown(seed)}"
+        )
+    if in_flight is not None and (not _whole(in_flight) or not 1 <= in_flight <= MAX_IN_FLIGHT):
+        raise ValueError(
+            f"Expected `in_flight` to be None or a whole number of blocks from 1 to "
+            f"{MAX_IN_FLIGHT}, got {shown(in_flight)}"
+        )
+    if executor is not None and not callable(getattr(executor, "submit", None)):
+        raise ValueError(
+            f"Expected `executor` to be None or a concurrent.futures.Executor, got {shown(executor)}"
+        )
+    if progress is not None and not callable(progress):
+        raise ValueError(f"Expected `progress` to be None or a callable, got {shown(progress)}")
+    cases, seed = int(cases), int(seed)
     methods = problem.chosen_methods()
     thresholds = tuple(t / ARCSEC for t in problem.thresholds)
     totals = [Tally(thresholds) for _ in methods]
@@ -426,7 +407,7 @@ def dispersion(
     own: Executor | None = None
     if executor is None:
         executor = own = block_pool(cases >= PROCESS_CASES, "dispersion")
-    depth = in_flight or max(16, 4 * workers())
+    depth = int(in_flight) if in_flight is not None else max(16, 4 * workers())
     pending: deque[Future[BlockTallies]] = deque()
     done = 0
 

@@ -20,8 +20,9 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from ._dispersion_checks import MIN_THRESHOLD
 from .checks import attitude_numbers, check_angle_range
-from .echo import clip
+from .echo import clip, shown
 from .eigen import DockedSolution
 from .least_squares import MAX_ATTITUDES, LeastSquaresSolution, fewest_attitudes
 from .planner import ManeuverPlan, PlanMode
@@ -195,6 +196,17 @@ def loads(text: str) -> Any:
     )
 
 
+def _json(value: object, limit: int | None = None) -> str:
+    """``value`` as JSON for a message, cut as :func:`solver.echo.clip` cuts; a value no JSON
+    document holds (a complex number, an object: the readers take Python objects too) is
+    shown by its repr instead."""
+    try:
+        text = json.dumps(value)
+    except (TypeError, ValueError, RecursionError):
+        return shown(value) if limit is None else shown(value, limit)
+    return clip(text) if limit is None else clip(text, limit)
+
+
 def _is_number(v: object) -> bool:
     return isinstance(v, int | float) and not isinstance(v, bool)
 
@@ -230,7 +242,15 @@ def numbers(key: str, value: object, shape: tuple[int, ...], form: str) -> Float
 
     if not ok(value, shape):
         raise ValueError(f"Expected `{key}` to be {form}, got {_shape_of(value)}")
-    return np.asarray(value, dtype=np.float64)
+    try:  # a document made in Python, not read by loads, may hold 10**400 or inf
+        arr = np.asarray(value, dtype=np.float64)
+    except OverflowError:
+        arr = np.asarray(math.inf)
+    if not np.isfinite(arr).all():
+        raise ValueError(
+            f"Expected `{key}` to be {form}, finite as 64-bit floats, got a number beyond them"
+        )
+    return arr
 
 
 def _object(
@@ -287,7 +307,7 @@ def gimbal_order(doc: dict[str, Any]) -> GimbalOrder:
         if value == order.value:
             return order
     names = " or ".join(f'"{o.value}"' for o in GimbalOrder)
-    raise ValueError(f"Expected `gimbal_order` to be {names}, got {json.dumps(value)[:40]}")
+    raise ValueError(f"Expected `gimbal_order` to be {names}, got {_json(value, 40)}")
 
 
 def _triples(
@@ -360,7 +380,7 @@ def read_docked(doc: object) -> DockedProblem | LeastSquaresProblem:
     d = _object(doc, DOCKED_KEYS, ("csm_gimbals_deg", "lm_gimbals_deg"), "docked")
     mode = d.get("mode", 1)
     if mode not in (1, 2) or isinstance(mode, bool) or not isinstance(mode, int):
-        raise ValueError(f'Expected `mode` to be 1, 2 or "lsq", got {json.dumps(mode)}')
+        raise ValueError(f'Expected `mode` to be 1, 2 or "lsq", got {_json(mode)}')
     k = 3 if mode == 1 else 2
     out: dict[str, Any] = {"mode": mode}
     order = gimbal_order(d)
@@ -373,7 +393,7 @@ def read_docked(doc: object) -> DockedProblem | LeastSquaresProblem:
         if mode != 2:
             raise ValueError("Expected `x_axis_attitude` only with mode 2, got it with mode 1")
         if xa not in (1, 2) or isinstance(xa, bool) or not isinstance(xa, int):
-            raise ValueError(f"Expected `x_axis_attitude` to be 1 or 2, got {json.dumps(xa)}")
+            raise ValueError(f"Expected `x_axis_attitude` to be 1 or 2, got {_json(xa)}")
         out["x_axis_attitude"] = xa
     out.update(_refsmmat_pair(d, "refsmmat_csm", "refsmmat_lm_desired"))
     return DockedProblem(**out)
@@ -427,7 +447,7 @@ def read_docked_lsq(doc: object) -> LeastSquaresProblem:
         if numbers_ is None:
             raise ValueError(
                 f"Expected `x_axis_attitudes` to be a list of distinct attitude numbers 1 to "
-                f"{k_csm}, got {json.dumps(xa)}"
+                f"{k_csm}, got {_json(xa)}"
             )
         out["x_axis_attitudes"] = numbers_
     need = fewest_attitudes(bool(out.get("x_axis_attitudes")))
@@ -469,13 +489,13 @@ def read_plan(doc: object) -> PlanProblem:
     }
     mode = d.get("mode", 1)
     if mode not in (1, 2, "lsq") or isinstance(mode, bool) or isinstance(mode, float):
-        raise ValueError(f'Expected `mode` to be 1, 2 or "lsq", got {json.dumps(mode)}')
+        raise ValueError(f'Expected `mode` to be 1, 2 or "lsq", got {_json(mode)}')
     out["mode"] = PlanMode.parse(mode)
     if "attitudes" in d:
         k = d["attitudes"]
         if isinstance(k, bool) or not isinstance(k, int):
             raise ValueError(
-                f"Expected `attitudes` to be a whole number of attitudes, got {json.dumps(k)}"
+                f"Expected `attitudes` to be a whole number of attitudes, got {_json(k)}"
             )
         out["attitudes"] = k
     for key, name in (("max_mga_deg", "max_mga"), ("docking_index_deg", "docking_index")):
@@ -484,7 +504,7 @@ def read_plan(doc: object) -> PlanProblem:
     if "max_mga_deg" in d and not 0.0 < out["max_mga"] < 90.0 * DEG:  # in degrees, here
         raise ValueError(
             f"Expected `max_mga_deg` to be an angle in (0, 90) degrees, got "
-            f"{json.dumps(d['max_mga_deg'])}"
+            f"{_json(d['max_mga_deg'])}"
         )
     for key in ("refsmmat_csm", "refsmmat_lm"):
         if key in d:
@@ -505,6 +525,8 @@ GAUSS_ARCSEC = (1e-6, 3600.0)
 """Range of ``{"gauss_arcsec": S}``, as ``imu-solve accuracy --noise gauss:S`` takes it."""
 MAX_THRESHOLDS = 20
 MAX_THRESHOLD_ARCSEC = 648_000.0
+MIN_THRESHOLD_ARCSEC = MIN_THRESHOLD / ARCSEC
+"""A micro-arcsecond: a smaller threshold would not survive its conversion to radians."""
 
 
 def _bounded(d: dict[str, Any], key: str, low: float, high: float, what: str) -> float:
@@ -512,7 +534,7 @@ def _bounded(d: dict[str, Any], key: str, low: float, high: float, what: str) ->
     value = float(numbers(key, d[key], (), what))
     if not low <= value <= high:
         raise ValueError(
-            f"Expected `{key}` to be {what} from {low:g} to {high:g}, got {json.dumps(d[key])}"
+            f"Expected `{key}` to be {what} from {low:g} to {high:g}, got {_json(d[key])}"
         )
     return value
 
@@ -530,7 +552,7 @@ def _methods(d: dict[str, Any], k: int) -> tuple[Method, ...]:
     for v in value:
         method = next((m for m in Method if v == m.value), None)
         if method is None:
-            raise ValueError(f"Expected `methods` to hold only {names}, got {clip(json.dumps(v))}")
+            raise ValueError(f"Expected `methods` to hold only {names}, got {_json(v)}")
         if method in out:
             raise ValueError(f'Expected each method once in `methods`, got "{v}" twice')
         if not method.fits(k):
@@ -550,7 +572,7 @@ def _noise(d: dict[str, Any]) -> float | str:
         return "cdu"
     form = '"cdu" or {"gauss_arcsec": S}'
     if not isinstance(value, dict) or set(value) != {"gauss_arcsec"}:
-        shown_ = clip(json.dumps(value)) if not isinstance(value, dict) else "another object"
+        shown_ = _json(value) if not isinstance(value, dict) else "another object"
         raise ValueError(f"Expected `noise` to be {form}, got {shown_}")
     low, high = GAUSS_ARCSEC
     return _bounded(value, "gauss_arcsec", low, high, "a sigma in arcsec") * ARCSEC
@@ -575,7 +597,7 @@ def read_dispersion(doc: object) -> DispersionProblem:
     if "x_axis_attitude" in d:
         xa = d["x_axis_attitude"]
         if xa not in (1, 2) or isinstance(xa, bool) or not isinstance(xa, int):
-            raise ValueError(f"Expected `x_axis_attitude` to be 1 or 2, got {clip(json.dumps(xa))}")
+            raise ValueError(f"Expected `x_axis_attitude` to be 1 or 2, got {_json(xa)}")
         out["x_axis_attitude"] = xa
     if "misalignment_sigma_deg" in d:
         mis = numbers(
@@ -587,7 +609,7 @@ def read_dispersion(doc: object) -> DispersionProblem:
         if not ((mis >= 0).all() and (mis <= MISALIGNMENT_SIGMA_MAX_DEG).all()):
             raise ValueError(
                 f"Expected each of `misalignment_sigma_deg` from 0 to "
-                f"{MISALIGNMENT_SIGMA_MAX_DEG:g} degrees, got {clip(json.dumps(mis.tolist()))}"
+                f"{MISALIGNMENT_SIGMA_MAX_DEG:g} degrees, got {_json(mis.tolist())}"
             )
         out["misalignment_sigma"] = mis * DEG
     names = {
@@ -612,10 +634,10 @@ def read_dispersion(doc: object) -> DispersionProblem:
                 f"of arcsec, got {_shape_of(t)}"
             )
         values = numbers("thresholds_arcsec", t, (len(t),), "a list of numbers of arcsec")
-        if not ((values > 0).all() and (values < MAX_THRESHOLD_ARCSEC).all()):
+        if not ((values >= MIN_THRESHOLD_ARCSEC).all() and (values < MAX_THRESHOLD_ARCSEC).all()):
             raise ValueError(
-                f"Expected each of `thresholds_arcsec` above 0 and below "
-                f"{MAX_THRESHOLD_ARCSEC:g} (180 degrees), got {clip(json.dumps(t))}"
+                f"Expected each of `thresholds_arcsec` from {MIN_THRESHOLD_ARCSEC:g} to below "
+                f"{MAX_THRESHOLD_ARCSEC:g} (180 degrees), got {_json(t)}"
             )
         out["thresholds"] = tuple(float(x) * ARCSEC for x in values)
     return DispersionProblem(**out)

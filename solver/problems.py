@@ -259,6 +259,12 @@ class DispersionProblem:
     docking_index_sigma: float = 0.1 * DEG
     thresholds: tuple[float, ...] = (30.0 * ARCSEC, 60.0 * ARCSEC, 120.0 * ARCSEC)
 
+    def __post_init__(self) -> None:
+        # Every field checked and normalized as the problem is made: ValueError naming it.
+        from ._dispersion_checks import check_dispersion_problem
+
+        check_dispersion_problem(self, Method)
+
     @property
     def attitudes(self) -> int:
         return int(self.csm_gimbals.shape[0])

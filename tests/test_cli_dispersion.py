@@ -89,6 +89,7 @@ HOSTILE = [
     ({"csm_gimbals_deg": [[1, 2]]}, "csm_gimbals_deg"),
     ({"csm_gimbals_deg": [[1, 2, "x"]] * 3}, "csm_gimbals_deg"),
     ({"csm_gimbals_deg": [[1, 2, 1e300]] * 3}, "1,000,000 degrees"),
+    ({"csm_gimbals_deg": [[1, 2, 3]] * 3, "thresholds_arcsec": [5e-324]}, "thresholds_arcsec"),
     ({"csm_gimbals_deg": [[1, 2, 3]] * 3, "bogus": 1}, "Unknown key `bogus`"),
     ({"csm_gimbals_deg": [[1, 2, 3]] * 3, "methods": ["mode2"]}, 'method "mode2"'),
     ({"csm_gimbals_deg": [[1, 2, 3]] * 3, "methods": []}, "methods"),
@@ -242,3 +243,14 @@ def test_the_page_shows_what_the_cli_prints(plan_file):
     assert cli.run(["dispersion", str(plan_file), "--cases", "100000"]) + "\n" == (
         "DISPERSION" + shown
     )
+
+
+def test_minus_zero_degrees_are_zero(tmp_path, capsys):
+    """-0.0 is 0: an offset of -0.0 deg ran as uniform(0, -0), "high - low < 0", exit 70."""
+    p = tmp_path / "in.json"
+    doc = {"csm_gimbals_deg": [[20, 10, 30], [110, 10, 30], [20, 10, 120]]}
+    doc |= {"lm_platform_offset_deg": -0.0, "flex_sigma_deg": -0.0, "docking_index_deg": -0.0}
+    p.write_text(json.dumps(doc))
+    assert cli.main(["dispersion", str(p), "--cases", "100", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert all(m["solved"] == 100 for m in out["methods"].values())

@@ -22,7 +22,7 @@ LAYERS: list[set[str]] = [
     {"units", "errors", "flags", "rotations", "echo", "_workers", "tally"},
     {"checks"},
     {"_components", "gimbals", "policy", "_batch"},
-    {"frames", "_cases", "platform"},
+    {"frames", "_cases", "platform", "_dispersion_checks"},
     {"tangents"},
     {"eigen", "stars", "transfer", "least_squares", "accuracy", "simulate"},
     {"planner", "_pipeline"},
