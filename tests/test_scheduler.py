@@ -394,3 +394,55 @@ def test_the_watch_gives_up_after_the_block_timeout(monkeypatch):
     with pytest.raises(_scheduler.SchedulerUnavailable, match=r"within 0\.05 s"):
         fut.result()
     assert fut.cancel() and never.cancelled()
+
+
+@pytest.mark.slow
+def test_ctrl_c_while_waiting_for_a_silent_scheduler_is_one_line(plan_file):
+    with fake_server(None) as address:
+        proc = study(address, plan_file, "--scheduler-timeout", "30")
+        try:
+            time.sleep(2.5)  # connected, waiting for the identity that never comes
+            assert proc.poll() is None
+            os.killpg(proc.pid, signal.SIGINT)
+            out, err, took = ended(proc, 30)
+        finally:
+            reap(proc)
+    assert proc.returncode == cli.EXIT_INTERRUPTED
+    assert (out, err) == (b"", f"{cli.PROG}: interrupted\n".encode())
+    assert took < 5
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(os.cpu_count() == 1, reason="two worker processes")
+def test_a_worker_killed_while_another_lives_changes_nothing(plan_file, tmp_path):
+    """Through the CLI and its watched client: one of two workers (and its nanny) killed
+    mid-study; Dask reruns its blocks on the other, and the JSON is the local run's."""
+    cases = str(12 * 32_768)
+    local = subprocess.run(
+        [EXE, "dispersion", str(plan_file), "--cases", cases, "--json"],
+        capture_output=True,
+        timeout=300,
+        check=True,
+    ).stdout
+    with (
+        scheduler_process() as (_, address),
+        worker_process(address),
+        worker_process(address) as victim,
+    ):
+        argv = [EXE, "dispersion", str(plan_file), "--cases", cases, "--json"]
+        proc = subprocess.Popen(
+            [*argv, "--scheduler", address, "--scheduler-timeout", "5"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            start_new_session=True,
+        )
+        try:
+            time.sleep(4)  # connected, blocks running on both workers
+            assert proc.poll() is None, "the study ended before the worker could be killed"
+            os.killpg(victim.pid, signal.SIGKILL)
+            out, err, _ = ended(proc, 300)
+        finally:
+            reap(proc)
+    assert proc.returncode == 0, err
+    assert err == b""
+    assert out == local
