@@ -23,9 +23,11 @@ import numpy as np
 import numpy.typing as npt
 
 from .checks import (
+    MAX_ANGLE,
     ORTHONORMAL_TOL,
     as_float_array,
     batch_shape,
+    check_angle_range,
     check_nonnegative,
     nonfinite_cases,
     rotation_matrices,
@@ -41,9 +43,9 @@ _X = np.array([1.0, 0.0, 0.0])
 _Y = np.array([0.0, 1.0, 0.0])
 _HALF_TURN_Y = rotation_about(_Y, np.pi)
 
-ANGLE_LIMIT = 1e9
-"""Largest |angle| (radians) the simulator takes: beyond it an angle is not one anyone
-means, and its multiples (to CDU counts, the Rodrigues vector) overflow."""
+ANGLE_LIMIT = MAX_ANGLE
+"""Largest |angle| (radians) the simulator takes: :data:`solver.checks.MAX_ANGLE`, the bound
+on every angle of the library and the commands (1,000,000 deg)."""
 SIGMA_LIMIT = 1.0
 """Largest noise sigma (radians): a reading error of a radian is not noise."""
 
@@ -52,12 +54,7 @@ def _angles(name: str, value: object, tail: tuple[int | None, ...], form: str) -
     """Finite angles in radians, |x| <= ANGLE_LIMIT, of trailing shape ``tail``."""
     arr = as_float_array(name, value, tail, form)
     nonfinite_cases(name, arr, len(tail), "raise")
-    if arr.size and np.abs(arr).max() > ANGLE_LIMIT:
-        idx = tuple(int(i) for i in np.unravel_index(int(np.argmax(np.abs(arr))), arr.shape))
-        raise ValueError(
-            f"Expected `{name}` to be angles of at most {ANGLE_LIMIT:g} radians, got "
-            f"{arr[idx]:.6g} at element {idx}"
-        )
+    check_angle_range(name, arr)
     return arr
 
 

@@ -143,6 +143,8 @@ LIBRARY = [
         "csm_gimbals",
         lambda v: solver.dispersion(solver.DispersionProblem(spoiled(G3, v)), cases=10),
     ),
+    ("docking_index", lambda v: solver.simulate.nominal_docking(v)),
+    ("gimbals", lambda v: solver.simulate.nav_base_attitudes(spoiled(G3, v), np.eye(3))),
 ]
 
 
