@@ -179,27 +179,35 @@ def timeout_seconds(text: str) -> float:
 async def _identity(address: str, timeout: float) -> dict[str, Any]:
     from distributed.comm import connect
 
-    comm = await asyncio.wait_for(connect(address, timeout=timeout), timeout)
-    try:
-        await asyncio.wait_for(comm.write({"op": "identity", "reply": True}), timeout)
-        reply = await asyncio.wait_for(comm.read(), timeout)
-    finally:
-        comm.abort()
+    async with asyncio.timeout(timeout):  # the three steps together
+        comm = await connect(address, timeout=timeout)
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            reply = await comm.read()
+        finally:
+            comm.abort()
     if not isinstance(reply, dict):
         raise ValueError(f"a {type(reply).__name__} came back to identity")
     return reply
 
 
-def identity(address: str, timeout: float) -> dict[str, Any]:
-    """The scheduler's answer to Dask's ``identity`` message, each step within ``timeout``
-    seconds; SchedulerUnavailable when it cannot be reached, does not answer in time, or
-    answers as no Dask scheduler does (an HTTP server, garbage)."""
+def identity(address: str, timeout: float, deadline: float | None = None) -> dict[str, Any]:
+    """The scheduler's answer to Dask's ``identity`` message within ``timeout`` seconds (and
+    by the ``time.monotonic()`` ``deadline``, if given); SchedulerUnavailable when it cannot
+    be reached, does not answer in time, or answers as no Dask scheduler does (an HTTP
+    server, garbage)."""
     where = clip(address, 80)
+
+    def left() -> float:
+        if deadline is None:
+            return timeout
+        return max(0.01, min(timeout, deadline - time.monotonic()))
+
     # A plain TCP connection first: Dask's own connect retries a refused one until its
     # timeout, and then says no more than that it timed out.
     host, _, port = address.removeprefix("tcp://").rpartition(":")
     try:
-        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+        socket.create_connection((host.strip("[]"), int(port)), timeout=left()).close()
     except TimeoutError:
         raise SchedulerUnavailable(
             f"the Dask scheduler at {where} did not accept a connection within {timeout:g} s "
@@ -211,7 +219,7 @@ def identity(address: str, timeout: float) -> dict[str, Any]:
             f"cannot reach the Dask scheduler at {where}: {clip(reason, 120)}"
         ) from None
     try:
-        reply = asyncio.run(_identity(address, timeout))
+        reply = asyncio.run(_identity(address, left()))
     except TimeoutError:
         raise SchedulerUnavailable(
             f"the Dask scheduler at {where} did not answer within {timeout:g} s "
@@ -230,12 +238,14 @@ def identity(address: str, timeout: float) -> dict[str, Any]:
     return reply
 
 
-def wait_for_workers(address: str, timeout: float) -> dict[str, Any]:
+def wait_for_workers(address: str, timeout: float, started: float | None = None) -> dict[str, Any]:
     """The scheduler's identity once it has a worker thread, asking every
-    :data:`POLL_SECONDS`; SchedulerUnavailable when it has none after ``timeout`` seconds."""
-    end = time.monotonic() + timeout
+    :data:`POLL_SECONDS`; SchedulerUnavailable when it has none, or has not answered,
+    ``timeout`` seconds after ``started`` (a ``time.monotonic()``; default now): one budget
+    for connecting and finding a worker."""
+    end = (time.monotonic() if started is None else started) + timeout
     while True:
-        reply = identity(address, timeout)
+        reply = identity(address, timeout, end)
         if worker_threads(reply) > 0:
             return reply
         if time.monotonic() >= end:

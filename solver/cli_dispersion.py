@@ -140,12 +140,16 @@ def cluster_executor(
     address: str,
     timeout: float = _scheduler.TIMEOUT_SECONDS,
     block_timeout: float = _scheduler.BLOCK_TIMEOUT_SECONDS,
+    started: float | None = None,
 ) -> Iterator[tuple[Executor, int]]:
     """A Dask client's executor for ``address``, watched against the deadlines (see
     :mod:`solver._scheduler`), and the blocks to keep in flight (two per worker thread);
     ``local:N`` starts a LocalCluster of N single-threaded worker processes (at most what
     :func:`solver._scheduler.local_workers_cap` allows, said on stderr), which end with it.
-    A scheduler that cannot serve raises :class:`solver._scheduler.SchedulerUnavailable`."""
+    A scheduler that cannot serve raises :class:`solver._scheduler.SchedulerUnavailable`;
+    connecting and finding a worker share ``timeout`` from ``started`` (a
+    ``time.monotonic()``; default now)."""
+    started = time.monotonic() if started is None else started
     try:
         import distributed
     except ImportError:
@@ -182,7 +186,7 @@ def cluster_executor(
             client = distributed.Client(cluster, timeout=timeout)
             scheduler = str(cluster.scheduler_address)
         else:
-            _scheduler.wait_for_workers(address, timeout)
+            _scheduler.wait_for_workers(address, timeout, started)
             try:
                 client = distributed.Client(address, timeout=timeout)
             except Exception as exc:  # it answered a moment ago
@@ -363,6 +367,7 @@ def show(out: dict[str, Any], problem: DispersionProblem) -> str:
 
 def run(args: argparse.Namespace) -> str:
     """``imu-solve dispersion``: the text to print; raises base.CliError."""
+    started = time.monotonic()  # --scheduler-timeout counts from here, Dask's import included
     if args.plot is not None:
         base.check_writable(args.plot)
         try:
@@ -388,7 +393,9 @@ def run(args: argparse.Namespace) -> str:
         result = dispersion(problem, cases=args.cases, seed=args.seed, progress=progress)
     else:
         try:
-            with cluster_executor(args.scheduler, args.scheduler_timeout, args.block_timeout) as (
+            with cluster_executor(
+                args.scheduler, args.scheduler_timeout, args.block_timeout, started
+            ) as (
                 executor,
                 depth,
             ):
