@@ -38,6 +38,8 @@ TIMEOUT_SECONDS = 10.0
 BLOCK_TIMEOUT_SECONDS = 600.0
 """Default ``--block-timeout``: a block of 32,768 cases takes about a second on one core."""
 MAX_TIMEOUT_SECONDS = 86_400.0
+STEP_FLOOR_SECONDS = 1.0
+"""Least time a step of the identity probe gets, however little of the budget is left."""
 POLL_SECONDS = 1.0
 """How often a study waiting for a block asks the scheduler how it is."""
 
@@ -201,7 +203,10 @@ def identity(address: str, timeout: float, deadline: float | None = None) -> dic
     def left() -> float:
         if deadline is None:
             return timeout
-        return max(0.01, min(timeout, deadline - time.monotonic()))
+        # At least a second (or the whole timeout, if less) to answer, even past the
+        # deadline: on a loaded machine Dask's import alone can take the budget, and a live
+        # scheduler answers in milliseconds.
+        return max(min(timeout, STEP_FLOOR_SECONDS), min(timeout, deadline - time.monotonic()))
 
     # A plain TCP connection first: Dask's own connect retries a refused one until its
     # timeout, and then says no more than that it timed out.

@@ -259,6 +259,10 @@ def worker_process(address: str) -> Iterator[subprocess.Popen[bytes]]:
 @pytest.mark.slow
 def test_a_scheduler_with_no_worker_and_a_frozen_one_exit_69(plan_file, capsys):
     with scheduler_process() as (proc, address):
+        # A budget spent before the first question (Dask's import on a loaded machine) still
+        # leaves a live scheduler its second to answer.
+        late = _scheduler.identity(address, 5.0, deadline=time.monotonic() - 60)
+        assert late["type"] == "Scheduler" and _scheduler.worker_threads(late) == 0
         status, took = run_cli(plan_file, address, "--scheduler-timeout", "1.5")
         line = check_line(*reversed(capsys.readouterr()))
         assert status == cli.EXIT_UNAVAILABLE
