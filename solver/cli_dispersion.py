@@ -154,14 +154,18 @@ def cluster_executor(
         import distributed
     except ImportError:
         raise base.CliError(INSTALL, base.EXIT_USAGE) from None
-    loggers = [logging.getLogger(name) for name in QUIET_LOGGERS]
+    # Each of Dask's loggers, children included: a disabled logger still passes its
+    # children's records ("distributed.client" logs the traceback of a lost scheduler's
+    # reconnection) to its handlers.  Dask makes them as it is imported, above.
+    names = {*QUIET_LOGGERS} | {
+        name
+        for name in list(logging.root.manager.loggerDict)
+        if name.split(".")[0] in QUIET_LOGGERS
+    }
+    loggers = [logging.getLogger(name) for name in sorted(names)]
     was = [lg.disabled for lg in loggers]
     for lg in loggers:
         lg.disabled = True
-    # A disabled logger still passes its children's records ("distributed.client" logs the
-    # traceback of a lost scheduler's reconnection) to its handlers: silence every logger.
-    level = logging.root.manager.disable
-    logging.disable(logging.CRITICAL)
     cluster = None
     client = None
     clean = False
@@ -207,7 +211,6 @@ def cluster_executor(
         if client is not None or cluster is not None:
             _close(client, cluster)
         if clean:
-            logging.disable(level)
             for lg, w in zip(loggers, was, strict=True):
                 lg.disabled = w
         else:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import logging
 import os
 import signal
 import socket
@@ -205,6 +206,9 @@ def test_nothing_listening_exits_69(plan_file, capsys):
     line = check_line(*reversed(capsys.readouterr()))
     assert status == cli.EXIT_UNAVAILABLE and took < 8
     assert f"cannot reach the Dask scheduler at {address}" in line
+    # Only Dask's own loggers were silenced for it: the process's other logging is as it was.
+    assert logging.root.manager.disable == 0
+    assert not logging.getLogger("websockets.server").disabled
 
 
 @contextlib.contextmanager
