@@ -39,6 +39,7 @@ from ._batch import run_chunked
 from ._cases import Cases, prepare_refsmmat_option
 from ._results import DockedJacobianChunk
 from .checks import (
+    angle_array,
     as_float_array,
     check_mode,
     first_index,
@@ -209,8 +210,8 @@ def _docked_cases(
     mode, x_axis_attitude = check_mode(mode, x_axis_attitude)
     k = 3 if mode == 1 else 2
     form = f"{k} attitudes x (IGA, MGA, OGA) in radians for mode {mode}"
-    csm = as_float_array("csm_gimbals", csm_gimbals, (k, 3), form)
-    lm = as_float_array("lm_gimbals", lm_gimbals, (k, 3), form)
+    csm = angle_array("csm_gimbals", csm_gimbals, (k, 3), form)
+    lm = angle_array("lm_gimbals", lm_gimbals, (k, 3), form)
     cases = Cases("raise")
     cases.add("csm_gimbals", csm)
     cases.add("lm_gimbals", lm)

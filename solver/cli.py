@@ -52,6 +52,7 @@ from .cli_base import (
     logging_to_stderr,
     rounded,
 )
+from .cli_base import EXIT_UNAVAILABLE as EXIT_UNAVAILABLE  # for callers of main(), as the others
 from .cli_base import check_writable as _check_writable
 from .cli_base import decode as decode
 from .cli_base import plot_path as _plot_path
@@ -432,7 +433,8 @@ def build_parser() -> argparse.ArgumentParser:
             EXAMPLE_COMMANDS["docked"][0],
             EXAMPLE_COMMANDS["plan"][1],
             before="exit status: 0 solved, 1 input refused, 2 bad command line, 3 degenerate "
-            "geometry, 70 internal error (a bug), 74 the result could not be written, 130 "
+            "geometry, 69 a Dask scheduler that does not serve (dispersion --scheduler), 70 "
+            "internal error (a bug), 74 the result could not be written, 130 "
             "interrupted (Ctrl-C, SIGINT), 143 terminated (SIGTERM). Input is "
             f"at most {MAX_INPUT_BYTES // 2**20} MiB; errors are one line on stderr.",
         ),
@@ -670,8 +672,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         with signals_raise(), warnings.catch_warnings(), np.errstate(all="ignore"):
             warnings.simplefilter("ignore")
             text = run(argv)
-    except CliError as exc:
-        _say(one_line(str(exc)))
+    except CliError as exc:  # mid-study (a lost scheduler) the bar's line is still open
+        _say(_after_bar() + one_line(str(exc)))
         return exc.status
     except KeyboardInterrupt:
         _say(_after_bar() + f"{PROG}: interrupted")

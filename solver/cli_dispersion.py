@@ -14,11 +14,13 @@ import contextlib
 import json
 import logging
 import os
-import re
-from collections.abc import Iterator
+import sys
+import time
+from collections.abc import Callable, Iterator
 from concurrent.futures import Executor
 from typing import Any
 
+from . import _scheduler
 from . import cli_base as base
 from .dispersion import Dispersion, dispersion, to_json
 from .jsonio import clip, read_dispersion
@@ -27,28 +29,32 @@ from .progress import reporter
 from .units import ARCSEC, DEG
 
 DEFAULT_CASES = 100_000
-MAX_LOCAL_WORKERS = 64
+MAX_LOCAL_WORKERS = _scheduler.MAX_LOCAL_WORKERS
 INSTALL = (
     "--scheduler needs dask.distributed: `uv sync --extra cluster` or "
     "`pip install 'imu-alignment[cluster]'`"
 )
-_ADDRESS = re.compile(r"^(tcp|tls|inproc|ucx|ws|wss)://[^\s/]+$")
-_LOCAL = re.compile(r"^local:([0-9]{1,3})$")
-CONNECT_SECONDS = 10
 log = logging.getLogger(__name__)
+CLOSE_SECONDS = 1.0
+"""How long a client's close may wait for its scheduler (one lost or frozen never answers)."""
 
 
-def _scheduler(text: str) -> str:
-    """The --scheduler ADDRESS: ``tcp://HOST:PORT`` (any Dask protocol) or ``local:N``."""
-    local = _LOCAL.match(text)
-    if local and 1 <= int(local.group(1)) <= MAX_LOCAL_WORKERS:
-        return text
-    if not local and _ADDRESS.match(text):
-        return text
-    raise argparse.ArgumentTypeError(
-        f"expected tcp://HOST:PORT of a Dask scheduler or local:N with N from 1 to "
-        f"{MAX_LOCAL_WORKERS}, got {clip(repr(text))}"
-    )
+def _argument(check: Callable[[str], Any]) -> Callable[[str], Any]:
+    """An argparse type from a check that raises ValueError (argparse would print its own
+    "invalid value" words for a ValueError, not the check's)."""
+
+    def parse(text: str) -> Any:
+        try:
+            return check(text)
+        except ValueError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = check.__name__
+    return parse
+
+
+_address = _argument(_scheduler.parse_address)
+_seconds = _argument(_scheduler.timeout_seconds)
 
 
 def add_parser(sub: Any) -> None:
@@ -94,9 +100,25 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--scheduler",
         metavar="ADDRESS",
-        type=_scheduler,
+        type=_address,
         help="run on a Dask cluster: tcp://HOST:PORT of its scheduler, or local:N to start N "
-        "worker processes here (needs the `cluster` extra)",
+        "worker processes here, at most one a core (needs the `cluster` extra)",
+    )
+    p.add_argument(
+        "--scheduler-timeout",
+        metavar="SECONDS",
+        type=_seconds,
+        default=_scheduler.TIMEOUT_SECONDS,
+        help="give up (exit 69) on a scheduler that does not answer, or has no worker, for "
+        f"this long (default {_scheduler.TIMEOUT_SECONDS:g})",
+    )
+    p.add_argument(
+        "--block-timeout",
+        metavar="SECONDS",
+        type=_seconds,
+        default=_scheduler.BLOCK_TIMEOUT_SECONDS,
+        help="give up (exit 69) when no block of 32,768 cases comes back from the cluster for "
+        f"this long (default {_scheduler.BLOCK_TIMEOUT_SECONDS:g})",
     )
 
 
@@ -106,49 +128,80 @@ tracebacks of its half-started tasks, and the CLI's contract is one line on stde
 
 
 @contextlib.contextmanager
-def cluster_executor(address: str) -> Iterator[tuple[Executor, int]]:
-    """A Dask client's executor for ``address`` and the blocks to keep in flight (two per
-    worker thread); ``local:N`` starts a LocalCluster of N single-threaded worker processes,
-    which end with it."""
+def cluster_executor(
+    address: str,
+    timeout: float = _scheduler.TIMEOUT_SECONDS,
+    block_timeout: float = _scheduler.BLOCK_TIMEOUT_SECONDS,
+    started: float | None = None,
+) -> Iterator[tuple[Executor, int]]:
+    """A Dask client's executor for ``address``, watched against the deadlines (see
+    :mod:`solver._scheduler`), and the blocks to keep in flight (two per worker thread);
+    ``local:N`` starts a LocalCluster of N single-threaded worker processes (at most what
+    :func:`solver._scheduler.local_workers_cap` allows, said on stderr), which end with it.
+    A scheduler that cannot serve raises :class:`solver._scheduler.SchedulerUnavailable`;
+    connecting and finding a worker share ``timeout`` from ``started`` (a
+    ``time.monotonic()``; default now)."""
+    started = time.monotonic() if started is None else started
     try:
         import distributed
     except ImportError:
         raise base.CliError(INSTALL, base.EXIT_USAGE) from None
-    loggers = [logging.getLogger(name) for name in QUIET_LOGGERS]
+    # Each of Dask's loggers, children included: a disabled logger still passes its
+    # children's records ("distributed.client" logs the traceback of a lost scheduler's
+    # reconnection) to its handlers.  Dask makes them as it is imported, above.
+    names = {*QUIET_LOGGERS} | {
+        name
+        for name in list(logging.root.manager.loggerDict)
+        if name.split(".")[0] in QUIET_LOGGERS
+    }
+    loggers = [logging.getLogger(name) for name in sorted(names)]
     was = [lg.disabled for lg in loggers]
     for lg in loggers:
         lg.disabled = True
     cluster = None
+    client = None
     clean = False
     try:
-        local = _LOCAL.match(address)
-        try:
-            if local:
+        n = _scheduler.local_count(address)
+        if n is not None:
+            n, note = _scheduler.capped_local_workers(n)
+            if note is not None:
+                _note(note)
+            with _workers_silent():
                 cluster = distributed.LocalCluster(
-                    n_workers=int(local.group(1)),
+                    n_workers=n,
                     threads_per_worker=1,
                     processes=True,
+                    host="127.0.0.1",
                     dashboard_address=None,
+                    # No dashboard, and the HTTP server a scheduler always runs on a free
+                    # loopback port (by default it takes 8787, another cluster's port).
+                    scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
                     silence_logs=logging.CRITICAL,
                 )
-                client = distributed.Client(cluster)
-            else:
-                client = distributed.Client(address, timeout=CONNECT_SECONDS)
-        except OSError as exc:
-            raise base.CliError(
-                f"cannot reach the Dask scheduler at {clip(address, 80)}: {clip(str(exc), 120)}",
-                base.EXIT_USAGE,
-            ) from None
+            client = distributed.Client(cluster, timeout=timeout)
+            scheduler = str(cluster.scheduler_address)
+        else:
+            _scheduler.wait_for_workers(address, timeout, started)
+            try:
+                client = distributed.Client(address, timeout=timeout)
+            except Exception as exc:  # it answered a moment ago
+                raise _scheduler.SchedulerUnavailable(
+                    f"cannot connect a client to the Dask scheduler at {clip(address, 80)}: "
+                    f"{type(exc).__name__}"
+                ) from None
+            scheduler = address
+        watch = _scheduler.Watch(scheduler, timeout, block_timeout)
+        threads = max(1, _scheduler.worker_threads(_scheduler.identity(scheduler, timeout)))
         try:
-            threads = max(1, sum(client.nthreads().values()))
-            yield client.get_executor(), max(8, 2 * threads)
+            yield _scheduler.WatchedExecutor(client.get_executor(), watch), max(8, 2 * threads)
         finally:
             _close(client, cluster)
-            cluster = None
+            client = cluster = None
         clean = True
     finally:
-        if cluster is not None:
-            _close(None, cluster)
+        if client is not None or cluster is not None:
+            _close(client, cluster)
         if clean:
             for lg, w in zip(loggers, was, strict=True):
                 lg.disabled = w
@@ -157,6 +210,34 @@ def cluster_executor(address: str) -> Iterator[tuple[Executor, int]]:
             # and prints its traceback; the CLI will have said its one line by then.  (atexit
             # runs the last registered first: this before Dask's.)
             atexit.register(_silence_stderr)
+
+
+def _note(line: str) -> None:
+    """One line on stderr that is not an error (the study goes on)."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        sys.stderr.write(f"{base.PROG}: note: {line}\n")
+        sys.stderr.flush()
+
+
+@contextlib.contextmanager
+def _workers_silent() -> Iterator[None]:
+    """While a LocalCluster starts its worker processes, their stderr (inherited: file
+    descriptor 2) is /dev/null, so that a Ctrl-C landing as one starts (it goes to the whole
+    process group) cannot make it print ``Fatal Python error: init_sys_streams`` or a
+    traceback; this process's own stderr comes back before anything is said."""
+    try:
+        saved = os.dup(2)
+    except OSError:  # no stderr to protect
+        yield
+        return
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 2)
+        os.close(null)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
 
 
 def _silence_stderr() -> None:
@@ -178,7 +259,7 @@ def _close(client: Any, cluster: Any) -> None:
                 pids.append(pid)
     if client is not None:
         with contextlib.suppress(Exception):
-            client.close(timeout=2)
+            client.close(timeout=CLOSE_SECONDS)
     if cluster is not None:
         import signal
 
@@ -186,15 +267,49 @@ def _close(client: Any, cluster: Any) -> None:
             with contextlib.suppress(OSError):
                 os.kill(pid, signal.SIGKILL)
         with contextlib.suppress(Exception):
-            cluster.close(timeout=2)
+            cluster.close(timeout=CLOSE_SECONDS)
 
 
 def _p(x: float | None) -> str:
     return "--" if x is None else f"{x:.4g}"
 
 
-def _a(x: float | None, width: int = 7) -> str:
-    return f"{'--':>{width}s}" if x is None else f"{x:{width}.1f}"
+def _a(x: float | None) -> str:
+    return "--" if x is None else f"{x:.1f}"
+
+
+RESIDUAL_COLUMNS = (
+    ("RMS", "rms_arcsec"),
+    ("PRED", "predicted_arcsec"),
+    ("MEAN", "mean_arcsec"),
+    ("P50", "p50_arcsec"),
+    ("P90", "p90_arcsec"),
+    ("P99", "p99_arcsec"),
+    ("P99.9", "p999_arcsec"),
+    ("MAX", "max_arcsec"),
+)
+"""The residual table's columns: heading and JSON key."""
+
+
+def residual_table(out: dict[str, Any]) -> list[str]:
+    """The residual table's heading and one row a method, each column right-aligned as wide
+    as its widest cell and two spaces from the next, so that no two numbers run together
+    (647972.1 is as wide as the old fixed columns were)."""
+    names = [name.upper() for name in out["methods"]]
+    rows = [
+        [_a(m[key]) for _, key in RESIDUAL_COLUMNS] + [f"{sum(m['refused'].values()):,d}"]
+        for m in out["methods"].values()
+    ]
+    heads = [head for head, _ in RESIDUAL_COLUMNS] + ["REFUSED"]
+    widths = [max(len(c) for c in col) for col in zip(heads, *rows, strict=True)]
+    first = max(len("METHOD"), *map(len, names))
+
+    def line(label: str, cells: list[str]) -> str:
+        return f"  {label:<{first}s}" + "".join(
+            f"  {c:>{w}s}" for c, w in zip(cells, widths, strict=True)
+        )
+
+    return [line("METHOD", heads)] + [line(n, r) for n, r in zip(names, rows, strict=True)]
 
 
 def show(out: dict[str, Any], problem: DispersionProblem) -> str:
@@ -214,16 +329,8 @@ def show(out: dict[str, Any], problem: DispersionProblem) -> str:
         f"  DOCKING INDEX {problem.docking_index / DEG:+.2f} DEG READ TO "
         f"{problem.docking_index_sigma / DEG:g} DEG 1-SIGMA (CONVENTIONAL TRANSFER)",
         "RESIDUAL PLATFORM ERROR AFTER TORQUING (ARCSEC)",
-        "  METHOD           RMS   PRED    MEAN     P50     P90     P99   P99.9     MAX  REFUSED",
+        *residual_table(out),
     ]
-    for name, m in out["methods"].items():
-        refused = sum(m["refused"].values())
-        lines.append(
-            f"  {name.upper():<12s}{_a(m['rms_arcsec'], 8)}{_a(m['predicted_arcsec'])}"
-            f"{_a(m['mean_arcsec'], 8)}{_a(m['p50_arcsec'], 8)}{_a(m['p90_arcsec'], 8)}"
-            f"{_a(m['p99_arcsec'], 8)}{_a(m['p999_arcsec'], 8)}{_a(m['max_arcsec'], 8)}"
-            f"{refused:>9,d}"
-        )
     thresholds = [e["threshold_arcsec"] for e in next(iter(out["methods"].values()))["exceed"]]
     if thresholds:
         lines.append("CHANCE OF A WORSE PLATFORM (95 % WILSON INTERVAL)")
@@ -255,6 +362,7 @@ def show(out: dict[str, Any], problem: DispersionProblem) -> str:
 
 def run(args: argparse.Namespace) -> str:
     """``imu-solve dispersion``: the text to print; raises base.CliError."""
+    started = time.monotonic()  # --scheduler-timeout counts from here, Dask's import included
     if args.plot is not None:
         base.check_writable(args.plot)
         try:
@@ -286,15 +394,23 @@ def run(args: argparse.Namespace) -> str:
     if args.scheduler is None:
         result = dispersion(problem, cases=args.cases, seed=args.seed, progress=progress)
     else:
-        with cluster_executor(args.scheduler) as (executor, depth):
-            result = dispersion(
-                problem,
-                cases=args.cases,
-                seed=args.seed,
-                executor=executor,
-                in_flight=depth,
-                progress=progress,
-            )
+        try:
+            with cluster_executor(
+                args.scheduler, args.scheduler_timeout, args.block_timeout, started
+            ) as (
+                executor,
+                depth,
+            ):
+                result = dispersion(
+                    problem,
+                    cases=args.cases,
+                    seed=args.seed,
+                    executor=executor,
+                    in_flight=depth,
+                    progress=progress,
+                )
+        except _scheduler.SchedulerUnavailable as exc:
+            raise base.CliError(str(exc), base.EXIT_UNAVAILABLE) from None
     if args.plot is not None:
         from .dispersion_plot import plot
 
