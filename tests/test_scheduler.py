@@ -344,10 +344,9 @@ def test_a_frozen_scheduler_mid_study_exits_69_within_the_timeout(plan_file):
 
 @pytest.mark.slow
 def test_local_64_is_capped_and_says_so(plan_file, capfd):
-    status = cli.main(
-        ["dispersion", str(plan_file), "--cases", "2000", "--json", "--quiet"]
-        + ["--scheduler", "local:64"]
-    )  # --quiet: the progress lines a captured stderr would get are not what this test reads
+    # --quiet: the progress lines a captured stderr would get are not what this test reads.
+    args = ["dispersion", str(plan_file), "--cases", "2000", "--json", "--quiet"]
+    status = cli.main([*args, "--scheduler", "local:64"])
     out, err = capfd.readouterr()
     assert status == 0, err
     cap = _scheduler.local_workers_cap().workers

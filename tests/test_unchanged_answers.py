@@ -1,8 +1,9 @@
 """Every answer stays the same across issue 29's batch work: commit 61180c9's code, taken out
 of git (``benchmarks/old_code.py``), against today's, on the same inputs and seeds.
 
-- the dispersion study's JSON for a seed, character for character;
-- the accuracy study's JSON for a seed, character for character;
+- the dispersion study's JSON for a seed, character for character, once the old one's
+  numbers are rounded to the 12 significant digits the JSON now carries (issue 28);
+- the accuracy study's JSON for a seed, the same way;
 - the batch solver on CDU-quantized readings (whole counts, which now take their sines and
   cosines from a table) and on readings that are not whole counts, bit for bit.
 
@@ -69,6 +70,22 @@ def run(code: Path, *args: str, stdin: str | None = None) -> str:
     return p.stdout
 
 
+def twelve_digits(text: str) -> str:
+    """The old code's JSON as the CLI now writes it: each float at 12 significant digits
+    (``repr`` of the rounded value), everything else as it was."""
+
+    def walk(x: object) -> object:
+        if isinstance(x, float):
+            return float(f"{x:.12g}")
+        if isinstance(x, dict):
+            return {k: walk(v) for k, v in x.items()}
+        if isinstance(x, list):
+            return [walk(v) for v in x]
+        return x
+
+    return json.dumps(walk(json.loads(text)), indent=2) + "\n"
+
+
 @pytest.fixture(scope="module")
 def plan_json(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """Today's plan of the example (the plan itself is held to 13a08f6 by the reference test)."""
@@ -83,7 +100,8 @@ def test_the_dispersion_json_for_a_seed_is_the_old_codes(old: Path, plan_json: P
     new_out = run(ROOT, *args, str(plan_json))
     old_out = run(old, *args, str(plan_json))
     assert json.loads(new_out)["methods"]["mode1"]["solved"] == 30_000
-    assert new_out == old_out
+    assert new_out != old_out, "the old code wrote full-precision floats"
+    assert new_out == twelve_digits(old_out)
 
 
 @pytest.mark.slow
@@ -91,7 +109,7 @@ def test_the_accuracy_json_for_a_seed_is_the_old_codes(old: Path) -> None:
     args = ("-m", "solver", "accuracy", "--cases", "20000", "--seed", "29", "--json")
     new_out = run(ROOT, *args)
     old_out = run(old, *args)
-    assert new_out == old_out
+    assert new_out == twelve_digits(old_out)
     assert json.loads(new_out)  # a table, not an empty answer
 
 
