@@ -122,7 +122,7 @@ def examples() -> dict[str, tuple[dict[str, Any], dict[str, Any]]]:
 
     # Two stars of the Apollo catalog: 01 Alpheratz and 41 (decimal 33) Dabih, 70 deg apart.
     catalog = np.loadtxt(
-        Path(__file__).resolve().parent / "apollo_stars.csv",
+        Path(__file__).resolve().parents[1] / "explorer" / "data" / "apollo_stars.csv",
         delimiter=",",
         skiprows=1,
         usecols=(3, 4, 5),

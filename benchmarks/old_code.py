@@ -1,9 +1,11 @@
-"""The solver before issue 17's layers (commit 13a08f6), taken out of git.
+"""Old code taken out of git, to run beside today's: the solver before issue 17's layers
+(commit 13a08f6), and the explorer before issue 25's floors (commit 61180c9).
 
-``benchmarks/layers_speed.py`` times it beside today's code, and ``tests/test_reference.py``
-has it make its reference outputs on the machine that compares them (numpy's SIMD sin and
-cos differ in the last bit between AVX2 and AVX-512 builds, so a file made elsewhere cannot
-be compared bit for bit).
+``benchmarks/layers_speed.py`` times the old solver beside today's code, and
+``tests/test_reference.py`` has it make its reference outputs on the machine that compares
+them (numpy's SIMD sin and cos differ in the last bit between AVX2 and AVX-512 builds, so a
+file made elsewhere cannot be compared bit for bit); ``benchmarks/explorer_latency.py`` and
+``benchmarks/explorer_startup.py`` run the old explorer beside today's (``--against``).
 """
 
 from __future__ import annotations
@@ -15,15 +17,19 @@ from pathlib import Path
 
 OLD = "13a08f6"
 """The commit before the layers were split."""
+OLD_EXPLORER = "61180c9"
+"""The commit before the explorer's floors (issue 25)."""
+EXPLORER_PATHS = ("explorer", "solver", "assets", "tests", "benchmarks")
+"""What the old explorer and its benchmarks need to run."""
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def extract(into: Path) -> bool:
-    """Write 13a08f6's ``solver/`` into ``into``; False where git or the commit is missing
-    (an sdist, a shallow clone)."""
+def extract(into: Path, commit: str = OLD, paths: tuple[str, ...] = ("solver",)) -> bool:
+    """Write ``commit``'s ``paths`` (13a08f6's ``solver/``) into ``into``; False where git or
+    the commit is missing (an sdist, a shallow clone)."""
     try:
         tar = subprocess.run(
-            ["git", "-C", str(ROOT), "archive", OLD, "solver"],
+            ["git", "-C", str(ROOT), "archive", commit, *paths],
             capture_output=True,
             check=True,
             timeout=60,

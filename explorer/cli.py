@@ -12,8 +12,9 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from . import hosts, links, readings
-from .presets import ALL, BY_SLUG, DEFAULT
+from .scenario import links, readings
+from .scenario.presets import ALL, BY_SLUG, DEFAULT
+from .server import hosts
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -91,7 +92,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(f"imu-explorer: error: {exc.reason}", file=sys.stderr)
             return 2
     if args.export_lesson is not None:
-        from .offline import START_PAGE, export_lesson
+        from .server.lesson import START_PAGE, export_lesson
 
         captions = export_lesson(args.export_lesson, start)
         print(
@@ -107,7 +108,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except hosts.HostError as exc:
         print(f"imu-explorer: error: {exc}", file=sys.stderr)
         return 1
-    from .app import App  # viser and the meshes: only once there is something to serve
+    from .server.app import App  # viser and the meshes: only once there is something to serve
 
     # A tab that closes while its GUI is being built makes viser warn about every message
     # queued after it left; its session is closed as soon as it is built (see App._connect).
@@ -133,7 +134,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if app.bind.wildcard:
         print(f"imu-explorer: serving on ALL network interfaces (classroom mode) at {app.url()}")
         print("imu-explorer: students open one of:")
-        for url in links.classroom_links(app.port, start, links.machine_addresses()):
+        for url in hosts.classroom_links(app.port, start, hosts.machine_addresses()):
             print(f"  {url}")
     else:
         print(f"imu-explorer: serving at {app.url()}{links.path(start)}")

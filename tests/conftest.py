@@ -38,7 +38,7 @@ def server():
 @pytest.fixture
 def session(server):
     """One tab's explorer Session on ``server``, idle."""
-    from explorer.session import Session
+    from explorer.tab.session import Session
 
     s = Session(server.gui, server.scene, atomic=server.atomic)
     assert s.wait_idle()
@@ -69,7 +69,7 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 @pytest.fixture
 def app():
     """The whole explorer app (``imu-explorer``) on a free loopback port."""
-    from explorer.app import App
+    from explorer.server.app import App
 
     a = App("127.0.0.1", 0)
     yield a

@@ -146,7 +146,7 @@ def test_the_constants_have_an_example():
 
 def test_the_classroom_page_lists_every_preset_by_its_slug():
     """The slug table of docs/classroom.md is the presets' own (name and slug each)."""
-    from explorer.presets import ALL
+    from explorer.scenario.presets import ALL
 
     text = (DOCS / "classroom.md").read_text()
     rows = re.findall(r"^\| `([\w-]+)` \| (.+?) \|$", text, re.M)

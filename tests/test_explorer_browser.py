@@ -15,7 +15,10 @@ import numpy as np
 from helpers.browser import close_notifications, resize, settle, wait_until
 from helpers.explorer_oracle import expected, quat_matrix
 
-from explorer import animations, readout
+from explorer import viser_door
+from explorer.scenario import animations
+from explorer.tab.state import Screen
+from explorer.text.legends import APP_NAME
 from solver import DEG
 
 SIZES = ((1280, 800), (1024, 700), (800, 600))
@@ -44,7 +47,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     page = browser.new_page(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
     page.goto(f"http://127.0.0.1:{app.port}")
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
-    assert page.title() == readout.APP_NAME
+    assert page.title() == APP_NAME
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
     body = page.locator("body")
@@ -66,11 +69,13 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
 
     # A slider moved with the keyboard changes the readout to the solver's answer (three
     # steps of 0.1 deg: each press is a full update and a software-WebGL frame, about 2 s).
-    thumb = page.locator(f"[id='{session.handles['iga1']._impl.uuid}'] [role=slider]")
+    thumb = page.locator(
+        f"[id='{viser_door.uuid(session.controls.handles['iga1'])}'] [role=slider]"
+    )
     thumb.focus()
     for _ in range(3):
         thumb.press("ArrowRight")
-    assert wait_until(lambda: abs(session.params().iga1 - 20.3) < 1e-9)
+    assert wait_until(lambda: abs(session.params().value("iga1") - 20.3) < 1e-9)
     assert session.wait_idle()
     want = expected(session.params()).eigen.torquing / DEG
     assert not np.allclose(want, shown, atol=1e-4), "the slider must change the answer"
@@ -82,7 +87,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     # Back to the page as it opens (the docs' pictures show the Default preset).
     page.get_by_role("button", name="Reset to default").click()
     page.mouse.move(5, 5)  # no hint left hovering over the screenshots
-    assert wait_until(lambda: abs(session.params().iga1 - 20.3) > 1e-9)
+    assert wait_until(lambda: abs(session.params().value("iga1") - 20.3) > 1e-9)
     assert session.wait_idle()
     assert wait_until(lambda: "(custom)" not in text())
 
@@ -99,11 +104,11 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     page.get_by_role("button", name="Torque LM platform").click()
     assert wait_until(lambda: "torqued by the eigen vector method" in text())
     torqued = np.array(session.stack.lm_platform.wxyz)
-    served = session.drawn
+    served = session.actions.drawn
     page.get_by_role("button", name="Play maneuver").click()
     # The click reaches the server when the page sends it: wait until Play is being served
     # (the worker counts the draw, then plays), then until it is done, then for the page.
-    assert wait_until(lambda: session.drawn > served, 60)
+    assert wait_until(lambda: session.actions.drawn > served, 60)
     assert session.wait_idle(60)
     assert wait_until(lambda: "torqued by the eigen vector method" in text())
     np.testing.assert_allclose(session.stack.lm_platform.wxyz, torqued, atol=1e-12)
@@ -116,7 +121,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     page.evaluate("document.querySelectorAll('*').forEach(e => { e.scrollTop = 0; })")
     settle(page)
     docked = page.screenshot()
-    page.get_by_role("button", name=readout.TAB_STARS).click()
+    page.get_by_role("button", name=Screen.STARS.value).click()
     assert wait_until(lambda: "Two-star fine alignment (Shuttle, 1972)" in text())
     assert session.sky.root.visible and not session.stack.root.visible
     assert "Torquing angles" not in text()
@@ -125,7 +130,7 @@ def test_explorer_in_headless_chromium(app, browser, screenshots, monkeypatch):
     settle(page)
     stars = page.screenshot()  # two-stars.png: test_explorer_scenes_browser.py
     assert stars != docked
-    page.get_by_role("button", name=readout.TAB_DOCKED).click()
+    page.get_by_role("button", name=Screen.DOCKED.value).click()
     assert wait_until(lambda: "Torquing angles" in text())
     assert session.stack.root.visible and not session.sky.root.visible
 
@@ -140,9 +145,9 @@ def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):
     assert session.wait_idle()
     close_notifications(page)
     page.get_by_role("button", name="Plan maneuvers").click()
-    assert wait_until(lambda: session.plan is not None)
+    assert wait_until(lambda: session.state.plan is not None)
     assert session.wait_idle(30)
-    plan = session.plan
+    plan = session.state.plan
     assert plan is not None
     body = page.locator("body")
     assert wait_until(lambda: "Largest |MGA| along each maneuver" in body.inner_text())
@@ -154,7 +159,7 @@ def test_plan_maneuvers_in_headless_chromium(app, browser, screenshots):
     screenshots.take(page, "explorer-plan.png")
     p = session.params()
     for key, value in plan.changes.items():
-        assert getattr(p, key) == value, key
+        assert p.value(key) == value, key
     # Then the plan's dispersion, from its button below the plot: the table shows on the page.
     page.get_by_role("button", name="Dispersion of this plan").click()
     assert wait_until(lambda: "P(> 60 arcsec)" in body.inner_text(), timeout=60)

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 
-from explorer import model
-from explorer.params import Noise, Params
+from explorer.scenario import docked as model
+from explorer.scenario.params import Noise, Params
 from solver import problems
 from solver.units import DEG
 

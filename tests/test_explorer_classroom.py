@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from explorer import page_script, readout
+from explorer.server import page_script
+from explorer.text.export import export_document
 from solver import DEG
 
 
@@ -38,15 +39,15 @@ ISSUE_SLUGS = (
 
 
 def test_every_preset_has_the_slug_the_issue_fixed():
-    from explorer.presets import ALL, CHOICES
+    from explorer.scenario.presets import ALL, CHOICES
 
     assert [p.slug for p in ALL] == ISSUE_SLUGS
     assert [p.name for p in ALL] == list(CHOICES)
 
 
 def test_a_link_path_opens_its_preset_and_an_unknown_one_the_default_with_a_note():
-    from explorer import links
-    from explorer.presets import APOLLO13, BY_SLUG, DEFAULT
+    from explorer.scenario import links
+    from explorer.scenario.presets import APOLLO13, BY_SLUG, DEFAULT
 
     assert links.opening("/preset/apollo13").preset.name == APOLLO13
     assert links.opening("/preset/Apollo13/?x=1").preset.name == APOLLO13
@@ -60,16 +61,16 @@ def test_a_link_path_opens_its_preset_and_an_unknown_one_the_default_with_a_note
 
 
 def test_classroom_links_name_every_address_with_port_and_path():
-    from explorer import links
-    from explorer.presets import BY_SLUG, DEFAULT
+    from explorer.scenario.presets import BY_SLUG, DEFAULT
+    from explorer.server import hosts
 
-    got = links.classroom_links(8123, BY_SLUG["apollo16"], ["192.0.2.7", "2001:db8::5"])
+    got = hosts.classroom_links(8123, BY_SLUG["apollo16"], ["192.0.2.7", "2001:db8::5"])
     assert got[:2] == [
         "http://192.0.2.7:8123/preset/apollo16",
         "http://[2001:db8::5]:8123/preset/apollo16",
     ]
-    assert links.classroom_links(8123, DEFAULT, ["192.0.2.7"])[0] == "http://192.0.2.7:8123"
-    for address in links.machine_addresses():
+    assert hosts.classroom_links(8123, DEFAULT, ["192.0.2.7"])[0] == "http://192.0.2.7:8123"
+    for address in hosts.machine_addresses():
         assert not address.startswith("127.") and address != "::1"
 
 
@@ -85,9 +86,9 @@ def test_cli_lists_presets_and_refuses_an_unknown_one(capsys):
 
 
 def test_session_opens_on_the_linked_preset(server):
-    from explorer import links
-    from explorer.presets import APOLLO13, preset
-    from explorer.session import Session
+    from explorer.scenario import links
+    from explorer.scenario.presets import APOLLO13, preset
+    from explorer.tab.session import Session
 
     s = Session(
         server.gui,
@@ -98,26 +99,26 @@ def test_session_opens_on_the_linked_preset(server):
     )
     try:
         assert s.wait_idle()
-        assert s.preset.value == APOLLO13
+        assert s.panel.preset.value == APOLLO13
         assert s.params() == preset(APOLLO13).params()
-        assert s.layout.link_text.content.endswith("`http://example.test:9/preset/apollo13`")
-        s.handles["mis_x"].value = 0.5  # leaves the preset: no link for one's own scenario
-        assert "none" in s.layout.link_text.content
+        assert s.panel.link_text.content.endswith("`http://example.test:9/preset/apollo13`")
+        s.controls.handles["mis_x"].value = 0.5  # leaves the preset: no link for one's own scenario
+        assert "none" in s.panel.link_text.content
     finally:
         s.close()
 
 
 def test_an_unknown_link_opens_the_default_and_says_so(server):
-    from explorer import links
-    from explorer.presets import DEFAULT
-    from explorer.session import Session
+    from explorer.scenario import links
+    from explorer.scenario.presets import DEFAULT
+    from explorer.tab.session import Session
 
     s = Session(server.gui, server.scene, atomic=server.atomic, opening=links.opening("/preset/x9"))
     try:
         assert s.wait_idle()
-        assert s.preset.value == DEFAULT.name
-        assert s.preset_text.content.startswith("*The link's no preset is named 'x9'")
-        assert "`/preset/default` on this server" in s.layout.link_text.content
+        assert s.panel.preset.value == DEFAULT.name
+        assert s.panel.preset_text.content.startswith("*The link's no preset is named 'x9'")
+        assert "`/preset/default` on this server" in s.panel.link_text.content
     finally:
         s.close()
 
@@ -127,7 +128,7 @@ def test_an_unknown_link_opens_the_default_and_says_so(server):
 ROOT = Path(__file__).resolve().parents[1]
 READINGS_FILES = sorted(
     [
-        *(ROOT / "assets" / "flown").glob("*.json"),
+        *(ROOT / "explorer" / "data" / "flown").glob("*.json"),
         *(ROOT / "assets" / "examples").glob("docked_*.json"),
     ]
 )
@@ -152,19 +153,19 @@ def _shown_torquing_deg(view) -> np.ndarray:
 def test_each_file_opens_as_the_command_reads_it(session, capsys, path):
     want, error = imu_solve(capsys, path)
     before = session.params()
-    opened = session.open_readings(path.name, path.read_bytes())
+    opened = session.classroom.open_readings(path.name, path.read_bytes())
     assert session.wait_idle()
     if want is None:  # refused: the command's own line, and the tab keeps its scenario
         assert not opened
-        assert error and error in session.layout.readings_panel.open_text.content
+        assert error and error in session.panel.readings.open_text.content
         assert session.params() == before
         return
-    assert opened, session.layout.readings_panel.open_text.content
-    view = session.view
+    assert opened, session.panel.readings.open_text.content
+    view = session.state.view
     assert view.flown is not None and view.truth is None
     t = want["torquing_deg"]
     np.testing.assert_allclose(_shown_torquing_deg(view), [t["x"], t["y"], t["z"]], atol=1e-9)
-    text = session.readout.content
+    text = session.panel.readout.content
     assert "| True |" not in text and "as measured" in text
     assert view.axes_csm is not None and view.axes_lm is not None  # the eigen axes drawn
     doc = json.loads(path.read_text())
@@ -174,25 +175,25 @@ def test_each_file_opens_as_the_command_reads_it(session, capsys, path):
     for _ in range(12):
         session.walk(+1)
     assert session.wait_idle()
-    assert f"Y = {t['y']:+.4f} deg" in session.walk_text.content
+    assert f"Y = {t['y']:+.4f} deg" in session.panel.walk_text.content
 
 
 def test_export_readings_round_trips(session, capsys, tmp_path):
     # A simulated scenario, exported, opened, and exported again: the same readings.
     session.request("export")
     assert session.wait_idle()
-    first = readout.export_document(session.view)
+    first = export_document(session.state.view)
     path = tmp_path / "readings.json"
     path.write_text(json.dumps(first))
     want, _ = imu_solve(capsys, path)
-    assert session.open_readings("readings.json", path.read_bytes())
+    assert session.classroom.open_readings("readings.json", path.read_bytes())
     assert session.wait_idle()
     t = want["torquing_deg"]
     np.testing.assert_allclose(
-        _shown_torquing_deg(session.view), [t["x"], t["y"], t["z"]], atol=1e-9
+        _shown_torquing_deg(session.state.view), [t["x"], t["y"], t["z"]], atol=1e-9
     )
-    assert session.view.conventional is not None  # the docking index went along
-    assert readout.export_document(session.view) == first
+    assert session.state.view.conventional is not None  # the docking index went along
+    assert export_document(session.state.view) == first
 
 
 @pytest.mark.parametrize(
@@ -207,14 +208,14 @@ def test_export_readings_round_trips(session, capsys, tmp_path):
     ids=["binary", "deep", "nan", "too-large", "seven-attitudes"],
 )
 def test_a_bad_file_gets_one_line_and_the_tab_keeps_its_scenario(session, data):
-    from explorer import readings
+    from explorer.scenario import readings
 
-    before, preset = session.params(), session.preset.value
-    assert not session.open_readings("evil\x1b[31m.json", data)
-    shown = session.layout.readings_panel.open_text.content
+    before, preset = session.params(), session.panel.preset.value
+    assert not session.classroom.open_readings("evil\x1b[31m.json", data)
+    shown = session.panel.readings.open_text.content
     assert shown.startswith("**Not opened:** `imu-solve: error: ")
     assert "\x1b" not in shown and "\n" not in shown and len(shown) < 400
-    assert session.params() == before and session.preset.value == preset
+    assert session.params() == before and session.panel.preset.value == preset
     with pytest.raises(readings.ReadingsError):
         readings.load("x.json", data)
 
@@ -234,28 +235,28 @@ def test_imu_explorer_refuses_a_bad_file_with_one_line(capsys, tmp_path):
 
 
 def test_present_scales_the_labels_and_frames_beside_the_wider_panel(server):
-    from explorer import framing
-    from explorer.session import Session
+    from explorer.scene import framing
+    from explorer.tab.session import Session
 
     s = Session(server.gui, server.scene, atomic=server.atomic, present=True)
     try:
         assert s.wait_idle()
-        assert s.presenting and s.stack.labels.scale == page_script.PRESENT_SCALE
+        assert s.camera.presenting and s.stack.labels.scale == framing.PRESENT_SCALE
         assert framing.panel_px(1920, True) > framing.panel_px(1920, False)
         assert framing.panel_px(1280, True) <= 0.5 * 1280 + 40
         # The plot's and the map's own px: 14 and 13 px times 1.65, to whole px.
         s.request("plan")
-        assert s.wait_idle(30) and s.plan is not None
-        fonts = {a["font"] for a in s.plan_plot.axes}
+        assert s.wait_idle(30) and s.state.plan is not None
+        fonts = {a["font"] for a in s.panel.plan.plot.axes}
         assert fonts == {"23px sans-serif"}, fonts
-        assert s.plan_plot.height == round(280 * 1.65)
-        assert "font:21px sans-serif" in s.map_html.content
-        s.layout.present_box.value = False
-        assert not s.presenting and s.stack.labels.scale == 1.0
+        assert s.panel.plan.plot.height == round(280 * 1.65)
+        assert "font:21px sans-serif" in s.panel.map_html.content
+        s.panel.present_box.value = False
+        assert not s.camera.presenting and s.stack.labels.scale == 1.0
         s.request()
         assert s.wait_idle(30)
-        assert {a["font"] for a in s.plan_plot.axes} == {"14px sans-serif"}
-        assert "font:13px sans-serif" in s.map_html.content
+        assert {a["font"] for a in s.panel.plan.plot.axes} == {"14px sans-serif"}
+        assert "font:13px sans-serif" in s.panel.map_html.content
     finally:
         s.close()
 
@@ -264,7 +265,7 @@ def test_the_docked_frame_holds_the_stack_at_every_attitude():
     # The vehicles turn about the docking interface at the origin: the frame's sphere must
     # be centred there and reach their farthest vertex (the SPS bell's rim, at
     # hypot(0.35 + 10.9 - 0.35, 1.25) = 10.97 m; meshes.py: 10.9 m of CSM behind the probe).
-    from explorer import framing, meshes
+    from explorer.scene import framing, meshes
 
     assert framing.DOCKED.center == (0.0, 0.0, 0.0)
     farthest = max(
@@ -283,7 +284,7 @@ def test_the_presenter_view_frames_the_sphere_beside_its_panel(size, monkeypatch
     # presenter view's panel, less a label's margin, and touching that margin on some side.
     import test_explorer_labels
 
-    from explorer import framing
+    from explorer.scene import framing
 
     w, h = size
     fov = 75 * DEG
@@ -307,7 +308,7 @@ def test_the_presenter_view_frames_the_sphere_beside_its_panel(size, monkeypatch
 
 
 def test_presenter_scaling_of_px_lengths_and_plot_axes():
-    from explorer import presenter
+    from explorer.text import presenter
 
     # 14 px * 1.65 = 23.1 px: whole px, since uPlot reads a font's size as (\d+)px.
     assert presenter.scaled_px("bold 14px sans-serif", 1.65) == "bold 23px sans-serif"

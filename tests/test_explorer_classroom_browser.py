@@ -12,8 +12,11 @@ from pathlib import Path
 import numpy as np
 from helpers.browser import plot_font_px, wait_until
 
-from explorer import page_script, readings
-from explorer.presets import APOLLO13, OPENED_PREFIX
+from explorer import viser_door
+from explorer.scenario import readings
+from explorer.scenario.presets import APOLLO13, OPENED_PREFIX
+from explorer.scene.framing import PRESENT_SCALE
+from explorer.server import page_script
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -23,7 +26,7 @@ def body_text(page) -> str:
 
 
 def _enabled(page, handle) -> bool:
-    uuid = handle._impl.uuid
+    uuid = viser_door.uuid(handle)
     return bool(page.evaluate(f"() => !document.getElementById('{uuid}').disabled"))
 
 
@@ -34,7 +37,7 @@ def test_link_header_popup_and_clicker_keys(app, browser):
     page.wait_for_selector("text=Torquing angles", timeout=60_000)
     session = next(iter(app.sessions.values()))
     # The link opened its preset, and the page shows it for a teacher to read out.
-    assert session.preset.value == APOLLO13
+    assert session.panel.preset.value == APOLLO13
     assert wait_until(lambda: f"Link to this preset: {link}" in page.locator("body").inner_text())
     # Headless Chromium draws WebGL in software: viser's popup comes, and goes at once.
     assert wait_until(lambda: page.evaluate("() => !!window.__imuSoftwareWebgl"), 20)
@@ -52,26 +55,26 @@ def test_link_header_popup_and_clicker_keys(app, browser):
     assert page.locator(f"#{page_script.RENDER_NOTE_ID}").inner_text() == page_script.RENDER_NOTE
 
     # A clicker: PageDown starts the walk-through and steps on, PageUp and Left step back.
-    assert session.step is None
+    assert session.state.step is None
     page.keyboard.press("PageDown")
-    assert wait_until(lambda: session.step == 0)
-    back = session.handles["button:back"]
+    assert wait_until(lambda: session.state.step == 0)
+    back = session.panel.buttons.back
     page.keyboard.press("ArrowRight")
-    assert wait_until(lambda: session.step == 1)
+    assert wait_until(lambda: session.state.step == 1)
     assert wait_until(lambda: _enabled(page, back))
     page.keyboard.press("PageUp")
-    assert wait_until(lambda: session.step == 0)
+    assert wait_until(lambda: session.state.step == 0)
     page.keyboard.press("PageDown")
-    assert wait_until(lambda: session.step == 1)
+    assert wait_until(lambda: session.state.step == 1)
     assert wait_until(lambda: _enabled(page, back))
     page.keyboard.press("ArrowLeft")
-    assert wait_until(lambda: session.step == 0)
+    assert wait_until(lambda: session.state.step == 0)
 
     # Open readings: a file of one's own shown as measured; a hostile one refused.
     mode2 = ROOT / "assets" / "examples" / "docked_mode2.json"
     session.walk(None)  # the whole panel again
     page.get_by_text("Open readings", exact=True).first.click()  # the folder
-    button = page.locator(f"[id='{session.layout.readings_panel.open_button._impl.uuid}']")
+    button = page.locator(f"[id='{viser_door.uuid(session.panel.readings.open_button)}']")
 
     def upload(name: str, data: bytes) -> None:
         with page.expect_file_chooser() as chooser:
@@ -81,13 +84,13 @@ def test_link_header_popup_and_clicker_keys(app, browser):
         )
 
     upload(mode2.name, mode2.read_bytes())
-    assert wait_until(lambda: session.preset.value == f"{OPENED_PREFIX}{mode2.name}")
-    assert wait_until(lambda: session.view.flown is not None)  # the upload's own thread
-    assert session.view.mode == 2
+    assert wait_until(lambda: session.panel.preset.value == f"{OPENED_PREFIX}{mode2.name}")
+    assert wait_until(lambda: session.state.view.flown is not None)  # the upload's own thread
+    assert session.state.view.mode == 2
     assert wait_until(lambda: f"The readings of {mode2.name}, as measured" in body_text(page))
     upload("huge.json", b"[" * (readings.MAX_BYTES + 1))
     assert wait_until(lambda: "larger than the input limit" in body_text(page))
-    assert session.preset.value == f"{OPENED_PREFIX}{mode2.name}"
+    assert session.panel.preset.value == f"{OPENED_PREFIX}{mode2.name}"
 
 
 EXTENT_JS = """
@@ -129,8 +132,8 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
     from helpers.browser import RENDER_SECONDS, resize
     from test_explorer_labels_browser import check_boxes, frame, open_folder, page_boxes
 
-    from explorer.stack_labels import TRIAD_LENGTH
-    from explorer.stack_objects import Obj
+    from explorer.scenario.tour import Obj
+    from explorer.scene.stack_labels import TRIAD_LENGTH
 
     page = browser.new_page(viewport={"width": 1920, "height": 1080})
     page.goto(f"http://127.0.0.1:{app.port}/preset/apollo16")
@@ -138,12 +141,12 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
     session = next(iter(app.sessions.values()))
     reported: list = []
     session.client.camera.on_update(lambda cam: reported.append(np.asarray(cam.position)))
-    session.layout.present_box.value = True  # the View folder's toggle, as a click sets it
+    session.panel.present_box.value = True  # the View folder's toggle, as a click sets it
     assert wait_until(
         lambda: page.evaluate("() => document.documentElement.dataset.imuPresent === '1'")
     )
     session.walk(+1)  # step 1 shows the matrices (in <pre>)
-    assert wait_until(lambda: session.step == 0)
+    assert wait_until(lambda: session.state.step == 0)
     measure = """(id) => {
           const panel = document.querySelector('.mantine-Paper-root:has(#' + id + ')');
           const px = (sel) => [...panel.querySelectorAll(sel)]
@@ -162,7 +165,7 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
     assert min(sizes["text"]) >= 20, sizes
     assert min(sizes["code"]) >= 18, sizes
     assert sizes["width"] >= 600 and 0 <= sizes["right"] < 40, sizes
-    assert session.stack.labels.scale == page_script.PRESENT_SCALE
+    assert session.stack.labels.scale == PRESENT_SCALE
 
     # The stack, its triads and their labels, in the window and clear of the wider panel.
     triads = [
@@ -176,7 +179,7 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
             sizes_now()
         )
         frame(page, session, reported)
-        boxes, panel, window = page_boxes(page, session, page_script.PRESENT_SCALE)
+        boxes, panel, window = page_boxes(page, session, PRESENT_SCALE)
         assert window == [width, height]
         assert {"csm_platform", "lm_platform"} <= set(boxes), boxes
         check_boxes(boxes, panel, window, f"presenter view at {width}x{height}")
@@ -195,13 +198,13 @@ def test_presenter_view_sizes_framing_and_screenshots(app, browser, screenshots)
 
     # The plot and the map (their own px, from 14 and 13) scale as the panel's text does.
     session.walk(None)  # the whole panel again
-    assert wait_until(lambda: session.step is None) and session.wait_idle(30)
+    assert wait_until(lambda: session.state.step is None) and session.wait_idle(30)
     # And the whole scene's labels (eigen axes, results, the caption) clear of the panel.
-    boxes, panel, window = page_boxes(page, session, page_script.PRESENT_SCALE)
+    boxes, panel, window = page_boxes(page, session, PRESENT_SCALE)
     assert {"rv1_csm", "rv2_csm", "eigen_result", "caption"} <= set(boxes), boxes
     check_boxes(boxes, panel, window, "presenter view at 1280x720, not walking")
     session.request("plan")  # as the button does
-    assert wait_until(lambda: session.plan is not None, 30)
+    assert wait_until(lambda: session.state.plan is not None, 30)
     assert session.wait_idle(30)
     assert wait_until(lambda: page.locator(".uplot").count() > 0, 30)
     assert wait_until(lambda: min(plot_font_px(page, session)) >= 18, 30), plot_font_px(

@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from explorer import cli, hosts
+from explorer import cli
+from explorer.server import hosts
 
 EXE = str(Path(sys.executable).parent / "imu-explorer")
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from explorer.exaggeration import EXAGGERATION_CAP_DEG, axis_factor, exaggerated_axis
+from explorer.scene.exaggeration import EXAGGERATION_CAP_DEG, axis_factor, exaggerated_axis
 
 
 def test_an_axis_is_turned_factor_times_as_far_in_its_plane_and_capped(rng):

@@ -1,12 +1,13 @@
 """The "Apollo 16, 095:23" preset: the crew's readings shown as measured, not simulated.
 
-The oracle is the flown file itself (``assets/flown/apollo16_095.json``) read and solved by
+The oracle is the flown file itself (``explorer/data/flown/apollo16_095.json``) read and solved by
 the library as ``imu-solve docked`` does, the CLI's own output, the numbers docs/apollo.md
 publishes, and eq 1 for the eigen axis; none of it goes through the explorer.
 """
 
 from __future__ import annotations
 
+import importlib.resources
 import json
 import re
 import tomllib
@@ -18,16 +19,16 @@ from helpers.explorer_oracle import expected, parse_readout, quat_matrix
 
 import solver
 import solver.cli
-from explorer import animations
-from explorer.params import METHODS, Method
-from explorer.presets import APOLLO16, FLOWN
-from explorer.stack_objects import Obj
+from explorer.scenario import animations, flown
+from explorer.scenario.params import METHODS, Method
+from explorer.scenario.presets import APOLLO16, FLOWN
+from explorer.scenario.tour import Obj
 from solver import ARCSEC, DEG, accuracy
 from solver.jsonio import read_docked, read_options
 from solver.problems import DockedProblem
 
 ROOT = Path(__file__).resolve().parents[1]
-FILE = ROOT / "assets" / "flown" / "apollo16_095.json"
+FILE = ROOT / "explorer" / "data" / "flown" / "apollo16_095.json"
 ATOL_DEG = 6e-5  # the readout prints 4 decimals
 
 
@@ -48,7 +49,7 @@ def oracle():
 @pytest.fixture
 def session(session):
     """conftest's tab, on the Apollo 16 preset."""
-    session.preset.value = APOLLO16
+    session.panel.preset.value = APOLLO16
     assert session.wait_idle()
     return session
 
@@ -59,7 +60,7 @@ def turned_arcsec(torquing: np.ndarray) -> float:
 
 
 def test_the_readout_is_imu_solve_on_the_flown_file(session, oracle, capsys):
-    content = session.readout.content
+    content = session.panel.readout.content
     got = parse_readout(content)
     assert "true" not in got and "| True |" not in content
     assert "no ground truth" in content and "same REFSMMAT" in content
@@ -104,7 +105,7 @@ def test_the_readout_is_imu_solve_on_the_flown_file(session, oracle, capsys):
 
 
 def test_the_preset_text_tells_the_history(session):
-    text = session.preset_text.content
+    text = session.panel.preset_text.content
     assert text.startswith(f"*{APOLLO16}:*")
     for fact in ("095:23:24", "096:02:20", "minus 3.5", "never flown", "P52"):
         assert fact in text, fact
@@ -124,9 +125,9 @@ def arrow(node) -> np.ndarray:
 
 
 def test_the_scene_shows_the_readings_as_measured(session, server, oracle):
-    session.handles["exaggeration"].value = 1.0  # a view control: the preset stays
+    session.controls.handles["exaggeration"].value = 1.0  # a view control: the preset stays
     assert session.wait_idle()
-    assert session.preset.value == APOLLO16
+    assert session.panel.preset.value == APOLLO16
     stack = session.stack
     # Each IMU's nav base from its own readings, both platforms on one REFSMMAT (= I).
     b_csm, b_lm = solver.smnb(oracle["csm"]), solver.smnb(oracle["lm"])
@@ -154,7 +155,7 @@ def test_the_scene_shows_the_readings_as_measured(session, server, oracle):
         )
         assert node.visible
     # Attitude 3 does not exist in the readings: the stack stays at attitude 2.
-    session.handles["attitude"].value = "3"
+    session.controls.handles["attitude"].value = "3"
     assert session.wait_idle()
     np.testing.assert_allclose(quat_matrix(np.asarray(stack.csm.wxyz)), b_csm[1].T, atol=1e-6)
     assert session.last_error is None
@@ -164,12 +165,12 @@ def test_the_scene_shows_the_readings_as_measured(session, server, oracle):
     "key,value", [("iga1", 100.0), ("mis_y", 0.5), ("noise", "none"), ("method", METHODS[0])]
 )
 def test_a_physics_control_leaves_the_readings_for_a_simulation(session, key, value):
-    handle = session.handles[key]
+    handle = session.controls.handles[key]
     handle.value = value.value if hasattr(value, "value") else value
     assert session.wait_idle()
-    assert session.preset.value == "(custom)"
-    assert "simulated scenario again" in session.preset_text.content
-    content = session.readout.content
+    assert session.panel.preset.value == "(custom)"
+    assert "simulated scenario again" in session.panel.preset_text.content
+    content = session.panel.readout.content
     assert "| True |" in content and "no ground truth" not in content
     p = session.params()
     exp = expected(p)
@@ -177,14 +178,14 @@ def test_a_physics_control_leaves_the_readings_for_a_simulation(session, key, va
     np.testing.assert_allclose(got["true"], exp.readings.true_torquing / DEG, atol=ATOL_DEG)
     np.testing.assert_allclose(got["conventional"][:3], exp.conventional.torquing / DEG, atol=6e-5)
     # And back: the preset shows the readings again.
-    session.preset.value = APOLLO16
+    session.panel.preset.value = APOLLO16
     assert session.wait_idle()
-    assert "no ground truth" in session.readout.content
+    assert "no ground truth" in session.panel.readout.content
 
 
 @pytest.mark.slow
 def test_the_walk_through_works_on_the_readings(session, oracle, monkeypatch):
-    from explorer.walkthrough import steps
+    from explorer.scenario.tour import steps
 
     monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
     monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
@@ -192,7 +193,7 @@ def test_the_walk_through_works_on_the_readings(session, oracle, monkeypatch):
     for _ in steps(Method.MODE2):
         session.walk(+1)
         assert session.wait_idle()
-        texts.append(session.walk_text.content)
+        texts.append(session.panel.walk_text.content)
     joined = "\n".join(texts)
     assert texts[0].startswith("**Step 1 of 8, mode 2.**")
     assert "IGA 109.190, MGA 5.030, OGA 2.680 deg" in joined  # the CSM's Noun 20 at 095:23
@@ -205,11 +206,11 @@ def test_the_walk_through_works_on_the_readings(session, oracle, monkeypatch):
     y, z, x = (float(v) for v in ang.groups())
     np.testing.assert_allclose([x, y, z], e.torquing / DEG, atol=6e-5)
     assert "no ground truth" in texts[6] and "true angles are" not in joined
-    assert "torqued by the eigen vector method" in session.readout.content
+    assert "torqued by the eigen vector method" in session.panel.readout.content
     assert session.stack.lm_label.text == "LM platform, torqued"
     # One caption says how the turns are drawn (flown: no truth, so turns, not errors).
     assert session.stack.exaggeration_label.text.startswith("turns and splits drawn x100")
-    assert session.preset.value == APOLLO16 and session.last_error is None
+    assert session.panel.preset.value == APOLLO16 and session.last_error is None
 
 
 def test_the_readings_are_read_from_the_file_and_shipped_in_the_wheel():
@@ -218,6 +219,9 @@ def test_the_readings_are_read_from_the_file_and_shipped_in_the_wheel():
         n20 = np.mod(g[:, [2, 0, 1]] / DEG, 360.0)  # (IGA, MGA, OGA) as Noun 20 reads them
         np.testing.assert_allclose(n20, doc[key], atol=1e-9)
     assert FLOWN.docking_index / DEG == pytest.approx(doc["docking_index_deg"])
+    # Package data (explorer/data/), read as the package's resource: the wheel carries it.
     wheel = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["hatch"]["build"]
-    include = wheel["targets"]["wheel"]["force-include"]
-    assert include["assets/flown/apollo16_095.json"] == "explorer/data/apollo16_095.json"
+    assert "explorer" in wheel["targets"]["wheel"]["packages"]
+    assert FILE == ROOT / "explorer" / "data" / "flown" / flown.FLOWN_FILE
+    resource = importlib.resources.files("explorer").joinpath("data", "flown", flown.FLOWN_FILE)
+    assert resource.read_text() == FILE.read_text()

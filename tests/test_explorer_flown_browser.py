@@ -11,7 +11,7 @@ from helpers.browser import close_notifications, settle, wait_until
 from test_explorer_browser import eigen_angles
 
 import solver
-from explorer.presets import APOLLO16, FLOWN
+from explorer.scenario.presets import APOLLO16, FLOWN
 from solver import DEG
 
 
@@ -25,7 +25,7 @@ def test_the_apollo16_preset_in_headless_chromium(app, browser, screenshots):
     session = next(iter(app.sessions.values()))
     assert session.wait_idle()
     body = page.locator("body")
-    session.preset.value = APOLLO16  # as the dropdown sets it (tested in-process)
+    session.panel.preset.value = APOLLO16  # as the dropdown sets it (tested in-process)
     assert wait_until(lambda: "no ground truth" in body.inner_text())
     assert session.wait_idle()
     text = body.inner_text()

@@ -1,6 +1,6 @@
 """The flown presets' tables and headlines, against the flown files and the solver.
 
-The oracle is ``assets/flown/*.json`` read with ``solver.jsonio`` (as ``imu-solve`` reads
+The oracle is ``explorer/data/flown/*.json`` read with ``solver.jsonio`` (as ``imu-solve`` reads
 it) and solved with the solver's public functions; the page's numbers are parsed from the
 markdown the tab shows.  :func:`flown_numbers` is shared with the browser test, which
 parses the same tables from the page's text.
@@ -16,13 +16,13 @@ import numpy as np
 import pytest
 
 import solver
-from explorer.presets import APOLLO13, APOLLO16
+from explorer.scenario.presets import APOLLO13, APOLLO16
 from solver import ARCSEC, DEG, accuracy
 from solver.jsonio import read_docked, read_options, read_transfer
 
 ROOT = Path(__file__).resolve().parents[1]
-APOLLO13_FILE = ROOT / "assets" / "flown" / "apollo13_058.json"
-APOLLO16_FILE = ROOT / "assets" / "flown" / "apollo16_095.json"
+APOLLO13_FILE = ROOT / "explorer" / "data" / "flown" / "apollo13_058.json"
+APOLLO16_FILE = ROOT / "explorer" / "data" / "flown" / "apollo16_095.json"
 N20 = r"(\d{3}\.\d{2})"
 
 
@@ -94,21 +94,21 @@ def check_apollo16(text: str) -> None:
 
 
 def test_apollo13_table_is_houstons_read_up_beside_the_transfer(session):
-    session.preset.value = APOLLO13
+    session.panel.preset.value = APOLLO13
     assert session.wait_idle()
-    text = session.preset_text.content
+    text = session.panel.preset_text.content
     check_apollo13(text)
     assert "Attitudes 2 and 3 are made up" in text
     # What is shown is a simulation that assumes the docking: the headline says so.
-    assert "docked exactly as designed" not in session.readout.content
-    assert "This simulation docks the vehicles" in session.readout.content
+    assert "docked exactly as designed" not in session.panel.readout.content
+    assert "This simulation docks the vehicles" in session.panel.readout.content
 
 
 def test_apollo16_tables_show_both_pairs_and_the_predicted_error(session):
-    session.preset.value = APOLLO16
+    session.panel.preset.value = APOLLO16
     assert session.wait_idle()
-    check_apollo16(session.preset_text.content + "\n" + session.readout.content)
-    assert "Assumed, not read" in session.preset_text.content
+    check_apollo16(session.panel.preset_text.content + "\n" + session.panel.readout.content)
+    assert "Assumed, not read" in session.panel.preset_text.content
 
 
 def test_the_parsers_can_fail():

@@ -15,10 +15,11 @@ import pytest
 from helpers.explorer_oracle import quat_matrix
 from scipy.spatial.transform import Rotation
 
-from explorer import model
-from explorer.gimbal_rings import Ring, gimbal_pose, layout, lock_angle, screen_angle
-from explorer.gimbal_scene import GimbalScene, Imu
-from explorer.presets import preset
+from explorer.scenario import docked as model
+from explorer.scenario.gimbal_pose import Ring, gimbal_pose, lock_angle
+from explorer.scenario.presets import preset
+from explorer.scene.closeup_layout import layout, screen_angle
+from explorer.scene.gimbal_scene import GimbalScene, Imu
 from solver import DEG
 from solver import simulate as sim
 
@@ -117,7 +118,7 @@ def test_gimbal_lock_preset_view_shows_inner_and_outer_axes_nearly_aligned():
 
 
 def test_pose_in_flight_reads_the_gimbals_the_simulator_would(rng):
-    from explorer.gimbal_rings import pose_in_flight
+    from explorer.scenario.gimbal_pose import pose_in_flight
 
     for _ in range(20):
         b, g, refsmmat = random_case(rng)
@@ -161,7 +162,7 @@ def test_gimbal_lock_preset_in_the_close_up_says_how_far_apart_the_axes_are(sess
     from helpers.explorer_controls import set_values
 
     set_values(session, closeup=True)
-    session.preset.value = "Gimbal lock danger"
+    session.panel.preset.value = "Gimbal lock danger"
     assert session.wait_idle()
     r = model.docked_view(session.params()).readings
     mga = abs(r.csm_gimbals[1][1]) / DEG
@@ -175,8 +176,8 @@ def test_no_ring_label_sits_on_the_imus_title_or_on_another(rng):
     # The title ("CSM IMU") sits above the outer ring; a ring label at its bearing axis' upper
     # end wrote over it ("middle MGA 10.0 deg" on "CSM IMU" in the close-up): 22 % of random
     # poses put one within 0.5 m of it (on screen, about 45 px in the close-up).
-    from explorer.gimbal_rings import label_ends
-    from explorer.gimbal_scene import REACH, TITLE_UP
+    from explorer.scene.closeup_layout import label_ends
+    from explorer.scene.gimbal_scene import REACH, TITLE_UP
 
     title = np.array([0.0, TITLE_UP])
     for _ in range(300):

@@ -14,13 +14,13 @@ import msgpack
 import pytest
 import viser
 from helpers.viser_client import CAMERA, Tab, wait_for
-from viser._messages import ShareUrlRequest
 from websockets.exceptions import InvalidStatus
 from websockets.sync.client import connect
 
-from explorer.app import App
-from explorer.params import METHODS
-from explorer.readout import ECHO_CHARS, clip
+from explorer import viser_door
+from explorer.scenario.params import METHODS
+from explorer.server.app import App
+from explorer.text.words import ECHO_CHARS, clip
 
 POOL_THREADS = 32
 """viser's callback pool (ThreadPoolExecutor(max_workers=32)): it grows on demand and stays."""
@@ -41,7 +41,7 @@ def session_of(app: App, tab: Tab):
 
 
 def uuid(session, key: str) -> str:
-    return session.handles[key]._impl.uuid
+    return viser_door.uuid(session.controls.handles[key])
 
 
 def session_threads() -> int:
@@ -73,7 +73,7 @@ def test_no_session_outlives_its_tab(app):
     assert wait_for(lambda: threading.active_count() <= total + POOL_THREADS, timeout=20)
     # The server still serves a new tab.
     tab = Tab(app.port)
-    assert "Torquing angles" in session_of(app, tab).readout.content
+    assert "Torquing angles" in session_of(app, tab).panel.readout.content
     tab.close()
     assert wait_for(lambda: not app.sessions and session_threads() == sessions)
 
@@ -127,7 +127,7 @@ def test_own_origins_are_accepted_and_foreign_ones_refused(app):
         Tab(port, origin="http://evil.example")
     assert refusal.value.response.status_code == 403
     tab = Tab(port)
-    assert "Torquing angles" in session_of(app, tab).readout.content
+    assert "Torquing angles" in session_of(app, tab).panel.readout.content
     assert len(app.sessions) == 1
     tab.close()
 
@@ -149,7 +149,7 @@ def test_duplicate_host_or_origin_headers_are_refused_with_403(app):
 def test_the_server_log_is_bounded_per_message(app, caplog):
     """Hostile 10 MB values made viser log tracebacks quoting them whole (73 MB of log from
     six messages); each record is now at most LOG_LINES lines of LOG_LINE_CHARS characters."""
-    from explorer.app import LOG_LINE_CHARS, LOG_LINES
+    from explorer.server.hardening import LOG_LINE_CHARS, LOG_LINES
 
     big = "Q" * 10_000_000
     tab = Tab(app.port)
@@ -187,7 +187,7 @@ def test_clip():
 def test_echoed_values_are_clipped(app):
     tab = Tab(app.port)
     s = session_of(app, tab)
-    before = len(s.readout.content)
+    before = len(s.panel.readout.content)
     # One at a time: a callback reads the control's latest value, not the one it was sent.
     for value, echo in (
         ("M" * 10_000_000, "refused `'" + "M" * ECHO_CHARS + "…'` (10000000 characters)"),
@@ -195,9 +195,11 @@ def test_echoed_values_are_clipped(app):
         ("![x](http://evil.example/t.png)", "refused `'![x](http://evil.example/t.png)'`"),
     ):
         tab.set_value(uuid(s, "method"), value)
-        assert wait_for(lambda echo=echo: echo in s.readout.content), s.readout.content[-300:]
+        assert wait_for(lambda echo=echo: echo in s.panel.readout.content), s.panel.readout.content[
+            -300:
+        ]
     assert s.wait_idle()
-    text = s.readout.content
+    text = s.panel.readout.content
     assert "\x1b" not in text and "\x07" not in text and "\r" not in text
     assert len(text) < before + 500
     assert s.params().method == METHODS[0]
@@ -232,7 +234,7 @@ def buffered(*guis) -> int:
     return sum(
         len(part)
         for gui in guis
-        for state in gui._current_file_upload_states.values()
+        for state in viser_door.upload_states(gui)
         for part in state["parts"].values()
     )
 
@@ -246,23 +248,23 @@ def test_uploads_aimed_at_other_controls_are_dropped(app):
     s = session_of(app, tab)
     # 20 of the 21 parts a slider "upload" promises: viser kept them all, waiting.
     upload(tab, uuid(s, "iga1"), "to-a-slider", parts=21, part_bytes=1 << 20, send=20)
-    upload(tab, button._impl.uuid, "to-the-button", parts=3, part_bytes=1000, send=3)
+    upload(tab, viser_door.uuid(button), "to-the-button", parts=3, part_bytes=1000, send=3)
     tab.set_value(uuid(s, "docking_index"), 1.5)
     assert wait_for(lambda: s.params().docking_index == 1.5)
     assert wait_for(lambda: len(got) == 1)
     assert got[0] == b"\x00" * 1000 + b"\x01" * 1000 + b"\x02" * 1000
     assert buffered(s.gui, app.server.gui) == 0
-    assert s.params().iga1 == 20.0 and s.last_error is None
+    assert s.params().value("iga1") == 20.0 and s.last_error is None
     tab.close()
 
 
 def test_a_tab_cannot_publish_the_server(app):
     # Checked first, so that a failure never sends anything beyond loopback.
-    assert ShareUrlRequest not in app.server._websock_server._incoming_handlers
+    assert not viser_door.answers_share_requests(app.server)
     tab = Tab(app.port)
     s = session_of(app, tab)
     tab.send({"type": "ShareUrlRequest"})
     tab.set_value(uuid(s, "docking_index"), 1.5)
     assert wait_for(lambda: s.params().docking_index == 1.5)
-    assert app.server._share_tunnel is None
+    assert not viser_door.share_relay_open(app.server)
     tab.close()

@@ -18,12 +18,13 @@ import pytest
 from helpers.explorer_oracle import quat_matrix
 from PIL import ImageFont
 
-from explorer import animations, framing, labels
-from explorer.colours import DESIRED
-from explorer.meshes import LM_DARK
-from explorer.params import Method
-from explorer.presets import PRESET_NAMES
-from explorer.walkthrough import tour
+from explorer.scenario import animations
+from explorer.scenario.params import Method
+from explorer.scenario.presets import PRESET_NAMES
+from explorer.scenario.tour import tour
+from explorer.scene import framing, labels
+from explorer.scene.colours import DESIRED
+from explorer.scene.meshes import LM_DARK
 
 SIZES = ((1280, 800), (1024, 700), (800, 600))
 FOV = 75 * math.pi / 180  # viser's page camera (measured in Chromium: 75.0 deg)
@@ -95,7 +96,7 @@ def assert_laid_out(got: dict, w: float, h: float, where: str) -> None:
 @pytest.mark.slow
 def test_no_label_is_cut_or_overlaps_in_any_preset(session):
     for name in PRESET_NAMES:
-        session.preset.value = name
+        session.panel.preset.value = name
         assert session.wait_idle()
         for w, h in SIZES:
             got = boxes(session, w, h)
@@ -111,11 +112,11 @@ def test_no_label_is_cut_or_overlaps_in_any_preset(session):
 def test_no_label_is_cut_or_overlaps_in_any_walk_through_step(session, monkeypatch, method):
     monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.05)
     monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.05)
-    session.preset.value = (
+    session.panel.preset.value = (
         "Mode 2, X-axis assumption violated" if method is Method.MODE2 else "Tunnel flex"
     )
     assert session.wait_idle()
-    session.handles["method"].value = method.value  # each method has its own walk-through
+    session.controls.handles["method"].value = method.value  # each method has its own walk-through
     assert session.wait_idle()
     for i in range(len(tour(session.params()))):
         session.walk(+1)
@@ -134,7 +135,7 @@ def test_the_default_page_labels_rv2_and_states_the_exaggeration_once(session):
 
 
 def test_the_caption_sits_beside_the_lm_imu_and_names_a_capped_factor(session):
-    session.preset.value = "Large navigation-base misalignment"  # 7.1 deg: x40 is capped
+    session.panel.preset.value = "Large navigation-base misalignment"  # 7.1 deg: x40 is capped
     assert session.wait_idle()
     caption = session.stack.labels.handle("caption").text
     # The conventional transfer is off by the misalignment, |(3, -4, 5)| = 7.07 deg: x40 would

@@ -20,8 +20,8 @@ import numpy as np
 from helpers.browser import close_notifications, plot_font_px, resize, settle, wait_until
 from test_explorer_flown_tables import check_apollo13, check_apollo16
 
-from explorer import readout
-from explorer.presets import APOLLO13, APOLLO16, PRESET_NAMES
+from explorer.scenario.presets import APOLLO13, APOLLO16, PRESET_NAMES
+from explorer.text.legends import APP_NAME
 
 SIZES = ((1280, 800), (1024, 700), (800, 600))
 LABEL_FONT = (
@@ -158,7 +158,7 @@ def test_labels_stay_on_screen_and_apart_in_every_preset_and_size(app, browser, 
     for width, height in SIZES:
         resize(page, session, width, height)
         for name in PRESET_NAMES:
-            session.preset.value = name
+            session.panel.preset.value = name
             assert session.wait_idle(30)
             frame(page, session, reported)
             boxes, panel, window = page_boxes(page, session)
@@ -180,10 +180,12 @@ def test_a_hidpi_screen_is_framed_and_labelled_in_css_px(app, browser):
     # render px; the labels are 12 CSS px, so the server must frame and lay them out in CSS
     # px (it framed for a window twice as large, and laid labels out half their size).
     page, session, reported = open_page(app, browser, 1280, 800, scale=2.0)
-    assert wait_until(lambda: session.css_size == (1280.0, 800.0), 40), session.css_size
+    assert wait_until(lambda: session.camera.css_size == (1280.0, 800.0), 40), (
+        session.camera.css_size
+    )
     assert session.client.camera.image_width >= 1.4 * 1280  # 2x, or 1.5x when frames are slow
     frame(page, session, reported)
-    view = session.label_view()
+    view = session.camera.label_view()
     assert (view.width, view.height) == (1280.0, 800.0)
     boxes, panel, window = page_boxes(page, session)
     assert window == [1280, 800]
@@ -208,7 +210,7 @@ def test_plots_use_real_fonts_of_12_px_or_more(app, browser, screenshots):
     screenshots.take(page, "accuracy-map.png")
     # The plan's |MGA| plot: viser's uPlot, its legend in the page's font, its axes' fonts.
     session.request("plan")  # as the button does (the button is tested elsewhere)
-    assert wait_until(lambda: session.plan is not None, 30)
+    assert wait_until(lambda: session.state.plan is not None, 30)
     assert session.wait_idle(30)
     assert wait_until(lambda: page.locator(".uplot").count() > 0, 30)
     title = page.eval_on_selector_all(
@@ -226,4 +228,4 @@ def test_plots_use_real_fonts_of_12_px_or_more(app, browser, screenshots):
     page.eval_on_selector(".uplot", "e => e.scrollIntoView({block: 'center'})")
     settle(page)
     screenshots.take(page, "explorer-plan-plot.png", docs=False)  # docs': test_explorer_browser
-    assert readout.APP_NAME == page.title()
+    assert APP_NAME == page.title()

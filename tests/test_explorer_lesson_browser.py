@@ -18,11 +18,12 @@ import numpy as np
 from helpers.browser import close_notifications, settle, wait_until
 from helpers.explorer_oracle import expected, expected_lsq
 
-from explorer import animations
-from explorer.params import Method, Params
-from explorer.presets import DEFAULT, PRESET_NAMES, preset
-from explorer.selector import CUSTOM
-from explorer.walkthrough import steps
+from explorer import viser_door
+from explorer.scenario import animations
+from explorer.scenario.params import Method, Params
+from explorer.scenario.presets import DEFAULT, PRESET_NAMES, preset
+from explorer.scenario.tour import steps
+from explorer.tab.selector import CUSTOM
 from solver import DEG
 
 SIZES = ((1280, 800), (1024, 700), (800, 600))
@@ -39,7 +40,7 @@ def box(page, handle) -> dict:
         """id => { const r = document.getElementById(id).getBoundingClientRect();
         return {x: r.x, y: r.y, right: r.right, bottom: r.bottom,
                 w: window.innerWidth, h: window.innerHeight}; }""",
-        handle._impl.uuid,
+        viser_door.uuid(handle),
     )
 
 
@@ -72,8 +73,9 @@ def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots
     assert session.wait_idle()
     close_notifications(page)
     body = page.locator("body")
-    selector = page.locator(f"[id='{session.preset._impl.uuid}']")
-    h = session.handles
+    selector = page.locator(f"[id='{viser_door.uuid(session.panel.preset)}']")
+    h = session.controls.handles
+    b = session.panel.buttons
 
     # First sight: the Default preset, named so, and no "(custom)".
     assert selector.input_value() == DEFAULT.name
@@ -93,13 +95,11 @@ def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots
                 head = f"Step {i + 1} of {len(tour)}"
                 assert wait_until(lambda head=head: head in body.inner_text()), (method, i)
                 assert session.wait_idle(30)
-                nxt, back = box(page, h["button:next"]), box(page, h["button:back"])
+                nxt, back = box(page, b.next), box(page, b.back)
                 assert inside(nxt) and inside(back), (width, height, method, i, nxt, back)
                 text_top = page.get_by_text(head).first.bounding_box()
                 assert text_top is not None and 0 <= text_top["y"] < height
-                assert page.locator(f"[id='{h['button:back']._impl.uuid}']").is_disabled() == (
-                    i == 0
-                )
+                assert page.locator(f"[id='{viser_door.uuid(b.back)}']").is_disabled() == (i == 0)
                 front = method is Method.MODE1 and i in (2, 5, 8)  # the docs' three
                 if width == SIZES[0][0] and (front or screenshots.every):
                     settle(page)
@@ -108,22 +108,22 @@ def test_walk_through_and_presets_in_headless_chromium(app, browser, screenshots
                         screenshots.keep(png, f"walkthrough-{i + 1}.png")
                 if i < len(tour) - 1:
                     click_at(page, nxt)
-            assert page.locator(f"[id='{h['button:next']._impl.uuid}']").is_disabled()
+            assert page.locator(f"[id='{viser_door.uuid(b.next)}']").is_disabled()
             if method is Method.MODE1 and width == SIZES[0][0]:  # Back, then Next again
-                click_at(page, box(page, h["button:back"]))
+                click_at(page, box(page, b.back))
                 head = f"Step {len(tour) - 1} of {len(tour)}"
                 assert wait_until(lambda head=head: head in body.inner_text())
                 assert session.wait_idle(30)
-                click_at(page, box(page, h["button:next"]))
+                click_at(page, box(page, b.next))
                 head = f"Step {len(tour)} of {len(tour)}"
                 assert wait_until(lambda head=head: head in body.inner_text())
                 assert session.wait_idle(30)
-            m = ANGLES.findall(session.walk_text.content)
-            assert m, session.walk_text.content
+            m = ANGLES.findall(session.panel.walk_text.content)
+            assert m, session.panel.walk_text.content
             y, z, x = (float(v) for v in m[-1])
             shown = page.get_by_text(re.compile(ANGLES.pattern)).last.inner_text()
             assert ANGLES.search(shown).groups() == m[-1]  # the page shows those numbers
-            end = box(page, h["button:end"])
+            end = box(page, b.end)
             assert inside(end)
             click_at(page, end)
             assert wait_until(lambda: "Torquing angles" in body.inner_text())

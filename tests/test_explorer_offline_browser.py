@@ -17,9 +17,9 @@ from typing import ClassVar
 
 from helpers.browser import wait_until
 
-from explorer import offline
-from explorer.presets import BY_SLUG
-from explorer.walkthrough import tour
+from explorer.scenario.presets import BY_SLUG
+from explorer.scenario.tour import tour
+from explorer.server import lesson as offline
 
 CAPTION_JS = """(name) => {
   const node = (window.__viserSceneTree && window.__viserSceneTree.getState())[name];

@@ -19,11 +19,12 @@ from scipy.spatial.transform import Rotation
 
 import solver
 import solver.cli
-from explorer import animations, plan_study
-from explorer.params import SPECS, Method, Noise
-from explorer.presets import PRESET_NAMES
-from explorer.selector import CUSTOM
-from explorer.session import Session
+from explorer.scenario import animations, study
+from explorer.scenario.params import SPECS, Method, Noise
+from explorer.scenario.presets import PRESET_NAMES
+from explorer.tab.selector import CUSTOM
+from explorer.tab.session import Session
+from explorer.text import study as study_text
 from solver import ARCSEC, DEG
 from solver import simulate as sim
 
@@ -35,7 +36,7 @@ def flown_path_mga(s: Session, k: int, samples: int = 721) -> tuple[np.ndarray, 
     """|MGA| (deg) of the CSM and the LM along each single-axis maneuver between the
     session's attitudes 1..k, flown and read by the simulator, ``(k - 1, samples)`` each."""
     p = s.params()
-    g = np.array([[getattr(p, f"{n}{j}") for n in ("iga", "mga", "oga")] for j in range(1, k + 1)])
+    g = np.array(p.csm_gimbals_deg(k))
     b = sim.nav_base_attitudes(g * DEG, np.eye(3))
     r_lm = solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG)
     csm, lm = [], []
@@ -73,37 +74,37 @@ def plan_rows(text: str) -> list[tuple[float, float, float]]:
 @pytest.mark.slow
 def test_plan_sets_attitudes_whose_flown_path_keeps_mga_within_the_limit(session, method, k):
     # A preset first: the plan's attitudes come through the controls, so it becomes "(custom)".
-    session.preset.value = PRESET_NAMES[0]  # nominal docking, exact readings
+    session.panel.preset.value = PRESET_NAMES[0]  # nominal docking, exact readings
     assert session.wait_idle()
     set_values(session, method=method, docking_index=-2.0)
     before = session.params()
     session.request("plan")
     assert session.wait_idle()
     p = session.params()
-    assert session.preset.value == CUSTOM
-    assert (p.iga1, p.mga1, p.oga1) == (before.iga1, before.mga1, before.oga1)  # the start
-    assert any(getattr(p, f"iga{j}") != getattr(before, f"iga{j}") for j in range(2, k + 1))
+    assert session.panel.preset.value == CUSTOM
+    assert (p.csm_gimbals_deg(1) == before.csm_gimbals_deg(1)).all()  # the start
+    assert any(p.value(f"iga{j}") != before.value(f"iga{j}") for j in range(2, k + 1))
     csm, lm = flown_path_mga(session, k)
     assert max(csm.max(), lm.max()) <= LIMIT_DEG
     # The readout gives each maneuver's largest |MGA| of both IMUs, as flown.
-    rows = plan_rows(session.plan_text.content)
+    rows = plan_rows(session.panel.plan.text.content)
     assert len(rows) == k - 1
     for (phi, c, m), c_path, m_path in zip(rows, csm, lm, strict=True):
         assert abs(c - c_path.max()) < 0.011 and abs(m - m_path.max()) < 0.011
         assert 30.0 <= phi <= 150.0
     # The plan's predicted error, as the public planner gives it for this start.
     plan = solver.plan_docked_maneuvers(
-        np.array([p.iga1, p.mga1, p.oga1]) * DEG,
+        np.array(p.csm_gimbals_deg(1)[0]) * DEG,
         attitudes=k,
         mode={Method.MODE1: 1, Method.MODE2: 2, Method.LSQ: "lsq"}[method],
         docking_index=-2.0 * DEG,
         refsmmat_lm=solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG),
     )
-    shown = re.search(r"plan: \*\*([\d.]+) arcsec", session.plan_text.content)
+    shown = re.search(r"plan: \*\*([\d.]+) arcsec", session.panel.plan.text.content)
     assert shown is not None
     assert float(shown[1]) == pytest.approx(plan.predicted_error / ARCSEC, abs=0.051)
     # The |MGA| plot (viser's uPlot): both IMUs' |MGA| along the path and the limit line.
-    plot = session.plan_plot
+    plot = session.panel.plan.plot
     assert plot.visible
     x, plot_csm, plot_lm, limit = (np.asarray(a) for a in plot.data)
     assert x[0] == 1 and x[-1] == k and np.all(np.diff(x) >= 0)
@@ -112,7 +113,7 @@ def test_plan_sets_attitudes_whose_flown_path_keeps_mga_within_the_limit(session
     assert plot_csm.max() == pytest.approx(np.abs(csm).max(), abs=0.3)
     assert plot_lm.max() == pytest.approx(np.abs(lm).max(), abs=0.3)
     # The scene and readout followed the new attitudes: exact readings, exact answer.
-    got = parse_readout(session.readout.content)
+    got = parse_readout(session.panel.readout.content)
     key = "lsq" if method is Method.LSQ else "eigen"
     assert got[key][3] < 0.5  # arcsec
 
@@ -124,9 +125,9 @@ def test_plan_without_misalignment_knowledge_still_solves_and_names_it(session):
     csm, lm = flown_path_mga(session, 3)
     assert csm.max() <= LIMIT_DEG
     assert lm.max() <= LIMIT_DEG + 2.0  # the LM's MGA flown is off the plan's by <= 2 deg
-    assert "cannot know the navigation-base misalignment" in session.plan_text.content
+    assert "cannot know the navigation-base misalignment" in session.panel.plan.text.content
     exp = expected(session.params())
-    got = parse_readout(session.readout.content)
+    got = parse_readout(session.panel.readout.content)
     assert exp.eigen is not None
     np.testing.assert_allclose(got["eigen"][:3], exp.eigen.torquing / DEG, atol=ATOL_DEG)
 
@@ -136,18 +137,18 @@ def test_plan_from_a_start_beyond_the_limit_is_refused_and_changes_nothing(sessi
     before = session.params()
     session.request("plan")
     assert session.wait_idle()
-    assert "No maneuver plan" in session.plan_text.content
-    assert "max_mga" in session.plan_text.content
+    assert "No maneuver plan" in session.panel.plan.text.content
+    assert "max_mga" in session.panel.plan.text.content
     assert session.params() == before
     assert session.last_error is None
-    assert not session.handles["button:dispersion"].visible  # no plan: no study of it
+    assert not session.panel.buttons.dispersion.visible  # no plan: no study of it
 
 
 @pytest.mark.slow
 def test_least_squares_readout_matches_the_solver(session, monkeypatch):
     set_values(session, method=Method.LSQ, lsq_attitudes=5, noise=Noise.CDU, exaggeration=1.0)
     exp = expected_lsq(session.params())
-    got = parse_readout(session.readout.content)
+    got = parse_readout(session.panel.readout.content)
     np.testing.assert_allclose(got["lsq"][:3], exp.lsq.torquing / DEG, atol=ATOL_DEG)
     np.testing.assert_allclose(got["lsq"][3], exp.residual, atol=0.06)
     # CDU-quantized readings: small, and within 3 sigma of the predicted error.
@@ -159,10 +160,12 @@ def test_least_squares_readout_matches_the_solver(session, monkeypatch):
     # The predicted error (drawn once the controls rest) is least squares' own.
     assert session.wait_idle()
     deadline = time.monotonic() + 10.0  # not a timing test: the rest wait, generously bounded
-    while "least squares over 5 attitudes: **" not in session.readout.content:
+    while "least squares over 5 attitudes: **" not in session.panel.readout.content:
         assert time.monotonic() < deadline
         time.sleep(0.05)
-    m = re.search(r"least squares over 5 attitudes: \*\*([\d.]+) arcsec", session.readout.content)
+    m = re.search(
+        r"least squares over 5 attitudes: \*\*([\d.]+) arcsec", session.panel.readout.content
+    )
     assert m is not None
     assert float(m[1]) == pytest.approx(exp.lsq.predicted_error / ARCSEC, abs=0.051)
     # The eigen result triad is where the least-squares angles torque the LM platform.
@@ -170,7 +173,7 @@ def test_least_squares_readout_matches_the_solver(session, monkeypatch):
     torqued = solver.torque_platform(exp.readings.refsmmat_lm, exp.lsq.torquing)
     np.testing.assert_allclose(quat_matrix(np.array(node.wxyz)), torqued.T, atol=1e-6)
     # Attitudes 4 and 5 are shown, 6 is not; Play flies through all five.
-    assert [f.visible for f in session.attitude_folders] == [True] * 5 + [False]
+    assert [f.visible for f in session.panel.attitude_folders] == [True] * 5 + [False]
     monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
     seen = record_stack_poses(session, monkeypatch)
     session.request("play")
@@ -182,7 +185,7 @@ def test_least_squares_readout_matches_the_solver(session, monkeypatch):
 
 def test_least_squares_on_exact_readings_is_exact(session):
     set_values(session, method=Method.LSQ, lsq_attitudes=4, noise=Noise.NONE)
-    got = parse_readout(session.readout.content)
+    got = parse_readout(session.panel.readout.content)
     exp = expected_lsq(session.params())
     assert exp.residual < 1e-3
     assert got["lsq"][3] < 0.05
@@ -190,25 +193,25 @@ def test_least_squares_on_exact_readings_is_exact(session):
 
 
 def test_mode1_hides_the_extra_attitudes(session):
-    assert [f.visible for f in session.attitude_folders] == [True] * 3 + [False] * 3
-    assert session.handles["lsq_attitudes"].disabled
-    assert "Least squares" not in session.readout.content
+    assert [f.visible for f in session.panel.attitude_folders] == [True] * 3 + [False] * 3
+    assert session.controls.handles["lsq_attitudes"].disabled
+    assert "Least squares" not in session.panel.readout.content
 
 
 def test_hostile_values_for_the_new_controls(session):
     set_values(session, method=Method.LSQ)
     for bad in ("7", "2", "1e9", "5; drop", "x" * 10_000):
-        session.handles["lsq_attitudes"].value = bad
+        session.controls.handles["lsq_attitudes"].value = bad
         assert session.wait_idle()
         assert session.params().lsq_attitudes == 5
-    assert "not one of the options" in session.readout.content
-    session.handles["iga5"].value = float("nan")
+    assert "not one of the options" in session.panel.readout.content
+    session.controls.handles["iga5"].value = float("nan")
     assert session.wait_idle()
-    assert session.params().iga5 == 19.0
-    session.handles["mga6"].value = 1e9
+    assert session.params().value("iga5") == 19.0
+    session.controls.handles["mga6"].value = 1e9
     assert session.wait_idle()
-    assert session.params().mga6 == SPECS["mga6"].hi
-    session.handles["attitude"].value = "9"
+    assert session.params().value("mga6") == SPECS["mga6"].hi
+    session.controls.handles["attitude"].value = "9"
     assert session.wait_idle()
     assert session.params().attitude == 1
     # An attitude beyond the method's count is drawn at the last one there is.
@@ -224,7 +227,9 @@ def test_least_squares_export_is_what_imu_solve_reads(session, tmp_path, capsys)
     set_values(session, method=Method.LSQ, lsq_attitudes=4)
     session.request("export")
     assert session.wait_idle()
-    doc = json.loads(session.export_text.content.split("```json\n")[1].split("```")[0])
+    doc = json.loads(
+        session.panel.readings.export_text.content.split("```json\n")[1].split("```")[0]
+    )
     assert doc["mode"] == "lsq"
     exp = expected_lsq(session.params())
     csm = np.round(exp.readings.csm_gimbals / DEG, 2)
@@ -246,9 +251,9 @@ def test_mode2_plan_reads_the_x_axis_at_attitude_1(session):
     assert session.wait_idle()
     p = session.params()
     assert p.x_axis_attitude == 1  # what the planner's mode 2 is for
-    assert "mode 2 (the docked X axis at attitude 1)" in session.plan_text.content
+    assert "mode 2 (the docked X axis at attitude 1)" in session.panel.plan.text.content
     exp = expected(p)
-    got = parse_readout(session.readout.content)
+    got = parse_readout(session.panel.readout.content)
     assert exp.eigen is not None
     np.testing.assert_allclose(got["eigen"][:3], exp.eigen.torquing / DEG, atol=ATOL_DEG)
 
@@ -256,9 +261,9 @@ def test_mode2_plan_reads_the_x_axis_at_attitude_1(session):
 def test_the_plan_says_when_the_attitudes_have_changed_since(session):
     session.request("plan")
     assert session.wait_idle()
-    assert "changed since this plan" not in session.plan_text.content
+    assert "changed since this plan" not in session.panel.plan.text.content
     set_values(session, iga2=10.0)
-    assert "changed since this plan" in session.plan_text.content
+    assert "changed since this plan" in session.panel.plan.text.content
 
 
 def study_table(text: str) -> dict[str, list[str]]:
@@ -281,16 +286,16 @@ def test_the_plans_dispersion_is_what_imu_solve_prints_for_it(session, scenario,
     set_values(session, **scenario)
     session.request("plan")
     assert session.wait_idle()
-    assert session.handles["button:dispersion"].visible
+    assert session.panel.buttons.dispersion.visible
     session.request("dispersion")
     assert session.wait_idle(60)
-    text = session.layout.plan_panel.study_text.content
+    text = session.panel.plan.study_text.content
     table = study_table(text)
     assert table[""] == ["mode 1", "least squares", "conventional"]  # what fits 3 attitudes
     # The study the page names, run through the CLI from its own JSON: the same numbers.
     doc = json.loads(text.split("```json\n")[1].split("```")[0])
     np.testing.assert_allclose(
-        doc["csm_gimbals_deg"], session.plan.plan.csm_gimbals / DEG, atol=1e-8
+        doc["csm_gimbals_deg"], session.state.plan.plan.csm_gimbals / DEG, atol=1e-8
     )
     if scenario:
         assert doc["noise"] == {"gauss_arcsec": 30.0}
@@ -324,17 +329,17 @@ def test_the_plans_dispersion_is_what_imu_solve_prints_for_it(session, scenario,
 def test_a_control_moved_during_the_study_stops_it_and_leaves_no_thread(session, monkeypatch):
     import threading
 
-    monkeypatch.setattr(plan_study, "CASES", 10**8)  # minutes: only a stop ends it soon
+    monkeypatch.setattr(study, "CASES", 10**8)  # minutes: only a stop ends it soon
     session.request("plan")
     assert session.wait_idle()
     session.request("dispersion")
     deadline = time.monotonic() + 30
-    while "simulated alignments ..." not in session.layout.plan_panel.study_text.content:
-        assert time.monotonic() < deadline, session.layout.plan_panel.study_text.content
+    while "simulated alignments ..." not in session.panel.plan.study_text.content:
+        assert time.monotonic() < deadline, session.panel.plan.study_text.content
         time.sleep(0.01)
     set_values(session, mis_x=0.3)  # a student moves a slider: the study gives way
     assert session.wait_idle(30)
-    assert session.layout.plan_panel.study_text.content == plan_study.STOPPED
+    assert session.panel.plan.study_text.content == study_text.STOPPED
     deadline = time.monotonic() + 10
     while any(t.name.startswith("dispersion") for t in threading.enumerate()):
         assert time.monotonic() < deadline, "the study's threads outlived it"

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 import viser
 
-from explorer.scene import Poser
+from explorer import viser_door
+from explorer.viser_door import Poser
 
 # Each value after the first: unchanged, changed below viser's tolerance (rtol 1e-5, atol
 # 1e-8 of np.allclose), changed above it, NaN, back.
@@ -38,21 +39,12 @@ def server() -> Iterator[viser.ViserServer]:
 
 def queued(server: viser.ViserServer, send: Any) -> list[tuple[str, tuple[float, ...]]]:
     """The pose messages ``send()`` queues on the server (kind and value)."""
-    seen: list[tuple[str, tuple[float, ...]]] = []
-    api = server.scene
-    original = api._queue_scene_message
-
-    def spy(message: Any) -> None:
-        value = getattr(message, "wxyz", None) or getattr(message, "position", None)
-        seen.append((type(message).__name__, tuple(value)))
-        original(message)
-
-    api._queue_scene_message = spy  # type: ignore[method-assign]
-    try:
+    with viser_door.scene_messages(server.scene) as messages:
         send()
-    finally:
-        api._queue_scene_message = original  # type: ignore[method-assign]
-    return seen
+    return [
+        (type(m).__name__, tuple(getattr(m, "wxyz", None) or getattr(m, "position", None)))
+        for m in messages
+    ]
 
 
 def test_poser_matches_viser_setters(server: viser.ViserServer) -> None:

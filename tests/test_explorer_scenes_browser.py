@@ -14,7 +14,7 @@ import numpy as np
 from helpers.browser import settle, wait_until
 from PIL import Image
 
-from explorer import readout
+from explorer.tab.state import Screen
 from solver.stars import STAR_ANGLE_TOL
 from solver.units import DEG
 
@@ -52,7 +52,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     docked = canvas_pixels(page.screenshot(timeout=90_000), width)
 
     # The sky, torqued: the sightings on their catalogue lines.
-    page.get_by_role("button", name=readout.TAB_STARS).click()
+    page.get_by_role("button", name=Screen.STARS.value).click()
     assert wait_until(lambda: "Star angle check" in body.inner_text())
     tolerance = f"tolerance {STAR_ANGLE_TOL / DEG:.4f} deg: pass"
     assert tolerance in body.inner_text()
@@ -65,7 +65,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
 
     # A misidentified star, chosen on the page: the check fails, on the page.
     choose(page, "Misidentified star", "star 1")
-    assert wait_until(lambda: "**FAIL**" in session.layout.star_panel.readout.content)
+    assert wait_until(lambda: "**FAIL**" in session.panel.stars.readout.content)
     assert wait_until(lambda: "FAIL" in body.inner_text())
     text = body.inner_text()
     assert f"tolerance {STAR_ANGLE_TOL / DEG:.4f} deg: FAIL" in text
@@ -79,7 +79,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     assert wait_until(lambda: "torqued by the unchecked solution" in body.inner_text())
 
     # The close-up: View > IMU close-up in the docked tab.
-    page.get_by_role("button", name=readout.TAB_DOCKED).click()
+    page.get_by_role("button", name=Screen.DOCKED.value).click()
     assert wait_until(lambda: "Torquing angles" in body.inner_text())
     page.get_by_text("View", exact=True).click()
     page.get_by_label("IMU close-up", exact=True).check()
@@ -90,7 +90,7 @@ def test_misidentified_star_sky_and_close_up_in_headless_chromium(app, browser, 
     assert (closeup < 150).sum() > 2000
 
     # The gimbal lock preset: the gauges pass 70 deg, the caption names the axes' angle.
-    session.preset.value = "Gimbal lock danger"  # as the dropdown sets it (tested in-process)
+    session.panel.preset.value = "Gimbal lock danger"  # as the dropdown sets it (tested in-process)
     assert wait_until(lambda: "Near gimbal lock" in session.closeup.lock_caption.text)
     session.reset_camera()
     at_rest(page, session)

@@ -14,12 +14,12 @@ from helpers.explorer_oracle import expected, parse_readout, quat_matrix
 
 import solver
 import solver.cli
-from explorer import animations
-from explorer.meshes import CSM_IMU, LM_IMU, csm_parts, extent, lm_parts
-from explorer.params import METHODS, SPECS, Noise, Params
-from explorer.presets import APOLLO16, PRESET_NAMES, PRESETS
-from explorer.session import Session
-from explorer.stack_objects import Obj
+from explorer.scenario import animations
+from explorer.scenario.params import METHODS, SPECS, Noise, Params
+from explorer.scenario.presets import APOLLO16, PRESET_NAMES, PRESETS
+from explorer.scenario.tour import Obj
+from explorer.scene.meshes import CSM_IMU, LM_IMU, csm_parts, extent, lm_parts
+from explorer.tab.session import Session
 from solver import ARCSEC, DEG
 
 ATOL_DEG = 6e-5  # the readout prints 4 decimals
@@ -28,7 +28,7 @@ ATOL_DEG = 6e-5  # the readout prints 4 decimals
 def assert_readout_matches(s: Session) -> None:
     p = s.params()
     exp = expected(p)
-    got = parse_readout(s.readout.content)
+    got = parse_readout(s.panel.readout.content)
     assert exp.eigen is not None
     np.testing.assert_allclose(got["eigen"][:3], exp.eigen.torquing / DEG, atol=ATOL_DEG)
     np.testing.assert_allclose(got["eigen"][3], exp.residual_eigen, atol=0.06)
@@ -49,14 +49,14 @@ def test_meshes_are_roughly_to_scale():
 
 
 def test_default_readout_matches_the_solver(session):
-    assert "**Torquing angles**" in session.readout.content
+    assert "**Torquing angles**" in session.panel.readout.content
     assert_readout_matches(session)
-    assert "phi1 = 60.0" in session.readout.content
+    assert "phi1 = 60.0" in session.panel.readout.content
 
 
 def test_slider_change_updates_readout_and_scene(session):
     set_values(session, iga2=80.0, mga3=-6.0)
-    assert session.params().iga2 == 80.0
+    assert session.params().value("iga2") == 80.0
     assert_readout_matches(session)
     exp = expected(session.params())
     r = exp.readings
@@ -114,27 +114,27 @@ def test_tunnel_flex_splits_the_csm_and_lm_axes(session):
         )
     )
     assert split > 0.1 * DEG
-    assert "disagree" in session.readout.content
+    assert "disagree" in session.panel.readout.content
     assert_readout_matches(session)
 
 
 def test_noise_modes(session):
     set_values(session, noise="none")
-    assert parse_readout(session.readout.content)["eigen"][3] == pytest.approx(0.0, abs=0.05)
+    assert parse_readout(session.panel.readout.content)["eigen"][3] == pytest.approx(0.0, abs=0.05)
     set_values(session, noise="CDU quantization")
-    assert 1.0 < parse_readout(session.readout.content)["eigen"][3] < 200.0
+    assert 1.0 < parse_readout(session.panel.readout.content)["eigen"][3] < 200.0
     set_values(session, noise="Gaussian", sigma=100.0)
     assert_readout_matches(session)
-    before = session.readout.content
+    before = session.panel.readout.content
     session.request("reseed")
     assert session.wait_idle()
-    assert session.readout.content != before
+    assert session.panel.readout.content != before
     assert_readout_matches(session)
 
 
 def test_navigation_base_misalignment_breaks_only_the_conventional_method(session):
     set_values(session, noise="none", mis_x=4.0, mis_y=-3.0, mis_z=6.0)
-    got = parse_readout(session.readout.content)
+    got = parse_readout(session.panel.readout.content)
     assert got["eigen"][3] < 0.05
     assert got["conventional"][3] == pytest.approx(np.sqrt(16 + 9 + 36) * 3600, rel=1e-4)
     assert_readout_matches(session)
@@ -144,15 +144,15 @@ def test_mode2_and_the_x_axis_attitude(session):
     for xa in (1, 2):
         # A roll about the docking axis only: mode 2's X axes stay antiparallel.
         set_values(session, method=METHODS[1], x_axis_attitude=xa, noise="none", mis_y=0, mis_z=0)
-        assert "Eigen vector, mode 2" in session.readout.content
-        assert "phi2 = —" in session.readout.content
+        assert "Eigen vector, mode 2" in session.panel.readout.content
+        assert "phi2 = —" in session.panel.readout.content
         exp = expected(session.params())
         np.testing.assert_allclose(
-            parse_readout(session.readout.content)["eigen"][:3],
+            parse_readout(session.panel.readout.content)["eigen"][:3],
             exp.eigen.torquing / DEG,
             atol=ATOL_DEG,
         )
-        assert parse_readout(session.readout.content)["eigen"][3] < 0.05
+        assert parse_readout(session.panel.readout.content)["eigen"][3] < 0.05
 
 
 def test_degenerate_geometry_shows_a_message_and_keeps_the_last_good_scene(session):
@@ -161,7 +161,7 @@ def test_degenerate_geometry_shows_a_message_and_keeps_the_last_good_scene(sessi
     # Attitude 2 = attitude 1, all at once (one by one, the steps between are good cases).
     session.apply_params(session.params().with_(iga2=20.0, mga2=10.0, oga2=30.0))
     assert session.wait_idle()
-    text = session.readout.content
+    text = session.panel.readout.content
     assert "Eigen vector method refused" in text and re.search(r"phi1 = 0\.0000 deg", text)
     assert "maneuver between 30 and 150 deg" in text
     for name, node in session.stack.eigen.items():
@@ -169,7 +169,7 @@ def test_degenerate_geometry_shows_a_message_and_keeps_the_last_good_scene(sessi
     np.testing.assert_array_equal(session.stack.csm.wxyz, csm_before)
     assert session.last_error is None
     set_values(session, oga2=60.0)  # and it recovers
-    assert "refused" not in session.readout.content
+    assert "refused" not in session.panel.readout.content
 
 
 @pytest.mark.slow
@@ -182,17 +182,19 @@ def test_torque_button_turns_the_lm_platform_onto_the_desired_one(session, monke
     assert session.wait_idle()
     r = expected(session.params()).readings
     same_rotation(session.stack.lm_platform.wxyz, r.refsmmat_lm_desired.T, atol=1e-5)
-    assert "LM platform shown:** torqued by the eigen vector method" in session.readout.content
+    assert (
+        "LM platform shown:** torqued by the eigen vector method" in session.panel.readout.content
+    )
     # The torque state survives every redraw: another attitude, NB triads, Play, Export.
     set_values(session, attitude=3, show_nb=True)
     for action in ("play", "export"):
         session.request(action)
         assert session.wait_idle()
     same_rotation(session.stack.lm_platform.wxyz, r.refsmmat_lm_desired.T, atol=1e-5)
-    assert "torqued by" in session.readout.content
+    assert "torqued by" in session.panel.readout.content
     set_values(session, lmp_x=21.0)  # a new scenario resets the platform
     same_rotation(session.stack.lm_platform.wxyz, expected(session.params()).readings.refsmmat_lm.T)
-    assert "before torquing" in session.readout.content
+    assert "before torquing" in session.panel.readout.content
 
 
 @pytest.mark.slow
@@ -207,7 +209,8 @@ def test_torque_with_the_conventional_method_leaves_the_misalignment(session, mo
     error = solver.platform_error(shown, r.refsmmat_lm_desired) / ARCSEC
     assert error == pytest.approx(3.0 * 3600, rel=1e-4)
     assert re.search(
-        r"torqued by the conventional transfer; it is 10800\.0 arcsec", session.readout.content
+        r"torqued by the conventional transfer; it is 10800\.0 arcsec",
+        session.panel.readout.content,
     )
     # Drawn exaggerated, it sits on the pink triad: turned 10 times as far.
     set_values(session, exaggeration=10.0)
@@ -240,7 +243,7 @@ def test_export_is_what_imu_solve_reads(session, tmp_path, capsys):
     set_values(session, desired_on=True, des_y=12.0)
     session.request("export")
     assert session.wait_idle()
-    text = session.export_text.content
+    text = session.panel.readings.export_text.content
     doc = json.loads(text.split("```json\n")[1].split("```")[0])
     # The readings as the DSKY shows them: to 0.01 deg.
     exp = expected(session.params())
@@ -265,15 +268,15 @@ def test_export_is_what_imu_solve_reads(session, tmp_path, capsys):
 @pytest.mark.parametrize("name", [n for n in PRESET_NAMES if n != APOLLO16])
 @pytest.mark.slow
 def test_presets_apply_whole_scenarios_with_explanations(session, name):
-    session.preset.value = name
+    session.panel.preset.value = name
     assert session.wait_idle()
     p = next(x for x in PRESETS if x.name == name).params()
     assert session.params() == p
-    text = session.preset_text.content
+    text = session.panel.preset_text.content
     assert text.startswith(f"*{name}:*")
     story = text.split("\n\n")[0]  # the text; a flown preset's table follows
     assert 2 <= story.count(". ") + story.endswith(".") <= 5
-    content = session.readout.content
+    content = session.panel.readout.content
     assert_readout_matches(session)
     if name.startswith("Poor"):
         assert (
@@ -295,19 +298,19 @@ def test_presets_apply_whole_scenarios_with_explanations(session, name):
     if mis == 0:  # the text must say why the conventional method does well here
         assert "with no navigation-base misalignment" in content
     # Moving a control afterwards makes the scenario custom again.
-    session.handles["iga1"].value = 21.0
+    session.controls.handles["iga1"].value = 21.0
     assert session.wait_idle()
-    assert session.preset.value == "(custom)"
+    assert session.panel.preset.value == "(custom)"
 
 
 def test_a_burst_of_updates_coalesces_and_ends_consistent(session):
     rng = np.random.default_rng(0)
     values = rng.uniform(0, 60, 300).round(1)
-    start = session.computations
+    start = session.state.computations
 
     def hammer(chunk):
         for v in chunk:
-            session.handles["iga1"].value = float(v)
+            session.controls.handles["iga1"].value = float(v)
 
     threads = [threading.Thread(target=hammer, args=(c,)) for c in np.array_split(values, 16)]
     for t in threads:
@@ -315,22 +318,22 @@ def test_a_burst_of_updates_coalesces_and_ends_consistent(session):
     for t in threads:
         t.join()
     assert session.wait_idle()
-    final = session.handles["iga1"].value
-    assert session.params().iga1 == final
-    assert session.computations - start < 150
+    final = session.controls.handles["iga1"].value
+    assert session.params().value("iga1") == final
+    assert session.state.computations - start < 150
     assert_readout_matches(session)
 
 
 def test_programmatic_bad_values_are_clamped_or_refused(session):
-    session.handles["iga1"].value = 1e9
+    session.controls.handles["iga1"].value = 1e9
     assert session.wait_idle()
-    assert session.params().iga1 == SPECS["iga1"].hi
-    assert "clamped to 360" in session.readout.content
-    session.handles["mga1"].value = float("nan")
+    assert session.params().value("iga1") == SPECS["iga1"].hi
+    assert "clamped to 360" in session.panel.readout.content
+    session.controls.handles["mga1"].value = float("nan")
     assert session.wait_idle()
-    assert session.params().mga1 == 10.0
-    assert "refused `nan`" in session.readout.content
-    session.handles["method"].value = "Mode 9"
+    assert session.params().value("mga1") == 10.0
+    assert "refused `nan`" in session.panel.readout.content
+    session.controls.handles["method"].value = "Mode 9"
     assert session.wait_idle()
     assert session.params().method == METHODS[0]
     assert_readout_matches(session)
@@ -345,13 +348,13 @@ def test_navigation_base_triads_switch_on(session):
 
 
 def test_star_tab(session):
-    names = session.handles["star1"].options
-    session.handles["star1"].value = names[10]
-    session.handles["star2"].value = names[20]
+    names = session.controls.handles["star1"].options
+    session.controls.handles["star1"].value = names[10]
+    session.controls.handles["star2"].value = names[20]
     set_values(session, smis_x=1.0, ssigma=0.0)
-    text = session.star_readout.content
+    text = session.panel.stars.readout.content
     assert names[10].split(" ", 1)[1] in text and names[20].split(" ", 1)[1] in text
-    sv = session.star
+    sv = session.state.star
     assert sv is not None and sv.residual is not None and sv.residual < 1e-6
     m = re.search(r"\| 1972 method \| ([-+\d.]+) \| ([-+\d.]+) \| ([-+\d.]+) \|", text)
     present = solver.rotations.rotation_from_vector(np.array([1.0, -0.25, 0.1]) * DEG)
@@ -363,16 +366,19 @@ def test_star_tab(session):
         direction, catalog[10].vector / np.linalg.norm(catalog[10].vector), atol=1e-6
     )
     set_values(session, ssigma=60.0)
-    assert "Residual after torquing" in session.star_readout.content
-    assert session.star.residual > 1.0
+    assert "Residual after torquing" in session.panel.stars.readout.content
+    assert session.state.star.residual > 1.0
 
 
 def test_parallel_stars_are_refused_in_the_panel(session):
-    names = session.handles["star1"].options
-    session.handles["star1"].value = names[3]
-    session.handles["star2"].value = names[3]
+    names = session.controls.handles["star1"].options
+    session.controls.handles["star1"].value = names[3]
+    session.controls.handles["star2"].value = names[3]
     assert session.wait_idle()
-    assert "Refused" in session.star_readout.content and "deg apart" in session.star_readout.content
+    assert (
+        "Refused" in session.panel.stars.readout.content
+        and "deg apart" in session.panel.stars.readout.content
+    )
 
 
 def test_params_round_trip_through_the_controls(session):
@@ -389,13 +395,13 @@ def test_params_round_trip_through_the_controls(session):
     session.apply_params(p)
     assert session.wait_idle()
     assert session.params() == p
-    assert session.handles["iga1"].value == 33.3
-    assert session.handles["star1"].value == session.handles["star1"].options[5]
+    assert session.controls.handles["iga1"].value == 33.3
+    assert session.controls.handles["star1"].value == session.controls.handles["star1"].options[5]
 
 
 def test_residuals_are_in_arcsec(session):
     set_values(session, noise="none", mis_x=1.0, mis_y=0, mis_z=0, method=METHODS[2])
-    got = parse_readout(session.readout.content)
+    got = parse_readout(session.panel.readout.content)
     assert got["conventional"][3] == pytest.approx(3600.0, rel=1e-4)
     assert expected(session.params()).residual_conventional * ARCSEC == pytest.approx(
         1.0 * DEG, rel=1e-4
@@ -407,7 +413,7 @@ def test_predicted_error_is_shown_next_to_the_torquing_angles(session):
 
     exp = expected(session.params())
     pred = accuracy.predicted_docked_error(exp.readings.csm_gimbals, exp.readings.lm_gimbals)
-    content = session.readout.content
+    content = session.panel.readout.content
     assert "for CDU-quantized readings (sigma 11.4 arcsec each)" in content
     m = re.search(
         r"eigen vector method, mode 1: \*\*([\d.]+) arcsec\*\* \(about X ([\d.]+), Y ([\d.]+), Z ([\d.]+)\)",
@@ -421,7 +427,7 @@ def test_predicted_error_is_shown_next_to_the_torquing_angles(session):
     assert m_conv and float(m_conv.group(1)) == pytest.approx(
         np.hypot(mis, np.sqrt(6) * sigma), abs=0.06
     )
-    assert m, session.readout.content
+    assert m, session.panel.readout.content
     assert float(m.group(1)) == pytest.approx(float(pred.total) / ARCSEC, abs=0.06)
     np.testing.assert_allclose(
         [float(g) for g in m.groups()[1:]], pred.per_axis / ARCSEC, atol=0.06
@@ -429,7 +435,7 @@ def test_predicted_error_is_shown_next_to_the_torquing_angles(session):
     set_values(session, noise="Gaussian", sigma=60.0)
     m2 = re.search(
         r"for Gaussian reading noise, sigma 60 arcsec:\n\n- eigen vector method, mode 1: \*\*([\d.]+) arcsec",
-        session.readout.content,
+        session.panel.readout.content,
     )
     exp2 = expected(session.params())
     pred2 = accuracy.predicted_docked_error(
@@ -444,14 +450,15 @@ def test_accuracy_map_marks_the_current_geometry(session):
 
     from PIL import Image
 
-    from explorer import accuracy_map
+    from explorer.scenario import accuracy_map as computed
+    from explorer.text import accuracy_map
     from solver import study
 
-    content = session.map_html.content
+    content = session.panel.map_html.content
     src = re.search(r'src="data:image/png;base64,([^"]+)"', content)
     assert src, content[:200]
     img = np.asarray(Image.open(io.BytesIO(base64.b64decode(src[1]))).convert("RGB"))
-    n = len(accuracy_map.ANGLES_DEG) * accuracy_map.PIXELS
+    n = len(computed.ANGLES_DEG) * accuracy_map.PIXELS
     assert img.shape == (n, n, 3)
     # Axes, ticks and a colour scale around the map, as text of the page.
     text = re.sub(r"<[^>]+>", " ", content)
@@ -460,21 +467,21 @@ def test_accuracy_map_marks_the_current_geometry(session):
     assert all(str(v) in text for v in accuracy_map.BAR_TICKS_ARCSEC)
     assert "linear-gradient(" in content
     # The marker: white at its centre, where the base map has no white.
-    base = accuracy_map.base_image(1)
+    base = accuracy_map.base_image(1, computed.grid(1))
     assert not (base == 255).all(axis=-1).any()
     assert (img == 255).all(axis=-1).sum() > 0
-    assert "this case" in session.map_text.content
+    assert "this case" in session.panel.map_text.content
     # The map agrees with a Monte Carlo of the simulator at one of its cells.
     cell = study.docked_cell(4, 2000, 60, 90, 1, study.Noise.parse("cdu"))
-    assert accuracy_map.lookup(1, 60, 90) == pytest.approx(cell.rms_arcsec, rel=0.15)
+    assert computed.lookup(1, 60, 90) == pytest.approx(cell.rms_arcsec, rel=0.15)
     set_values(session, method=METHODS[1])
-    assert "mode 2" in session.map_text.content
+    assert "mode 2" in session.panel.map_text.content
 
 
 @pytest.mark.parametrize("method", [METHODS[0], METHODS[1]])
 @pytest.mark.slow
 def test_walk_through_shows_each_step_with_the_solvers_numbers(session, monkeypatch, method):
-    from explorer.walkthrough import steps
+    from explorer.scenario.tour import steps
 
     monkeypatch.setattr(animations, "MANEUVER_SECONDS", 0.1)
     monkeypatch.setattr(animations, "TORQUE_SECONDS", 0.1)
@@ -492,7 +499,7 @@ def test_walk_through_shows_each_step_with_the_solvers_numbers(session, monkeypa
     for i in range(len(tour)):
         session.walk(+1)
         assert session.wait_idle()
-        text = session.walk_text.content
+        text = session.panel.walk_text.content
         assert text.startswith(f"**Step {i + 1} of {len(tour)}, mode {mode}.**")
         texts.append(text)
         # Only the step's objects are drawn.
@@ -513,7 +520,7 @@ def test_walk_through_shows_each_step_with_the_solvers_numbers(session, monkeypa
     )
     np.testing.assert_allclose([x, y, z], sol.torquing / DEG, atol=6e-5)
     # The last step torqued the platform, and the state holds after the tour ends.
-    assert "torqued by the eigen vector method" in session.readout.content
+    assert "torqued by the eigen vector method" in session.panel.readout.content
     session.walk(None)
     assert session.wait_idle()
     assert all(

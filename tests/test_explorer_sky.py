@@ -15,14 +15,15 @@ from helpers.explorer_oracle import quat_matrix
 from scipy.spatial.transform import Rotation
 
 import solver
-from explorer import model, readout
-from explorer.params import Misidentified, Params
-from explorer.sky import SKY_RADIUS
-from explorer.sky_scene import SkyScene
+from explorer.scenario import stars as model
+from explorer.scenario.params import Misidentified, Params
+from explorer.scene.sky import SKY_RADIUS
+from explorer.scene.sky_scene import SkyScene
+from explorer.text import stars as readout
 from solver import ARCSEC, DEG
 from solver.stars import STAR_ANGLE_TOL
 
-CSV = Path(__file__).resolve().parents[1] / "assets" / "apollo_stars.csv"
+CSV = Path(__file__).resolve().parents[1] / "explorer" / "data" / "apollo_stars.csv"
 
 
 def catalogue() -> tuple[list[str], np.ndarray]:
@@ -163,26 +164,26 @@ def test_new_sighting_sample_works_whatever_the_docked_noise(session):
     with Gaussian reading noise, and leaves the sightings."""
     from helpers.explorer_controls import set_values
 
-    from explorer.params import Noise
-    from explorer.worker import Action, Request
+    from explorer.scenario.params import Noise
+    from explorer.tab.worker import Action, Request
 
-    sighting = session.handles["button:reseed_stars"]
-    noise = session.handles[f"button:{Action.RESEED.value}"]
+    sighting = session.panel.buttons.reseed_stars
+    noise = session.panel.buttons.reseed
     for setting in Noise:
         set_values(session, noise=setting)
         assert not sighting.disabled, setting
         assert noise.disabled is (setting is not Noise.GAUSSIAN), setting
-        before, docked = sightings_of(session), session.view.readings.csm_gimbals.copy()
+        before, docked = sightings_of(session), session.state.view.readings.csm_gimbals.copy()
         session.request(Request(Action.RESEED, stars=True))
         assert session.wait_idle()
         assert angle(sightings_of(session)[0], before[0]) > 0.01 * ARCSEC
-        np.testing.assert_array_equal(session.view.readings.csm_gimbals, docked)
+        np.testing.assert_array_equal(session.state.view.readings.csm_gimbals, docked)
     set_values(session, noise=Noise.GAUSSIAN)
     before = sightings_of(session)
-    docked = session.view.readings.lm_gimbals.copy()
+    docked = session.state.view.readings.lm_gimbals.copy()
     session.request(Request(Action.RESEED))
     assert session.wait_idle()
-    assert np.abs(session.view.readings.lm_gimbals - docked).max() > 0
+    assert np.abs(session.state.view.readings.lm_gimbals - docked).max() > 0
     np.testing.assert_array_equal(sightings_of(session), before)
     set_values(session, ssigma=0.0)
     assert sighting.disabled  # nothing to redraw
@@ -193,28 +194,30 @@ def test_misidentified_star_fails_the_check_in_the_panel(session):
     from helpers.explorer_controls import set_values
 
     names, v = catalogue()
-    assert session.handles["actual_star"].disabled
+    assert session.controls.handles["actual_star"].disabled
     set_values(session, misidentified=Misidentified.STAR1)
-    assert not session.handles["actual_star"].disabled
-    session.handles["actual_star"].value = session.handles["actual_star"].options[12]
+    assert not session.controls.handles["actual_star"].disabled
+    session.controls.handles["actual_star"].value = session.controls.handles["actual_star"].options[
+        12
+    ]
     assert session.wait_idle()
-    text = session.star_readout.content
+    text = session.panel.stars.readout.content
     p = session.params()
     diff = angle(v[12], v[p.star2]) - angle(v[p.star1], v[p.star2])
     # The sighting noise moves the sighted separation by arcseconds, the tolerance is 180.
     assert f"tolerance {STAR_ANGLE_TOL / DEG:.4f} deg: **FAIL**" in text
-    assert abs(session.star.check.difference - diff) < 60 * ARCSEC
+    assert abs(session.state.star.check.difference - diff) < 60 * ARCSEC
     assert f"crew entered {session.catalog[p.star1].code} {names[p.star1]}" in text
     assert "If nobody checked" in text
     assert session.sky.really.visible and names[12] in session.sky.really_label.text
     # Torqued anyway: the platform ends tens of degrees off, and the caption says the drawing
     # is capped there (60 deg drawn), not x40.
-    from explorer.worker import Action, Request
+    from explorer.tab.worker import Action, Request
 
     session.request(Request(Action.TORQUE, stars=True))
     assert session.wait_idle(30)
-    assert "torqued by the unchecked solution" in session.star_readout.content
-    residual = session.star.residual
+    assert "torqued by the unchecked solution" in session.panel.stars.readout.content
+    residual = session.state.star.residual
     assert residual > 3600  # degrees off
     used = 60 * 3600 / residual
     assert session.sky.caption.text.endswith(
@@ -222,14 +225,14 @@ def test_misidentified_star_fails_the_check_in_the_panel(session):
     )
     # Back to none: the check passes again, the red star goes.
     set_values(session, misidentified=Misidentified.NONE)
-    assert "**pass**" in session.star_readout.content and not session.sky.really.visible
+    assert "**pass**" in session.panel.stars.readout.content and not session.sky.really.visible
 
 
 @pytest.mark.slow
 def test_torque_moves_the_sightings_onto_the_catalogue_lines(session):
     from helpers.explorer_controls import set_values
 
-    from explorer.worker import Action, Request
+    from explorer.tab.worker import Action, Request
 
     set_values(session, ssigma=0.0, exaggeration=10.0)
     _, v = catalogue()
@@ -239,7 +242,7 @@ def test_torque_moves_the_sightings_onto_the_catalogue_lines(session):
     assert min(before) > 10 * 100 * ARCSEC  # the 0.3 deg platform error, x10
     session.request(Request(Action.TORQUE, stars=True))
     assert session.wait_idle(30)
-    assert "torqued by the 1972 solution" in session.star_readout.content
+    assert "torqued by the 1972 solution" in session.panel.stars.readout.content
     after = [angle(s, c) for s, c in zip(sightings_of(session), stars, strict=True)]
     assert max(after) < 10 * 0.01 * ARCSEC
     # The drawn platform is the torqued one: within the (exaggerated) residual of desired.

@@ -10,8 +10,9 @@ import pytest
 from helpers.explorer_oracle import expected, parse_readout
 from helpers.viser_client import Tab, wait_for
 
-from explorer.app import App
-from explorer.params import METHODS, SPECS, Params
+from explorer import viser_door
+from explorer.scenario.params import METHODS, SPECS, Params
+from explorer.server.app import App
 from solver import DEG
 
 
@@ -33,7 +34,7 @@ def connect(app: App) -> tuple[Tab, object]:
 
 
 def uuid(session, key: str) -> str:
-    return session.handles[key]._impl.uuid
+    return viser_door.uuid(session.controls.handles[key])
 
 
 @pytest.mark.slow
@@ -41,20 +42,20 @@ def test_each_tab_has_its_own_scenario(app):
     tab1, s1 = connect(app)
     tab2, s2 = connect(app)
     assert s1 is not s2
-    before = s2.readout.content
+    before = s2.panel.readout.content
     tab1.set_value(uuid(s1, "iga1"), 50.0)
     tab1.set_value(uuid(s1, "mis_z"), 2.5)
-    assert wait_for(lambda: s1.params().iga1 == 50.0 and s1.params().mis_z == 2.5)
+    assert wait_for(lambda: s1.params().value("iga1") == 50.0 and s1.params().mis_z == 2.5)
     assert s1.wait_idle()
-    assert s2.params().iga1 == 20.0 and s2.params().mis_z == Params().mis_z
-    assert s2.readout.content == before
-    got = parse_readout(s1.readout.content)
+    assert s2.params().value("iga1") == 20.0 and s2.params().mis_z == Params().mis_z
+    assert s2.panel.readout.content == before
+    got = parse_readout(s1.panel.readout.content)
     np.testing.assert_allclose(
         got["eigen"][:3], expected(s1.params()).eigen.torquing / DEG, atol=6e-5
     )
     # One tab's slider cannot address the other's controls.
     tab2.set_value(uuid(s1, "iga1"), 70.0)
-    assert not wait_for(lambda: s1.params().iga1 == 70.0, timeout=1.0)
+    assert not wait_for(lambda: s1.params().value("iga1") == 70.0, timeout=1.0)
     tab1.close()
     tab2.close()
     assert wait_for(lambda: len(app.sessions) == 0)
@@ -85,16 +86,16 @@ def test_hostile_values_are_refused_or_clamped(app, key, value, expect, note):
     )
     assert wait_for(lambda: s.params().docking_index == 1.5), "the server stopped serving this tab"
     assert s.wait_idle()
-    assert getattr(s.params(), key) == expect
+    assert s.params().value(key) == expect
     for name, spec in SPECS.items():
-        v = getattr(s.params(), name)
+        v = s.params().value(name)
         assert math.isfinite(v) and spec.lo <= v <= spec.hi
     if note:
-        assert note in s.readout.content + s.star_readout.content
+        assert note in s.panel.readout.content + s.panel.stars.readout.content
     assert s.last_error is None
     # The server still takes new tabs.
     tab2, s2 = connect(app)
-    assert "Torquing angles" in s2.readout.content
+    assert "Torquing angles" in s2.panel.readout.content
     tab.close()
     tab2.close()
 
@@ -105,7 +106,7 @@ def test_junk_messages_do_not_take_the_server_down(app):
     tab.send({"type": "GuiUpdateMessage", "uuid": "not-a-uuid", "updates": {"value": 1}})
     tab.send({"type": "GuiUpdateMessage", "uuid": uuid(s, "iga1"), "updates": {"colour": 3}})
     tab.set_value(uuid(s, "iga1"), 25.0)  # this tab still works after those two
-    assert wait_for(lambda: s.params().iga1 == 25.0)
+    assert wait_for(lambda: s.params().value("iga1") == 25.0)
     # These two make viser drop the offending connection, and only it.
     tab.send({"type": "NoSuchMessage", "x": 1})
     bad = Tab(app.port)
@@ -113,7 +114,7 @@ def test_junk_messages_do_not_take_the_server_down(app):
     assert wait_for(lambda: tab.closed and bad.closed)
     tab2, s2 = connect(app)
     tab2.set_value(uuid(s2, "iga1"), 30.0)
-    assert wait_for(lambda: s2.params().iga1 == 30.0)
+    assert wait_for(lambda: s2.params().value("iga1") == 30.0)
     assert s2.wait_idle()
     assert s2.last_error is None
     tab.close()
@@ -122,14 +123,14 @@ def test_junk_messages_do_not_take_the_server_down(app):
 
 def test_a_websocket_burst_coalesces_and_ends_on_the_last_value(app):
     tab, s = connect(app)
-    start = s.computations
+    start = s.state.computations
     values = np.round(np.linspace(21.0, 80.0, 300), 1)
     for v in values:
         tab.set_value(uuid(s, "iga2"), float(v))
-    assert wait_for(lambda: s.params().iga2 == values[-1])
+    assert wait_for(lambda: s.params().value("iga2") == values[-1])
     assert s.wait_idle()
-    assert s.computations - start < 150
-    got = parse_readout(s.readout.content)
+    assert s.state.computations - start < 150
+    got = parse_readout(s.panel.readout.content)
     np.testing.assert_allclose(
         got["eigen"][:3], expected(s.params()).eigen.torquing / DEG, atol=6e-5
     )

@@ -6,7 +6,7 @@ from __future__ import annotations
 import threading
 import time
 
-from explorer.worker import Action, Request, Worker
+from explorer.tab.worker import Action, Request, Worker
 
 
 def test_a_burst_from_many_threads_coalesces_and_the_last_value_is_served():

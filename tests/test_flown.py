@@ -22,7 +22,7 @@ from solver import simulate as sim
 from solver.rotations import random_rotations, rotation_about
 
 ROOT = Path(__file__).resolve().parents[1]
-FLOWN = ROOT / "assets" / "flown"
+FLOWN = ROOT / "explorer" / "data" / "flown"
 EXAMPLES = ROOT / "assets" / "examples"
 
 

@@ -122,15 +122,24 @@ def test_layers_point_down(module: str) -> None:
     assert not up, f"{module} (layer {RANK[module]}) imports {sorted(up)} from its layer or above"
 
 
-MODULES = {p.stem for p in SOLVER.glob("*.py")} | {p.stem for p in (ROOT / "explorer").glob("*.py")}
+EXPLORER = ROOT / "explorer"
+MODULES = {p.stem for p in SOLVER.glob("*.py")} | {p.stem for p in EXPLORER.rglob("*.py")}
 """Module names: a private module (``_batch``) may be imported, its private names not."""
+
+
+def tree_modules(package: Path) -> dict[str, ast.Module]:
+    """Every module under ``package``, its subfolders' too, by dotted name (``tab.session``)."""
+    return {
+        ".".join(p.relative_to(package).with_suffix("").parts): ast.parse(p.read_text(), str(p))
+        for p in sorted(package.rglob("*.py"))
+    }
 
 
 def private_uses(package: Path, name: str) -> list[str]:
     """Every private name of another module used in ``package``."""
     return [
         u
-        for mod, tree in package_modules(package).items()
+        for mod, tree in tree_modules(package).items()
         for u in private_uses_of(tree, f"{name}.{mod}")
     ]
 
@@ -162,7 +171,7 @@ def private_uses_of(tree: ast.Module, where: str = "") -> list[str]:
     return found
 
 
-@pytest.mark.parametrize("package", ["solver", "explorer", "benchmarks", "tests", "tests/helpers"])
+@pytest.mark.parametrize("package", ["solver", "explorer", "benchmarks", "tests"])
 def test_no_private_name_crosses_modules(package: str) -> None:
     """The benchmarks and the tests too: what they need is public in its module."""
     assert private_uses(ROOT / package, package) == []
@@ -196,7 +205,7 @@ def long_classes(tree: ast.Module, where: str = "") -> list[str]:
 def test_no_class_over_250_lines(package: str) -> None:
     found = [
         line
-        for mod, tree in package_modules(ROOT / package).items()
+        for mod, tree in tree_modules(ROOT / package).items()
         for line in long_classes(tree, f"{package}.{mod}")
     ]
     assert found == [], f"split these classes (at most {MAX_CLASS_LINES} lines each): {found}"

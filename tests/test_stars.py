@@ -19,7 +19,7 @@ from solver.rotations import (
 )
 
 CATALOG = np.loadtxt(
-    Path(__file__).resolve().parents[1] / "assets" / "apollo_stars.csv",
+    Path(__file__).resolve().parents[1] / "explorer" / "data" / "apollo_stars.csv",
     delimiter=",",
     skiprows=1,
     usecols=(3, 4, 5),

@@ -26,6 +26,8 @@ from typing import Any
 
 import pytest
 
+from explorer import viser_door
+
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 ARTIFACTS = ROOT / "tests" / "artifacts" / "screenshots"
@@ -163,7 +165,7 @@ PLOT_FONTS_JS = """(uuid) => {
 def plot_font_px(page: Any, session: Any) -> list[float]:
     """The |MGA| plot's tick and axis-label font sizes, CSS px, as the page's uPlot has them
     (viser registers each chart in ``window.__viserTestpoints``)."""
-    return list(page.evaluate(PLOT_FONTS_JS, session.plan_plot._impl.uuid))
+    return list(page.evaluate(PLOT_FONTS_JS, viser_door.uuid(session.panel.plan.plot)))
 
 
 def wait_until(cond: Callable[[], object], timeout: float = 30.0) -> bool:
@@ -206,7 +208,7 @@ def resize(page: Any, session: Any, width: int, height: int) -> None:
     page.set_viewport_size({"width": width, "height": height})
 
     def arrived() -> bool:
-        return session.css_size == (float(width), float(height))
+        return session.camera.css_size == (float(width), float(height))
 
-    assert wait_until(arrived, 40), (session.css_size, width, height)
+    assert wait_until(arrived, 40), (session.camera.css_size, width, height)
     assert session.wait_idle(30)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from enum import Enum
 
-from explorer.session import Session
+from explorer.tab.session import Session
 
 
 def set_values(s: Session, **values: object) -> None:
@@ -15,7 +15,7 @@ def set_values(s: Session, **values: object) -> None:
             value = str(value)
         if isinstance(value, Enum):
             value = value.value  # the dropdown's label
-        s.handles[key].value = value
+        s.controls.handles[key].value = value
     assert s.wait_idle()
 
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import solver
-from explorer.params import Noise, Params
+from explorer.scenario.params import Noise, Params
 from solver import ARCSEC, DEG
 from solver import simulate as sim
 
@@ -45,7 +45,7 @@ def expected_lsq(p: Params) -> ExpectedLsq:
     k = p.lsq_attitudes
     r_csm = np.eye(3)
     r_lm = solver.torquing_matrix(np.array([p.lmp_x, p.lmp_y, p.lmp_z]) * DEG)
-    g = np.array([[getattr(p, f"{n}{j}") for n in ("iga", "mga", "oga")] for j in range(1, k + 1)])
+    g = np.array(p.csm_gimbals_deg(k))
     r = sim.simulate_docked(
         sim.nav_base_attitudes(g * DEG, r_csm),
         refsmmat_csm=r_csm,
@@ -73,10 +73,7 @@ def expected(p: Params) -> Expected:
         if p.desired_on
         else r_csm
     )
-    g = (
-        np.array([[p.iga1, p.mga1, p.oga1], [p.iga2, p.mga2, p.oga2], [p.iga3, p.mga3, p.oga3]])
-        * DEG
-    )
+    g = np.array(p.csm_gimbals_deg(3)) * DEG
     flex = np.array([[0, 0, 0], [0, p.flex, 0], [0, 0, p.flex]]) * DEG
     r = sim.simulate_docked(
         sim.nav_base_attitudes(g, r_csm),

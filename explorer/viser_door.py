@@ -1,0 +1,293 @@
+"""The one door to viser's (and websockets') internals: every private name the explorer
+uses, here and nowhere else (``tests/test_layers.py`` holds that, tests and benchmarks
+included).
+
+viser 1.1 has no public hook for what the explorer needs here: a fast pose setter, a
+widget's element id, running a script in a tab, a titled page, a check of each websocket
+handshake, a guard on uploads, the websocket connection behind a tab, and turning off the
+share relay.  Each is one function or class below, written against viser 1.1.1; importing
+this module checks the versions first and fails with a clear message on any other, so the
+day viser moves, this file says what to look at.
+"""
+
+from __future__ import annotations
+
+import atexit
+import contextlib
+import dataclasses
+import functools
+import html
+import http
+import re
+import shutil
+import tempfile
+import threading
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import viser
+import websockets
+import websockets.asyncio.server
+from viser import _messages, infra
+from websockets.asyncio.server import ServerConnection
+from websockets.http11 import Request
+
+FloatArray = npt.NDArray[np.float64]
+
+VISER = ((1, 1, 1), (1, 2, 0))
+"""The viser versions this door was written for: at least the first, below the second."""
+WEBSOCKETS = (13, 0)
+"""The least websockets with ``websockets.asyncio.server.serve`` (viser's own server)."""
+
+
+def _version(text: str) -> tuple[int, ...]:
+    return tuple(int(part) for part in re.findall(r"\d+", text)[:3])
+
+
+def check_versions(viser_version: str, websockets_version: str) -> None:
+    """ImportError, saying what to do, unless the versions are those this door knows."""
+    low, high = VISER
+    v = _version(viser_version)
+    if not low <= v < high:
+        raise ImportError(
+            f"the explorer needs viser >= {'.'.join(map(str, low))} and < "
+            f"{'.'.join(map(str, high))}, found {viser_version}: explorer/viser_door.py uses "
+            "its private names (pin viser, or bring that file up to this viser)"
+        )
+    if _version(websockets_version)[:2] < WEBSOCKETS:
+        raise ImportError(
+            f"the explorer needs websockets >= {'.'.join(map(str, WEBSOCKETS))}, found "
+            f"{websockets_version}: explorer/viser_door.py guards its handshakes"
+        )
+    for owner, name in (
+        (_messages, "RunJavascriptMessage"),
+        (_messages, "SetOrientationMessage"),
+        (_messages, "SetPositionMessage"),
+        (_messages, "FileTransferStartUpload"),
+        (_messages, "ShareUrlRequest"),
+        (infra, "WebsockServer"),
+        (websockets.asyncio.server, "serve"),
+    ):
+        if not hasattr(owner, name):
+            raise ImportError(
+                f"viser {viser_version} has no {owner.__name__}.{name}, which "
+                "explorer/viser_door.py uses"
+            )
+
+
+check_versions(viser.__version__, websockets.__version__)
+
+
+# The scene: poses and element ids ---------------------------------------------------------
+
+
+def _allclose(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    """``np.allclose(a, b)`` (rtol 1e-5, atol 1e-8, NaN never close) in plain floats."""
+    return all(abs(x - y) <= 1e-8 + 1e-5 * abs(y) for x, y in zip(a, b, strict=True))
+
+
+class Poser:
+    """Sets a node's pose only when it changed, as viser's own setter decides, but without
+    its per-call numpy: the scene sets a dozen poses per update, and viser's setter (a cast,
+    ``np.allclose``, a copy) costs three times the message itself (viser 1.1)."""
+
+    def __init__(self, node: Any) -> None:
+        self.node = node
+        self._impl = node._impl
+
+    def _set(self, current: FloatArray, value: tuple[float, ...], message: Any) -> None:
+        # What viser's _set_pose_vector does for a tuple of floats: skip a value allclose to
+        # the node's, else store it and queue the message through the node's scene.
+        if _allclose(value, tuple(current.tolist())):
+            return
+        current[:] = value
+        self._impl.api._queue_scene_message(message(self._impl.name, value))
+
+    def wxyz(self, q: tuple[float, float, float, float]) -> None:
+        self._set(self._impl.wxyz, q, _messages.SetOrientationMessage)
+
+    def position(self, p: FloatArray) -> None:
+        self._set(self._impl.position, tuple(p.tolist()), _messages.SetPositionMessage)
+
+
+@contextlib.contextmanager
+def scene_messages(scene: viser.SceneApi) -> Iterator[list[Any]]:
+    """While open, every message ``scene`` queues is also appended to the list it yields
+    (the tests hold :class:`Poser` to viser's own setters with it)."""
+    seen: list[Any] = []
+    original = scene._queue_scene_message
+
+    def spy(message: Any) -> None:
+        seen.append(message)
+        original(message)
+
+    scene._queue_scene_message = spy  # type: ignore[method-assign]
+    try:
+        yield seen
+    finally:
+        scene._queue_scene_message = original  # type: ignore[method-assign]
+
+
+def uuid(handle: Any) -> str:
+    """The page element id of a GUI widget (what a browser test or the page script finds)."""
+    return str(handle._impl.uuid)
+
+
+def run_javascript(gui: viser.GuiApi, source: str) -> None:
+    """Run ``source`` in the tab of ``gui`` (viser's own way of loading plotly.js)."""
+    gui._websock_interface.queue_message(_messages.RunJavascriptMessage(source=source))
+
+
+# The page -----------------------------------------------------------------------------------
+
+CLIENT_BUILD = Path(viser.__file__).resolve().parent / "client" / "build"
+"""viser's built client page (in its package)."""
+
+
+@functools.cache
+def client_root(title: str) -> Path:
+    """A directory holding viser's client files, its ``index.html`` titled ``title`` (viser
+    1.1 serves a page titled "Viser" and has no option for it); removed at exit."""
+    root = Path(tempfile.mkdtemp(prefix="imu-explorer-client-"))
+    atexit.register(shutil.rmtree, root, ignore_errors=True)
+    shutil.copytree(CLIENT_BUILD, root, dirs_exist_ok=True)
+    index = root / "index.html"
+    text, n = re.subn(
+        r"<title>.*?</title>", f"<title>{html.escape(title)}</title>", index.read_text(), count=1
+    )
+    if n != 1:
+        raise RuntimeError(f"viser's client page has no <title> to set: {CLIENT_BUILD}")
+    index.write_text(text)
+    return root
+
+
+_SERVE_PATCH = threading.Lock()
+"""Held while viser builds its server with this module's patches in."""
+
+
+@contextlib.contextmanager
+def building_server(
+    title: str,
+    refusal: Callable[[Request], str | None],
+    page_path: Callable[[str], bool],
+) -> Iterator[list[bool]]:
+    """While open, a new :class:`viser.ViserServer` serves its page titled ``title``, at
+    ``/`` and at every path ``page_path`` accepts, and refuses each websocket handshake
+    that ``refusal`` finds a reason for (an HTTP 403, as RFC 6455 section 10.2 asks).
+
+    viser 1.1 has no hook for either, and builds its websockets server in its
+    constructor: this is the one place to put them.  The list it yields records that the
+    handshake guard was installed, so that a viser that starts its server some other way
+    fails loudly instead of running unguarded.
+    """
+    installed: list[bool] = []
+    real_serve = websockets.asyncio.server.serve
+    original = infra.WebsockServer
+    root = client_root(title)
+
+    def serve(*args: Any, process_request: Any = None, **kwargs: Any) -> Any:
+        def guarded(connection: ServerConnection, request: Request) -> Any:
+            if "Upgrade" in request.headers:  # a websocket, however spelled; pages pass
+                why = refusal(request)
+                if why is not None:
+                    return connection.respond(http.HTTPStatus.FORBIDDEN, f"Refused: {why}.\n")
+            elif page_path(request.path):  # viser's page, as at /
+                request = dataclasses.replace(request, path="/")
+            return None if process_request is None else process_request(connection, request)
+
+        installed.append(True)
+        return real_serve(*args, process_request=guarded, **kwargs)
+
+    class Titled(original):  # type: ignore[misc, valid-type]
+        def __init__(self, *args: Any, **kwargs: Any) -> None:
+            kwargs["http_server_root"] = root
+            super().__init__(*args, **kwargs)
+
+    with _SERVE_PATCH:
+        websockets.asyncio.server.serve = serve  # type: ignore[assignment,misc]
+        infra.WebsockServer = Titled  # type: ignore[misc]
+        try:
+            yield installed
+        finally:
+            websockets.asyncio.server.serve = real_serve  # type: ignore[misc]
+            infra.WebsockServer = original  # type: ignore[misc]
+
+
+# The websocket server behind a ViserServer -----------------------------------------------
+
+UploadRefused = Callable[[int, str, int], None]
+"""Told (client id, file name, size) of an upload refused for its size."""
+
+
+def _start_upload(
+    gui: viser.GuiApi,
+    start: Callable[..., Any],
+    max_bytes: int,
+    too_large: UploadRefused | None,
+    client_id: int,
+    message: Any,
+) -> Any:
+    handle = gui._gui_input_handle_from_uuid.get(message.source_component_uuid)
+    if not isinstance(handle, viser.GuiUploadButtonHandle):
+        return None  # aimed at a slider or a dropdown: dropped before a byte is buffered
+    size = message.size_bytes
+    if not isinstance(size, int) or not 0 <= size <= max_bytes:
+        if too_large is not None:
+            too_large(client_id, str(message.filename)[:200], size if isinstance(size, int) else -1)
+        return None  # larger than any file the page takes: not buffered either
+    return start(client_id, message)
+
+
+def guard_uploads(interface: Any, max_bytes: int, too_large: UploadRefused | None = None) -> int:
+    """Let only uploads aimed at an upload button, of at most ``max_bytes``, through
+    ``interface``'s handlers (a server's or one connection's).
+
+    viser buffers the parts of an upload aimed at any input control (a slider took 240 MB);
+    the parts of a transfer whose start was dropped are dropped too.  Returns how many
+    handlers were guarded.
+    """
+    handlers = interface._incoming_handlers.get(_messages.FileTransferStartUpload, [])
+    guarded = 0
+    for i, cb in enumerate(handlers):
+        gui = getattr(cb, "__self__", None)
+        if isinstance(gui, viser.GuiApi):
+            handlers[i] = functools.partial(_start_upload, gui, cb, max_bytes, too_large)
+            guarded += 1
+    return guarded
+
+
+def websocket_server(server: viser.ViserServer) -> Any:
+    """The websockets server behind ``server`` (its handlers and its connections)."""
+    return server._websock_server
+
+
+def refuse_sharing(server: viser.ViserServer) -> None:
+    """Drop viser's "share" request, which publishes the server on the internet through
+    viser's relay: any tab could send it."""
+    websocket_server(server).unregister_handler(_messages.ShareUrlRequest)
+
+
+def answers_share_requests(server: viser.ViserServer) -> bool:
+    """Whether ``server`` would still answer a tab's "share" request."""
+    return _messages.ShareUrlRequest in websocket_server(server)._incoming_handlers
+
+
+def share_relay_open(server: viser.ViserServer) -> bool:
+    """Whether ``server`` has opened viser's share relay."""
+    return server._share_tunnel is not None
+
+
+def connection_request(server: viser.ViserServer, client_id: int) -> tuple[str, str | None]:
+    """The websocket path and Host header of the connection ``client_id`` came by."""
+    ws = websocket_server(server)._live_connections.get(client_id)
+    request = getattr(ws, "request", None)
+    path = getattr(request, "path", "/") or "/"
+    return path, None if request is None else request.headers.get("Host")
+
+
+def upload_states(gui: viser.GuiApi) -> list[Any]:
+    """The uploads ``gui`` is buffering now (the hardening tests count their bytes)."""
+    return list(gui._current_file_upload_states.values())
