@@ -11,7 +11,7 @@ source with ``ast``:
   pure formatting helpers (every solver call is ``scenario/``'s);
 - viser's, websockets' and msgspec's private names appear in ``explorer/viser_door.py``
   alone: not elsewhere in ``explorer``, nor in the tests or the benchmarks;
-- no class of ``solver`` or ``explorer`` is over 250 lines.
+- no module of ``explorer`` is over 400 lines, no class of ``solver`` or ``explorer`` over 250.
 """
 
 from __future__ import annotations
@@ -398,6 +398,24 @@ def test_words_and_scenes_take_no_computation_from_solver(floor: str) -> None:
     assert taken == set(), "compute it in explorer/scenario/, once, and pass the result down"
 
 
+MAX_MODULE_LINES = 400
+"""Issue 25: no module of ``explorer`` is longer than this: a longer one holds more than one
+job."""
+
+
+def long_modules(package: Path) -> list[str]:
+    """Every module under ``package`` over :data:`MAX_MODULE_LINES` lines."""
+    return [
+        f"{p.relative_to(package)} is {n} lines"
+        for p in sorted(package.rglob("*.py"))
+        if (n := len(p.read_text().splitlines())) > MAX_MODULE_LINES
+    ]
+
+
+def test_no_explorer_module_over_400_lines() -> None:
+    assert long_modules(EXPLORER) == [], f"split these by job (at most {MAX_MODULE_LINES} lines)"
+
+
 # viser's private names: one door -----------------------------------------------------------
 
 LIBRARIES = ("viser", "websockets", "msgspec")
@@ -521,3 +539,11 @@ def test_the_explorer_contract_can_fail() -> None:
     )
     assert len(library_private_uses(ast.parse(code), names)) == 5
     assert library_private_uses(ast.parse("self._impl = 1\nx = pool._procs\n"), names) == []
+
+
+def test_the_module_length_check_can_fail(tmp_path: Path) -> None:
+    (tmp_path / "fits.py").write_text("x = 0\n" * MAX_MODULE_LINES)
+    assert long_modules(tmp_path) == []
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "long.py").write_text("x = 0\n" * (MAX_MODULE_LINES + 1))
+    assert [line.split(" is ")[1] for line in long_modules(tmp_path)] == ["401 lines"]
