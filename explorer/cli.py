@@ -13,8 +13,36 @@ import warnings
 from collections.abc import Sequence
 
 from .scenario import links, readings
-from .scenario.presets import ALL, BY_SLUG, DEFAULT
+from .scenario.presets import ALL, BY_SLUG, DEFAULT, Preset
 from .server import hosts
+
+
+def export(directory: str, start: Preset, *, force: bool) -> int:
+    """``--export-lesson DIR``: the destination checked before anything is computed (and
+    before viser is imported); one line and exit 1 or 2 for one that cannot take the
+    lesson, exit 130 on Ctrl-C, and in both cases nothing left behind."""
+    from .server.lesson_folder import ExportError, prepare, shown
+
+    try:
+        destination = prepare(directory, force)
+        try:
+            from .server.lesson import START_PAGE, export_lesson
+
+            captions = export_lesson(destination, start)
+        except BaseException:
+            destination.abort()
+            raise
+    except ExportError as exc:
+        print(f"imu-explorer: error: {exc}", file=sys.stderr)
+        return exc.status
+    except KeyboardInterrupt:
+        print("imu-explorer: interrupted; no lesson was written", file=sys.stderr)
+        return 130
+    print(
+        f"imu-explorer: wrote the lesson of {start.name} ({len(captions)} steps) to "
+        f"{shown(directory)}; serve it (python -m http.server -d DIR) and open {START_PAGE}"
+    )
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -23,7 +51,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         description="3D browser explorer of Apollo docked IMU alignment (the 1969 eigen vector "
         "method) and the 1972 two-star fine alignment.",
         epilog="exit status: 0 stopped (Ctrl-C), 1 cannot serve (a --host that is not this "
-        "machine's, no free port), 2 bad command line.",
+        "machine's, no free port) or cannot write the lesson, 2 bad command line (or a "
+        "lesson folder that is not empty), 130 an export interrupted (Ctrl-C).",
     )
     parser.add_argument(
         "readings",
@@ -65,7 +94,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         metavar="DIR",
         help="write a folder that plays the walk-through of --preset (default: the default) "
         "in a browser with no Python, then exit; serve it with any static web server and "
-        "open lesson.html",
+        "open lesson.html; DIR must be new or an empty folder (see --force)",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="with --export-lesson: write into a folder that is not empty, replacing the "
+        "lesson's three files there and nothing else",
     )
     parser.add_argument(
         "--dev",
@@ -91,15 +126,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         except readings.ReadingsError as exc:
             print(f"imu-explorer: error: {exc.reason}", file=sys.stderr)
             return 2
+    if args.force and args.export_lesson is None:
+        print("imu-explorer: error: --force goes with --export-lesson DIR", file=sys.stderr)
+        return 2
     if args.export_lesson is not None:
-        from .server.lesson import START_PAGE, export_lesson
-
-        captions = export_lesson(args.export_lesson, start)
-        print(
-            f"imu-explorer: wrote the lesson of {start.name} ({len(captions)} steps) to "
-            f"{args.export_lesson}; serve it (python -m http.server -d DIR) and open {START_PAGE}"
-        )
-        return 0
+        return export(args.export_lesson, start, force=args.force)
     if not 0 <= args.port <= 65535:
         print(f"imu-explorer: error: --port must be 0..65535, got {args.port}", file=sys.stderr)
         return 2

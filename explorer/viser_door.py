@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
+import rich
 import viser
 import websockets
 import websockets.asyncio.server
@@ -147,21 +148,43 @@ CLIENT_BUILD = Path(viser.__file__).resolve().parent / "client" / "build"
 """viser's built client page (in its package)."""
 
 
-@functools.cache
-def client_root(title: str) -> Path:
-    """A directory holding viser's client files, its ``index.html`` titled ``title`` (viser
-    1.1 serves a page titled "Viser" and has no option for it); removed at exit."""
-    root = Path(tempfile.mkdtemp(prefix="imu-explorer-client-"))
-    atexit.register(shutil.rmtree, root, ignore_errors=True)
-    shutil.copytree(CLIENT_BUILD, root, dirs_exist_ok=True)
-    index = root / "index.html"
+def titled_page(title: str) -> str:
+    """viser's client page (``index.html``, one self-contained file) titled ``title``
+    (viser 1.1 serves a page titled "Viser" and has no option for it)."""
     text, n = re.subn(
-        r"<title>.*?</title>", f"<title>{html.escape(title)}</title>", index.read_text(), count=1
+        r"<title>.*?</title>",
+        f"<title>{html.escape(title)}</title>",
+        (CLIENT_BUILD / "index.html").read_text(),
+        count=1,
     )
     if n != 1:
         raise RuntimeError(f"viser's client page has no <title> to set: {CLIENT_BUILD}")
-    index.write_text(text)
+    return text
+
+
+@functools.cache
+def client_root(title: str) -> Path:
+    """A directory holding viser's client files, its ``index.html`` titled ``title``;
+    removed at exit."""
+    root = Path(tempfile.mkdtemp(prefix="imu-explorer-client-"))
+    atexit.register(shutil.rmtree, root, ignore_errors=True)
+    shutil.copytree(CLIENT_BUILD, root, dirs_exist_ok=True)
+    (root / "index.html").write_text(titled_page(title))
     return root
+
+
+@contextlib.contextmanager
+def quiet_banner() -> Iterator[None]:
+    """While open, viser's banner (its URLs, with a random port) and its "Server stopped"
+    stay off the terminal: viser 1.1 prints them through rich's console whatever
+    ``verbose`` says (the lesson export serves no one)."""
+    console = rich.get_console()
+    was = console.quiet
+    console.quiet = True
+    try:
+        yield
+    finally:
+        console.quiet = was
 
 
 _SERVE_PATCH = threading.Lock()

@@ -9,8 +9,8 @@ panel, each step's caption and its key numbers are a label in the scene.
 
 from __future__ import annotations
 
+import html
 import re
-import shutil
 import textwrap
 from pathlib import Path
 
@@ -22,9 +22,8 @@ from ..scenario.presets import Preset
 from ..scenario.tour import tour
 from ..tab.session import Session
 from ..text.legends import APP_NAME
+from .lesson_folder import PAGE, RECORDING, START_PAGE, Destination, ExportError, cleaned, prepare
 
-RECORDING = "lesson.viser"
-START_PAGE = "lesson.html"
 CAPTION = "/lesson/caption"
 """The scene node of the step's caption (a label above the stack)."""
 CAPTION_POSITION = (0.0, 0.0, 9.0)
@@ -55,36 +54,62 @@ START_HTML = """<!doctype html>
 """
 
 
-def export_lesson(directory: str | Path, preset: Preset) -> list[str]:
-    """Write the lesson of ``preset`` into ``directory``; returns the step captions."""
-    out = Path(directory)
-    out.mkdir(parents=True, exist_ok=True)
-    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
-    session = Session(server.gui, server.scene, atomic=server.atomic, opening=Opening(preset))
-    captions: list[str] = []
-    try:
-        assert session.wait_idle(60.0)
-        label = server.scene.add_label(
-            CAPTION,
-            f"{preset.name}: the walk-through, step by step",
-            position=CAPTION_POSITION,
-            font_screen_scale=1.3,
-        )
-        recorder = server.get_scene_serializer()
-        recorder.insert_sleep(STEP_SECONDS / 2)
-        for _ in tour(session.params()):
-            session.walk(+1)
-            assert session.wait_idle(60.0)
-            text = caption(session.panel.walk_text.content)
-            label.text = text
-            captions.append(text)
-            recorder.insert_sleep(STEP_SECONDS)
-        data = recorder.serialize()
-    finally:
-        session.close()
-        server.stop()
-    (out / RECORDING).write_bytes(data)
-    shutil.copyfile(viser_door.client_root(APP_NAME) / "index.html", out / "index.html")
-    title = f"{APP_NAME}: {preset.name}"
-    (out / START_PAGE).write_text(START_HTML.format(title=title, recording=RECORDING))
+IDLE_SECONDS = 60.0
+"""Longest wait for one step of the walk-through to be computed."""
+
+
+def _idle(session: Session) -> None:
+    if not session.wait_idle(IDLE_SECONDS):
+        raise ExportError(f"the walk-through took over {IDLE_SECONDS:g} s to compute a step")
+
+
+def record(preset: Preset) -> tuple[list[str], bytes]:
+    """The walk-through of ``preset`` run on a loopback server of its own: the step
+    captions and the scene recording (viser's banner kept off the terminal)."""
+    with viser_door.quiet_banner():
+        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+        try:
+            session = Session(
+                server.gui, server.scene, atomic=server.atomic, opening=Opening(preset)
+            )
+            try:
+                _idle(session)
+                label = server.scene.add_label(
+                    CAPTION,
+                    f"{preset.name}: the walk-through, step by step",
+                    position=CAPTION_POSITION,
+                    font_screen_scale=1.3,
+                )
+                recorder = server.get_scene_serializer()
+                recorder.insert_sleep(STEP_SECONDS / 2)
+                captions: list[str] = []
+                for _ in tour(session.params()):
+                    session.walk(+1)
+                    _idle(session)
+                    text = caption(session.panel.walk_text.content)
+                    label.text = text
+                    captions.append(text)
+                    recorder.insert_sleep(STEP_SECONDS)
+                return captions, recorder.serialize()
+            finally:
+                session.close()
+        finally:
+            server.stop()
+
+
+def export_lesson(
+    directory: str | Path | Destination, preset: Preset, *, force: bool = False
+) -> list[str]:
+    """Write the lesson of ``preset`` into ``directory`` (see :mod:`.lesson_folder`: a new
+    name or an empty folder; with ``force`` a folder whose lesson files are replaced);
+    returns the step captions.  :class:`ExportError` for a destination that cannot take
+    it, checked, and viser's page written, before the walk-through is computed."""
+    out = directory if isinstance(directory, Destination) else prepare(directory, force)
+    with cleaned(out):
+        out.write(PAGE, viser_door.titled_page(APP_NAME).encode())
+        title = html.escape(f"{APP_NAME}: {preset.name}")
+        out.write(START_PAGE, START_HTML.format(title=title, recording=RECORDING).encode())
+        captions, data = record(preset)
+        out.write(RECORDING, data)
+        out.install()
     return captions
