@@ -4,6 +4,7 @@ readings opened from a file."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -117,7 +118,7 @@ def test_an_unknown_link_opens_the_default_and_says_so(server):
     try:
         assert s.wait_idle()
         assert s.panel.preset.value == DEFAULT.name
-        assert s.panel.preset_text.content.startswith("*The link's no preset is named 'x9'")
+        assert s.panel.preset_text.content.startswith("*The link's preset* `'x9'` *is not one")
         assert "`/preset/default` on this server" in s.panel.link_text.content
     finally:
         s.close()
@@ -213,7 +214,8 @@ def test_a_bad_file_gets_one_line_and_the_tab_keeps_its_scenario(session, data):
     before, preset = session.params(), session.panel.preset.value
     assert not session.classroom.open_readings("evil\x1b[31m.json", data)
     shown = session.panel.readings.open_text.content
-    assert shown.startswith("**Not opened:** `imu-solve: error: ")
+    # A code span (a fence longer than any run of backticks the message quotes).
+    assert re.match(r"\*\*Not opened:\*\* (`+) ?imu-solve: error: .* ?\1$", shown), shown
     assert "\x1b" not in shown and "\n" not in shown and len(shown) < 400
     assert session.params() == before and session.panel.preset.value == preset
     with pytest.raises(readings.ReadingsError):

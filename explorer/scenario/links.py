@@ -24,6 +24,8 @@ class Opening:
 
     preset: Preset
     note: str | None = None
+    unknown: str | None = None
+    """The slug a link named that names no preset (as written: anyone's text)."""
 
 
 def slug_list() -> str:
@@ -47,7 +49,7 @@ def opening(path: str, default: Preset = DEFAULT) -> Opening:
     slug = unquote(path.removeprefix(PRESET_PATH)).strip("/").lower()
     found = BY_SLUG.get(slug)
     if found is None:
-        return Opening(DEFAULT, f"The link's {unknown(slug)}. Showing the default.")
+        return Opening(DEFAULT, f"The link's {unknown(slug)}. Showing the default.", slug)
     return Opening(found)
 
 

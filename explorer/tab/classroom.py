@@ -13,6 +13,7 @@ from typing import Any
 from ..scenario import presets, readings
 from ..scene.framing import PRESENT_SCALE
 from ..scene.stack import StackScene
+from ..text.words import code
 from .camera import TabCamera
 from .drawing import Drawing
 from .panel import Panel
@@ -46,11 +47,13 @@ class Classroom:
         try:
             case = readings.load(name, data)
         except readings.ReadingsError as exc:
-            panel.open_text.content = f"**Not opened:** `{exc}`"
+            panel.open_text.content = f"**Not opened:** {code(str(exc))}"
             return False
+        # The file's name is the client's: in a code span, and escaped in the italics.
+        file = case.file or name
         panel.open_text.content = (
-            f"**Opened {case.file}:** shown as measured (Preset: *{presets.OPENED_PREFIX}"
-            f"{case.file}*)."
+            f"**Opened {code(file)}:** shown as measured (Preset: "
+            f"{code(presets.OPENED_PREFIX + file)})."
         )
         self.presets.open(presets.readings_preset(case))
         return True
@@ -65,7 +68,7 @@ class Classroom:
         self.open_readings(str(getattr(f, "name", "readings.json")), bytes(content))
 
     def refuse_upload(self, name: str, size: int) -> None:
-        text = f"**Not opened:** `{readings.too_large(name, size)}`"
+        text = f"**Not opened:** {code(readings.too_large(name, size))}"
         self.panel.readings.open_text.content = text
 
     def present(self, on: bool) -> None:

@@ -15,7 +15,7 @@ from ..scenario.flown import FlownCase
 from ..scenario.params import PHYSICS_KEYS, Params
 from ..scenario.presets import APOLLO16, CHOICES, DEFAULT, Preset, preset
 from ..text.presets import LEFT_FLOWN, LEFT_OPENED, left_note, link_markdown, preset_markdown
-from ..text.words import clip
+from ..text.words import clip, code
 from .controls import Controls
 
 CUSTOM = "(custom)"
@@ -69,11 +69,13 @@ class PresetSelector:
         name = self.dropdown.value
         if key not in PHYSICS_KEYS or name == CUSTOM:
             return
-        text = left_note(self.controls.label(key), name)
+        opened = self.opened is not None and name == self.opened.name
+        shown = code(name) if opened else name  # a file's name: shown, never rendered
+        text = left_note(self.controls.label(key), shown)
         if name == APOLLO16:  # the flown readings cannot follow a control
             text += " " + LEFT_FLOWN.removeprefix("*(custom):* ")
-        elif self.opened is not None and name == self.opened.name:
-            text += " " + LEFT_OPENED.format(name=name)
+        elif opened:
+            text += " " + LEFT_OPENED.format(name=shown)
         self.text.content = text
         self.last = name
         self._link(None)
@@ -96,12 +98,12 @@ class PresetSelector:
 
     def load(self, name: str, note: str | None = None) -> None:
         """Set every control to preset ``name``'s scenario and show its text (after
-        ``note``, in italics: why this preset and not the one a link named)."""
+        ``note``, markdown: why this preset and not the one a link named)."""
         p = self._preset(name)
         self.last = name
         self._select(name, self.choices())
         text = preset_markdown(p)
-        self.text.content = text if note is None else f"*{note}*\n\n{text}"
+        self.text.content = text if note is None else f"{note}\n\n{text}"
         self._link(p)
         self._apply(p.params())
 

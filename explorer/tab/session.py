@@ -30,6 +30,7 @@ from ..scenario.stars import Star, load_catalog
 from ..scene.gimbal_scene import GimbalScene
 from ..scene.sky_scene import SkyScene
 from ..scene.stack import StackScene
+from ..text.presets import unknown_link_note
 from .actions import Actions
 from .camera import TabCamera
 from .classroom import Classroom
@@ -140,7 +141,8 @@ class Session:
         if opened is not None:  # imu-explorer FILE.json
             self.presets.open(presets.readings_preset(opened))
         elif opening is not None and (opening.preset is not DEFAULT or opening.note):
-            self.presets.load(opening.preset.name, note=opening.note)  # requests the update
+            note = None if opening.unknown is None else unknown_link_note(opening.unknown)
+            self.presets.load(opening.preset.name, note=note)  # requests the update
         else:
             self.request()
 

@@ -9,7 +9,7 @@ from solver import ARCSEC, DEG
 
 from ..scenario.prediction import Prediction, broken_assumptions
 from ..scenario.view import DockedView, FloatArray
-from .words import angles_line, deg, escape, n20, noise_label
+from .words import angles_line, code, deg, escape, n20, noise_label
 
 NO_TRUTH = (
     "No *True* row: flown readings have no ground truth. Both platforms had just been aligned "
@@ -40,7 +40,7 @@ def headline(view: DockedView) -> str:
             else " (they give no docking index: no conventional transfer)"
         )
         return (
-            f"**The readings of {view.flown.file}, as measured: the {eigen_method_name(view)} "
+            f"**The readings of {code(view.flown.file)}, as measured: the {eigen_method_name(view)} "
             f"would turn the LM platform by {eig:.0f} arcsec{conventional}.** Nothing is "
             "simulated, so nothing says which is right."
         )

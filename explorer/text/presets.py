@@ -6,9 +6,9 @@ from __future__ import annotations
 from solver import DEG
 
 from ..scenario.flown import FlownCase, ReadUp
-from ..scenario.links import PRESET_PATH, link
+from ..scenario.links import PRESET_PATH, link, slug_list
 from ..scenario.presets import Preset
-from .words import N20_PLACES, n20_cells, wrap_deg
+from .words import N20_PLACES, cell, clip, code, n20_cells, wrap_deg
 
 LEFT_FLOWN = (
     "*(custom):* a simulated scenario again. The Apollo 16 readings cannot follow a "
@@ -45,7 +45,9 @@ def read_up_markdown(read_up: ReadUp) -> str:
 
 def preset_markdown(preset: Preset) -> str:
     """A preset's name and text, and the table of the flown numbers it is built on."""
-    text = f"*{preset.name}:* {preset.text}"
+    opened = preset.flown is not None and preset.flown.file is not None
+    # A file's name is the client's: a code span, shown, never rendered.
+    text = f"{code(preset.name)}: {preset.text}" if opened else f"*{preset.name}:* {preset.text}"
     if preset.read_up is not None:
         text += "\n\n" + read_up_markdown(preset.read_up)
     if preset.flown is not None:
@@ -60,7 +62,9 @@ def readings_markdown(case: FlownCase) -> str:
         if case.docking_index is None
         else f"docking index {case.docking_index / DEG:+.1f} deg as read"
     )
-    what = f"{case.mission}'s readings" if case.file is None else f"The readings of {case.file}"
+    what = (
+        f"{case.mission}'s readings" if case.file is None else f"The readings of {code(case.file)}"
+    )
     first = "GET" if case.get else "attitude"
     lines = [
         f"**{what}, deg** (Noun 20: R1 roll OGA, R2 pitch IGA, R3 yaw MGA; {index})",
@@ -70,7 +74,9 @@ def readings_markdown(case: FlownCase) -> str:
     ]
     for j in range(len(case.csm_gimbals)):
         cells = (*n20_cells(case.csm_gimbals[j]), *n20_cells(case.lm_gimbals[j]))
-        label = case.get[j] if j < len(case.get) else str(j + 1)
+        label = str(case.get[j]) if j < len(case.get) else str(j + 1)
+        if case.file is not None:  # a file's own labels: shown, never rendered
+            label = cell(label)
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     if case.file is None:
         assumed = (
@@ -89,6 +95,15 @@ def readings_markdown(case: FlownCase) -> str:
         "explorer solves the readings above.",
     ]
     return "\n".join(lines)
+
+
+def unknown_link_note(slug: str) -> str:
+    """The note above the default preset when a link's slug names none: the slug, which
+    anyone can write into a link, as a code span (never a link, an image or an element)."""
+    return (
+        f"*The link's preset* {clip(slug)} *is not one of these: {slug_list()}. Showing the "
+        "default.*"
+    )
 
 
 def left_note(control: str, name: str) -> str:

@@ -54,6 +54,12 @@ def code(text: str) -> str:
     return f"{fence} {text} {fence}" if longest else f"{fence}{text}{fence}"
 
 
+def cell(text: str) -> str:
+    """``text`` as a code span in a markdown table's cell: its pipes escaped, which GFM
+    reads as the cell's own, inside a code span too."""
+    return code(" ".join(text.splitlines())).replace("|", "\\|")
+
+
 def escape(text: str) -> str:
     return html.escape(text, quote=False)
 
