@@ -15,6 +15,7 @@ from __future__ import annotations
 import atexit
 import contextlib
 import dataclasses
+import enum
 import functools
 import html
 import http
@@ -28,7 +29,6 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import rich
 import viser
 import websockets
 import websockets.asyncio.server
@@ -173,20 +173,6 @@ def client_root(title: str) -> Path:
     return root
 
 
-@contextlib.contextmanager
-def quiet_banner() -> Iterator[None]:
-    """While open, viser's banner (its URLs, with a random port) and its "Server stopped"
-    stay off the terminal: viser 1.1 prints them through rich's console whatever
-    ``verbose`` says (the lesson export serves no one)."""
-    console = rich.get_console()
-    was = console.quiet
-    console.quiet = True
-    try:
-        yield
-    finally:
-        console.quiet = was
-
-
 _SERVE_PATCH = threading.Lock()
 """Held while viser builds its server with this module's patches in."""
 
@@ -241,45 +227,129 @@ def building_server(
 
 # The websocket server behind a ViserServer -----------------------------------------------
 
-UploadRefused = Callable[[int, str, int], None]
-"""Told (client id, file name, size) of an upload refused for its size."""
+
+class Refusal(enum.Enum):
+    """Why an upload was dropped (the app tells the tab): its parts hold more than the
+    limit or than it declared; the tab has one in flight; its parts hold less than it
+    declared, or more parts than bytes, or a part is not bytes."""
+
+    TOO_LARGE = enum.auto()
+    BUSY = enum.auto()
+    MALFORMED = enum.auto()
 
 
-def _start_upload(
-    gui: viser.GuiApi,
-    start: Callable[..., Any],
-    max_bytes: int,
-    too_large: UploadRefused | None,
-    client_id: int,
-    message: Any,
-) -> Any:
-    handle = gui._gui_input_handle_from_uuid.get(message.source_component_uuid)
-    if not isinstance(handle, viser.GuiUploadButtonHandle):
-        return None  # aimed at a slider or a dropdown: dropped before a byte is buffered
-    size = message.size_bytes
-    if not isinstance(size, int) or not 0 <= size <= max_bytes:
-        if too_large is not None:
-            too_large(client_id, str(message.filename)[:200], size if isinstance(size, int) else -1)
-        return None  # larger than any file the page takes: not buffered either
-    return start(client_id, message)
+UploadRefused = Callable[[int, str, Refusal, int], None]
+"""Told (client id, file name, why, bytes: declared or received) of an upload dropped."""
 
 
-def guard_uploads(interface: Any, max_bytes: int, too_large: UploadRefused | None = None) -> int:
-    """Let only uploads aimed at an upload button, of at most ``max_bytes``, through
-    ``interface``'s handlers (a server's or one connection's).
+@dataclasses.dataclass
+class _Transfer:
+    name: str
+    declared: int
+    parts: int
+    seen: set[int] = dataclasses.field(default_factory=set)
+    received: int = 0
 
-    viser buffers the parts of an upload aimed at any input control (a slider took 240 MB);
-    the parts of a transfer whose start was dropped are dropped too.  Returns how many
-    handlers were guarded.
+
+class UploadGuard:
+    """Lets through ``interface``'s handlers (:meth:`install`) only uploads aimed at an
+    upload button, one per tab at a time, of at most ``max_bytes`` *received*.
+
+    viser 1.1 buffers the parts of an upload aimed at any input control (a slider took
+    240 MB), and checks only the size the client declares: a start declaring 100 bytes
+    and 10**9 parts, then 128 parts of 8 MiB, held 1 GB until the tab left.  Here each
+    part's bytes are counted as they arrive, and the transfer is dropped (viser's buffer
+    with it) the moment they pass the limit or the size declared; a transfer whose start
+    was dropped has its parts dropped too.  ``refused`` is told of every drop.
     """
-    handlers = interface._incoming_handlers.get(_messages.FileTransferStartUpload, [])
-    guarded = 0
-    for i, cb in enumerate(handlers):
-        gui = getattr(cb, "__self__", None)
-        if isinstance(gui, viser.GuiApi):
-            handlers[i] = functools.partial(_start_upload, gui, cb, max_bytes, too_large)
-            guarded += 1
-    return guarded
+
+    def __init__(self, max_bytes: int, refused: UploadRefused | None = None) -> None:
+        self.max_bytes = max_bytes
+        self._refused = refused
+        self._lock = threading.Lock()
+        self._transfers: dict[tuple[int, str], _Transfer] = {}
+
+    def install(self, interface: Any) -> int:
+        """Guard ``interface``'s upload handlers (a server's or one connection's); returns
+        how many handlers of viser's GUI were guarded."""
+        guarded = 0
+        for kind, wrap in (
+            (_messages.FileTransferStartUpload, self._start),
+            (_messages.FileTransferPart, self._part),
+        ):
+            handlers = interface._incoming_handlers.get(kind, [])
+            for i, cb in enumerate(handlers):
+                gui = getattr(cb, "__self__", None)
+                if isinstance(gui, viser.GuiApi):
+                    handlers[i] = functools.partial(wrap, gui, cb)
+                    guarded += kind is _messages.FileTransferStartUpload
+        return guarded
+
+    def in_flight(self) -> int:
+        """How many uploads are being received now (the tests watch it return to 0)."""
+        with self._lock:
+            return len(self._transfers)
+
+    def forget(self, client_id: int) -> None:
+        """Drop what is kept of a tab's upload (the tab left)."""
+        with self._lock:
+            for key in [k for k in self._transfers if k[0] == client_id]:
+                del self._transfers[key]
+
+    def _refuse(self, client_id: int, name: str, why: Refusal, size: int) -> None:
+        if self._refused is not None:
+            self._refused(client_id, name, why, size)
+
+    def _start(self, gui: viser.GuiApi, start: Callable[..., Any], cid: int, message: Any) -> Any:
+        handle = gui._gui_input_handle_from_uuid.get(message.source_component_uuid)
+        if not isinstance(handle, viser.GuiUploadButtonHandle):
+            return None  # aimed at a slider or a dropdown: dropped before a byte is buffered
+        name = str(message.filename)[:200]
+        size, parts = message.size_bytes, message.part_count
+        if not isinstance(size, int) or not 0 <= size <= self.max_bytes:
+            self._refuse(cid, name, Refusal.TOO_LARGE, size if isinstance(size, int) else -1)
+            return None  # larger than any file the page takes: not buffered either
+        # A part holds at least a byte: more parts than bytes is no file (10**9 parts).
+        if not isinstance(parts, int) or not 0 <= parts <= max(size, 1):
+            self._refuse(cid, name, Refusal.MALFORMED, size)
+            return None
+        with self._lock:
+            busy = any(k[0] == cid for k in self._transfers)
+            if not busy and parts > 0:
+                self._transfers[(cid, message.transfer_uuid)] = _Transfer(name, size, parts)
+        if busy:
+            self._refuse(cid, name, Refusal.BUSY, size)
+            return None
+        return start(cid, message)
+
+    def _part(self, gui: viser.GuiApi, part: Callable[..., Any], cid: int, message: Any) -> Any:
+        if message.transfer_uuid not in gui._current_file_upload_states:
+            return None  # not this GUI's (a server's and a tab's both see every part)
+        key = (cid, message.transfer_uuid)
+        content, index = message.content, message.part_index
+        with self._lock:
+            t = self._transfers.get(key)
+            if t is None:
+                return None  # its start was dropped, or it was dropped since
+            why: Refusal | None = None
+            if not isinstance(content, bytes):
+                why = Refusal.MALFORMED
+            elif not isinstance(index, int) or index in t.seen or not 0 <= index < t.parts:
+                return None  # a repeat or out of range: viser drops it too
+            else:
+                t.received += len(content)
+                t.seen.add(index)
+                if t.received > min(t.declared, self.max_bytes):
+                    why = Refusal.TOO_LARGE
+                elif len(t.seen) == t.parts and t.received != t.declared:
+                    why = Refusal.MALFORMED  # viser would drop it with a warning, and no word
+            if why is not None or len(t.seen) == t.parts:
+                del self._transfers[key]
+        if why is not None:
+            gui._current_file_upload_states.pop(message.transfer_uuid, None)
+            self._refuse(cid, t.name, why, t.received)
+            return None
+        return part(cid, message)
 
 
 def websocket_server(server: viser.ViserServer) -> Any:

@@ -35,6 +35,13 @@ class ReadingsError(ValueError):
         super().__init__(cli.one_line(reason))
 
 
+def _lsq_refusal(name: str, k: int) -> str:
+    return (
+        f"{name}: the explorer shows least squares over {LSQ_ATTITUDES[0]} to "
+        f"{LSQ_ATTITUDES[-1]} attitudes, and these readings have {k}"
+    )
+
+
 def load(name: str, data: bytes) -> FlownCase:
     """The readings in ``data`` (a file called ``name``), read as ``imu-solve docked`` reads
     them; :class:`ReadingsError` with the command's message if it would refuse them, or if
@@ -44,6 +51,9 @@ def load(name: str, data: bytes) -> FlownCase:
         doc: Any = cli_base.decode(name, data, MAX_BYTES)
     except cli_base.CliError as exc:
         raise ReadingsError(str(exc)) from None
+    k = _attitudes(doc)
+    if k is not None and k > LSQ_ATTITUDES[-1]:  # refused from its shape: nothing read
+        raise ReadingsError(_lsq_refusal(name, k))
     try:
         problem = read_docked(doc)
     except OverflowError:
@@ -52,16 +62,35 @@ def load(name: str, data: bytes) -> FlownCase:
         raise ReadingsError(in_json_words(str(exc))) from None
     k = len(problem.csm_gimbals)
     if isinstance(problem, LeastSquaresProblem) and k not in LSQ_ATTITUDES:
-        raise ReadingsError(
-            f"{name}: the explorer shows least squares over {LSQ_ATTITUDES[0]} to "
-            f"{LSQ_ATTITUDES[-1]} attitudes, and these readings have {k}"
-        )
+        raise ReadingsError(_lsq_refusal(name, k))
     about = doc.get("about") if isinstance(doc.get("about"), dict) else None
     case = flown_case(problem, about, file=name)
     refusal = measured.measure(case).refusal
     if refusal is not None:
         raise ReadingsError(refusal)
     return case
+
+
+def busy(name: str) -> str:
+    """The message for an upload sent while the tab's last one is still arriving or being
+    opened (one at a time per tab: 40 in a burst stalled every other tab)."""
+    return (
+        f"cannot read {clip(name, 80)}: this tab is still opening the file before it; "
+        "open it again once that is done"
+    )
+
+
+def not_as_declared(name: str) -> str:
+    """The message for an upload whose parts do not hold the bytes its start declared."""
+    return f"cannot read {clip(name, 80)}: its parts do not hold the size it declared"
+
+
+def _attitudes(doc: Any) -> int | None:
+    """How many attitudes a least-squares document lists (None: not one, or no list)."""
+    if not isinstance(doc, dict) or doc.get("mode") != "lsq":
+        return None
+    rows = doc.get("csm_gimbals_deg")
+    return len(rows) if isinstance(rows, list) else None
 
 
 def too_large(name: str, size: int) -> str:

@@ -74,7 +74,9 @@ class App:
         ) as installed:
             self.server = viser.ViserServer(host=host, port=port, label=APP_NAME, verbose=False)
         ws = viser_door.websocket_server(self.server)
-        if not installed or not viser_door.guard_uploads(ws, readings.MAX_BYTES, self._too_large):
+        # Uploads are counted by the bytes that arrive, one per tab at a time.
+        self.uploads = viser_door.UploadGuard(readings.MAX_BYTES, self._refused)
+        if not installed or not self.uploads.install(ws):
             self.server.stop()
             raise RuntimeError("this viser cannot be guarded (handshake or uploads); pin viser 1.1")
         # Any tab could send viser's "share" request, which publishes the server on the
@@ -101,23 +103,32 @@ class App:
 
     async def _opened(self, conn: Any) -> None:
         # Runs after viser built the client's GUI API and before any message is read.
-        viser_door.guard_uploads(conn, readings.MAX_BYTES, self._too_large)
+        self.uploads.install(conn)
         path, host = viser_door.connection_request(self.server, conn.client_id)
         with self._lock:
             self._live.add(conn.client_id)
             self._requests[conn.client_id] = (path, host)
 
-    def _too_large(self, client_id: int, name: str, size: int) -> None:
+    def _refused(self, client_id: int, name: str, why: viser_door.Refusal, size: int) -> None:
+        """An upload dropped by :attr:`uploads`: the tab is told why."""
         with self._lock:
             session = self.sessions.get(client_id)
-        if session is not None:
-            session.classroom.refuse_upload(name, size)
+        if session is None:
+            return
+        if why is viser_door.Refusal.BUSY:
+            text = readings.busy(name)
+        elif why is viser_door.Refusal.TOO_LARGE and size > readings.MAX_BYTES:
+            text = readings.too_large(name, size)
+        else:
+            text = readings.not_as_declared(name)
+        session.classroom.refuse(text)
 
     async def _closed(self, conn: Any) -> None:
         with self._lock:
             self._live.discard(conn.client_id)
             self._requests.pop(conn.client_id, None)
             session = self.sessions.pop(conn.client_id, None)
+        self.uploads.forget(conn.client_id)
         if session is not None:
             session.close()
 

@@ -9,11 +9,14 @@ panel, each step's caption and its key numbers are a label in the scene.
 
 from __future__ import annotations
 
+import contextlib
 import html
 import re
 import textwrap
+from collections.abc import Iterator
 from pathlib import Path
 
+import rich
 import viser
 
 from .. import viser_door
@@ -54,6 +57,20 @@ START_HTML = """<!doctype html>
 """
 
 
+@contextlib.contextmanager
+def quiet_banner() -> Iterator[None]:
+    """While open, viser's banner (its URLs, with a random port) and its "Server stopped"
+    stay off the terminal: viser 1.1 prints them through rich's console whatever
+    ``verbose`` says (the lesson export serves no one)."""
+    console = rich.get_console()
+    was = console.quiet
+    console.quiet = True
+    try:
+        yield
+    finally:
+        console.quiet = was
+
+
 IDLE_SECONDS = 60.0
 """Longest wait for one step of the walk-through to be computed."""
 
@@ -66,7 +83,7 @@ def _idle(session: Session) -> None:
 def record(preset: Preset) -> tuple[list[str], bytes]:
     """The walk-through of ``preset`` run on a loopback server of its own: the step
     captions and the scene recording (viser's banner kept off the terminal)."""
-    with viser_door.quiet_banner():
+    with quiet_banner():
         server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
         try:
             session = Session(

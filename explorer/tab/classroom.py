@@ -7,6 +7,7 @@ the walk-through and scales the panel is the server's, sent through ``page``.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from typing import Any
 
@@ -39,6 +40,8 @@ class Classroom:
         self.stack = stack
         self.draw = draw
         self._page = page
+        self._opening = threading.Lock()
+        """Held while an uploaded file is opened."""
 
     def open_readings(self, name: str, data: bytes) -> bool:
         """Show the readings of an uploaded file as measured; a bad file gets
@@ -49,27 +52,36 @@ class Classroom:
         except readings.ReadingsError as exc:
             panel.open_text.content = f"**Not opened:** {code(str(exc))}"
             return False
-        # The file's name is the client's: in a code span, and escaped in the italics.
+        self.presets.open(presets.readings_preset(case))
+        # Said once it is shown. The file's name is the client's: in code spans.
         file = case.file or name
         panel.open_text.content = (
             f"**Opened {code(file)}:** shown as measured (Preset: "
             f"{code(presets.OPENED_PREFIX + file)})."
         )
-        self.presets.open(presets.readings_preset(case))
         return True
 
     def on_upload(self, handle: Any) -> None:
-        """The "Open readings" button's file (a client's: its size checked again here)."""
+        """The "Open readings" button's file (a client's: its size checked again here).
+        One at a time: a file sent while the last is being opened is refused, not queued
+        (40 in a burst kept the server busy 75 s)."""
         f = handle.value
+        name = str(getattr(f, "name", "readings.json"))
         content = getattr(f, "content", b"")
         if len(content) > readings.MAX_BYTES:
-            self.refuse_upload(str(getattr(f, "name", "?")), len(content))
+            self.refuse(readings.too_large(name, len(content)))
             return
-        self.open_readings(str(getattr(f, "name", "readings.json")), bytes(content))
+        if not self._opening.acquire(blocking=False):
+            self.refuse(readings.busy(name))
+            return
+        try:
+            self.open_readings(name, bytes(content))
+        finally:
+            self._opening.release()
 
-    def refuse_upload(self, name: str, size: int) -> None:
-        text = f"**Not opened:** {code(readings.too_large(name, size))}"
-        self.panel.readings.open_text.content = text
+    def refuse(self, why: str) -> None:
+        """Say why an upload was not opened (``why``: one line, a client's name in it)."""
+        self.panel.readings.open_text.content = f"**Not opened:** {code(why)}"
 
     def present(self, on: bool) -> None:
         """The presenter view (View > Presenter view, ``--present``): the panel's sizes
