@@ -3,25 +3,22 @@ uses, here and nowhere else (``tests/test_layers.py`` holds that, tests and benc
 included).
 
 viser 1.1 has no public hook for what the explorer needs here: a fast pose setter, a
-widget's element id, running a script in a tab, a titled page, a check of each websocket
-handshake, a guard on uploads, the websocket connection behind a tab, and turning off the
-share relay.  Each is one function or class below, written against viser 1.1.1; importing
+widget's element id, running a script in a tab, serving a titled page, a check of each
+websocket handshake and an answer to a request it cannot parse, a guard on uploads that
+counts what arrives, the websocket connection behind a tab, and turning off the share
+relay.  Each is one function or class below, written against viser 1.1.1; importing
 this module checks the versions first and fails with a clear message on any other, so the
 day viser moves, this file says what to look at.
 """
 
 from __future__ import annotations
 
-import atexit
 import contextlib
 import dataclasses
 import enum
 import functools
-import html
 import http
 import re
-import shutil
-import tempfile
 import threading
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -32,9 +29,13 @@ import numpy.typing as npt
 import viser
 import websockets
 import websockets.asyncio.server
+import websockets.exceptions
 from viser import _messages, infra
 from websockets.asyncio.server import ServerConnection
+from websockets.exceptions import InvalidMessage
 from websockets.http11 import Request
+from websockets.protocol import Protocol, State
+from websockets.server import ServerProtocol
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -144,33 +145,35 @@ def run_javascript(gui: viser.GuiApi, source: str) -> None:
 
 # The page -----------------------------------------------------------------------------------
 
-CLIENT_BUILD = Path(viser.__file__).resolve().parent / "client" / "build"
-"""viser's built client page (in its package)."""
+
+def _parse(protocol: ServerProtocol, status: Callable[[Exception], int]) -> Any:
+    """websockets 16's ``ServerProtocol.parse``, but a request it cannot parse (a HEAD, a
+    POST, a 10 MB header, garbage) is answered with the HTTP status ``status`` gives it;
+    websockets closed the connection with no answer at all."""
+    if protocol.state is State.CONNECTING:
+        try:
+            request = yield from Request.parse(protocol.reader.read_line)
+        except Exception as exc:
+            code = status(exc)
+            response = protocol.reject(code, f"{http.HTTPStatus(code).phrase}.\n")
+            protocol.send_response(response)  # sends it, then EOF, and discards the rest
+            protocol.handshake_exc = InvalidMessage("did not receive a valid HTTP request")
+            protocol.handshake_exc.__cause__ = exc
+            yield
+        protocol.events.append(request)
+    yield from Protocol.parse(protocol)
 
 
-def titled_page(title: str) -> str:
-    """viser's client page (``index.html``, one self-contained file) titled ``title``
-    (viser 1.1 serves a page titled "Viser" and has no option for it)."""
-    text, n = re.subn(
-        r"<title>.*?</title>",
-        f"<title>{html.escape(title)}</title>",
-        (CLIENT_BUILD / "index.html").read_text(),
-        count=1,
-    )
-    if n != 1:
-        raise RuntimeError(f"viser's client page has no <title> to set: {CLIENT_BUILD}")
-    return text
+class _Answering(ServerConnection):
+    """A connection whose protocol answers an unparsable request (see :func:`_parse`)."""
 
-
-@functools.cache
-def client_root(title: str) -> Path:
-    """A directory holding viser's client files, its ``index.html`` titled ``title``;
-    removed at exit."""
-    root = Path(tempfile.mkdtemp(prefix="imu-explorer-client-"))
-    atexit.register(shutil.rmtree, root, ignore_errors=True)
-    shutil.copytree(CLIENT_BUILD, root, dirs_exist_ok=True)
-    (root / "index.html").write_text(titled_page(title))
-    return root
+    def __init__(
+        self, protocol: ServerProtocol, *args: Any, status: Callable[[Exception], int], **kw: Any
+    ) -> None:
+        super().__init__(protocol, *args, **kw)
+        # Nothing has been read yet: the protocol's parser is replaced before its start.
+        protocol.parser = _parse(protocol, status)
+        next(protocol.parser)
 
 
 _SERVE_PATCH = threading.Lock()
@@ -179,15 +182,18 @@ _SERVE_PATCH = threading.Lock()
 
 @contextlib.contextmanager
 def building_server(
-    title: str,
+    root: Path,
     refusal: Callable[[Request], str | None],
     page_path: Callable[[str], bool],
+    unparsable: Callable[[Exception], int],
 ) -> Iterator[list[bool]]:
-    """While open, a new :class:`viser.ViserServer` serves its page titled ``title``, at
-    ``/`` and at every path ``page_path`` accepts, and refuses each websocket handshake
-    that ``refusal`` finds a reason for (an HTTP 403, as RFC 6455 section 10.2 asks).
+    """While open, a new :class:`viser.ViserServer` serves the client files in ``root``
+    (its page, titled), at ``/`` and at every path ``page_path`` accepts; refuses each
+    websocket handshake that ``refusal`` finds a reason for (an HTTP 403, as RFC 6455
+    section 10.2 asks); and answers a request websockets cannot parse with the status
+    ``unparsable`` gives it (it closed those with no answer).
 
-    viser 1.1 has no hook for either, and builds its websockets server in its
+    viser 1.1 has no hook for any of it, and builds its websockets server in its
     constructor: this is the one place to put them.  The list it yields records that the
     handshake guard was installed, so that a viser that starts its server some other way
     fails loudly instead of running unguarded.
@@ -195,7 +201,6 @@ def building_server(
     installed: list[bool] = []
     real_serve = websockets.asyncio.server.serve
     original = infra.WebsockServer
-    root = client_root(title)
 
     def serve(*args: Any, process_request: Any = None, **kwargs: Any) -> Any:
         def guarded(connection: ServerConnection, request: Request) -> Any:
@@ -208,7 +213,8 @@ def building_server(
             return None if process_request is None else process_request(connection, request)
 
         installed.append(True)
-        return real_serve(*args, process_request=guarded, **kwargs)
+        answering: Any = functools.partial(_Answering, status=unparsable)  # called as a type
+        return real_serve(*args, process_request=guarded, create_connection=answering, **kwargs)
 
     class Titled(original):  # type: ignore[misc, valid-type]
         def __init__(self, *args: Any, **kwargs: Any) -> None:

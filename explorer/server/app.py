@@ -27,8 +27,8 @@ from ..scenario.stars import load_catalog
 from ..tab.session import Session
 from ..text import accuracy_map
 from ..text.legends import APP_NAME
-from . import hosts, page_script
-from .hardening import bound_server_logs, handshake_refusal, served_names
+from . import client_page, hosts, page_script
+from .hardening import bound_server_logs, handshake_refusal, served_names, unparsable_status
 
 DEFAULT_PORT = hosts.DEFAULT_PORT
 
@@ -70,7 +70,10 @@ class App:
         names = served_names(host)
         # The page's title is the app's name; every handshake is checked for its origin.
         with viser_door.building_server(
-            APP_NAME, lambda request: handshake_refusal(request, names), links.is_link
+            client_page.client_root(APP_NAME),
+            lambda request: handshake_refusal(request, names),
+            links.is_link,
+            unparsable_status,
         ) as installed:
             self.server = viser.ViserServer(host=host, port=port, label=APP_NAME, verbose=False)
         ws = viser_door.websocket_server(self.server)

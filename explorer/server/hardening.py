@@ -10,9 +10,10 @@ import contextlib
 import ipaddress
 import logging
 import socket
-import traceback
 from urllib.parse import urlsplit
 
+import websockets.exceptions
+from websockets.exceptions import InvalidHandshake
 from websockets.http11 import Request
 
 
@@ -81,6 +82,16 @@ def handshake_refusal(request: Request, names: frozenset[str]) -> str | None:
     return None
 
 
+def unparsable_status(exc: Exception) -> int:
+    """The HTTP status for a request websockets could not parse: 405 for a method other
+    than GET, 431 for a header line over its limit, 400 for anything else."""
+    if "unsupported HTTP method" in str(exc):
+        return 405
+    if isinstance(exc, websockets.exceptions.SecurityError):
+        return 431
+    return 400
+
+
 LOG_LINE_CHARS = 200
 """Longest line of the server's log: a client's value (a 10 MB string quoted in a
 KeyError's traceback) is cut to this."""
@@ -100,20 +111,53 @@ def _bounded_line(line: str) -> str:
     return f"{line[:LOG_LINE_CHARS]}... ({len(line)} characters)"
 
 
+HANDSHAKE_FAILED = "opening handshake failed"
+"""websockets' record of a request it refused: a HEAD, a POST, garbage, a header too long
+(answered with 405, 400 or 431, see :func:`unparsable_status`) or a GET that is no
+websocket upgrade (426); its "connection rejected (status)" line says it."""
+
+UNRETRIEVED = "Task exception was never retrieved"
+"""asyncio's words for a task that failed with no one waiting on it (viser's, when a
+client's connection broke): rewritten, never shown as such."""
+
+
+def _summary(exc: BaseException) -> str:
+    """An exception as one line: its type and first line, and those of its first cause
+    (websockets wraps why a request could not be parsed in "did not receive a valid
+    HTTP request")."""
+    parts = []
+    seen: BaseException | None = exc
+    for _ in range(2):
+        if seen is None:
+            break
+        first = (str(seen).splitlines() or [""])[0]
+        parts.append(f"{type(seen).__name__}: {first}" if first else type(seen).__name__)
+        seen = seen.__cause__ or seen.__context__
+    return "; ".join(parts)
+
+
 class BoundedLog(logging.Filter):
-    """Rewrites each record into its bounded text: at most :data:`LOG_LINES` lines of at
-    most :data:`LOG_LINE_CHARS` characters, the traceback included (six hostile 10 MB
-    messages wrote 73 MB of log quoting them)."""
+    """Rewrites each record of the server's loggers into one bounded line: a record with
+    an exception keeps its message's first line and the exception's summary, never the
+    traceback, since a client can cause one at will (a HEAD, a 10 MB header, a 10 MB
+    message: six of those wrote 73 MB of log quoting them, and 400 tracebacks in one
+    run).  No line holds more than :data:`LOG_LINE_CHARS` characters, no record more than
+    :data:`LOG_LINES` lines."""
 
     def filter(self, record: logging.LogRecord) -> bool:
         try:
             text = record.getMessage()
         except Exception:  # a malformed record: keep what can be shown of it
             text = str(record.msg)
-        if record.exc_info:
-            text += "\n" + "".join(traceback.format_exception(*record.exc_info)).rstrip()
+        exc = record.exc_info[1] if record.exc_info else None
+        if text == HANDSHAKE_FAILED and isinstance(exc, InvalidHandshake):
+            return False  # answered with its status, and that logged in one line already
+        if text.startswith(UNRETRIEVED):
+            text = "a connection's task failed"
+        if exc is not None:
+            text = f"{(text.splitlines() or [''])[0]}: {_summary(exc)}"
         elif record.exc_text:
-            text += "\n" + record.exc_text
+            text += ": " + record.exc_text.strip().splitlines()[-1]
         lines = [_bounded_line(line) for line in text.splitlines()]
         if len(lines) > LOG_LINES:
             half = LOG_LINES // 2

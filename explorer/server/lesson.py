@@ -19,12 +19,12 @@ from pathlib import Path
 import rich
 import viser
 
-from .. import viser_door
 from ..scenario.links import Opening
 from ..scenario.presets import Preset
 from ..scenario.tour import tour
 from ..tab.session import Session
 from ..text.legends import APP_NAME
+from . import client_page
 from .lesson_folder import PAGE, RECORDING, START_PAGE, Destination, ExportError, cleaned, prepare
 
 CAPTION = "/lesson/caption"
@@ -123,7 +123,7 @@ def export_lesson(
     it, checked, and viser's page written, before the walk-through is computed."""
     out = directory if isinstance(directory, Destination) else prepare(directory, force)
     with cleaned(out):
-        out.write(PAGE, viser_door.titled_page(APP_NAME).encode())
+        out.write(PAGE, client_page.titled_page(APP_NAME).encode())
         title = html.escape(f"{APP_NAME}: {preset.name}")
         out.write(START_PAGE, START_HTML.format(title=title, recording=RECORDING).encode())
         captions, data = record(preset)
