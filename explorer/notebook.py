@@ -15,9 +15,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from . import links, readings
-from .model import FlownCase
-from .presets import BY_SLUG, DEFAULT, Preset
+from .scenario import links, readings
+from .scenario.flown import FlownCase
+from .scenario.presets import BY_SLUG, DEFAULT, Preset
 
 MIN_HEIGHT = 200
 MAX_HEIGHT = 4000
@@ -133,7 +133,7 @@ def show(scenario: object = None, *, preset: object = None, height: int = 600) -
 
     See Also
     --------
-    explorer.app.App : The server itself, for a script that serves it on a chosen port.
+    explorer.server.app.App : The server itself, for a script that serves it on a chosen port.
 
     Examples
     --------
@@ -154,7 +154,8 @@ def show(scenario: object = None, *, preset: object = None, height: int = 600) -
     with _lock:
         app = _servers.get(key)
         if app is None:
-            from .app import App  # viser and the meshes: only once there is something to serve
+            # viser and the meshes: only once there is something to serve
+            from .server.app import App
 
             app = App("127.0.0.1", 0, opened=opened)
             _servers[key] = app

@@ -67,8 +67,8 @@ def test_the_log_says_what_was_bound_refused_and_dropped(verbose):
     text = "".join(err)
     if verbose:
         assert f"imu-explorer: INFO: explorer.cli: bound 127.0.0.1 port {port}" in text
-        assert "INFO: explorer.app: refused a websocket from" in text
+        assert "INFO: explorer.viser_door: refused a websocket from" in text
         assert "the Origin is not this server" in text
-        assert re.search(r"DEBUG: explorer.app: tab \d+ opened /", text)
+        assert re.search(r"DEBUG: explorer.server.app: tab \d+ opened /", text)
     else:
         assert "INFO" not in text and "refused a websocket" not in text
