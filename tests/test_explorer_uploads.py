@@ -5,6 +5,9 @@ one tab's burst of uploads does not hold up another tab's readout."""
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
+import gc
 import json
 import time
 import uuid as uuids
@@ -37,6 +40,12 @@ def session_of(app: App, known: set[int]):
 
 
 def rss_mb() -> float:
+    """This process's resident memory, after the garbage is collected and glibc hands its
+    free pages back (the test's own client packed the 8 MiB parts in this process too, and
+    other tests' threads leave arenas that would otherwise keep freed memory resident)."""
+    gc.collect()
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
     with open("/proc/self/status") as f:
         for line in f:
             if line.startswith("VmRSS:"):
