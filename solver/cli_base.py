@@ -1,5 +1,6 @@
-"""What every ``imu-solve`` command shares: the exit statuses, the one-line error, the input
-reader and the option types (:mod:`solver.cli` and :mod:`solver.cli_dispersion` use them)."""
+"""What every ``imu-solve`` command shares: its limits, the error it reports as one line,
+the input reader, the JSON numbers it writes, its logging and its ``--help`` (the exit
+statuses are :mod:`solver.cli_signals`', the shared options :mod:`solver.cli_options`')."""
 
 from __future__ import annotations
 
@@ -8,22 +9,21 @@ import contextlib
 import json
 import logging
 import math
-import os
 import sys
 from collections.abc import Iterator
 from typing import Any
 
+from .cli_signals import EXIT_DEGENERATE as EXIT_DEGENERATE
+from .cli_signals import EXIT_INPUT as EXIT_INPUT
+from .cli_signals import EXIT_INTERNAL as EXIT_INTERNAL
+from .cli_signals import EXIT_INTERRUPTED as EXIT_INTERRUPTED
+from .cli_signals import EXIT_OUTPUT as EXIT_OUTPUT
+from .cli_signals import EXIT_TERMINATED as EXIT_TERMINATED
+from .cli_signals import EXIT_UNAVAILABLE as EXIT_UNAVAILABLE
+from .cli_signals import EXIT_USAGE as EXIT_USAGE
 from .echo import clip
 from .jsonio import loads
 
-EXIT_INPUT = 1
-EXIT_USAGE = 2
-EXIT_DEGENERATE = 3
-EXIT_UNAVAILABLE = 69  # EX_UNAVAILABLE of sysexits.h: a Dask scheduler that does not serve
-EXIT_INTERNAL = 70
-EXIT_OUTPUT = 74  # EX_IOERR of sysexits.h, as 70 is EX_SOFTWARE
-EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report a Ctrl-C
-EXIT_TERMINATED = 143  # 128 + SIGTERM
 PROG = "imu-solve"
 MAX_INPUT_BYTES = 10 * 1024 * 1024
 """Largest input FILE read (10 MiB; the forms take a few hundred bytes)."""
@@ -35,12 +35,6 @@ MIN_SIGMA_ARCSEC = 1e-6
 MAX_SIGMA_ARCSEC = 3600.0
 """Range of --noise gauss:SIGMA_ARCSEC: beyond a degree a reading is not merely noisy, and
 below a micro-arcsecond the noise is lost in float64 rounding of the angles."""
-
-
-PLOT_INSTALL = (
-    "--plot needs matplotlib: `uv sync --extra plot` or `pip install 'imu-alignment[plot]'`"
-)
-"""The line a --plot without matplotlib gets: the extra that installs it, as --scheduler's."""
 
 
 JSON_DIGITS = 12
@@ -120,89 +114,6 @@ def decode(name: str, data: bytes, limit: int | None = None) -> Any:
         raise CliError(f"{name}: {exc}", EXIT_INPUT) from None
     except RecursionError:  # loads refuses deep nesting first; this is a last guard
         raise CliError(f"{name}: the JSON is nested too deeply", EXIT_INPUT) from None
-
-
-def positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a whole number of cases, got {text!r}"
-        ) from None
-    if not 1 <= value <= MAX_CASES:
-        raise argparse.ArgumentTypeError(
-            f"expected 1 to {MAX_CASES:,} cases, got {clip(str(value))}"
-        )
-    return value
-
-
-def seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a whole number from 0 to 2**64 - 1, got {clip(repr(text))}"
-        ) from None
-    if not 0 <= value < 2**64:
-        raise argparse.ArgumentTypeError(
-            f"expected a whole number from 0 to 2**64 - 1, got {clip(str(value))}"
-        )
-    return value
-
-
-def plot_path(text: str) -> str:
-    """The --plot FILE: written as given, so its extension must name a format we write
-    (matplotlib would append .png to a name without one, and refuse .txt late, after
-    the whole study ran)."""
-    from .study import PLOT_FORMATS
-
-    if os.path.splitext(text)[1].lower().removeprefix(".") not in PLOT_FORMATS:
-        raise argparse.ArgumentTypeError(
-            f"expected a file name ending in .{', .'.join(PLOT_FORMATS)}, got {clip(repr(text))}"
-        )
-    return text
-
-
-def check_writable(path: str) -> None:
-    """Refuse a --plot FILE that cannot be written, before the study runs for minutes, by
-    creating it (``os.access`` passes paths that cannot be written, such as /proc/x.png).
-    A file that was not there is removed again; one that was is left for the plot to
-    overwrite."""
-    if os.path.isdir(path):
-        raise CliError(
-            f"argument --plot: cannot write {clip(path, 80)}: it is a directory", EXIT_USAGE
-        )
-    existed = os.path.lexists(path)
-    try:
-        with open(path, "ab"):
-            pass
-    except (OSError, ValueError) as exc:
-        reason = getattr(exc, "strerror", None) or str(exc)
-        raise CliError(
-            f"argument --plot: cannot write {clip(path, 80)}: {clip(reason, 100)}", EXIT_USAGE
-        ) from None
-    if not existed:
-        with contextlib.suppress(OSError):
-            os.remove(path)
-
-
-def add_output_options(p: argparse.ArgumentParser, quiet: bool = False) -> None:
-    """``-v``/``-vv`` on every command, and ``--quiet`` on those that report progress."""
-    p.add_argument(
-        "-v",
-        "--verbose",
-        action="count",
-        default=0,
-        help="log what the command does to stderr (-v: its steps, -vv: details too)",
-    )
-    if quiet:
-        p.add_argument(
-            "-q",
-            "--quiet",
-            action="store_true",
-            help="no progress report (by default a bar on a terminal, a line per 10 %% when "
-            "stderr is a file)",
-        )
 
 
 LOG_FORMAT = f"{PROG}: %(levelname)s: %(name)s: %(message)s"

@@ -2,7 +2,7 @@
 same case, and a notebook (``_repr_html_``) shows the RTCC's table of the torquing angles
 with the rest of that display beneath it.
 
-The displays are :mod:`solver.cli`'s own (their one home), and the solution classes live
+The displays are :mod:`solver.cli_display`'s own (their one home), and the solution classes live
 layers below the CLI (``tests/test_layers.py``), so they cannot import it: this module, the
 top layer, gives them ``__str__`` and ``_repr_html_`` when it is imported, which the
 package's ``__init__`` does (``import solver`` runs it before any of its modules is used).
@@ -78,31 +78,25 @@ def text(sol: Any) -> str:
       TORQUE ORDER Y (IN), Z (MI), X (OT)
       WARNINGS   NONE
     """
-    from . import cli, jsonio  # the CLI only when a solution is shown: argparse and the rest
+    from . import cli_display as show  # only when a solution is shown
 
     if isinstance(sol, ManeuverPlan):
-        return cli.show_plan(jsonio.plan_output(sol), sol)
+        return show.show_plan(sol)
     if isinstance(sol, Dispersion):
-        from . import cli_dispersion
+        from .dispersion_display import show_dispersion
 
-        return cli_dispersion.show(sol.to_json(), sol.problem)
+        return show_dispersion(sol)
     if not isinstance(sol, DockedSolution | LeastSquaresSolution | StarSolution | TransferSolution):
         raise TypeError(f"Expected a solution of solver, got {type(sol).__name__}")
     if np.ndim(sol.torquing) != 1:
         return _batch_text(sol)
     if isinstance(sol, DockedSolution):
-        return cli.show_docked(jsonio.docked_output(sol), sol.mode)
+        return show.show_docked(sol)
     if isinstance(sol, LeastSquaresSolution):
-        return cli.show_docked_lsq(jsonio.lsq_output(sol), sol)
+        return show.show_docked_lsq(sol)
     if isinstance(sol, StarSolution):
-        return cli.show_stars(jsonio.stars_output(sol))
-    return "\n".join(
-        [
-            "LM IMU TORQUING ANGLES  DOCKED  CONVENTIONAL TRANSFER",
-            *cli.torquing_lines(jsonio.torquing_output(sol.torquing)),
-            *cli.warning_lines(sol.warnings),
-        ]
-    )
+        return show.show_stars(sol)
+    return show.show_torquing(sol)
 
 
 def html(sol: Any) -> str:

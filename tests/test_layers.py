@@ -19,7 +19,18 @@ ROOT = Path(__file__).resolve().parents[1]
 SOLVER = ROOT / "solver"
 
 LAYERS: list[set[str]] = [
-    {"units", "errors", "flags", "rotations", "echo", "_workers", "tally", "examples", "progress"},
+    {
+        "units",
+        "errors",
+        "flags",
+        "rotations",
+        "echo",
+        "_workers",
+        "tally",
+        "examples",
+        "progress",
+        "cli_signals",
+    },
     {"checks"},
     {"_components", "gimbals", "policy", "_batch"},
     {"frames", "_cases", "platform", "_results", "_dispersion_checks"},
@@ -28,8 +39,9 @@ LAYERS: list[set[str]] = [
     {"planner", "_pipeline"},
     {"study", "problems"},
     {"jsonio", "dispersion"},
-    {"cli_base", "dispersion_plot", "_scheduler"},
-    {"cli_dispersion"},
+    {"cli_base", "dispersion_plot", "_scheduler", "cli_display", "dispersion_display"},
+    {"cli_options", "cli_cluster", "cli_solve"},
+    {"cli_accuracy", "cli_dispersion"},
     {"cli"},
     {"display"},
     {"__init__", "__main__"},
