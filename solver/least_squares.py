@@ -32,7 +32,6 @@ Jacobian carries that correlation exactly.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -47,22 +46,15 @@ from ._results import LeastSquaresChunk
 from .checks import angle_array, attitude_numbers, check_on_invalid
 from .echo import shown
 from .frames import both_vehicles, torquing_from_a1
+from .least_squares_algebra import cross_add, inverse_sym, outer_sum, total_in_order
+from .least_squares_messages import degenerate_message, warning_flags, warning_message
 from .policy import (
     DEGENERATE_SIN,
-    EDGE,
-    POOR_PHI,
-    POOR_THETA,
     ROUNDING_FLOOR,
-    SIN_GIMBAL_LOCK_WARN,
     Reason,
-    Warn,
-    deg_text,
-    mga_message,
     noise_sigma,
-    phi_degenerate_message,
-    theta_z_message,
 )
-from .units import CDU_COUNT, DEG
+from .units import CDU_COUNT
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -158,47 +150,6 @@ class LeastSquaresSolution:
     a: FloatArray | None = None
 
 
-def _cross_add(out: FloatArray, a: FloatArray, b: FloatArray, scale: FloatArray) -> None:
-    """``out += scale (a x b)`` for ``a`` (3, n), ``b`` (P, 3, n), ``scale`` (n,)."""
-    sa = a * scale
-    out[:, 0] += sa[1] * b[:, 2] - sa[2] * b[:, 1]
-    out[:, 1] += sa[2] * b[:, 0] - sa[0] * b[:, 2]
-    out[:, 2] += sa[0] * b[:, 1] - sa[1] * b[:, 0]
-
-
-def _inverse_sym(p: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Inverse and determinant of symmetric (3, 3, n) matrices (adjugate over determinant)."""
-    adj = np.empty_like(p)
-    adj[0, 0] = p[1, 1] * p[2, 2] - p[1, 2] * p[2, 1]
-    adj[0, 1] = p[0, 2] * p[2, 1] - p[0, 1] * p[2, 2]
-    adj[0, 2] = p[0, 1] * p[1, 2] - p[0, 2] * p[1, 1]
-    adj[1, 1] = p[0, 0] * p[2, 2] - p[0, 2] * p[2, 0]
-    adj[1, 2] = p[0, 2] * p[1, 0] - p[0, 0] * p[1, 2]
-    adj[2, 2] = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
-    adj[1, 0], adj[2, 0], adj[2, 1] = adj[0, 1], adj[0, 2], adj[1, 2]
-    det = p[0, 0] * adj[0, 0] + p[0, 1] * adj[1, 0] + p[0, 2] * adj[2, 0]
-    return adj, det
-
-
-def _total(terms: FloatArray) -> FloatArray:
-    """``terms[0] + terms[1] + ...`` in that order, whatever the batch: a batch then gives
-    each case the bits it gets alone (a reduction's order may depend on the layout)."""
-    out = terms[0].copy()
-    for t in terms[1:]:
-        out += t
-    return out
-
-
-def _outer_sum(w: FloatArray, u: FloatArray, v: FloatArray) -> FloatArray:
-    """``sum_m w_m u_m v_m^T`` (3, 3, n) of weights (m, n) and vectors (m, 3, n)."""
-    out = np.empty((3, 3, w.shape[-1]))
-    wu = w[:, None] * u
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = _total(wu[:, i] * v[:, j])
-    return out
-
-
 def kernel(
     csm: FloatArray,
     lm: FloatArray,
@@ -225,16 +176,16 @@ def kernel(
     var = np.zeros((m, 2 * n))
     for i, o in enumerate(obs):
         for d in o.d.values():
-            var[i] += _total((d * d).reshape(9, -1))
+            var[i] += total_in_order((d * d).reshape(9, -1))
     var = var[:, :n] + var[:, n:]
     weights = 1.0 / np.maximum(var, 1e-300)
     sin_phi = np.stack([o.sin_phi for o in obs[:pairs] if o.sin_phi is not None])  # (pairs, 2n)
     cos_phi = np.stack([o.cos_phi for o in obs[:pairs] if o.cos_phi is not None])
     sin_pair = np.minimum(sin_phi[:, :n], sin_phi[:, n:])
     weights[:pairs] = np.where(sin_pair >= DEGENERATE_SIN, weights[:pairs], 0.0)
-    weights /= np.maximum(_total(weights), 1e-300)
+    weights /= np.maximum(total_in_order(weights), 1e-300)
     # Weighted Wahba: B = sum w u v^T, A = U diag(1, 1, det U det V) V^T.
-    b = _outer_sum(weights, u, v)
+    b = outer_sum(weights, u, v)
     uu, _, vt = np.linalg.svd(np.moveaxis(b, -1, 0))
     dd = np.linalg.det(uu) * np.linalg.det(vt)
     a_bf = uu @ (np.stack([np.ones_like(dd), np.ones_like(dd), dd], -1)[..., None] * vt)
@@ -242,40 +193,40 @@ def kernel(
     gc = None if g is None else np.ascontiguousarray(g.transpose(1, 2, 0))
     a1 = a if gc is None else c.times(gc, a)
     torquing, cos_z = torquing_from_a1(a1)
-    scatter = _outer_sum(weights, u, u)
+    scatter = outer_sum(weights, u, u)
     lam = np.linalg.eigvalsh(np.moveaxis(scatter, -1, 0))
     theta = 2.0 * np.arctan(np.sqrt(np.maximum(lam[:, 1], 0.0) / np.maximum(lam[:, 2], 1e-300)))
     # Linearized fit: delta_q = P^-1 sum_i w_i u_i x r_iq, r = du (CSM readings), -A dv (LM's).
     per = np.zeros((2, k, 3, 3, n))  # (vehicle, attitude, gimbal, component, case)
     for i, o in enumerate(obs):
         for j, d in o.d.items():
-            _cross_add(per[0, j], u[i], d[..., :n], weights[i])
-            _cross_add(per[1, j], u[i], c.matvecs(a, d[..., n:]), -weights[i])
+            cross_add(per[0, j], u[i], d[..., :n], weights[i])
+            cross_add(per[1, j], u[i], c.matvecs(a, d[..., n:]), -weights[i])
     rhs = per.reshape(6 * k, 3, n)
     info = -scatter
-    wsum = _total(weights)
+    wsum = total_in_order(weights)
     for i in range(3):
         info[i, i] += wsum
-    adj, det = _inverse_sym(info)
+    adj, det = inverse_sym(info)
     ok_info = np.abs(det) > 1e-12
     inv = adj * (1.0 / np.where(ok_info, det, 1.0))
     # cov = G P^-1 (sum_q rhs_q rhs_q^T) P^-1 G^T
     s = np.empty((3, 3, n))
     for i in range(3):
         for j in range(i, 3):
-            s[i, j] = s[j, i] = _total(rhs[:, i] * rhs[:, j])
+            s[i, j] = s[j, i] = total_in_order(rhs[:, i] * rhs[:, j])
     cov = c.times(inv, c.times(s, inv))
     if gc is not None:  # the torqued platform turns by G delta
         cov = c.times(c.times(gc, cov), np.ascontiguousarray(gc.transpose(1, 0, 2)))
     # Fit residuals against what reading errors can explain.
     av = np.stack([c.matvec(a, v[i]) for i in range(m)])
     res = u - av
-    res_w = _total(weights * (res[:, 0] ** 2 + res[:, 1] ** 2 + res[:, 2] ** 2))
+    res_w = total_in_order(weights * (res[:, 0] ** 2 + res[:, 1] ** 2 + res[:, 2] ** 2))
     bound = np.empty((m, n))
     half = np.sqrt(np.maximum(0.5 * (1.0 - cos_phi[:, :n]), 1e-24))
     bound[:pairs] = 3.0 * reading_error / half
     bound[pairs:] = 3.0 * reading_error
-    tol_w = _total(weights * (4.0 * bound) ** 2) + ROUNDING_FLOOR**2
+    tol_w = total_in_order(weights * (4.0 * bound) ** 2) + ROUNDING_FLOOR**2
     phi_c = np.arccos(cos_phi[:, :n])
     phi_l = np.arccos(cos_phi[:, n:])
     phi_tol = 12.0 * reading_error + ROUNDING_FLOOR
@@ -450,10 +401,10 @@ def docked_least_squares(
 
     pairs = k - 1
     cases.merge(refusals(res))
-    cases.raise_first(lambda why, i: _degenerate_message(why, i, res))
+    cases.raise_first(lambda why, i: degenerate_message(why, i, res))
 
-    flags = _warnings(res, pairs)
-    msgs = cases.describe_warnings(flags, lambda w, i: _warning_message(w, i, res))
+    flags = warning_flags(res, pairs)
+    msgs = cases.describe_warnings(flags, lambda w, i: warning_message(w, i, res))
 
     def shown(val: FloatArray | None) -> FloatArray | None:
         return None if val is None else cases.output(val)
@@ -476,71 +427,3 @@ def docked_least_squares(
         b=shown(res.b),
         a=shown(res.a),
     )
-
-
-def _warnings(res: LeastSquaresChunk, pairs: int) -> IntArray:
-    small = res.phi < POOR_PHI - EDGE
-    flags = small[0] * int(Warn.PHI1_SMALL)
-    if pairs > 1:
-        flags |= small[1:].any(0) * int(Warn.PHI2_SMALL)
-    flags |= (res.theta < POOR_THETA - EDGE) * int(Warn.THETA_POOR)
-    flags |= (res.sin_mga_max > SIN_GIMBAL_LOCK_WARN) * int(Warn.MGA_HIGH)
-    flags |= res.phi_disagree.any(0) * int(Warn.PHI_DISAGREE)
-    flags |= (res.res_w > res.tol_w) * int(Warn.THETA_DISAGREE)
-    return np.asarray(flags, dtype=np.int64)
-
-
-def _first(mask: npt.NDArray[np.bool_], offset: int) -> int:
-    """1-based number of the first True of a per-rotation mask row."""
-    return int(np.argmax(mask)) + offset
-
-
-def _warning_message(w: Warn, i: int, res: LeastSquaresChunk) -> str:
-    phi = res.phi[:, i]
-    if w in (Warn.PHI1_SMALL, Warn.PHI2_SMALL):
-        j = 1 if w is Warn.PHI1_SMALL else _first(phi[1:] < POOR_PHI - EDGE, 2)
-        return (
-            f"phi{j} = {phi[j - 1] / DEG:.4f} deg is below {deg_text(POOR_PHI)} deg: eigen axis {j} is sensitive "
-            f"to reading noise and weighs little; rotate the stack further between attitudes "
-            f"{j} and {j + 1}"
-        )
-    if w is Warn.THETA_POOR:
-        return (
-            f"theta = {res.theta[i] / DEG:.4f} deg (the spread of the weighted observations) "
-            f"is below {deg_text(POOR_THETA)} deg: the axes are nearly parallel, so the rotation about them is "
-            "poorly defined; rotate about axes further apart"
-        )
-    if w is Warn.MGA_HIGH:
-        return mga_message(float(res.sin_mga_max[i]))
-    if w is Warn.PHI_DISAGREE:
-        j = _first(res.phi_disagree[:, i], 1)
-        return (
-            f"CSM and LM disagree on phi{j}: {phi[j - 1] / DEG:.4f} deg vs "
-            f"{res.phi_lm[j - 1, i] / DEG:.4f} deg, more than reading errors explain "
-            f"({(12.0 * CDU_COUNT / 2 + ROUNDING_FLOOR) / DEG:.4f} deg); the readings were not "
-            "simultaneous or the tunnel flexed"
-        )
-    rms = math.sqrt(float(res.res_w[i]))
-    tol = math.sqrt(float(res.tol_w[i]))
-    return (
-        f"the fitted CSM and LM observations disagree by {rms / DEG:.4f} deg (weighted RMS), "
-        f"more than reading errors explain ({tol / DEG:.4f} deg); the readings were not "
-        "simultaneous, the tunnel flexed, or (with X axes) the X axes are not antiparallel"
-    )
-
-
-def _degenerate_message(reason: Reason, i: int, res: LeastSquaresChunk) -> tuple[str, str, float]:
-    if reason in (Reason.PHI1_DEGENERATE, Reason.PHI2_DEGENERATE):
-        bad = res.sin_phi[:, i] < DEGENERATE_SIN
-        j = _first(bad, 1)
-        return phi_degenerate_message(j, float(res.phi[j - 1, i]), float(res.sin_phi[j - 1, i]))
-    if reason is Reason.AXES_PARALLEL:
-        theta = float(res.theta[i]) / DEG
-        return (
-            f"theta = {theta:.4f} deg (sin theta = {float(res.sin_theta[i]):.2e} < "
-            f"{DEGENERATE_SIN:g}): the observations are all parallel, so the rotation about "
-            f"them is undetermined; rotate about axes at least {deg_text(POOR_THETA)} deg apart",
-            "theta",
-            theta,
-        )
-    return theta_z_message(float(res.torquing[2, i]), float(res.cos_z[i]))
