@@ -35,7 +35,7 @@ LAYERS: list[set[str]] = [
     {"checks"},
     {"_components", "gimbals", "policy", "_batch"},
     {"frames", "_cases", "platform", "_results", "_dispersion_checks"},
-    {"tangents", "eigen_messages", "least_squares_messages"},
+    {"tangents", "eigen_messages", "least_squares_messages", "truth"},
     {"eigen", "stars", "transfer", "least_squares", "accuracy", "simulate"},
     {"planner", "_pipeline"},
     {"study", "problems"},
@@ -117,13 +117,10 @@ def test_solver_never_imports_explorer() -> None:
 def test_simulator_imports_no_method() -> None:
     assert not reachable("simulate") & (METHODS | {"_pipeline", "_batch", "frames", "tangents"})
     # It shares eq 1 (gimbals.smnb) with the methods, and nothing else of theirs but the
-    # input checks.
-    assert {d for d in graph()["simulate"] if not d.startswith("<")} <= {
-        "checks",
-        "gimbals",
-        "rotations",
-        "units",
-    }
+    # input checks; its geometry (truth) is its own, held to the same.
+    own = {"checks", "gimbals", "rotations", "units"}
+    assert {d for d in graph()["simulate"] if not d.startswith("<")} <= own | {"truth"}
+    assert {d for d in graph()["truth"] if not d.startswith("<")} <= own
 
 
 def test_two_star_method_imports_no_docked_module() -> None:
