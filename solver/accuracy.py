@@ -28,8 +28,6 @@ predictions against Monte Carlo runs of the simulator.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import numpy.typing as npt
 
@@ -42,51 +40,14 @@ from .checks import (
     angle_array,
     as_float_array,
     check_mode,
-    first_index,
-    index_text,
     unit_vectors,
 )
 from .frames import both_vehicles, frame_to_frame
-from .policy import DEGENERATE_SIN, DegenerateGeometryError, Reason, noise_sigma, zero_stars
-from .units import DEG
+from .policy import Reason, noise_sigma, zero_stars
+from .predicted_error import PredictedError as PredictedError
+from .predicted_error import gram, predicted_of, refuse_degenerate
 
 FloatArray = npt.NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class PredictedError:
-    """1-sigma platform error after torquing, radians; batch shape ``(...)``.
-
-    Attributes
-    ----------
-    total : (...)
-        RMS of the error angle, ``sqrt(trace(covariance))``.
-    per_axis : (..., 3)
-        About the desired platform's X, Y and Z axes.
-    covariance : (..., 3, 3)
-        Of the small error rotation vector.
-    jacobian : (..., 3, P)
-        Error rotation per radian of each input error: for the docked method
-        the CSM readings then the LM readings, attitude by attitude, (IGA,
-        MGA, OGA) within each; for the stars, star 1 then star 2, two
-        directions across each line of sight.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> import solver
-    >>> stars = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
-    >>> pred = solver.predicted_star_error(stars, stars, np.eye(3), sigma=10 * solver.ARCSEC)
-    >>> pred.per_axis.shape, pred.covariance.shape, pred.jacobian.shape
-    ((3,), (3, 3), (3, 4))
-    >>> bool(np.isclose(pred.total, np.sqrt(np.trace(pred.covariance))))
-    True
-    """
-
-    total: FloatArray
-    per_axis: FloatArray
-    covariance: FloatArray
-    jacobian: FloatArray
 
 
 def gimbal_axes(gimbals: FloatArray) -> FloatArray:
@@ -99,57 +60,6 @@ def gimbal_axes(gimbals: FloatArray) -> FloatArray:
     g = np.moveaxis(np.asarray(gimbals, dtype=np.float64), -1, 0)
     axes = tangents.gimbal_axes(np.sin(g), np.cos(g))
     return np.moveaxis(axes, (0, 1), (-2, -1))
-
-
-def _refuse_degenerate(
-    checks: list[tuple[str, Reason, FloatArray, FloatArray]],
-    sources: tuple[str, str] = ("CSM readings", "LM readings"),
-) -> None:
-    """Raise DegenerateGeometryError where the solver would refuse the case for a 0/0 in a
-    unit vector (sin < 1e-3, CSM or LM): the prediction is of a solution that does not exist.
-
-    Each entry's arrays have the two sources (vehicles, or sighted and catalogued stars)
-    first.
-    """
-    for quantity, reason, sine, angle in checks:
-        with np.errstate(invalid="ignore"):
-            bad = ~(sine.min(axis=0) >= DEGENERATE_SIN)
-        if bad.any():
-            idx = first_index(bad)
-            pair = [float(x[idx]) for x in sine]
-            vehicle = int(np.argmin(pair))
-            value = float(angle[vehicle][idx]) / DEG
-            raise DegenerateGeometryError(
-                f"{quantity} = {value:.4f} deg (sin {quantity} = "
-                f"{pair[vehicle]:.2e} < {DEGENERATE_SIN:g}, "
-                f"{sources[vehicle]}): the solver refuses this geometry, so "
-                f"there is no solution to predict the error of{index_text(idx)}",
-                quantity=quantity,
-                value=value,
-                index=idx,
-                reason=int(reason),
-            )
-
-
-def _predicted(jac: FloatArray, cov: FloatArray, sigma: float) -> PredictedError:
-    """From the Jacobian ``(..., 3, P)`` and ``J J^T`` ``(..., 3, 3)``."""
-    cov = sigma**2 * cov
-    diag = np.diagonal(cov, axis1=-2, axis2=-1)
-    return PredictedError(
-        total=np.sqrt(diag.sum(-1))[()],
-        per_axis=np.sqrt(diag),
-        covariance=cov,
-        jacobian=jac,
-    )
-
-
-def _gram(jac: FloatArray) -> FloatArray:
-    """``J J^T`` ``(3, 3, n)`` of component-major Jacobians ``(3, P, n)``."""
-    out = np.empty((3, 3, jac.shape[-1]))
-    for i in range(3):
-        for j in range(i, 3):
-            out[i, j] = out[j, i] = np.einsum("qn,qn->n", jac[i], jac[j])
-    return out
 
 
 def _docked_kernel(
@@ -187,7 +97,7 @@ def _docked_kernel(
     sin_t = vf.frame.sin_between
     return DockedJacobianChunk(
         jacobian=jac,
-        gram=_gram(jac),
+        gram=gram(jac),
         phi1=phis[0][1],
         sin_phi1=phis[0][0],
         phi2=phi2,
@@ -248,7 +158,7 @@ def _docked_run(
         tested.append(("phi2", Reason.PHI2_DEGENERATE, res.sin_phi2, res.phi2))
     tested.append(("theta", Reason.AXES_PARALLEL, res.sin_theta, res.theta))
     shape = (2, *cases.shape)
-    _refuse_degenerate(
+    refuse_degenerate(
         [(name, why, sin.reshape(shape), angle.reshape(shape)) for name, why, sin, angle in tested]
     )
     return cases.output(res.jacobian), cases.output(res.gram)
@@ -350,7 +260,7 @@ def predicted_docked_error(
     jac, gram = _docked_run(
         csm_gimbals, lm_gimbals, mode, x_axis_attitude, refsmmat_csm, refsmmat_lm_desired
     )
-    return _predicted(jac, gram, sigma)
+    return predicted_of(jac, gram, sigma)
 
 
 def across(v: FloatArray) -> FloatArray:
@@ -391,7 +301,7 @@ def _star_run(
     sines = np.stack([sighted.sin_between, desired.sin_between])
     cosines = np.stack([c.dot(sp_c[0], sp_c[1]), c.dot(d1, d2)])
     apart = np.arctan2(sines, cosines)  # each pair's own angle
-    _refuse_degenerate(
+    refuse_degenerate(
         [
             (
                 "star_separation",
@@ -408,7 +318,7 @@ def _star_run(
     jac = c.matvecs(xd, omega)
     np.negative(jac, out=jac)
     jac_cm = np.ascontiguousarray(jac.transpose(1, 0, 2))  # (3, 4, n)
-    return cases.output(jac_cm), cases.output(_gram(jac_cm))
+    return cases.output(jac_cm), cases.output(gram(jac_cm))
 
 
 def star_jacobian(
@@ -468,4 +378,4 @@ def predicted_star_error(
     17.32 arcsec, sqrt(3) x 10 = 17.32
     """
     s = noise_sigma(sigma, "sigma", cdu=False)
-    return _predicted(*_star_run(stars_present, stars_reference, m_r_ds), s)
+    return predicted_of(*_star_run(stars_present, stars_reference, m_r_ds), s)
