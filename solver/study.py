@@ -29,10 +29,11 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _pipeline
-from . import simulate as sim
 from ._batch import blocks
-from .rotations import random_rotations, random_unit_vectors, rotation_from_vector
-from .units import ARCSEC, CDU_SIGMA, DEG
+from .noise import Noise as Noise
+from .study_geometry import geometry_cases as geometry_cases
+from .study_geometry import rotate_onto as rotate_onto
+from .units import ARCSEC, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -43,43 +44,6 @@ BLOCK = 20_000
 """Cases drawn at a time (it fixes the order of the random numbers, so a seed's cases)."""
 PREDICTED_SAMPLE = 2_000
 """Cases per cell whose predicted error is computed (it is smooth across a cell)."""
-
-
-@dataclass(frozen=True)
-class Noise:
-    """Reading noise: CDU quantization, or Gaussian with ``sigma`` radians."""
-
-    kind: str
-    sigma: float
-
-    @staticmethod
-    def parse(text: str) -> Noise:
-        """``"cdu"`` or ``"gauss:SIGMA_ARCSEC"``."""
-        if text == "cdu":
-            return Noise("cdu", CDU_SIGMA)
-        if text.startswith("gauss:"):
-            try:
-                arcsec = float(text.split(":", 1)[1])
-            except ValueError:
-                arcsec = math.nan
-            if math.isfinite(arcsec) and arcsec > 0:
-                return Noise("gauss", arcsec * ARCSEC)
-        raise ValueError(
-            f"Expected the noise to be 'cdu' or 'gauss:SIGMA_ARCSEC' with SIGMA_ARCSEC > 0, got {text!r}"
-        )
-
-    def label(self) -> str:
-        if self.kind == "cdu":
-            return "CDU quantization (1 count = 39.55 arcsec, sigma = count/sqrt(12))"
-        return f"Gaussian, sigma = {self.sigma / ARCSEC:g} arcsec"
-
-    def options(self) -> dict[str, object]:
-        if self.kind == "cdu":
-            return {"quantize_readings": True}
-        return {"noise_sigma": self.sigma}
-
-    def prediction(self) -> float | str:
-        return "cdu" if self.kind == "cdu" else self.sigma
 
 
 @dataclass(frozen=True)
@@ -129,56 +93,6 @@ class _Tally:
 
     def rms(self) -> float:
         return math.sqrt(self.sq / self.n) if self.n else math.nan
-
-
-def geometry_cases(
-    rng: np.random.Generator,
-    n: int,
-    phi: npt.ArrayLike,
-    theta: npt.ArrayLike,
-    mode: int,
-    noise: Noise,
-) -> sim.DockedReadings:
-    """n random cases of a geometry (radians; scalars, or one value per case): readings from
-    the simulator, with random platforms, start attitudes, docking indexes and (mode 1)
-    misalignments up to 10 deg."""
-    start = random_rotations(rng, (n,))
-    phi_col = np.asarray(phi, dtype=np.float64)[..., None]
-    if mode == 1:
-        axes = sim.axes_at_angle(rng, theta, (n,))
-        angles = np.broadcast_to(phi_col, (n, 2))
-        mis = random_unit_vectors(rng, (n,)) * rng.uniform(0, 10 * DEG, (n, 1))
-    else:
-        # The rotation axis is theta from the docked X axis (LM +X = CSM -X, row 1 of B).
-        x_axis = -start[:, 0]
-        pair = sim.axes_at_angle(rng, theta, (n,))
-        # Turn each random pair so that its first axis is the X axis.
-        axes = rotate_onto(pair, x_axis)[:, 1:2]
-        angles = np.broadcast_to(phi_col, (n, 1))
-        mis = np.zeros((n, 3))
-    attitudes = sim.maneuver(start, axes, angles)
-    readings = sim.simulate_docked(
-        attitudes,
-        refsmmat_csm=random_rotations(rng, (n,)),
-        refsmmat_lm=random_rotations(rng, (n,)),
-        misalignment=mis,
-        docking_index=rng.uniform(-np.pi, np.pi, n),
-        rng=rng,
-        **noise.options(),  # type: ignore[arg-type]
-    )
-    return readings
-
-
-def rotate_onto(pair: FloatArray, target: FloatArray) -> FloatArray:
-    """Rotate each pair of axes ``(n, 2, 3)`` rigidly so that its first axis is ``target``."""
-    a = pair[:, 0]
-    v = np.cross(a, target)
-    s = np.linalg.norm(v, axis=-1, keepdims=True)
-    c = np.sum(a * target, -1, keepdims=True)
-    k = v / np.where(s > 0, s, 1.0)
-    ang = np.arctan2(s, c)
-    rot = rotation_from_vector(k * ang)
-    return np.einsum("nij,nkj->nki", rot, pair)
 
 
 PROCESS_CASES = 400_000

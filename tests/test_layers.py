@@ -32,12 +32,20 @@ LAYERS: list[set[str]] = [
         "cli_signals",
         "least_squares_algebra",
     },
-    {"checks", "cdu_trig"},
+    {"checks", "cdu_trig", "noise"},
     {"_components", "gimbals", "policy", "_batch", "json_values"},
-    {"frames", "_cases", "platform", "_results", "_dispersion_checks", "predicted_error"},
+    {
+        "frames",
+        "_cases",
+        "platform",
+        "_results",
+        "_dispersion_checks",
+        "predicted_error",
+        "_sim_parts",
+    },
     {"tangents", "eigen_messages", "least_squares_messages", "truth"},
     {"eigen", "stars", "transfer", "least_squares", "accuracy", "simulate"},
-    {"planner", "_pipeline"},
+    {"planner", "_pipeline", "study_geometry"},
     {"study", "problems", "json_output"},
     {"json_dispersion", "dispersion_result"},
     {"jsonio", "dispersion"},
@@ -220,3 +228,28 @@ def test_the_class_length_check_can_fail() -> None:
     assert long_classes(ast.parse("class TooLong:\n" + body + "    y = 0\n")) == [
         f":1: TooLong is {MAX_CLASS_LINES + 1} lines"
     ]
+
+
+MAX_MODULE_LINES = 450
+"""Issue 29 item 5: no module of ``solver`` is longer than this; a longer one holds more than
+one job (split it by job, keeping its public names importable where they were)."""
+
+
+def long_modules(package: Path) -> list[str]:
+    """Every module of ``package`` over :data:`MAX_MODULE_LINES` lines, with its length."""
+    found = []
+    for path in sorted(package.glob("*.py")):
+        n = len(path.read_text().splitlines())
+        if n > MAX_MODULE_LINES:
+            found.append(f"{path.name} is {n} lines")
+    return found
+
+
+def test_no_solver_module_over_450_lines() -> None:
+    assert long_modules(SOLVER) == [], f"split these modules by job: {long_modules(SOLVER)}"
+
+
+def test_the_module_length_check_can_fail(tmp_path: Path) -> None:
+    (tmp_path / "fits.py").write_text("x = 0\n" * MAX_MODULE_LINES)
+    (tmp_path / "too_long.py").write_text("x = 0\n" * (MAX_MODULE_LINES + 1))
+    assert long_modules(tmp_path) == [f"too_long.py is {MAX_MODULE_LINES + 1} lines"]

@@ -1,0 +1,51 @@
+"""The reading noise of a study: CDU quantization, or Gaussian with a sigma (``cdu`` or
+``gauss:SIGMA_ARCSEC`` on the command line)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from .units import ARCSEC, CDU_SIGMA
+
+FloatArray = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Reading noise: CDU quantization, or Gaussian with ``sigma`` radians."""
+
+    kind: str
+    sigma: float
+
+    @staticmethod
+    def parse(text: str) -> Noise:
+        """``"cdu"`` or ``"gauss:SIGMA_ARCSEC"``."""
+        if text == "cdu":
+            return Noise("cdu", CDU_SIGMA)
+        if text.startswith("gauss:"):
+            try:
+                arcsec = float(text.split(":", 1)[1])
+            except ValueError:
+                arcsec = math.nan
+            if math.isfinite(arcsec) and arcsec > 0:
+                return Noise("gauss", arcsec * ARCSEC)
+        raise ValueError(
+            f"Expected the noise to be 'cdu' or 'gauss:SIGMA_ARCSEC' with SIGMA_ARCSEC > 0, got {text!r}"
+        )
+
+    def label(self) -> str:
+        if self.kind == "cdu":
+            return "CDU quantization (1 count = 39.55 arcsec, sigma = count/sqrt(12))"
+        return f"Gaussian, sigma = {self.sigma / ARCSEC:g} arcsec"
+
+    def options(self) -> dict[str, object]:
+        if self.kind == "cdu":
+            return {"quantize_readings": True}
+        return {"noise_sigma": self.sigma}
+
+    def prediction(self) -> float | str:
+        return "cdu" if self.kind == "cdu" else self.sigma
