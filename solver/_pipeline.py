@@ -45,6 +45,7 @@ from ._sim_parts import unit_rows as unit_rows
 from ._sim_parts import wrap_turn as wrap_turn
 from ._workers import keep_freed_memory
 from .gimbals import sin_cos, smnb_from_trig
+from .tally import Tally
 from .units import ARCSEC, CDU_COUNT, DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -263,19 +264,11 @@ def predicted_sq(g: FloatArray, mode: int, sigma: float) -> FloatArray:
 
 @dataclass(frozen=True)
 class BlockResult:
-    """A block's residual tally (the plain study's ``_Tally.add`` on the whole block) and,
-    if asked, the batch-first readings of its first cases."""
+    """A block's residual tally (arcsec; :class:`solver.tally.Tally`, the dispersion
+    study's too) and, if asked, the predicted squared errors of its first cases."""
 
-    sq: float
-    max: float
-    n: int
+    tally: Tally
     predicted_sq: FloatArray | None
-
-
-def tally(residual: FloatArray) -> tuple[float, float, int]:
-    """Sum of squares, maximum and count of the finite residuals of a block."""
-    r = residual[np.isfinite(residual)]
-    return float(np.sum(r * r)), float(r.max(initial=0.0)), int(r.size)
 
 
 def run_block(
@@ -297,7 +290,9 @@ def run_block(
     predicted = None
     if kept and predict is not None:
         predicted = predict(np.concatenate(kept, axis=-1))
-    return BlockResult(*tally(residual), predicted)
+    tally = Tally(())
+    tally.add(residual)
+    return BlockResult(tally, predicted)
 
 
 def block_rng(seed: int, index: int) -> np.random.Generator:

@@ -33,6 +33,7 @@ from ._batch import blocks
 from .noise import Noise as Noise
 from .study_geometry import geometry_cases as geometry_cases
 from .study_geometry import rotate_onto as rotate_onto
+from .tally import Tally
 from .units import ARCSEC, DEG
 
 FloatArray = npt.NDArray[np.float64]
@@ -75,24 +76,6 @@ class Study:
     mode1: tuple[Cell, ...]
     mode2: tuple[Cell, ...]
     conventional: tuple[Row, ...]
-
-
-class _Tally:
-    """Sum of squares, maximum and count of residuals, block by block."""
-
-    def __init__(self) -> None:
-        self.sq = 0.0
-        self.max = 0.0
-        self.n = 0
-
-    def merge(self, block: _pipeline.BlockResult) -> None:
-        """Add a block's tally (:func:`solver._pipeline.tally` of its residuals)."""
-        self.sq += block.sq
-        self.max = max(self.max, block.max)
-        self.n += block.n
-
-    def rms(self) -> float:
-        return math.sqrt(self.sq / self.n) if self.n else math.nan
 
 
 PROCESS_CASES = 400_000
@@ -139,11 +122,11 @@ def _submit_docked(
         )
 
     def finish() -> Cell:
-        tally = _Tally()
+        tally = Tally(())
         pred_sq: list[FloatArray] = []
         for f in futures:
             block = f.result()
-            tally.merge(block)
+            tally.merge(block.tally)  # in block order: the float sums round alike
             if block.predicted_sq is not None:
                 pred_sq.append(block.predicted_sq)
         predicted = math.sqrt(float(np.mean(np.concatenate(pred_sq)))) / ARCSEC
@@ -174,9 +157,9 @@ def _submit_conventional(
     ]
 
     def finish() -> Row:
-        tally = _Tally()
+        tally = Tally(())
         for f in futures:
-            tally.merge(f.result())
+            tally.merge(f.result().tally)
         predicted = math.hypot(misalignment_deg * 3600.0, math.sqrt(6.0) * noise.sigma / ARCSEC)
         return Row(misalignment_deg, tally.rms(), tally.max, predicted, tally.n)
 
