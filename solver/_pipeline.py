@@ -38,6 +38,7 @@ from ._sim_parts import TWO_PI as TWO_PI
 from ._sim_parts import attitudes_along
 from ._sim_parts import docking_matrices as docking_matrices
 from ._sim_parts import quaternion_rotations as quaternion_rotations
+from ._sim_parts import read_docked as read_docked
 from ._sim_parts import read_gimbals as read_gimbals
 from ._sim_parts import rotation_matrices as rotation_matrices
 from ._sim_parts import turn as turn
@@ -176,9 +177,7 @@ def docked_chunk(
     r_csm = quaternion_rotations(_cm(d.q_csm, lo, hi))
     r_lm = quaternion_rotations(_cm(d.q_lm, lo, hi))
     dock = docking_matrices(mis, d.index[lo:hi])
-    pairs = [(att, r_csm) for att in atts] + [(c.times(dock, att), r_lm) for att in atts]
-    noise = _noise_cm(d.noise_csm, d.noise_lm, lo, hi)
-    g = read_gimbals(pairs, noise, quantize)
+    g = read_docked(atts, dock, r_csm, r_lm, _noise_cm(d.noise_csm, d.noise_lm, lo, hi), quantize)
     kk = len(atts)
     res = eigen.kernel(  # batch-first views; the kernel copies them component-major
         g[:, :kk].transpose(2, 1, 0),

@@ -183,3 +183,31 @@ def attitudes_along(
             nxt[i] = turn(b[i], u, cos, sin)
         out.append(nxt)
     return out
+
+
+def read_docked(
+    csm_attitudes: list[FloatArray],
+    dock: FloatArray,
+    refsmmat_csm: FloatArray,
+    refsmmat_lm: FloatArray,
+    noise: FloatArray | None,
+    quantize: bool,
+    flex: list[FloatArray] | None = None,
+) -> FloatArray:
+    """Both vehicles' gimbal readings ``(3, 2k, m)`` (the CSM's k, then the LM's) at the
+    CSM navigation-base attitudes ``B_j`` ``(3, 3, m)``: the one docked simulation the
+    accuracy study and the dispersion study draw their cases through.
+
+    The LM's navigation base is ``N B_j`` (``dock`` is N ``(3, 3, m)``), turned further by
+    the tunnel flex rotation vector ``flex[j]`` ``(3, m)`` if given (``Rot(flex)^T N B_j``);
+    each vehicle reads its own platform (``refsmmat_csm``, ``refsmmat_lm``, ``(3, 3, m)``),
+    with the reading noise ``(3, 2k, m)`` and CDU rounding of :func:`read_gimbals`.
+    """
+    lm_attitudes = [c.times(dock, b) for b in csm_attitudes]
+    if flex is not None:
+        lm_attitudes = [
+            c.transpose_times(rotation_matrices(f), b)
+            for f, b in zip(flex, lm_attitudes, strict=True)
+        ]
+    pairs = [(b, refsmmat_csm) for b in csm_attitudes] + [(b, refsmmat_lm) for b in lm_attitudes]
+    return read_gimbals(pairs, noise, quantize)

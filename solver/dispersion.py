@@ -43,7 +43,6 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from . import _components as _c
 from . import _pipeline, eigen, least_squares, transfer
 from ._batch import CHUNK, block_pool, block_seed, blocks, chunks, workers
 from ._workers import keep_freed_memory
@@ -122,27 +121,25 @@ class Readings:
 
 def simulate(p: DispersionProblem, d: Draws) -> Readings:
     """The readings of drawn cases: :func:`solver.simulate.simulate_docked` with
-    REFSMMAT_CSM = I (only relative orientations count), written component-major with the
-    building blocks of the study's pipeline (:mod:`solver._pipeline`, tested against the
-    plain simulator; ``tests/test_dispersion.py`` checks this against it too)."""
+    REFSMMAT_CSM = I (only relative orientations count), written component-major through
+    the docked simulation the accuracy study draws its cases with too
+    (:func:`solver._pipeline.read_docked`, tested against the plain simulator;
+    ``tests/test_dispersion.py`` checks this against it too)."""
     m, k = d.truth.shape[0], p.attitudes
     truth = np.ascontiguousarray(d.truth.transpose(2, 1, 0))  # (3, k, m)
     csm_att = [smnb_from_trig(*sin_cos(truth[:, j])) for j in range(k)]  # B = SMNB with R = I
     dock = _pipeline.docking_matrices(
         np.ascontiguousarray(d.misalignment.T), np.full(m, float(p.docking_index))
     )
-    lm_att = [_c.times(dock, b) for b in csm_att]
-    if d.flex is not None:  # LM NB turned further by the flex: Rot(flex)^T B
-        for j in range(k):
-            turn = _pipeline.rotation_matrices(np.ascontiguousarray(d.flex[:, j].T))
-            lm_att[j] = _c.transpose_times(turn, lm_att[j])
+    flex = None
+    if d.flex is not None:  # LM NB turned further by the flex: Rot(flex)^T N B
+        flex = [np.ascontiguousarray(d.flex[:, j].T) for j in range(k)]
     r_lm = _pipeline.rotation_matrices(np.ascontiguousarray(d.offset.T))
     eye = np.broadcast_to(np.eye(3)[..., None], (3, 3, m))
-    pairs = [(b, eye) for b in csm_att] + [(b, r_lm) for b in lm_att]
     noise = None
     if d.noise_csm is not None and d.noise_lm is not None:
         noise = np.concatenate([d.noise_csm.transpose(2, 1, 0), d.noise_lm.transpose(2, 1, 0)], 1)
-    g = _pipeline.read_gimbals(pairs, noise, quantize=p.noise == "cdu")
+    g = _pipeline.read_docked(csm_att, dock, eye, r_lm, noise, p.noise == "cdu", flex)
     index = np.full(m, float(p.docking_index))
     if d.index_error is not None:
         index = index + d.index_error
