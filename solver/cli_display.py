@@ -180,7 +180,7 @@ def show_transfer(
 def show_plan(plan: ManeuverPlan) -> str:
     """The RTCC-style display of a maneuver plan: the attitudes to fly (CSM gimbal angles),
     the LM angles to expect there, and each maneuver's single-axis rotation."""
-    method = "LEAST SQUARES" if plan.mode is PlanMode.LSQ else f"MODE {plan.mode.value}"
+    method = "LEAST SQUARES" if plan.mode is PlanMode.LSQ else f"MODE {plan.mode.code}"
     csm = (np.asarray(plan.csm_gimbals) / DEG).tolist()
     lm = (np.asarray(plan.lm_gimbals) / DEG).tolist()
     lines = [

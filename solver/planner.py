@@ -29,7 +29,6 @@ where the solvers neither warn nor come near the refusal at 180 deg.
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,6 +47,7 @@ from .echo import shown
 from .frames import both_vehicles
 from .gimbals import gimbals_from_smnb, gimbals_of, smnb
 from .least_squares import docked_least_squares
+from .methods import PlanMode as PlanMode
 from .policy import DEGENERATE_SIN, GIMBAL_LOCK_WARN
 from .rotations import random_unit_vectors, rotation_about
 from .transfer import nominal_docking_matrix
@@ -74,50 +74,6 @@ CHILDREN = 40
 """Perturbations of each kept plan per round."""
 SCALES = (0.35, 0.18, 0.09, 0.045, 0.02)
 """Perturbation scales of the rounds (radians of axis direction and of angle)."""
-
-
-class PlanMode(enum.Enum):
-    """The method a plan is for.
-
-    Attributes
-    ----------
-    MODE_1 : PlanMode
-        Three attitudes, two eigen axes (the 1969 note's mode 1), value 1.
-    MODE_2 : PlanMode
-        Two attitudes and the docked X axis at attitude 1 (mode 2), value 2.
-    LSQ : PlanMode
-        Least squares over 3 to 6 attitudes (:func:`solver.docked_least_squares`), ``"lsq"``.
-
-    Examples
-    --------
-    >>> import solver
-    >>> solver.PlanMode(1), solver.PlanMode("lsq")
-    (<PlanMode.MODE_1: 1>, <PlanMode.LSQ: 'lsq'>)
-    >>> [m.value for m in solver.PlanMode]
-    [1, 2, 'lsq']
-    """
-
-    MODE_1 = 1
-    """Three attitudes, two eigen axes (the 1969 note's mode 1)."""
-    MODE_2 = 2
-    """Two attitudes and the docked X axis at attitude 1 (mode 2)."""
-    LSQ = "lsq"
-    """Least squares over 3 to 6 attitudes (:func:`solver.docked_least_squares`)."""
-
-    @classmethod
-    def parse(cls, value: object) -> PlanMode:
-        if isinstance(value, cls):
-            return value
-        if isinstance(value, int | np.integer) and not isinstance(value, bool):
-            key: object = int(value)  # 1 and 2, not 1.0 or True
-        elif isinstance(value, str):
-            key = value
-        else:
-            key = None
-        for m in cls:
-            if type(key) is type(m.value) and key == m.value:
-                return m
-        raise ValueError(f'Expected `mode` to be 1, 2, "lsq" or a PlanMode, got {shown(value)}')
 
 
 ATTITUDES = {PlanMode.MODE_1: (3, 3), PlanMode.MODE_2: (2, 2), PlanMode.LSQ: (3, 6)}
@@ -156,7 +112,7 @@ class ManeuverPlan:
     >>> import solver
     >>> plan = solver.plan_docked_maneuvers(np.radians([12.0, 8.0, 35.0]), mode="lsq", attitudes=4)
     >>> plan.mode, plan.csm_gimbals.shape, plan.lm_gimbals.shape, plan.axes.shape
-    (<PlanMode.LSQ: 'lsq'>, (4, 3), (4, 3), (3, 3))
+    (<Method.LSQ: 'lsq'>, (4, 3), (4, 3), (3, 3))
     >>> print(np.degrees(plan.phi).round(1), f"{np.degrees(plan.max_mga_limit):.0f}")
     [149.8 150.  149.7] 70
     """
@@ -236,7 +192,7 @@ def _score(setup: _Setup, readings: FloatArray) -> FloatArray:
         if setup.mode is PlanMode.LSQ:
             total = docked_least_squares(csm, lm, on_invalid="nan").predicted_error
         else:
-            sq, least_sin = tangents.docked_error_sq(both_vehicles(csm, lm), setup.mode.value, 1)
+            sq, least_sin = tangents.docked_error_sq(both_vehicles(csm, lm), setup.mode.mode, 1)
             # predicted_docked_error's total; inf where the solver would refuse the geometry.
             total = np.where(least_sin >= DEGENERATE_SIN, np.sqrt(CDU_SIGMA**2 * sq), np.inf)
     return np.where(np.isfinite(total), total, np.inf)
@@ -265,7 +221,7 @@ def _check_count(value: object, mode: PlanMode) -> int:
     if isinstance(value, bool) or not isinstance(value, int | np.integer) or not lo <= value <= hi:
         want = f"{lo}" if lo == hi else f"{lo} to {hi}"
         raise ValueError(
-            f"Expected `attitudes` to be {want} for mode {mode.value} (attitude 1 included), "
+            f"Expected `attitudes` to be {want} for mode {mode.code} (attitude 1 included), "
             f"got {shown(value)}"
         )
     return int(value)
@@ -414,7 +370,7 @@ def _plan(setup: _Setup, axes: FloatArray, phi: FloatArray, limit: float) -> Man
         sol = docked_least_squares(csm, lm)
         theta, predicted = float(sol.theta), float(sol.predicted_error)
     else:
-        predicted = float(predicted_docked_error(csm, lm, mode=setup.mode.value).total)
+        predicted = float(predicted_docked_error(csm, lm, mode=setup.mode.mode).total)
         if setup.mode is PlanMode.MODE_1:
             theta = float(np.arccos(np.clip(np.dot(ax[0], ax[1]), -1.0, 1.0)))
         else:  # the docked X axis at attitude 1 as mode 2 takes it: CSM -X

@@ -11,7 +11,6 @@ prints and the explorer draws, is :func:`compare_conventional`.
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,6 +19,7 @@ import numpy.typing as npt
 from .accuracy import PredictedError, predicted_docked_error
 from .eigen import DockedSolution, docked_torquing_angles
 from .least_squares import LeastSquaresSolution, docked_least_squares
+from .methods import Method as Method
 from .planner import ManeuverPlan, PlanMode, plan_docked_maneuvers
 from .platform import platform_error, torquing_matrix
 from .stars import StarSolution, star_torquing_angles
@@ -201,49 +201,6 @@ class TransferProblem:
             refsmmat_csm=self.refsmmat_csm,
             refsmmat_lm=self.refsmmat_lm,
         )
-
-
-class Method(enum.Enum):
-    """A method a dispersion study runs on the simulated readings.
-
-    Attributes
-    ----------
-    MODE1 : Method
-        The eigen vector method, mode 1 (three attitudes), value ``"mode1"``.
-    MODE2 : Method
-        The eigen vector method, mode 2 (two attitudes and the docked X axis), ``"mode2"``.
-    LSQ : Method
-        Least squares over the attitudes (:func:`solver.docked_least_squares`), ``"lsq"``.
-    CONVENTIONAL : Method
-        The conventional transfer from attitude 1, nominal docking and the read index
-        assumed, ``"conventional"``.
-
-    Examples
-    --------
-    >>> from solver import Method
-    >>> Method("lsq"), Method.MODE2.fits(2), Method.MODE2.fits(3)
-    (<Method.LSQ: 'lsq'>, True, False)
-    """
-
-    MODE1 = "mode1"
-    """The eigen vector method, mode 1 (three attitudes)."""
-    MODE2 = "mode2"
-    """The eigen vector method, mode 2 (two attitudes and the docked X axis)."""
-    LSQ = "lsq"
-    """Least squares over the attitudes (:func:`solver.docked_least_squares`)."""
-    CONVENTIONAL = "conventional"
-    """The conventional transfer from attitude 1, nominal docking and the read index assumed."""
-
-    def fits(self, attitudes: int) -> bool:
-        """Whether the method runs on this many attitudes (least squares on two uses the
-        docked X axis at ``x_axis_attitude``, as mode 2 does)."""
-        if self is Method.MODE1:
-            return attitudes == 3
-        if self is Method.MODE2:
-            return attitudes == 2
-        if self is Method.LSQ:
-            return 2 <= attitudes <= 6
-        return attitudes >= 1
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ LAYERS: list[set[str]] = [
         "cli_signals",
         "least_squares_algebra",
     },
-    {"checks", "cdu_trig", "noise"},
+    {"checks", "cdu_trig", "noise", "methods"},
     {"_components", "gimbals", "policy", "_batch", "json_values"},
     {
         "frames",
