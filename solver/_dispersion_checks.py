@@ -18,6 +18,7 @@ import numpy as np
 
 from .checks import angle_array, check_choice, check_real
 from .echo import shown
+from .noise import Noise
 from .policy import noise_sigma
 from .units import ARCSEC, DEG
 
@@ -111,6 +112,9 @@ def check_dispersion_problem(problem: Any, method: type[enum.Enum]) -> None:
     _fix(problem, "docking_index", index + 0.0)
 
     noise = problem.noise
+    if isinstance(noise, Noise):  # a study's noise: kept in the documented form
+        noise = noise.prediction()
+        _fix(problem, "noise", noise)
     if not (isinstance(noise, str) and noise == "cdu"):
         _fix(problem, "noise", noise_sigma(noise, cdu=True) + 0.0)
 

@@ -57,10 +57,11 @@ from .errors import DegenerateGeometryError
 from .flags import Reason, reason_names
 from .gimbals import sin_cos, smnb, smnb_from_trig
 from .least_squares import docked_least_squares
+from .noise import Noise
 from .problems import DispersionProblem, Method
 from .simulate import simulate_docked
 from .tally import Tally, wilson
-from .units import ARCSEC, CDU_COUNT, CDU_SIGMA
+from .units import ARCSEC, CDU_COUNT
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -102,9 +103,10 @@ def draw(p: DispersionProblem, rng: np.random.Generator, m: int) -> Draws:
         rng.standard_normal(m) * p.docking_index_sigma if p.docking_index_sigma > 0 else None
     )
     noise_csm = noise_lm = None
-    if p.noise != "cdu" and float(p.noise) > 0:
-        noise_csm = rng.normal(0.0, float(p.noise), (m, k, 3))
-        noise_lm = rng.normal(0.0, float(p.noise), (m, k, 3))
+    noise = Noise.of(p.noise)
+    if noise.kind == "gauss" and noise.sigma > 0:
+        noise_csm = rng.normal(0.0, noise.sigma, (m, k, 3))
+        noise_lm = rng.normal(0.0, noise.sigma, (m, k, 3))
     return Draws(truth, offset, mis, flex, index_err, noise_csm, noise_lm)
 
 
@@ -139,7 +141,9 @@ def simulate(p: DispersionProblem, d: Draws) -> Readings:
     noise = None
     if d.noise_csm is not None and d.noise_lm is not None:
         noise = np.concatenate([d.noise_csm.transpose(2, 1, 0), d.noise_lm.transpose(2, 1, 0)], 1)
-    g = _pipeline.read_docked(csm_att, dock, eye, r_lm, noise, p.noise == "cdu", flex)
+    g = _pipeline.read_docked(
+        csm_att, dock, eye, r_lm, noise, Noise.of(p.noise).kind == "cdu", flex
+    )
     index = np.full(m, float(p.docking_index))
     if d.index_error is not None:
         index = index + d.index_error
@@ -241,7 +245,7 @@ def predicted(problem: DispersionProblem, method: Method) -> float | None:
             return float(sol.predicted_error)
     except DegenerateGeometryError:
         return None
-    sigma = CDU_SIGMA if problem.noise == "cdu" else float(problem.noise)
+    sigma = Noise.of(problem.noise).sigma
     assumed = (
         float(np.sum(problem.misalignment_sigma**2))
         + 3.0 * problem.flex_sigma**2

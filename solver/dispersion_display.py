@@ -7,6 +7,7 @@ from __future__ import annotations
 from typing import Any
 
 from .dispersion import Dispersion, to_json
+from .noise import Noise
 from .problems import DispersionProblem
 from .units import ARCSEC, DEG
 
@@ -56,10 +57,11 @@ def residual_table(out: dict[str, Any]) -> list[str]:
 def show(out: dict[str, Any], problem: DispersionProblem) -> str:
     """The display of a study: each method's residual statistics and exceedances."""
     mis = " ".join(f"{s / DEG:.3f}" for s in problem.misalignment_sigma)
+    reading = Noise.of(problem.noise)
     noise = (
         "CDU QUANTIZATION"
-        if problem.noise == "cdu"
-        else f"GAUSSIAN {float(problem.noise) / ARCSEC:g} ARCSEC"
+        if reading.kind == "cdu"
+        else f"GAUSSIAN {reading.sigma / ARCSEC:g} ARCSEC"
     )
     lines = [
         f"DISPERSION OF A DOCKED ALIGNMENT PLAN  {problem.attitudes} ATTITUDES  "

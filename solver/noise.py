@@ -22,6 +22,25 @@ class Noise:
     sigma: float
 
     @staticmethod
+    def of(value: Noise | float | str) -> Noise:
+        """The Noise of a study's ``Noise``, ``"cdu"`` or a Gaussian sigma in radians (the
+        form :class:`solver.DispersionProblem` and the predictions take); unchecked: the
+        callers have checked the value.
+
+        Examples
+        --------
+        >>> from solver.noise import Noise
+        >>> from solver import ARCSEC
+        >>> Noise.of("cdu") == Noise.parse("cdu"), Noise.of(20 * ARCSEC) == Noise.parse("gauss:20")
+        (True, True)
+        """
+        if isinstance(value, Noise):
+            return value
+        if isinstance(value, str) and value == "cdu":
+            return Noise("cdu", CDU_SIGMA)
+        return Noise("gauss", float(value))
+
+    @staticmethod
     def parse(text: str) -> Noise:
         """``"cdu"`` or ``"gauss:SIGMA_ARCSEC"``."""
         if text == "cdu":
@@ -48,4 +67,6 @@ class Noise:
         return {"noise_sigma": self.sigma}
 
     def prediction(self) -> float | str:
+        """``"cdu"`` or the sigma (radians): the form the predictions and
+        :class:`solver.DispersionProblem` take."""
         return "cdu" if self.kind == "cdu" else self.sigma

@@ -225,7 +225,7 @@ class DispersionProblem:
         each axis, radians (default 5 deg).
     noise : "cdu" or float
         ``"cdu"`` (readings quantized to whole CDU counts) or a Gaussian reading 1-sigma in
-        radians.
+        radians (a study's :class:`solver.noise.Noise` is taken too, and kept in this form).
     flex_sigma : float
         Tunnel flex at each attitude, 1-sigma per axis, radians (default 0).
     docking_index : float
