@@ -39,25 +39,29 @@ from collections import deque
 from collections.abc import Callable
 from concurrent.futures import Executor, Future
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from . import _components as _c
 from . import _pipeline, eigen, least_squares, transfer
 from ._batch import CHUNK, block_pool, block_seed, blocks, chunks, workers
 from ._workers import keep_freed_memory
 from .accuracy import predicted_docked_error
+from .dispersion_result import PERCENTILES as PERCENTILES
+from .dispersion_result import Dispersion as Dispersion
+from .dispersion_result import Exceedance as Exceedance
+from .dispersion_result import MethodDispersion as MethodDispersion
+from .dispersion_result import to_json as to_json
 from .echo import shown
 from .errors import DegenerateGeometryError
 from .flags import Reason, reason_names
 from .gimbals import sin_cos, smnb, smnb_from_trig
 from .least_squares import docked_least_squares
+from .noise import Noise
 from .problems import DispersionProblem, Method
 from .simulate import simulate_docked
 from .tally import Tally, wilson
-from .units import ARCSEC, CDU_COUNT, CDU_SIGMA
+from .units import ARCSEC, CDU_COUNT
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -67,8 +71,6 @@ BLOCK = 32_768
 PROCESS_CASES = 400_000
 """From this many cases on, without an executor, the blocks run in worker processes (one
 per core) rather than threads: the per-case Python work holds the interpreter lock."""
-PERCENTILES = (("p50_arcsec", 500), ("p90_arcsec", 900), ("p99_arcsec", 990), ("p999_arcsec", 999))
-"""The percentiles reported, in thousandths."""
 
 
 # --- one block of cases, in a worker ----------------------------------------------------------
@@ -101,9 +103,10 @@ def draw(p: DispersionProblem, rng: np.random.Generator, m: int) -> Draws:
         rng.standard_normal(m) * p.docking_index_sigma if p.docking_index_sigma > 0 else None
     )
     noise_csm = noise_lm = None
-    if p.noise != "cdu" and float(p.noise) > 0:
-        noise_csm = rng.normal(0.0, float(p.noise), (m, k, 3))
-        noise_lm = rng.normal(0.0, float(p.noise), (m, k, 3))
+    noise = Noise.of(p.noise)
+    if noise.kind == "gauss" and noise.sigma > 0:
+        noise_csm = rng.normal(0.0, noise.sigma, (m, k, 3))
+        noise_lm = rng.normal(0.0, noise.sigma, (m, k, 3))
     return Draws(truth, offset, mis, flex, index_err, noise_csm, noise_lm)
 
 
@@ -120,27 +123,27 @@ class Readings:
 
 def simulate(p: DispersionProblem, d: Draws) -> Readings:
     """The readings of drawn cases: :func:`solver.simulate.simulate_docked` with
-    REFSMMAT_CSM = I (only relative orientations count), written component-major with the
-    building blocks of the study's pipeline (:mod:`solver._pipeline`, tested against the
-    plain simulator; ``tests/test_dispersion.py`` checks this against it too)."""
+    REFSMMAT_CSM = I (only relative orientations count), written component-major through
+    the docked simulation the accuracy study draws its cases with too
+    (:func:`solver._pipeline.read_docked`, tested against the plain simulator;
+    ``tests/test_dispersion.py`` checks this against it too)."""
     m, k = d.truth.shape[0], p.attitudes
     truth = np.ascontiguousarray(d.truth.transpose(2, 1, 0))  # (3, k, m)
     csm_att = [smnb_from_trig(*sin_cos(truth[:, j])) for j in range(k)]  # B = SMNB with R = I
     dock = _pipeline.docking_matrices(
         np.ascontiguousarray(d.misalignment.T), np.full(m, float(p.docking_index))
     )
-    lm_att = [_c.times(dock, b) for b in csm_att]
-    if d.flex is not None:  # LM NB turned further by the flex: Rot(flex)^T B
-        for j in range(k):
-            turn = _pipeline.rotation_matrices(np.ascontiguousarray(d.flex[:, j].T))
-            lm_att[j] = _c.transpose_times(turn, lm_att[j])
+    flex = None
+    if d.flex is not None:  # LM NB turned further by the flex: Rot(flex)^T N B
+        flex = [np.ascontiguousarray(d.flex[:, j].T) for j in range(k)]
     r_lm = _pipeline.rotation_matrices(np.ascontiguousarray(d.offset.T))
     eye = np.broadcast_to(np.eye(3)[..., None], (3, 3, m))
-    pairs = [(b, eye) for b in csm_att] + [(b, r_lm) for b in lm_att]
     noise = None
     if d.noise_csm is not None and d.noise_lm is not None:
         noise = np.concatenate([d.noise_csm.transpose(2, 1, 0), d.noise_lm.transpose(2, 1, 0)], 1)
-    g = _pipeline.read_gimbals(pairs, noise, quantize=p.noise == "cdu")
+    g = _pipeline.read_docked(
+        csm_att, dock, eye, r_lm, noise, Noise.of(p.noise).kind == "cdu", flex
+    )
     index = np.full(m, float(p.docking_index))
     if d.index_error is not None:
         index = index + d.index_error
@@ -242,7 +245,7 @@ def predicted(problem: DispersionProblem, method: Method) -> float | None:
             return float(sol.predicted_error)
     except DegenerateGeometryError:
         return None
-    sigma = CDU_SIGMA if problem.noise == "cdu" else float(problem.noise)
+    sigma = Noise.of(problem.noise).sigma
     assumed = (
         float(np.sum(problem.misalignment_sigma**2))
         + 3.0 * problem.flex_sigma**2
@@ -252,84 +255,6 @@ def predicted(problem: DispersionProblem, method: Method) -> float | None:
 
 
 # --- the study --------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Exceedance:
-    threshold: float
-    """Radians."""
-    p: float
-    ci95: tuple[float, float]
-    """Wilson score interval."""
-
-
-@dataclass(frozen=True)
-class MethodDispersion:
-    """One method's residual platform error over the cases it solved (radians), read from
-    its tally, and its refusals."""
-
-    method: Method
-    solved: int
-    rms: float
-    mean: float
-    percentiles: tuple[tuple[str, float], ...]
-    max: float
-    exceed: tuple[Exceedance, ...]
-    predicted: float | None
-    refused: tuple[tuple[str, int], ...]
-    tally: Tally
-
-
-@dataclass(frozen=True)
-class Dispersion:
-    """A study's result: the cases, the seed and each method's dispersion.
-
-    Attributes
-    ----------
-    problem : DispersionProblem
-        The study's problem, as given.
-    cases : int
-        The number of Monte Carlo cases run.
-    seed : int
-        The seed the cases were drawn from (the same seed gives the same result to the last
-        bit, wherever the blocks ran).
-    methods : tuple of MethodDispersion
-        Each method's residual platform error after torquing (radians) over the cases it
-        solved, its percentiles, its chance of exceeding each threshold (with its 95 % Wilson
-        interval), its first-order prediction at the nominal case and its refusals by reason,
-        in the order of ``problem.chosen_methods()``.
-
-    Methods
-    -------
-    to_json()
-        The documented JSON form, in arcsec (what ``imu-solve dispersion --json`` prints).
-
-    See Also
-    --------
-    dispersion : The function that runs a study.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from solver import ARCSEC, DEG, DispersionProblem, dispersion
-    >>> plan = np.array([[20, 10, 30], [110, 10, 30], [20, 10, 120]]) * DEG
-    >>> study = dispersion(DispersionProblem(plan), cases=4_000, seed=7)
-    >>> study.cases, study.seed, [m.method.value for m in study.methods]
-    (4000, 7, ['mode1', 'lsq', 'conventional'])
-    >>> conventional = study.methods[-1]  # off by the 0.1 deg-per-axis misalignment
-    >>> bool(conventional.rms / ARCSEC > 500)
-    True
-    """
-
-    problem: DispersionProblem
-    cases: int
-    seed: int
-    methods: tuple[MethodDispersion, ...]
-
-    def to_json(self) -> dict[str, Any]:
-        """The documented JSON form of the study (arcsec): :func:`to_json` of this module,
-        as a method because ``solver.dispersion`` is the function, not this module."""
-        return to_json(self)
 
 
 def _method_result(problem: DispersionProblem, method: Method, t: Tally) -> MethodDispersion:
@@ -509,32 +434,3 @@ def dispersion(
         seed,
         tuple(_method_result(problem, m, t) for m, t in zip(methods, totals, strict=True)),
     )
-
-
-def _arcsec(x: float | None) -> float | None:
-    return None if x is None or math.isnan(x) else x / ARCSEC
-
-
-def to_json(result: Dispersion) -> dict[str, Any]:
-    """The documented JSON form of a study (arcsec)."""
-    methods: dict[str, Any] = {}
-    for m in result.methods:
-        out: dict[str, Any] = {
-            "solved": m.solved,
-            "rms_arcsec": _arcsec(m.rms),
-            "mean_arcsec": _arcsec(m.mean),
-            **{name: _arcsec(v) for name, v in m.percentiles},
-            "max_arcsec": _arcsec(m.max) if m.solved else None,
-            "exceed": [
-                {
-                    "threshold_arcsec": e.threshold / ARCSEC,
-                    "p": None if math.isnan(e.p) else e.p,
-                    "ci95": list(e.ci95),
-                }
-                for e in m.exceed
-            ],
-            "predicted_arcsec": _arcsec(m.predicted),
-            "refused": dict(m.refused),
-        }
-        methods[m.method.value] = out
-    return {"cases": result.cases, "seed": result.seed, "methods": methods}

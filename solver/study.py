@@ -29,10 +29,12 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _pipeline
-from . import simulate as sim
 from ._batch import blocks
-from .rotations import random_rotations, random_unit_vectors, rotation_from_vector
-from .units import ARCSEC, CDU_SIGMA, DEG
+from .noise import Noise as Noise
+from .study_geometry import geometry_cases as geometry_cases
+from .study_geometry import rotate_onto as rotate_onto
+from .tally import Tally
+from .units import ARCSEC, DEG
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -43,43 +45,6 @@ BLOCK = 20_000
 """Cases drawn at a time (it fixes the order of the random numbers, so a seed's cases)."""
 PREDICTED_SAMPLE = 2_000
 """Cases per cell whose predicted error is computed (it is smooth across a cell)."""
-
-
-@dataclass(frozen=True)
-class Noise:
-    """Reading noise: CDU quantization, or Gaussian with ``sigma`` radians."""
-
-    kind: str
-    sigma: float
-
-    @staticmethod
-    def parse(text: str) -> Noise:
-        """``"cdu"`` or ``"gauss:SIGMA_ARCSEC"``."""
-        if text == "cdu":
-            return Noise("cdu", CDU_SIGMA)
-        if text.startswith("gauss:"):
-            try:
-                arcsec = float(text.split(":", 1)[1])
-            except ValueError:
-                arcsec = math.nan
-            if math.isfinite(arcsec) and arcsec > 0:
-                return Noise("gauss", arcsec * ARCSEC)
-        raise ValueError(
-            f"Expected the noise to be 'cdu' or 'gauss:SIGMA_ARCSEC' with SIGMA_ARCSEC > 0, got {text!r}"
-        )
-
-    def label(self) -> str:
-        if self.kind == "cdu":
-            return "CDU quantization (1 count = 39.55 arcsec, sigma = count/sqrt(12))"
-        return f"Gaussian, sigma = {self.sigma / ARCSEC:g} arcsec"
-
-    def options(self) -> dict[str, object]:
-        if self.kind == "cdu":
-            return {"quantize_readings": True}
-        return {"noise_sigma": self.sigma}
-
-    def prediction(self) -> float | str:
-        return "cdu" if self.kind == "cdu" else self.sigma
 
 
 @dataclass(frozen=True)
@@ -111,74 +76,6 @@ class Study:
     mode1: tuple[Cell, ...]
     mode2: tuple[Cell, ...]
     conventional: tuple[Row, ...]
-
-
-class _Tally:
-    """Sum of squares, maximum and count of residuals, block by block."""
-
-    def __init__(self) -> None:
-        self.sq = 0.0
-        self.max = 0.0
-        self.n = 0
-
-    def merge(self, block: _pipeline.BlockResult) -> None:
-        """Add a block's tally (:func:`solver._pipeline.tally` of its residuals)."""
-        self.sq += block.sq
-        self.max = max(self.max, block.max)
-        self.n += block.n
-
-    def rms(self) -> float:
-        return math.sqrt(self.sq / self.n) if self.n else math.nan
-
-
-def geometry_cases(
-    rng: np.random.Generator,
-    n: int,
-    phi: npt.ArrayLike,
-    theta: npt.ArrayLike,
-    mode: int,
-    noise: Noise,
-) -> sim.DockedReadings:
-    """n random cases of a geometry (radians; scalars, or one value per case): readings from
-    the simulator, with random platforms, start attitudes, docking indexes and (mode 1)
-    misalignments up to 10 deg."""
-    start = random_rotations(rng, (n,))
-    phi_col = np.asarray(phi, dtype=np.float64)[..., None]
-    if mode == 1:
-        axes = sim.axes_at_angle(rng, theta, (n,))
-        angles = np.broadcast_to(phi_col, (n, 2))
-        mis = random_unit_vectors(rng, (n,)) * rng.uniform(0, 10 * DEG, (n, 1))
-    else:
-        # The rotation axis is theta from the docked X axis (LM +X = CSM -X, row 1 of B).
-        x_axis = -start[:, 0]
-        pair = sim.axes_at_angle(rng, theta, (n,))
-        # Turn each random pair so that its first axis is the X axis.
-        axes = rotate_onto(pair, x_axis)[:, 1:2]
-        angles = np.broadcast_to(phi_col, (n, 1))
-        mis = np.zeros((n, 3))
-    attitudes = sim.maneuver(start, axes, angles)
-    readings = sim.simulate_docked(
-        attitudes,
-        refsmmat_csm=random_rotations(rng, (n,)),
-        refsmmat_lm=random_rotations(rng, (n,)),
-        misalignment=mis,
-        docking_index=rng.uniform(-np.pi, np.pi, n),
-        rng=rng,
-        **noise.options(),  # type: ignore[arg-type]
-    )
-    return readings
-
-
-def rotate_onto(pair: FloatArray, target: FloatArray) -> FloatArray:
-    """Rotate each pair of axes ``(n, 2, 3)`` rigidly so that its first axis is ``target``."""
-    a = pair[:, 0]
-    v = np.cross(a, target)
-    s = np.linalg.norm(v, axis=-1, keepdims=True)
-    c = np.sum(a * target, -1, keepdims=True)
-    k = v / np.where(s > 0, s, 1.0)
-    ang = np.arctan2(s, c)
-    rot = rotation_from_vector(k * ang)
-    return np.einsum("nij,nkj->nki", rot, pair)
 
 
 PROCESS_CASES = 400_000
@@ -225,11 +122,11 @@ def _submit_docked(
         )
 
     def finish() -> Cell:
-        tally = _Tally()
+        tally = Tally(())
         pred_sq: list[FloatArray] = []
         for f in futures:
             block = f.result()
-            tally.merge(block)
+            tally.merge(block.tally)  # in block order: the float sums round alike
             if block.predicted_sq is not None:
                 pred_sq.append(block.predicted_sq)
         predicted = math.sqrt(float(np.mean(np.concatenate(pred_sq)))) / ARCSEC
@@ -260,9 +157,9 @@ def _submit_conventional(
     ]
 
     def finish() -> Row:
-        tally = _Tally()
+        tally = Tally(())
         for f in futures:
-            tally.merge(f.result())
+            tally.merge(f.result().tally)
         predicted = math.hypot(misalignment_deg * 3600.0, math.sqrt(6.0) * noise.sigma / ARCSEC)
         return Row(misalignment_deg, tally.rms(), tally.max, predicted, tally.n)
 

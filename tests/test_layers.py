@@ -26,17 +26,39 @@ ROOT = Path(__file__).resolve().parents[1]
 SOLVER = ROOT / "solver"
 
 LAYERS: list[set[str]] = [
-    {"units", "errors", "flags", "rotations", "echo", "_workers", "tally", "examples", "progress"},
-    {"checks"},
-    {"_components", "gimbals", "policy", "_batch"},
-    {"frames", "_cases", "platform", "_results", "_dispersion_checks"},
-    {"tangents"},
+    {
+        "units",
+        "errors",
+        "flags",
+        "rotations",
+        "echo",
+        "_workers",
+        "tally",
+        "examples",
+        "progress",
+        "cli_signals",
+        "least_squares_algebra",
+    },
+    {"checks", "cdu_trig", "noise", "methods"},
+    {"_components", "gimbals", "policy", "_batch", "json_values"},
+    {
+        "frames",
+        "_cases",
+        "platform",
+        "_results",
+        "_dispersion_checks",
+        "predicted_error",
+        "_sim_parts",
+    },
+    {"tangents", "eigen_messages", "least_squares_messages", "truth"},
     {"eigen", "stars", "transfer", "least_squares", "accuracy", "simulate"},
-    {"planner", "_pipeline"},
-    {"study", "problems"},
+    {"planner", "_pipeline", "study_geometry"},
+    {"study", "problems", "json_output"},
+    {"json_dispersion", "dispersion_result"},
     {"jsonio", "dispersion"},
-    {"cli_base", "dispersion_plot", "_scheduler"},
-    {"cli_dispersion"},
+    {"cli_base", "dispersion_plot", "_scheduler", "cli_display", "dispersion_display"},
+    {"cli_options", "cli_cluster", "cli_solve"},
+    {"cli_accuracy", "cli_dispersion"},
     {"cli"},
     {"display"},
     {"__init__", "__main__"},
@@ -111,13 +133,10 @@ def test_solver_never_imports_explorer() -> None:
 def test_simulator_imports_no_method() -> None:
     assert not reachable("simulate") & (METHODS | {"_pipeline", "_batch", "frames", "tangents"})
     # It shares eq 1 (gimbals.smnb) with the methods, and nothing else of theirs but the
-    # input checks.
-    assert {d for d in graph()["simulate"] if not d.startswith("<")} <= {
-        "checks",
-        "gimbals",
-        "rotations",
-        "units",
-    }
+    # input checks; its geometry (truth) is its own, held to the same.
+    own = {"checks", "gimbals", "rotations", "units"}
+    assert {d for d in graph()["simulate"] if not d.startswith("<")} <= own | {"truth"}
+    assert {d for d in graph()["truth"] if not d.startswith("<")} <= own
 
 
 def test_two_star_method_imports_no_docked_module() -> None:
@@ -399,22 +418,26 @@ def test_words_and_scenes_take_no_computation_from_solver(floor: str) -> None:
     assert taken == set(), "compute it in explorer/scenario/, once, and pass the result down"
 
 
-MAX_MODULE_LINES = 400
-"""Issue 25: no module of ``explorer`` is longer than this: a longer one holds more than one
-job."""
+MAX_MODULE_LINES = {"solver": 450, "explorer": 400}
+"""Issues 29 and 25: no module of ``solver`` or of ``explorer`` is longer than this; a longer
+one holds more than one job (split it by job, keeping its public names importable where they
+were)."""
 
 
-def long_modules(package: Path) -> list[str]:
-    """Every module under ``package`` over :data:`MAX_MODULE_LINES` lines."""
+def long_modules(package: Path, limit: int) -> list[str]:
+    """Every module under ``package`` over ``limit`` lines, with its length."""
     return [
         f"{p.relative_to(package)} is {n} lines"
         for p in sorted(package.rglob("*.py"))
-        if (n := len(p.read_text().splitlines())) > MAX_MODULE_LINES
+        if (n := len(p.read_text().splitlines())) > limit
     ]
 
 
-def test_no_explorer_module_over_400_lines() -> None:
-    assert long_modules(EXPLORER) == [], f"split these by job (at most {MAX_MODULE_LINES} lines)"
+@pytest.mark.parametrize("package", sorted(MAX_MODULE_LINES))
+def test_no_module_over_its_packages_limit(package: str) -> None:
+    limit = MAX_MODULE_LINES[package]
+    found = long_modules(ROOT / package, limit)
+    assert found == [], f"split these by job (at most {limit} lines): {found}"
 
 
 # viser's private names: one door -----------------------------------------------------------
@@ -543,8 +566,8 @@ def test_the_explorer_contract_can_fail() -> None:
 
 
 def test_the_module_length_check_can_fail(tmp_path: Path) -> None:
-    (tmp_path / "fits.py").write_text("x = 0\n" * MAX_MODULE_LINES)
-    assert long_modules(tmp_path) == []
+    (tmp_path / "fits.py").write_text("x = 0\n" * 400)
+    assert long_modules(tmp_path, 400) == []
     (tmp_path / "sub").mkdir()
-    (tmp_path / "sub" / "long.py").write_text("x = 0\n" * (MAX_MODULE_LINES + 1))
-    assert [line.split(" is ")[1] for line in long_modules(tmp_path)] == ["401 lines"]
+    (tmp_path / "sub" / "long.py").write_text("x = 0\n" * 401)
+    assert long_modules(tmp_path, 400) == ["sub/long.py is 401 lines"]
