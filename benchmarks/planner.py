@@ -91,7 +91,7 @@ def monte_carlo(
         sol = solver.docked_least_squares(r.csm_gimbals, r.lm_gimbals, on_invalid="nan")
         torquing, predicted = sol.torquing, sol.predicted_error
     else:
-        m = plan.mode.value
+        m = plan.mode.code
         assert isinstance(m, int)
         torquing = solver.docked_torquing_angles(
             r.csm_gimbals, r.lm_gimbals, mode=m, on_invalid="nan"

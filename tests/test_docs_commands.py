@@ -66,7 +66,8 @@ RUNNABLE = [
 @pytest.mark.skipif(shutil.which("uv") is None, reason="the README's workflow is uv's")
 @pytest.mark.parametrize(("page", "command"), RUNNABLE, ids=lambda x: getattr(x, "name", x))
 def test_every_imu_solve_line_runs_as_written(page, command, tmp_path):
-    (tmp_path / "assets").symlink_to(ROOT / "assets")
+    (tmp_path / "assets").symlink_to(ROOT / "assets")  # the sample inputs
+    (tmp_path / "explorer").symlink_to(ROOT / "explorer")  # the flown files, explorer/data/
     for before, c in ALL:  # a line reading plan.json runs after the one that writes it
         if before == page and c == command:
             break

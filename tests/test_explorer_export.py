@@ -130,7 +130,7 @@ def test_a_walk_through_that_never_finishes_is_an_error_not_an_assert(tmp_path, 
         def wait_idle(self, timeout: float = 10.0) -> bool:
             return False
 
-        def close(self) -> None:
+        def close(self, wait: float = 0.0) -> None:
             self.closed = True
 
     monkeypatch.setattr(lesson, "Session", Stuck)

@@ -89,10 +89,10 @@ def test_hostile_values_are_refused_or_clamped(app, key, value, expect, note):
     # finish before the first's: wait for the very event asserted (the note of a refusal, the
     # clamped value), not only for the message sent after it.
     if note:
-        assert wait_for(lambda: note in s.readout.content + s.star_readout.content), (
-            s.readout.content + s.star_readout.content
+        assert wait_for(lambda: note in s.panel.readout.content + s.panel.stars.readout.content), (
+            s.panel.readout.content + s.panel.stars.readout.content
         )
-    assert wait_for(lambda: getattr(s.params(), key) == expect), getattr(s.params(), key)
+    assert wait_for(lambda: s.params().value(key) == expect), s.params().value(key)
     assert s.wait_idle()
     assert s.params().value(key) == expect
     for name, spec in SPECS.items():

@@ -109,7 +109,7 @@ def record(preset: Preset) -> tuple[list[str], bytes]:
                     recorder.insert_sleep(STEP_SECONDS)
                 return captions, recorder.serialize()
             finally:
-                session.close()
+                session.close(wait=30.0)  # Ctrl-C mid-step: no drawing on a stopped server
         finally:
             server.stop()
 

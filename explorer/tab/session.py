@@ -212,8 +212,9 @@ class Session:
         """Block until more than ``count`` updates have reached the scene and the readout."""
         return self.actions.wait_drawn(count, timeout)
 
-    def close(self) -> None:
-        self.worker.close()
+    def close(self, wait: float = 0.0) -> None:
+        """Stop the tab's worker (see :meth:`Worker.close` for ``wait``, in seconds)."""
+        self.worker.close(wait)
 
     def _on_error(self, exc: BaseException) -> None:
         self.last_error = f"{type(exc).__name__}: {exc}"

@@ -118,9 +118,14 @@ class Worker:
                 self._done.wait(left)
         return True
 
-    def close(self) -> None:
+    def close(self, wait: float = 0.0) -> None:
+        """Stop after the request being served; with ``wait`` (seconds), block until then.
+        A server's tab closes without waiting (it must not hold the event loop); an export
+        waits, so that nothing is drawn on a server it is about to stop."""
         self._closed = True
         self._wake.set()
+        if wait > 0 and threading.current_thread() is not self._thread:
+            self._thread.join(wait)
 
     def _loop(self) -> None:
         while True:
