@@ -16,17 +16,19 @@ Each update changes a physical parameter (a gimbal angle or a misalignment), so
 every one of them is a full simulate + solve + draw.  Run:
 ``uv run python benchmarks/explorer_latency.py [--updates N] [--smoke]``.
 
-``--against COMMIT`` takes that commit's code out of git (``old_code.py``) and runs its own
-benchmark and this one alternately, ``--rounds`` times each, in fresh interpreters: the
-median of each run's median, old beside new, and their ratio.
+``--against COMMIT`` takes that commit's code out of git (``old_code.py``) and times it
+beside today's in one run: two processes, each an in-process tab of its own code, take
+turns at batches of 20 updates, so that both see the same machine at the same minutes (a
+shared machine's load swings run to run by more than the codes differ); the medians, old
+beside new, and their ratio.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
-import re
 import statistics
 import subprocess
 import sys
@@ -61,15 +63,18 @@ def _value(key: str, i: int, n: int) -> float:
     return lo + (hi - lo) * i / n
 
 
-def _time_updates(session: Any, updates: int, send: Any) -> tuple[list[float], list[float]]:
-    """Send ``updates`` distinct slider values with ``send(key, value)``; return the times to
-    the updated readout and scene, and each update's predicted-error-and-map time."""
+def _time_updates(
+    session: Any, updates: int, send: Any, start: int = 0, total: int | None = None
+) -> tuple[list[float], list[float]]:
+    """Send ``updates`` distinct slider values with ``send(key, value)`` (the ``start``-th on,
+    of ``total``); return the times to the updated readout and scene, and each update's
+    predicted-error-and-map time."""
     out, full = [], []
-    for i in range(updates):
+    for i in range(start, start + updates):
         key = KEYS[i % len(KEYS)]
         drawn = session.actions.drawn
         t0 = time.perf_counter()
-        send(key, _value(key, i, updates))
+        send(key, _value(key, i, total or updates))
         if not session.wait_drawn(drawn):  # a condition wait: polling would steal the GIL
             raise RuntimeError(f"update {i} of {key} was never served")
         out.append(time.perf_counter() - t0)
@@ -132,20 +137,49 @@ def report(name: str, seconds: list[float]) -> None:
     )
 
 
-LINES = ("in-process", "  after the rest (in-process)", "websocket", "  after the rest (websocket)")
-"""The four medians a run reports, in order."""
+BATCH = 20
+"""Updates per turn in a side-by-side run."""
 
 
-def medians_of(output: str) -> list[float]:
-    """The medians (ms) a run of this benchmark printed, in the order of :data:`LINES`."""
-    found = [float(m) for m in re.findall(r"median\s+([\d.]+) ms", output)]
-    if len(found) != len(LINES):
-        raise RuntimeError(f"expected {len(LINES)} medians, got: {output[-500:]}")
-    return found
+def serve_batches(total: int) -> None:
+    """``--batches TOTAL``: an in-process tab of whatever ``explorer`` is on the path (today's,
+    or an older commit's: only names both have are used) that times the batches of updates
+    asked on stdin, a count a line, and answers each with a JSON line of its times."""
+    import viser
+
+    try:
+        from explorer.tab.session import Session
+    except ImportError:  # before issue 25's floors
+        from explorer.session import Session  # type: ignore[no-redef]
+
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    session = Session(server.gui, server.scene, atomic=server.atomic)
+    session.wait_idle()
+
+    def send(key: str, value: float) -> None:
+        session.controls.handles[key].value = value
+
+    done = 0
+    print("ready", flush=True)
+    for line in sys.stdin:
+        n = int(line)
+        times = _time_updates(session, n, send, start=done, total=total)
+        done += n
+        print(json.dumps(times), flush=True)
+    session.close()
+    server.stop()
 
 
-def side_by_side(commit: str, updates: int, rounds: int) -> None:
-    """This benchmark on ``commit``'s code and on today's, alternately, in fresh processes."""
+def _answer(stdout: Any) -> str:
+    """The next JSON line on ``stdout`` (viser says things of its own there)."""
+    for line in stdout:
+        if line.startswith("["):
+            return str(line)
+    raise RuntimeError("a side-by-side tab stopped answering")
+
+
+def side_by_side(commit: str, updates: int) -> None:
+    """``commit``'s code and today's, in-process, taking turns at batches of updates."""
     sys.path.insert(0, str(Path(__file__).resolve().parent))
     import old_code
 
@@ -153,29 +187,48 @@ def side_by_side(commit: str, updates: int, rounds: int) -> None:
         old = Path(tmp)
         if not old_code.extract(old, commit, old_code.EXPLORER_PATHS):
             raise SystemExit(f"--against: cannot take {commit} out of git here")
-        trees = {"old": old, "new": ROOT}
-        got: dict[str, list[list[float]]] = {"old": [], "new": []}
-        for r in range(rounds):
-            for who in ("new", "old") if r % 2 == 0 else ("old", "new"):
-                tree = trees[who]
-                script = str(tree / "benchmarks" / "explorer_latency.py")
-                run = subprocess.run(
-                    [sys.executable, script, "--updates", str(updates)],
-                    cwd=tree,
-                    env={**os.environ, "PYTHONPATH": str(tree)},
-                    capture_output=True,
-                    text=True,
-                    check=True,
-                    timeout=1800,
-                )
-                got[who].append(medians_of(run.stdout))
-                print(f"round {r + 1} {who}: " + ", ".join(f"{m:.2f}" for m in got[who][-1]))
-    print(f"\nmedian of {rounds} runs' medians, ms ({updates} updates a run):")
-    print(f"{'':32s}{commit:>10s}{'today':>10s}{'today/old':>11s}")
-    for i, line in enumerate(LINES):
-        o = statistics.median(run[i] for run in got["old"])
-        n = statistics.median(run[i] for run in got["new"])
-        print(f"{line:32s}{o:10.2f}{n:10.2f}{n / o:11.2f}")
+        procs = {
+            who: subprocess.Popen(
+                [sys.executable, __file__, "--batches", str(updates)],
+                cwd=tree,
+                env={**os.environ, "PYTHONPATH": str(tree)},
+                stdin=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.DEVNULL,
+                text=True,
+            )
+            for who, tree in ((commit, old), ("today", ROOT))
+        }
+        got: dict[str, tuple[list[float], list[float]]] = {who: ([], []) for who in procs}
+        try:
+            for who, p in procs.items():
+                assert p.stdout is not None
+                line = "-"
+                while line and line.strip() != "ready":  # past viser's own banner
+                    line = p.stdout.readline()
+                if not line:
+                    raise RuntimeError(f"{who}'s tab did not start (exit {p.wait()})")
+            for b in range(max(1, updates // BATCH)):
+                order = list(procs) if b % 2 == 0 else list(reversed(procs))
+                for who in order:
+                    p = procs[who]
+                    assert p.stdin is not None and p.stdout is not None
+                    p.stdin.write(f"{min(BATCH, updates)}\n")
+                    p.stdin.flush()
+                    drawn, rest = json.loads(_answer(p.stdout))
+                    got[who][0].extend(drawn)
+                    got[who][1].extend(rest)
+        finally:
+            for p in procs.values():
+                if p.stdin is not None:
+                    p.stdin.close()
+                p.wait(60)
+    print(f"in-process, {len(got['today'][0])} updates each, in turns of {BATCH}:")
+    print(f"{'median, ms':40s}{commit:>10s}{'today':>10s}{'today/old':>11s}")
+    for i, line in enumerate(("readout and scene", "predicted error and map, after the rest")):
+        o = statistics.median(got[commit][i]) * 1e3
+        n = statistics.median(got["today"][i]) * 1e3
+        print(f"{line:40s}{o:10.2f}{n:10.2f}{n / o:11.2f}")
 
 
 def main() -> None:
@@ -183,14 +236,15 @@ def main() -> None:
     parser.add_argument("--updates", type=int, default=400)
     parser.add_argument("--smoke", action="store_true", help="a few updates, to check it runs")
     parser.add_argument(
-        "--against", metavar="COMMIT", help="run COMMIT's code beside today's (e.g. 61180c9)"
+        "--against", metavar="COMMIT", help="time COMMIT's code beside today's (e.g. 61180c9)"
     )
-    parser.add_argument("--rounds", type=int, default=3, help="runs of each, with --against")
+    parser.add_argument("--batches", type=int, help=argparse.SUPPRESS)  # one side of --against
     args = parser.parse_args()
+    if args.batches:
+        serve_batches(args.batches)
+        return
     if args.against:
-        side_by_side(
-            args.against, 8 if args.smoke else args.updates, 1 if args.smoke else args.rounds
-        )
+        side_by_side(args.against, 8 if args.smoke else args.updates)
         return
     n = 8 if args.smoke else args.updates
     print(

@@ -21,6 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
             ["batch solver", "study end to end", "study / batch solver", "peak resident"],
         ),
         ("explorer_latency.py", ["in-process", "websocket", "predicted error and map"]),
+        ("explorer_startup.py", ["start-up to the printed address"]),
         ("least_squares.py", ["lsq5 / mode1", "lsq3 / mode1", "worst predicted/observed"]),
         ("least_squares_memory.py", ["peak RSS MB", "address-space cap"]),
         ("planner.py", ["MC RMS mean / max", "path |MGA| max", "targets (mode 1)"]),

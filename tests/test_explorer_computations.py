@@ -151,7 +151,7 @@ def test_a_walk_through_step_computes_no_scenario_again(counted):
     assert "simulate.docked_readings" not in calls and "eigen.docked_torquing_angles" not in calls
 
 
-def test_the_counter_counts(server):
+def test_the_counter_counts():
     # The hook sees a call made on a thread started after it, and only the functions named.
     codes = {COUNTED["eigen.docked_torquing_angles"]}
     seen: list[str] = []

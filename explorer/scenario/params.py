@@ -9,7 +9,6 @@ angles are one typed ``(attitudes, 3)`` array, :class:`Gimbals`, which the slide
 
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass, fields
 from enum import Enum
@@ -308,9 +307,8 @@ class Params:
             raise TypeError(f"Params has no control {sorted(unknown)}")
         # A copy with the fields set: what dataclasses.replace does, without calling
         # __init__ for every field (a control's update makes one at every message).
-        new = copy.copy(self)
-        for name, value in changes.items():
-            object.__setattr__(new, name, value)
+        new = object.__new__(Params)
+        new.__dict__.update(self.__dict__, **changes)
         return new
 
 

@@ -8,6 +8,7 @@ of each step are :mod:`.walk`'s, their words :mod:`explorer.text.walk`'s.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from enum import Enum
 
@@ -74,6 +75,7 @@ TITLES = {
 _RESULTS = _LM | {Obj.EIGEN_RESULT, Obj.CONVENTIONAL_RESULT}
 
 
+@functools.cache  # a handful of tours, asked for at every draw
 def steps(method: Method, lsq_attitudes: int = 3, x_axis_attitude: int = 1) -> tuple[Step, ...]:
     """The tour of the chosen method (least squares: over ``lsq_attitudes`` attitudes; mode
     2: the docked X axis read at ``x_axis_attitude``)."""

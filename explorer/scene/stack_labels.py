@@ -34,6 +34,20 @@ TRIAD_LENGTH = {
 """Axis length of each labelled triad, m: its label sits beside an axis tip."""
 
 
+def _fixed(a: FloatArray) -> FloatArray:
+    a.flags.writeable = False  # every draw shares it
+    return a
+
+
+_TIPS = {obj: _fixed(n * np.eye(3)[[2, 0, 1]]) for obj, n in TRIAD_LENGTH.items()}
+"""Each triad's tips, Z first (where its label may sit), in its own frame."""
+_ALONG = {
+    sign: _fixed(np.array([(sign * t, 0.0, 0.0) for t in AXIS_LABEL_AT])) for sign in (1.0, -1.0)
+}
+"""Where along an eigen axis its label may sit: the head (+1) or the tail (-1)."""
+_ORIGIN, _WORLD, _NB_TIPS = _fixed(np.zeros(3)), _fixed(np.eye(3)), _fixed(1.6 * np.eye(3))
+
+
 @dataclass(frozen=True)
 class StackPose:
     """Where the stack stands: each IMU's position (m, world) and each vehicle's NB
@@ -95,20 +109,16 @@ class StackLabels:
             if obj in EIGEN_AXES:
                 # Along the axis, as far out as the window allows: CSM's at the head, LM's
                 # at the tail, so the two never start at the same point.
-                sign = -1.0 if obj in (Obj.RV1_LM, Obj.RV2_LM) else 1.0
-                tips = [(sign * t, 0.0, 0.0) for t in AXIS_LABEL_AT]
-                self.layer.show(obj.value, text, frames[obj], np.zeros(3), tips)
+                tips = _ALONG[-1.0 if obj in (Obj.RV1_LM, Obj.RV2_LM) else 1.0]
+                self.layer.show(obj.value, text, frames[obj], _ORIGIN, tips)
             else:
-                n = TRIAD_LENGTH[obj]
-                self.layer.show(
-                    obj.value, text, frames[obj], at.get(obj, pose.p_lm), n * np.eye(3)[[2, 0, 1]]
-                )
+                self.layer.show(obj.value, text, frames[obj], at.get(obj, pose.p_lm), _TIPS[obj])
         for v, name, b, p in (
             (Vehicle.CSM_NB, "CSM NB", pose.b_csm, pose.p_csm),
             (Vehicle.LM_NB, "LM NB", pose.b_lm, pose.p_lm),
         ):
             if show_nb:
-                self.layer.show(v.value, name, b.T, p, 1.6 * np.eye(3))
+                self.layer.show(v.value, name, b.T, p, _NB_TIPS)
             else:
                 self.layer.hide(v.value)
 
@@ -132,4 +142,4 @@ class StackLabels:
             capped = [f"{name} x{k:.0f}" for name, k in factors.items() if k < exaggeration - 0.5]
             if capped:
                 text += f"\n{', '.join(capped)}: capped at {EXAGGERATION_CAP_DEG:.0f} deg"
-        self.layer.show(CAPTION, text, np.eye(3), np.zeros(3), pose.p_lm[None])
+        self.layer.show(CAPTION, text, _WORLD, _ORIGIN, pose.p_lm[None])
