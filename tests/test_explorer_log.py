@@ -82,7 +82,11 @@ def test_each_hostile_request_gets_its_status_and_one_log_line(app, caplog):
     )
 
 
-def test_a_task_exception_never_retrieved_is_one_line_without_its_words(caplog):
+def test_a_task_exception_never_retrieved_is_one_line_without_its_words(caplog, monkeypatch):
+    # An in-process `imu-solve dispersion --scheduler` that failed earlier in the run leaves
+    # asyncio's logger disabled (solver/cli_cluster.py, so that Dask's exit hook stays quiet):
+    # this test is of the server's log, so it starts from an enabled one.
+    monkeypatch.setattr(logging.getLogger("asyncio"), "disabled", False)
     bound_server_logs()
 
     async def fails() -> None:
